@@ -1,0 +1,29 @@
+# libgearrattle_core: the numerics. Pure C++ (Eigen, SUNDIALS): no gRPC, no protobuf,
+# no logging.
+add_library(gearrattle_core
+  src/cvode_propagator.cc
+  src/contact_motion.cc
+  src/exact_propagator.cc
+  src/free_flight_motion.cc
+  src/input_error.cc
+  src/model.cc
+  src/orbit_observer.cc
+  src/propagator.cc
+  src/simulate.cc
+  src/solver_options.cc
+  src/steady_state.cc
+  src/sweep.cc
+  src/trajectory.cc
+  src/types.cc
+  src/version.cc
+)
+add_library(gearrattle::core ALIAS gearrattle_core)
+target_include_directories(gearrattle_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(gearrattle_core PUBLIC cxx_std_20)
+target_link_libraries(gearrattle_core
+  PUBLIC Threads::Threads
+  PRIVATE Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+          gearrattle::warnings)
+set_target_properties(gearrattle_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,59 @@
+// The resolved single-degree-of-freedom model in SI units (paper, eq. 4):
+//
+//   m x'' + f_c(x) x' + k f_k(x) = F_m + F_p sin(w t + phi_0)
+//
+// with the dead-zone spring f_k and the damping law f_c described in docs/model.md.
+#pragma once
+
+#include "gearrattle/gear_pair.h"
+#include "gearrattle/types.h"
+
+namespace gearrattle::core {
+
+struct Model {
+  double mass_kg = 0.0;               // m_e, equivalent mass
+  double half_backlash_m = 0.0;       // b
+  double stiffness_n_per_m = 0.0;     // k_m
+  double damping_n_s_per_m = 0.0;     // c_m = 2 zeta sqrt(k_m m_e)
+  double mean_force_n = 0.0;          // F_m
+  double force_amplitude_n = 0.0;     // F_p > 0
+  double omega_rad_s = 0.0;           // w
+  double phase_rad = 0.0;             // phi_0
+  DampingLaw damping_law = DampingLaw::kNonlinear;
+
+  double Period() const;            // T = 2 pi / w
+  double NaturalFrequency() const;  // w_n = sqrt(k / m), rad/s
+  double DampingRatio() const;      // zeta = c / (2 sqrt(k m))
+  double LoadRatio() const;         // alpha = F_m / F_p
+  double FrequencyRatio() const;    // r = w / w_n
+  // Linear dynamic amplification H(r) = 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2): in the
+  // linear theory contact is never lost iff F_m / F_p > H(r) (non-impact threshold).
+  double LinearAmplification() const;
+
+  // Excitation F(t) = F_m + F_p sin(w t + phi_0) and its time derivatives.
+  double Force(double t) const;
+  // Damping coefficient that acts in a region under this model's law.
+  double DampingIn(Region region) const;
+  // Region of a displacement, with the contact sides closed: |x| >= b is contact.
+  Region RegionOf(double x) const;
+};
+
+// The resolved inputs of a run, ready for the solvers.
+struct ResolvedModel {
+  Model model;
+  // Geometry derived on the way, reported so users can see what was used.
+  double pinion_base_radius_m = 0.0;
+  double gear_base_radius_m = 0.0;
+};
+
+// Resolves the engineering description to the SI model. Every field is validated and
+// all violations are reported together by throwing InvalidInputError (field, value and
+// allowed range). Field names are those of the structs, prefixed "gear_pair." and
+// "loading.".
+ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loading,
+                           DampingLaw damping_law);
+
+// Validates a model given directly in SI (for callers that bypass the specs).
+void ValidateModel(const Model& model);
+
+}  // namespace gearrattle::core

@@ -1,0 +1,54 @@
+// Metrics of one steady orbit (k forcing periods), as used by the paper's figures.
+#pragma once
+
+#include <vector>
+
+#include "gearrattle/types.h"
+
+namespace gearrattle::core {
+
+struct Extremum {
+  double t_s = 0.0;
+  double value = 0.0;
+  bool is_maximum = true;
+};
+
+struct OrbitMetrics {
+  ImpactStatus status = ImpactStatus::kNoContact;
+  double duration_s = 0.0;     // k T
+
+  // Contact entries over the whole orbit; bounce trains count every entry.
+  int entries_driving = 0;
+  int entries_driven = 0;
+  std::vector<double> impact_velocities_driving_m_s;  // v at each entry, in time order
+  std::vector<double> impact_velocities_driven_m_s;
+
+  // Fractions of the orbit's time spent in each region (they sum to 1).
+  double fraction_driving_contact = 0.0;
+  double fraction_free_flight = 0.0;
+  double fraction_driven_contact = 0.0;
+
+  // Sup and inf over the orbit; for the acceleration they include the one-sided limits
+  // at the switches, where x'' jumps by c x' / m under non-linear damping.
+  double x_max_m = 0.0;
+  double x_min_m = 0.0;
+  double a_max_m_s2 = 0.0;
+  double a_min_m_s2 = 0.0;
+  double t_x_max_s = 0.0, t_x_min_s = 0.0, t_a_max_s = 0.0, t_a_min_s = 0.0;
+
+  // Root mean square over time, from the orbit samples (uniform in time, periodic
+  // trapezoidal rule; SteadyStateOptions::samples_per_period sets the density).
+  double x_rms_m = 0.0;
+  double a_rms_m_s2 = 0.0;
+
+  // Largest magnitudes of the two mesh forces over the orbit.
+  double peak_damping_force_n = 0.0;
+  double peak_stiffness_force_n = 0.0;
+
+  // Envelope: the sequence of local extrema of x and of a over the orbit (paper,
+  // figures 5 and 8), in time order; switch points where a jumps are included for a.
+  std::vector<Extremum> x_envelope;
+  std::vector<Extremum> a_envelope;
+};
+
+}  // namespace gearrattle::core

@@ -1,0 +1,53 @@
+// Time histories: integrate the model from an initial state and stream the motion to a
+// sink, at a fixed step and/or at requested times.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gearrattle/cancellation.h"
+#include "gearrattle/model.h"
+#include "gearrattle/solver_options.h"
+#include "gearrattle/trajectory.h"
+
+namespace gearrattle::core {
+
+struct SimulationOptions {
+  SolverOptions solver;
+  State initial_state;          // at t = 0
+  double t_end_s = 0.1;         // integrate over [0, t_end]
+  double sample_dt_s = 0.0;     // > 0: samples at k * dt for k = 0, 1, ... while <= t_end
+  std::vector<double> sample_times_s;  // extra sample times (sorted, in [0, t_end])
+  bool report_events = true;    // send contact events to the sink
+  std::size_t block_size = 4096;  // samples per SampleBlock handed to the sink
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class RunOutcome {
+  kCompleted,
+  kCancelled,
+  kSolverFailure,
+};
+std::string_view ToString(RunOutcome outcome);
+
+struct SimulationSummary {
+  RunOutcome outcome = RunOutcome::kCompleted;
+  std::string message;
+  double t_reached_s = 0.0;
+  State final_state;
+  std::int64_t samples_written = 0;
+  std::int64_t events_written = 0;
+  SolverStatistics statistics;
+  double wall_time_s = 0.0;
+
+  std::string BriefReport() const;
+};
+
+// Throws InvalidInputError on invalid model or options. Outcomes (cancelled, solver
+// failure) are reported in the summary.
+SimulationSummary Simulate(const Model& model, const SimulationOptions& options,
+                           TrajectorySink* sink, const CancellationToken* cancel = nullptr);
+
+}  // namespace gearrattle::core

@@ -1,0 +1,38 @@
+// Choice of solver and its numerical settings.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "gearrattle/input_error.h"
+#include "gearrattle/types.h"
+
+namespace gearrattle::core {
+
+// Counters default to -1 where a solver does not compute them.
+struct SolverStatistics {
+  std::int64_t segments = 0;         // closed-form pieces (exact) or root-separated arcs
+  std::int64_t steps = -1;           // CVODE internal steps
+  std::int64_t rhs_evaluations = -1; // CVODE right-hand side calls
+  std::int64_t root_returns = -1;    // CVODE root returns
+};
+
+struct CvodeOptions {
+  CvodeMethod method = CvodeMethod::kAdams;  // the problem is not stiff between switches
+  double relative_tolerance = 1e-10;
+  // Absolute tolerance on x; the one on v is this times w_n, so both are scaled alike.
+  double absolute_tolerance_m = 1e-15;
+  long max_steps_per_period = 1000000;
+};
+
+struct SolverOptions {
+  SolverKind kind = SolverKind::kExact;
+  CvodeOptions cvode;  // used when kind == kCvode
+
+  // Returns false and explains in *error (field, value, allowed range) if invalid.
+  bool IsValid(std::string* error) const;
+  // Records every violation, with field names prefixed by "solver.".
+  void CheckInto(ViolationCollector* violations) const;
+};
+
+}  // namespace gearrattle::core

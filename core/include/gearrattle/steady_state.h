@@ -1,0 +1,72 @@
+// Steady state by the stroboscopic (Poincare) map at t = n T.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "gearrattle/cancellation.h"
+#include "gearrattle/model.h"
+#include "gearrattle/orbit_metrics.h"
+#include "gearrattle/solver_options.h"
+#include "gearrattle/trajectory.h"
+
+namespace gearrattle::core {
+
+struct SteadyStateOptions {
+  SolverOptions solver;
+  State initial_state;  // at t = 0; part of the answer where attractors coexist
+
+  // Periods integrated at most before giving up with kNotConverged.
+  int max_periods = 2000;
+  // Largest period multiplicity k searched (period-k orbits: subharmonics).
+  int max_multiplicity = 16;
+  // Converged with multiplicity k at period n >= 2 when, for k consecutive strobe
+  // points, |x_n - x_(n-k)| < x_tolerance and |v_n - v_(n-k)| < x_tolerance * w_n.
+  // 0 selects the solver's default: 1e-17 m for the exact solver (a few hundred ulps
+  // of b: the exact map converges to the last bits) and 1e-13 m for CVODE, whose
+  // per-period error sits far above that.
+  double x_tolerance_m = 0.0;
+
+  // Density of the orbit samples returned (per forcing period) and used for the RMS.
+  int samples_per_period = 2048;
+  // Keep the orbit samples in the result (the metrics are computed either way).
+  bool keep_orbit_samples = true;
+
+  bool IsValid(std::string* error) const;
+  double EffectiveTolerance() const;
+};
+
+enum class SteadyOutcome {
+  kConverged,
+  kNotConverged,  // no period-k repetition within max_periods (chaos or slow decay)
+  kSolverFailure,
+  kCancelled,
+};
+std::string_view ToString(SteadyOutcome outcome);
+
+struct SteadyStateResult {
+  SteadyOutcome outcome = SteadyOutcome::kNotConverged;
+  std::string message;
+  int periods_to_converge = -1;  // n at which the criterion held
+  int multiplicity = -1;         // k
+  // The k strobe points of the orbit, ending with the state at t = n T.
+  std::vector<State> poincare_points;
+  // Metrics over the k periods that follow t = n T (for a converged orbit, the steady
+  // orbit; otherwise the last period reached, for diagnosis).
+  OrbitMetrics metrics;
+  // Orbit samples, times relative to the start of the orbit (t = n T): k *
+  // samples_per_period + 1 samples, the last at k T.
+  SampleBlock orbit;
+  std::vector<ContactEvent> orbit_events;  // times relative to the orbit start
+  SolverStatistics statistics;
+  double wall_time_s = 0.0;
+
+  bool converged() const { return outcome == SteadyOutcome::kConverged; }
+  std::string BriefReport() const;
+};
+
+// Throws InvalidInputError on an invalid model or options.
+SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions& options,
+                                   const CancellationToken* cancel = nullptr);
+
+}  // namespace gearrattle::core

@@ -1,0 +1,62 @@
+#include "contact_motion.h"
+
+#include <cmath>
+
+namespace gearrattle::core::internal {
+namespace {
+
+// d/ds of e^(-sigma s) (C cos(w_d s) + D sin(w_d s)), as new (C, D).
+struct Coefficients {
+  double cosine, sine;
+};
+Coefficients Differentiate(Coefficients c, double sigma, double wd) {
+  return {-sigma * c.cosine + wd * c.sine, -sigma * c.sine - wd * c.cosine};
+}
+
+}  // namespace
+
+ContactConstants::ContactConstants(const Model& model)
+    : static_deflection(model.mean_force_n / model.stiffness_n_per_m),
+      gain(model.force_amplitude_n /
+           std::complex<double>(model.stiffness_n_per_m -
+                                    model.mass_kg * model.omega_rad_s * model.omega_rad_s,
+                                model.damping_n_s_per_m * model.omega_rad_s)),
+      omega(model.omega_rad_s),
+      sigma(model.damping_n_s_per_m / (2.0 * model.mass_kg)),
+      damped_frequency(0.0),
+      natural_frequency_sq(model.stiffness_n_per_m / model.mass_kg) {
+  damped_frequency = std::sqrt(natural_frequency_sq - sigma * sigma);
+}
+
+ContactMotion::ContactMotion(const Model& model, const ContactConstants& constants, int side,
+                             double theta0, double x0, double v0)
+    : c_(&constants), offset_(side * model.half_backlash_m) {
+  phasor0_ = constants.gain * std::complex<double>(std::cos(theta0), std::sin(theta0));
+  const double yp0 = constants.static_deflection + phasor0_.imag();
+  const double vp0 = constants.omega * phasor0_.real();
+  const double y0 = x0 - offset_;
+  h0_ = y0 - yp0;
+  h1_ = (v0 - vp0 + constants.sigma * h0_) / constants.damped_frequency;
+}
+
+Kinematics ContactMotion::At(double s) const {
+  const double w = c_->omega;
+  const std::complex<double> p =
+      phasor0_ * std::complex<double>(std::cos(w * s), std::sin(w * s));
+  const double envelope = std::exp(-c_->sigma * s);
+  const double cs = std::cos(c_->damped_frequency * s);
+  const double sn = std::sin(c_->damped_frequency * s);
+
+  Coefficients h{h0_, h1_};
+  Kinematics k;
+  k.x = offset_ + c_->static_deflection + p.imag() + envelope * (h.cosine * cs + h.sine * sn);
+  h = Differentiate(h, c_->sigma, c_->damped_frequency);
+  k.v = w * p.real() + envelope * (h.cosine * cs + h.sine * sn);
+  h = Differentiate(h, c_->sigma, c_->damped_frequency);
+  k.a = -w * w * p.imag() + envelope * (h.cosine * cs + h.sine * sn);
+  h = Differentiate(h, c_->sigma, c_->damped_frequency);
+  k.jerk = -w * w * w * p.real() + envelope * (h.cosine * cs + h.sine * sn);
+  return k;
+}
+
+}  // namespace gearrattle::core::internal

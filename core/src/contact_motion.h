@@ -1,0 +1,46 @@
+// Closed-form motion in contact on either side. With y = x - side b the equation is the
+// same on both sides:
+//
+//   m y'' + c y' + k y = F_m + F_p sin(theta_0 + w s),
+//
+// solved as a periodic particular part plus an underdamped homogeneous part,
+//
+//   y_p(s) = F_m / k + Im[Z e^(i (theta_0 + w s))],  Z = F_p / (k - m w^2 + i c w),
+//   y_h(s) = e^(-sigma s) (C cos(w_d s) + D sin(w_d s)),
+//
+// sigma = zeta w_n, w_d = w_n sqrt(1 - zeta^2). Both parts are of the size of the mesh
+// deflection, so nothing cancels. Derivatives come from the closed forms (not from the
+// force balance, which would subtract forces of 1e3 N to get accelerations of 1 m/s^2).
+#pragma once
+
+#include <complex>
+
+#include "gearrattle/model.h"
+#include "kinematics.h"
+
+namespace gearrattle::core::internal {
+
+// Per-model constants of the contact solution, computed once.
+struct ContactConstants {
+  explicit ContactConstants(const Model& model);
+  double static_deflection;   // F_m / k
+  std::complex<double> gain;  // Z
+  double omega, sigma, damped_frequency, natural_frequency_sq;
+};
+
+class ContactMotion {
+ public:
+  // side = +1 (driving, x >= b) or -1 (driven, x <= -b); theta0 = forcing phase at s = 0.
+  ContactMotion(const Model& model, const ContactConstants& constants, int side,
+                double theta0, double x0, double v0);
+
+  Kinematics At(double s) const;
+
+ private:
+  const ContactConstants* c_;
+  double offset_;                // side * b
+  std::complex<double> phasor0_; // Z e^(i theta0)
+  double h0_, h1_;               // C, D of y_h
+};
+
+}  // namespace gearrattle::core::internal

@@ -1,0 +1,45 @@
+// Closed-form motion in free flight, |x| < b, for both damping laws:
+//
+//   m x'' + c_f x' = F(t),  c_f = 0 (non-linear damping) or c_m (linear damping).
+//
+// With a = -c_f / m, b = i w, s the time since the segment started at phase theta_0,
+// and F_0 = F(t_0), the solution is written as increments that vanish at s = 0:
+//
+//   v(s) = v_0 e^(a s) + (F_0 / m) s phi_1(a s) + (F_p / m) Im[e^(i theta_0) K_1(s)]
+//   x(s) = x_0 + v_0 s phi_1(a s) + (F_0 / m) s^2 phi_2(a s) + (F_p / m) Im[e^(i theta_0) K_2(s)]
+//   K_n(s) = s^(n+1) b (b phi_(n+1)(b s) - a phi_(n+1)(a s)) / (b - a)
+//
+// K_n is a divided difference of z phi_(n+1)(z s) between a (real) and b (imaginary);
+// the two are orthogonal in the complex plane, so |b - a| >= max(|a|, |b|) and the
+// difference never cancels. For a = 0 it reduces to the undamped forms
+// x = x_0 + v_0 s + F_0 s^2 / 2m + (F_p / m w^2)(cos theta_0 (phi - sin phi)
+// - sin theta_0 (cos phi - 1 + phi^2/2)), phi = w s.
+#pragma once
+
+#include <complex>
+
+#include "gearrattle/model.h"
+#include "kinematics.h"
+
+namespace gearrattle::core::internal {
+
+class FreeFlightMotion {
+ public:
+  // theta0 = w tau0 + phi_0 is the forcing phase at the segment start.
+  FreeFlightMotion(const Model& model, double theta0, double x0, double v0);
+
+  Kinematics At(double s) const;
+
+ private:
+  double inverse_mass_;
+  double damping_;        // c_f
+  double decay_rate_;     // a = -c_f / m
+  double omega_;
+  double mean_force_;
+  double force_amplitude_;
+  std::complex<double> phase0_;  // e^(i theta0)
+  double force0_;                // F(t0)
+  double x0_, v0_;
+};
+
+}  // namespace gearrattle::core::internal

@@ -1,0 +1,221 @@
+#include "gearrattle/model.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "gearrattle/input_error.h"
+
+namespace gearrattle::core {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Outside this band of w / w_n the closed forms stay exact but the switch search needs
+// too many steps per period (below) or the model stops being about rattle (above);
+// both bounds are far from any gearbox (the defaults sit at 3.2e-3).
+constexpr double kMinFrequencyRatio = 1e-6;
+constexpr double kMaxFrequencyRatio = 1e3;
+
+double BaseRadius(double module_mm, int teeth, double pressure_angle_deg) {
+  return module_mm * 1e-3 * teeth * std::cos(pressure_angle_deg * kPi / 180.0) / 2.0;
+}
+
+void CheckGearPair(const GearPairSpec& g, ViolationCollector* v) {
+  v->RequireIntInRange("gear_pair.pinion_teeth", g.pinion_teeth, 1, 100000);
+  v->RequireIntInRange("gear_pair.gear_teeth", g.gear_teeth, 1, 100000);
+  v->RequireInRange("gear_pair.module_mm", g.module_mm, 1e-3, 1e3, true);
+  // A pressure angle of 90 degrees would make the base circles vanish.
+  if (!(std::isfinite(g.pressure_angle_deg) && g.pressure_angle_deg >= 0.0 &&
+        g.pressure_angle_deg < 80.0)) {
+    v->Add("gear_pair.pressure_angle_deg", FormatDouble(g.pressure_angle_deg), "in [0, 80)");
+  }
+  v->RequirePositive("gear_pair.pinion_inertia_kg_m2", g.pinion_inertia_kg_m2);
+  v->RequirePositive("gear_pair.gear_inertia_kg_m2", g.gear_inertia_kg_m2);
+  v->RequirePositive("gear_pair.half_backlash_m", g.half_backlash_m);
+  v->RequirePositive("gear_pair.mesh_stiffness_n_per_m", g.mesh_stiffness_n_per_m);
+  v->RequireInRange("gear_pair.damping_ratio", g.damping_ratio, 0.0, 1.0, false);
+}
+
+// Resolves F_m and F_p (and possibly a phase shift of pi for a negative torque
+// amplitude) from whichever form the loading was given in.
+void ResolveForces(const LoadingSpec& l, double pinion_inertia, double gear_inertia,
+                   double rp, double rg, ViolationCollector* v, Model* model) {
+  if (l.torques.has_value()) {
+    if (l.load_ratio.has_value()) {
+      v->Add("loading.load_ratio", FormatDouble(*l.load_ratio),
+             "unset when torques are given (they fix F_m and F_p)");
+    }
+    if (l.force_amplitude_n.has_value()) {
+      v->Add("loading.force_amplitude_n", FormatDouble(*l.force_amplitude_n),
+             "unset when torques are given (they fix F_m and F_p)");
+    }
+    const TorqueLoading& t = *l.torques;
+    bool ok = v->RequireFinite("loading.torques.driving_mean_nm", t.driving_mean_nm);
+    ok &= v->RequireFinite("loading.torques.driving_amplitude_nm", t.driving_amplitude_nm);
+    ok &= v->RequireFinite("loading.torques.load_mean_nm", t.load_mean_nm);
+    ok &= v->RequireFinite("loading.torques.load_amplitude_nm", t.load_amplitude_nm);
+    if (!ok) return;
+    // Paper eq. 5 and 6 (eq. 5 prints T_am for T_dm).
+    const double denominator = gear_inertia * rp * rp + pinion_inertia * rg * rg;
+    model->mean_force_n =
+        (gear_inertia * rp * t.driving_mean_nm + pinion_inertia * rg * t.load_mean_nm) /
+        denominator;
+    double amplitude = (gear_inertia * rp * t.driving_amplitude_nm +
+                        pinion_inertia * rg * t.load_amplitude_nm) /
+                       denominator;
+    if (amplitude < 0.0) {  // the same excitation, half a period later
+      amplitude = -amplitude;
+      model->phase_rad += kPi;
+    }
+    if (!(amplitude > 0.0)) {
+      v->Add("loading.torques", "F_p = " + FormatDouble(amplitude),
+             "amplitudes whose resulting force amplitude F_p (eq. 6) is non-zero");
+    }
+    model->force_amplitude_n = amplitude;
+    return;
+  }
+
+  if (!v->RequireFinite("loading.mean_force_n", l.mean_force_n)) return;
+  model->mean_force_n = l.mean_force_n;
+  if (l.load_ratio.has_value() && l.force_amplitude_n.has_value()) {
+    v->Add("loading.force_amplitude_n", FormatDouble(*l.force_amplitude_n),
+           "unset when load_ratio is given (give one of the two)");
+    return;
+  }
+  if (l.force_amplitude_n.has_value()) {
+    if (v->RequirePositive("loading.force_amplitude_n", *l.force_amplitude_n)) {
+      model->force_amplitude_n = *l.force_amplitude_n;
+    }
+    return;
+  }
+  const double alpha = l.load_ratio.value_or(kDefaultLoadRatio);
+  if (!std::isfinite(alpha) || alpha == 0.0) {
+    v->Add("loading.load_ratio", FormatDouble(alpha),
+           "finite and non-zero (for F_m = 0 give force_amplitude_n instead)");
+    return;
+  }
+  if (l.mean_force_n == 0.0) {
+    v->Add("loading.mean_force_n", "0",
+           "non-zero when load_ratio is given (F_p = |F_m / alpha|); give force_amplitude_n "
+           "for a zero mean load");
+    return;
+  }
+  if ((alpha > 0.0) != (l.mean_force_n > 0.0)) {
+    v->Add("loading.load_ratio", FormatDouble(alpha),
+           "of the same sign as loading.mean_force_n (alpha = F_m / F_p, F_p > 0)");
+    return;
+  }
+  model->force_amplitude_n = std::abs(l.mean_force_n / alpha);
+}
+
+}  // namespace
+
+double Model::Period() const { return 2.0 * kPi / omega_rad_s; }
+double Model::NaturalFrequency() const { return std::sqrt(stiffness_n_per_m / mass_kg); }
+double Model::DampingRatio() const {
+  return damping_n_s_per_m / (2.0 * std::sqrt(stiffness_n_per_m * mass_kg));
+}
+double Model::LoadRatio() const { return mean_force_n / force_amplitude_n; }
+double Model::FrequencyRatio() const { return omega_rad_s / NaturalFrequency(); }
+double Model::LinearAmplification() const {
+  const double r = FrequencyRatio();
+  const double zeta = DampingRatio();
+  return 1.0 / std::hypot(1.0 - r * r, 2.0 * zeta * r);
+}
+double Model::Force(double t) const {
+  return mean_force_n + force_amplitude_n * std::sin(omega_rad_s * t + phase_rad);
+}
+double Model::DampingIn(Region region) const {
+  if (region == Region::kFreeFlight && damping_law == DampingLaw::kNonlinear) return 0.0;
+  return damping_n_s_per_m;
+}
+Region Model::RegionOf(double x) const {
+  if (x >= half_backlash_m) return Region::kDrivingContact;
+  if (x <= -half_backlash_m) return Region::kDrivenContact;
+  return Region::kFreeFlight;
+}
+
+void ValidateModel(const Model& m) {
+  ViolationCollector v;
+  v.RequirePositive("model.mass_kg", m.mass_kg);
+  v.RequirePositive("model.half_backlash_m", m.half_backlash_m);
+  v.RequirePositive("model.stiffness_n_per_m", m.stiffness_n_per_m);
+  v.RequireNonNegative("model.damping_n_s_per_m", m.damping_n_s_per_m);
+  v.RequireFinite("model.mean_force_n", m.mean_force_n);
+  v.RequirePositive("model.force_amplitude_n", m.force_amplitude_n);
+  v.RequirePositive("model.omega_rad_s", m.omega_rad_s);
+  v.RequireFinite("model.phase_rad", m.phase_rad);
+  if (!v.empty()) v.ThrowIfAny();
+
+  const double zeta = m.DampingRatio();
+  if (!(zeta < 1.0)) {
+    v.Add("model.damping_n_s_per_m", FormatDouble(m.damping_n_s_per_m),
+          "below critical damping 2 sqrt(k m) = " +
+              FormatDouble(2.0 * std::sqrt(m.stiffness_n_per_m * m.mass_kg)));
+  }
+  const double r = m.FrequencyRatio();
+  if (!(r >= kMinFrequencyRatio && r <= kMaxFrequencyRatio)) {
+    const double wn = m.NaturalFrequency();
+    v.Add("model.omega_rad_s", FormatDouble(m.omega_rad_s),
+          "in [" + FormatDouble(kMinFrequencyRatio * wn) + ", " +
+              FormatDouble(kMaxFrequencyRatio * wn) + "] rad/s (1e-6 to 1e3 times w_n)");
+  }
+  // Undamped and exactly at resonance the contact response has no periodic particular
+  // solution; the closed forms (and the physics) need some damping there.
+  if (zeta == 0.0 && std::abs(r - 1.0) < 1e-9) {
+    v.Add("model.omega_rad_s", FormatDouble(m.omega_rad_s),
+          "away from the natural frequency when the damping ratio is 0");
+  }
+  v.ThrowIfAny();
+}
+
+ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loading,
+                           DampingLaw damping_law) {
+  ViolationCollector v;
+  CheckGearPair(gear_pair, &v);
+  v.RequirePositive("loading.frequency_hz", loading.frequency_hz);
+  v.RequireFinite("loading.phase_rad", loading.phase_rad);
+  if (!v.empty()) v.ThrowIfAny();
+
+  ResolvedModel resolved;
+  resolved.pinion_base_radius_m =
+      BaseRadius(gear_pair.module_mm, gear_pair.pinion_teeth, gear_pair.pressure_angle_deg);
+  resolved.gear_base_radius_m =
+      BaseRadius(gear_pair.module_mm, gear_pair.gear_teeth, gear_pair.pressure_angle_deg);
+  const double rp = resolved.pinion_base_radius_m;
+  const double rg = resolved.gear_base_radius_m;
+  const double ip = gear_pair.pinion_inertia_kg_m2;
+  const double ig = gear_pair.gear_inertia_kg_m2;
+
+  Model& m = resolved.model;
+  m.mass_kg = ip * ig / (ig * rp * rp + ip * rg * rg);
+  m.half_backlash_m = gear_pair.half_backlash_m;
+  m.stiffness_n_per_m = gear_pair.mesh_stiffness_n_per_m;
+  m.damping_n_s_per_m = 2.0 * gear_pair.damping_ratio * std::sqrt(m.stiffness_n_per_m * m.mass_kg);
+  m.omega_rad_s = 2.0 * kPi * loading.frequency_hz;
+  m.phase_rad = loading.phase_rad;
+  m.damping_law = damping_law;
+  ResolveForces(loading, ip, ig, rp, rg, &v, &m);
+  v.ThrowIfAny();
+
+  // Range checks that need the derived values; reported against the user's fields.
+  try {
+    ValidateModel(m);
+  } catch (const InvalidInputError& error) {
+    std::vector<FieldViolation> renamed = error.violations();
+    for (FieldViolation& f : renamed) {
+      if (f.field == "model.omega_rad_s") {
+        f.field = "loading.frequency_hz";
+        f.value = FormatDouble(loading.frequency_hz);
+        f.requirement += " (w = 2 pi frequency_hz)";
+      } else {
+        f.field = "gear_pair (derived " + f.field + ")";
+      }
+    }
+    throw InvalidInputError(std::move(renamed));
+  }
+  return resolved;
+}
+
+}  // namespace gearrattle::core

@@ -1,0 +1,129 @@
+#include "orbit_observer.h"
+
+#include <cmath>
+#include <limits>
+
+namespace gearrattle::core::internal {
+
+OrbitObserver::OrbitObserver(const Model& model, double duration, int sample_count,
+                             bool keep_samples)
+    : model_(model), duration_(duration), sample_count_(sample_count),
+      keep_samples_(keep_samples) {
+  metrics_.duration_s = duration;
+  if (keep_samples_) samples_.reserve(static_cast<std::size_t>(sample_count) + 1);
+}
+
+double OrbitObserver::NextSampleTime() const {
+  if (next_sample_ >= sample_count_) return std::numeric_limits<double>::infinity();
+  return duration_ * next_sample_ / sample_count_;
+}
+
+void OrbitObserver::OnSample(const Sample& sample) {
+  ++next_sample_;
+  sum_x2_ += sample.x_m * sample.x_m;
+  sum_a2_ += sample.a_m_s2 * sample.a_m_s2;
+  ++rms_count_;
+  Consider(sample);
+  if (keep_samples_) samples_.push_back(sample);
+}
+
+void OrbitObserver::AddClosingSample(const Sample& sample) {
+  Consider(sample);
+  if (keep_samples_) samples_.push_back(sample);
+}
+
+void OrbitObserver::OnContactEvent(const ContactEvent& event) {
+  events_.push_back(event);
+  if (event.transition != ContactTransition::kEnter) return;
+  if (event.side == ContactSide::kDriving) {
+    ++metrics_.entries_driving;
+    metrics_.impact_velocities_driving_m_s.push_back(event.v_m_s);
+  } else {
+    ++metrics_.entries_driven;
+    metrics_.impact_velocities_driven_m_s.push_back(event.v_m_s);
+  }
+}
+
+void OrbitObserver::OnArc(Region region, double t_begin, double t_end) {
+  time_in_[SideSign(region) + 1] += t_end - t_begin;
+}
+
+void OrbitObserver::Consider(const Sample& s) {
+  if (!have_extremes_) {
+    metrics_.x_max_m = metrics_.x_min_m = s.x_m;
+    metrics_.a_max_m_s2 = metrics_.a_min_m_s2 = s.a_m_s2;
+    metrics_.t_x_max_s = metrics_.t_x_min_s = metrics_.t_a_max_s = metrics_.t_a_min_s = s.t_s;
+    have_extremes_ = true;
+  }
+  if (s.x_m > metrics_.x_max_m) { metrics_.x_max_m = s.x_m; metrics_.t_x_max_s = s.t_s; }
+  if (s.x_m < metrics_.x_min_m) { metrics_.x_min_m = s.x_m; metrics_.t_x_min_s = s.t_s; }
+  if (s.a_m_s2 > metrics_.a_max_m_s2) { metrics_.a_max_m_s2 = s.a_m_s2; metrics_.t_a_max_s = s.t_s; }
+  if (s.a_m_s2 < metrics_.a_min_m_s2) { metrics_.a_min_m_s2 = s.a_m_s2; metrics_.t_a_min_s = s.t_s; }
+  metrics_.peak_damping_force_n =
+      std::max(metrics_.peak_damping_force_n, std::abs(s.damping_force_n));
+  metrics_.peak_stiffness_force_n =
+      std::max(metrics_.peak_stiffness_force_n, std::abs(s.stiffness_force_n));
+}
+
+void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample) {
+  Consider(sample);
+  switch (kind) {
+    case CriticalKind::kXExtremum:
+      // v = 0 with x'' < 0 is a maximum.
+      metrics_.x_envelope.push_back({sample.t_s, sample.x_m, sample.a_m_s2 < 0.0});
+      break;
+    case CriticalKind::kAExtremum: {
+      // Classified against the previous envelope point: extrema alternate.
+      const auto& env = metrics_.a_envelope;
+      const bool is_max = env.empty() ? sample.a_m_s2 > 0.0 : sample.a_m_s2 > env.back().value;
+      metrics_.a_envelope.push_back({sample.t_s, sample.a_m_s2, is_max});
+      break;
+    }
+    case CriticalKind::kArcEnd:
+      pending_arc_end_ = sample;
+      break;
+    case CriticalKind::kArcStart:
+      // A jump of x'' at a switch (non-linear damping) adds both one-sided limits.
+      if (pending_arc_end_ && pending_arc_end_->t_s == sample.t_s &&
+          pending_arc_end_->a_m_s2 != sample.a_m_s2) {
+        const double before = pending_arc_end_->a_m_s2;
+        const double after = sample.a_m_s2;
+        metrics_.a_envelope.push_back({sample.t_s, before, before > after});
+        metrics_.a_envelope.push_back({sample.t_s, after, after > before});
+      }
+      pending_arc_end_.reset();
+      break;
+    case CriticalKind::kVExtremum:
+      break;  // already considered for the peak damping force
+  }
+}
+
+OrbitMetrics OrbitObserver::Finish() {
+  OrbitMetrics& m = metrics_;
+  const double total = time_in_[0] + time_in_[1] + time_in_[2];
+  if (total > 0.0) {
+    m.fraction_driven_contact = time_in_[0] / total;
+    m.fraction_free_flight = time_in_[1] / total;
+    m.fraction_driving_contact = time_in_[2] / total;
+  }
+  if (rms_count_ > 0) {
+    m.x_rms_m = std::sqrt(sum_x2_ / rms_count_);
+    m.a_rms_m_s2 = std::sqrt(sum_a2_ / rms_count_);
+  }
+  const bool touched_driving = time_in_[2] > 0.0 || m.entries_driving > 0;
+  const bool touched_driven = time_in_[0] > 0.0 || m.entries_driven > 0;
+  const bool left_contact = time_in_[1] > 0.0 || m.entries_driving + m.entries_driven > 0;
+  if (touched_driving && touched_driven) {
+    m.status = ImpactStatus::kDoubleSided;
+  } else if (!touched_driving && !touched_driven) {
+    m.status = ImpactStatus::kNoContact;
+  } else if (!left_contact) {
+    m.status = ImpactStatus::kNonImpact;
+  } else {
+    m.status = touched_driving ? ImpactStatus::kSingleSidedDriving
+                               : ImpactStatus::kSingleSidedDriven;
+  }
+  return m;
+}
+
+}  // namespace gearrattle::core::internal

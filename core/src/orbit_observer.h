@@ -1,0 +1,52 @@
+// Internal: accumulates the metrics of one steady orbit (and optionally its samples)
+// from what a propagator reports. The same code serves both solvers.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "gearrattle/orbit_metrics.h"
+#include "propagator.h"
+
+namespace gearrattle::core::internal {
+
+class OrbitObserver final : public PropagationObserver {
+ public:
+  // duration = k T; samples at j duration / sample_count for j < sample_count (the
+  // closing sample at `duration` is added by AddClosingSample).
+  OrbitObserver(const Model& model, double duration, int sample_count, bool keep_samples);
+
+  double NextSampleTime() const override;
+  void OnSample(const Sample& sample) override;
+  void OnContactEvent(const ContactEvent& event) override;
+  void OnArc(Region region, double t_begin, double t_end) override;
+  bool WantsCriticalPoints() const override { return true; }
+  void OnCriticalPoint(CriticalKind kind, const Sample& sample) override;
+
+  void AddClosingSample(const Sample& sample);
+  OrbitMetrics Finish();
+
+  SampleBlock& samples() { return samples_; }
+  std::vector<ContactEvent>& events() { return events_; }
+
+ private:
+  void Consider(const Sample& sample);
+
+  const Model& model_;
+  double duration_;
+  int sample_count_;
+  bool keep_samples_;
+  int next_sample_ = 0;
+
+  OrbitMetrics metrics_;
+  bool have_extremes_ = false;
+  double sum_x2_ = 0.0, sum_a2_ = 0.0;
+  int rms_count_ = 0;
+  double time_in_[3] = {0.0, 0.0, 0.0};  // driven, free, driving
+  std::optional<Sample> pending_arc_end_;  // to pair one-sided limits at a switch
+
+  SampleBlock samples_;
+  std::vector<ContactEvent> events_;
+};
+
+}  // namespace gearrattle::core::internal

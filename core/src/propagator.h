@@ -1,0 +1,79 @@
+// Internal: the interface both solvers implement. A propagator advances the motion
+// through one stretch of one forcing period (time kept inside the period, tau in
+// [0, T]) and reports what happened to an observer; simulate, steady state and sweeps
+// are written once on top of it.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+
+#include "gearrattle/cancellation.h"
+#include "gearrattle/model.h"
+#include "gearrattle/simulate.h"
+#include "gearrattle/solver_options.h"
+#include "gearrattle/trajectory.h"
+
+namespace gearrattle::core::internal {
+
+// The motion's state plus the region it is in: at x = +-b the region depends on the
+// direction of travel, so it cannot be recovered from x alone.
+struct PhaseState {
+  State state;
+  Region region = Region::kFreeFlight;
+};
+
+// Region of an initial state at phase theta: interior points are unambiguous; on a
+// boundary the direction of travel decides, and at rest the force.
+Region InitialRegion(const Model& model, const State& state, double theta);
+
+enum class CriticalKind {
+  kArcStart,    // one-sided limit at the start of an arc (after a switch)
+  kArcEnd,      // one-sided limit at the end of an arc (before a switch)
+  kXExtremum,   // v = 0 inside an arc
+  kVExtremum,   // a = 0 inside an arc
+  kAExtremum,   // jerk = 0 inside an arc
+};
+
+class PropagationObserver {
+ public:
+  virtual ~PropagationObserver() = default;
+  // Absolute time of the next sample wanted, +inf for none. Samples are delivered in
+  // order; after OnSample the observer advances to its next time.
+  virtual double NextSampleTime() const { return std::numeric_limits<double>::infinity(); }
+  virtual void OnSample(const Sample& /*sample*/) {}
+  virtual void OnContactEvent(const ContactEvent& /*event*/) {}
+  // Every arc [t_begin, t_end] spent in one region, in order.
+  virtual void OnArc(Region /*region*/, double /*t_begin*/, double /*t_end*/) {}
+  // Candidates for extrema of x, v, a and the mesh forces; only requested when
+  // WantsCriticalPoints() (the search costs extra evaluations).
+  virtual bool WantsCriticalPoints() const { return false; }
+  virtual void OnCriticalPoint(CriticalKind /*kind*/, const Sample& /*sample*/) {}
+};
+
+class Propagator {
+ public:
+  virtual ~Propagator() = default;
+  // Advances from tau_begin to tau_end (0 <= tau_begin < tau_end <= T) of forcing period
+  // `period_index` (absolute time t = period_index T + tau). Cancellation is polled
+  // between arcs and steps.
+  virtual RunOutcome Advance(std::int64_t period_index, double tau_begin, double tau_end,
+                             PhaseState* phase_state, PropagationObserver* observer,
+                             const CancellationToken* cancel) = 0;
+  virtual const SolverStatistics& statistics() const = 0;
+  virtual std::string failure_message() const { return {}; }
+};
+
+std::unique_ptr<Propagator> MakeExactPropagator(const Model& model);
+std::unique_ptr<Propagator> MakeCvodePropagator(const Model& model, const CvodeOptions& options);
+std::unique_ptr<Propagator> MakePropagator(const Model& model, const SolverOptions& options);
+
+// A sample from a bare state, its acceleration from the equation of motion (used only
+// for the closing sample of a run: inside arcs the closed forms give it directly).
+// tau is the time inside the forcing period, t the time reported.
+Sample SampleFromState(const Model& model, double t, double tau, const PhaseState& phase_state);
+
+// Builds a full sample (forces, region) from a kinematic state.
+Sample MakeSample(const Model& model, double t, Region region, double x, double v, double a);
+
+}  // namespace gearrattle::core::internal

@@ -1,0 +1,174 @@
+#include "gearrattle/steady_state.h"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <sstream>
+
+#include "gearrattle/input_error.h"
+#include "orbit_observer.h"
+#include "propagator.h"
+
+namespace gearrattle::core {
+namespace {
+
+// Default strobe tolerances (see SteadyStateOptions::x_tolerance_m).
+constexpr double kExactTolerance = 1e-17;
+constexpr double kCvodeTolerance = 1e-13;
+
+void CheckSteadyOptions(const SteadyStateOptions& o, ViolationCollector* v) {
+  o.solver.CheckInto(v);
+  v->RequireFinite("initial_state.x_m", o.initial_state.x_m);
+  v->RequireFinite("initial_state.v_m_s", o.initial_state.v_m_s);
+  v->RequireIntInRange("steady.max_periods", o.max_periods, 2, 10000000);
+  v->RequireIntInRange("steady.max_multiplicity", o.max_multiplicity, 1, 64);
+  if (o.x_tolerance_m != 0.0) {
+    v->RequireInRange("steady.x_tolerance_m", o.x_tolerance_m, 1e-20, 1e-6, true);
+  }
+  v->RequireIntInRange("steady.samples_per_period", o.samples_per_period, 1, 10000000);
+}
+
+// Smallest k for which the last k strobe points each repeat the one k periods before.
+int DetectMultiplicity(const std::deque<State>& history, int max_multiplicity,
+                       double x_tolerance, double v_tolerance) {
+  const int n = static_cast<int>(history.size());
+  for (int k = 1; k <= max_multiplicity && 2 * k <= n; ++k) {
+    bool repeats = true;
+    for (int j = 0; j < k && repeats; ++j) {
+      const State& now = history[n - 1 - j];
+      const State& before = history[n - 1 - j - k];
+      repeats = std::abs(now.x_m - before.x_m) < x_tolerance &&
+                std::abs(now.v_m_s - before.v_m_s) < v_tolerance;
+    }
+    if (repeats) return k;
+  }
+  return 0;
+}
+
+SteadyOutcome FromRunOutcome(RunOutcome outcome) {
+  return outcome == RunOutcome::kCancelled ? SteadyOutcome::kCancelled
+                                           : SteadyOutcome::kSolverFailure;
+}
+
+}  // namespace
+
+std::string_view ToString(SteadyOutcome outcome) {
+  switch (outcome) {
+    case SteadyOutcome::kConverged: return "converged";
+    case SteadyOutcome::kNotConverged: return "not_converged";
+    case SteadyOutcome::kSolverFailure: return "solver_failure";
+    case SteadyOutcome::kCancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+double SteadyStateOptions::EffectiveTolerance() const {
+  if (x_tolerance_m != 0.0) return x_tolerance_m;
+  return solver.kind == SolverKind::kExact ? kExactTolerance : kCvodeTolerance;
+}
+
+bool SteadyStateOptions::IsValid(std::string* error) const {
+  ViolationCollector v;
+  CheckSteadyOptions(*this, &v);
+  if (!v.empty() && error != nullptr) *error = InvalidInputError(v.violations()).what();
+  return v.empty();
+}
+
+std::string SteadyStateResult::BriefReport() const {
+  std::ostringstream out;
+  out << "steady state " << ToString(outcome);
+  if (converged()) {
+    out << " after " << periods_to_converge << " periods, multiplicity " << multiplicity
+        << ", " << ToString(metrics.status) << ", x in [" << metrics.x_min_m << ", "
+        << metrics.x_max_m << "] m, entries " << metrics.entries_driving << "/"
+        << metrics.entries_driven;
+  }
+  if (!message.empty()) out << " (" << message << ")";
+  return out.str();
+}
+
+SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions& options,
+                                   const CancellationToken* cancel) {
+  ValidateModel(model);
+  ViolationCollector violations;
+  CheckSteadyOptions(options, &violations);
+  violations.ThrowIfAny();
+
+  const auto started = std::chrono::steady_clock::now();
+  SteadyStateResult result;
+  auto finish = [&](SteadyStateResult& r) -> SteadyStateResult& {
+    r.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return r;
+  };
+
+  auto propagator = internal::MakePropagator(model, options.solver);
+  const double period = model.Period();
+  const double x_tolerance = options.EffectiveTolerance();
+  const double v_tolerance = x_tolerance * model.NaturalFrequency();
+  internal::PhaseState phase_state{
+      options.initial_state,
+      internal::InitialRegion(model, options.initial_state, model.phase_rad)};
+
+  // Strobe points x_0 (the initial state), x_1, ...; only the last 2 k_max are needed.
+  std::deque<State> history{options.initial_state};
+  const std::size_t history_size = 2 * static_cast<std::size_t>(options.max_multiplicity);
+  int multiplicity = 0;
+  int n = 0;
+  while (n < options.max_periods) {
+    const RunOutcome outcome =
+        propagator->Advance(n, 0.0, period, &phase_state, nullptr, cancel);
+    if (outcome != RunOutcome::kCompleted) {
+      result.outcome = FromRunOutcome(outcome);
+      result.message = outcome == RunOutcome::kCancelled ? "cancelled by the caller"
+                                                         : propagator->failure_message();
+      result.periods_to_converge = -1;
+      result.statistics = propagator->statistics();
+      return finish(result);
+    }
+    ++n;
+    history.push_back(phase_state.state);
+    if (history.size() > history_size) history.pop_front();
+    if (n >= 2) {
+      multiplicity = DetectMultiplicity(history, options.max_multiplicity, x_tolerance,
+                                        v_tolerance);
+      if (multiplicity > 0) break;
+    }
+  }
+
+  const int k = multiplicity > 0 ? multiplicity : 1;
+  if (multiplicity > 0) {
+    result.outcome = SteadyOutcome::kConverged;
+    result.periods_to_converge = n;
+    result.multiplicity = multiplicity;
+  } else {
+    result.outcome = SteadyOutcome::kNotConverged;
+    result.message = "no period-k repetition (k <= " + std::to_string(options.max_multiplicity) +
+                     ") within " + std::to_string(options.max_periods) + " periods";
+  }
+  for (int j = k - 1; j >= 0; --j) {
+    result.poincare_points.push_back(history[history.size() - 1 - j]);
+  }
+
+  // The orbit: k periods from t = n T, with times measured from there.
+  internal::OrbitObserver orbit(model, k * period, k * options.samples_per_period,
+                                options.keep_orbit_samples);
+  for (int p = 0; p < k; ++p) {
+    const RunOutcome outcome = propagator->Advance(p, 0.0, period, &phase_state, &orbit, cancel);
+    if (outcome != RunOutcome::kCompleted) {
+      result.outcome = FromRunOutcome(outcome);
+      result.message = propagator->failure_message();
+      result.statistics = propagator->statistics();
+      return finish(result);
+    }
+  }
+  // Closing sample at k T (arcs are half-open); tau = T is phase 0 again.
+  orbit.AddClosingSample(internal::SampleFromState(model, k * period, 0.0, phase_state));
+  result.metrics = orbit.Finish();
+  result.orbit = std::move(orbit.samples());
+  result.orbit_events = std::move(orbit.events());
+  result.statistics = propagator->statistics();
+  return finish(result);
+}
+
+}  // namespace gearrattle::core

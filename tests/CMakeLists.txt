@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+# One executable per unit; labels let the quick set run alone (ctest -L unit).
+function(gearrattle_unit_test name)
+  add_executable(${name} unit/${name}.cc)
+  target_link_libraries(${name} PRIVATE gearrattle::core GTest::gtest_main gearrattle::warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    GEARRATTLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} PROPERTIES LABELS "unit;core" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cc)
+foreach(source ${unit_sources})
+  get_filename_component(name ${source} NAME_WE)
+  gearrattle_unit_test(${name})
+endforeach()
