@@ -15,3 +15,20 @@ foreach(source ${unit_sources})
   get_filename_component(name ${source} NAME_WE)
   gearrattle_unit_test(${name})
 endforeach()
+
+if(TARGET gearrattle::server)
+  # Service and cache tests: an in-process server, real SQLite files in a temp dir.
+  file(GLOB service_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/*_test.cc)
+  foreach(source ${service_sources})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE gearrattle::server GTest::gtest_main GTest::gmock
+                          gearrattle::warnings)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    gtest_discover_tests(${name} PROPERTIES LABELS "service" DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
+  add_subdirectory(e2e)
+endif()

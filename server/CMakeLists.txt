@@ -1,0 +1,22 @@
+# gearrattle_server_lib: the gRPC service, proto <-> core conversion and the cache.
+# gearrattle-server: the executable (flags, signals, health, reflection).
+file(GLOB server_cache_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cache/*.cc)
+file(GLOB server_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+if(NOT server_cache_sources AND NOT server_sources)
+  return()  # nothing written yet
+endif()
+add_library(gearrattle_server_lib ${server_cache_sources} ${server_sources})
+add_library(gearrattle::server ALIAS gearrattle_server_lib)
+target_include_directories(gearrattle_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gearrattle_server_lib
+  PUBLIC gearrattle::core gearrattle::proto gRPC::grpc++ spdlog::spdlog
+  PRIVATE SQLite::SQLite3 OpenSSL::Crypto gearrattle::warnings)
+target_compile_definitions(gearrattle_server_lib PRIVATE
+  GEARRATTLE_VERSION="${PROJECT_VERSION}"
+  GEARRATTLE_BUILD_INFO="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE}")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+  add_executable(gearrattle-server main.cc)
+  target_link_libraries(gearrattle-server PRIVATE gearrattle::server gRPC::grpc++_reflection
+                        gearrattle::warnings)
+endif()
