@@ -30,7 +30,7 @@ ContactConstants::ContactConstants(const Model& model)
 
 ContactMotion::ContactMotion(const Model& model, const ContactConstants& constants, int side,
                              double theta0, double x0, double v0)
-    : c_(&constants), offset_(side * model.half_backlash_m) {
+    : c_(&constants), offset_(side * model.half_backlash_m), x0_(x0), v0_(v0) {
   phasor0_ = constants.gain * std::complex<double>(std::cos(theta0), std::sin(theta0));
   const double yp0 = constants.static_deflection + phasor0_.imag();
   const double vp0 = constants.omega * phasor0_.real();
@@ -56,6 +56,12 @@ Kinematics ContactMotion::At(double s) const {
   k.a = -w * w * p.imag() + envelope * (h.cosine * cs + h.sine * sn);
   h = Differentiate(h, c_->sigma, c_->damped_frequency);
   k.jerk = -w * w * w * p.real() + envelope * (h.cosine * cs + h.sine * sn);
+  if (s == 0.0) {
+    // The start state itself, not its reconstruction from the two parts (which can
+    // differ in the last bit): arcs then join without a seam.
+    k.x = x0_;
+    k.v = v0_;
+  }
   return k;
 }
 

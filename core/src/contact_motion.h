@@ -40,6 +40,7 @@ class ContactMotion {
   const ContactConstants* c_;
   double offset_;                // side * b
   std::complex<double> phasor0_; // Z e^(i theta0)
+  double x0_, v0_;
   double h0_, h1_;               // C, D of y_h
 };
 

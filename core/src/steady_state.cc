@@ -1,5 +1,6 @@
 #include "gearrattle/steady_state.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -28,7 +29,17 @@ void CheckSteadyOptions(const SteadyStateOptions& o, ViolationCollector* v) {
   v->RequireIntInRange("steady.samples_per_period", o.samples_per_period, 1, 10000000);
 }
 
+// Points of a genuine period-k cycle (k > 1) are distinct by far more than the strobe
+// tolerance; see DetectMultiplicity.
+constexpr double kDistinctCycleFactor = 1e3;
+
 // Smallest k for which the last k strobe points each repeat the one k periods before.
+//
+// A period-1 orbit that converges slowly with a multiplier near -1 (alternating
+// approach, seen above resonance) satisfies the k = 2 test long before the k = 1 one:
+// x_n - x_(n-2) shrinks by 1 - mu^2 while x_n - x_(n-1) stays ~2 e_n. Such a "cycle"
+// has points that differ by a few tolerances only, so k > 1 is accepted only when the
+// cycle's points are genuinely distinct; otherwise iteration goes on until k = 1 holds.
 int DetectMultiplicity(const std::deque<State>& history, int max_multiplicity,
                        double x_tolerance, double v_tolerance) {
   const int n = static_cast<int>(history.size());
@@ -40,7 +51,13 @@ int DetectMultiplicity(const std::deque<State>& history, int max_multiplicity,
       repeats = std::abs(now.x_m - before.x_m) < x_tolerance &&
                 std::abs(now.v_m_s - before.v_m_s) < v_tolerance;
     }
-    if (repeats) return k;
+    if (!repeats) continue;
+    if (k == 1) return 1;
+    double spread = 0.0;
+    for (int j = 1; j < k; ++j) {
+      spread = std::max(spread, std::abs(history[n - 1 - j].x_m - history[n - 1].x_m));
+    }
+    if (spread > kDistinctCycleFactor * x_tolerance) return k;
   }
   return 0;
 }

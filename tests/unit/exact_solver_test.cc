@@ -1,0 +1,259 @@
+// Behaviour of the exact solver: grazing, bounce trains, sampling, determinism,
+// cancellation and long runs.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "gearrattle/simulate.h"
+#include "gearrattle/steady_state.h"
+#include "propagator.h"
+#include "test_support.h"
+
+namespace gearrattle::core {
+namespace {
+
+using testing::PaperModel;
+
+class EventRecorder : public internal::PropagationObserver {
+ public:
+  void OnContactEvent(const ContactEvent& event) override { events.push_back(event); }
+  std::vector<ContactEvent> events;
+};
+
+// Free flight under an (almost) constant force F_m pushing towards +b, launched from
+// x = 0 towards -b so that its turning point lies at -b (1 + depth). A scan that only
+// compares the signs of x + b at its steps sees x > -b at both ends and misses the touch.
+std::vector<ContactEvent> LaunchTowardsDrivenSide(double depth) {
+  Model model = PaperModel(0.5, DampingLaw::kNonlinear);
+  model.force_amplitude_n = 1e-18;  // leaves F = F_m to ~1e-21 relative
+  const double a = model.mean_force_n / model.mass_kg;
+  const double v0 = -std::sqrt(2.0 * a * model.half_backlash_m * (1.0 + depth));
+  auto propagator = internal::MakeExactPropagator(model);
+  internal::PhaseState state{{0.0, v0}, Region::kFreeFlight};
+  EventRecorder recorder;
+  EXPECT_EQ(propagator->Advance(0, 0.0, 0.25 * model.Period(), &state, &recorder, nullptr),
+            RunOutcome::kCompleted);
+  return recorder.events;
+}
+
+// depth 1e-12 b is 5e-17 m: ~10^4 times the rounding of x near -b, far below any step.
+TEST(ExactSolver, DetectsAGrazingTouchThatReachesTheBoundary) {
+  const auto events = LaunchTowardsDrivenSide(+1e-12);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().side, ContactSide::kDriven);
+  EXPECT_EQ(events.front().transition, ContactTransition::kEnter);
+}
+
+TEST(ExactSolver, DoesNotInventATouchThatFallsJustShort) {
+  const auto events = LaunchTowardsDrivenSide(-1e-12);
+  ASSERT_FALSE(events.empty());  // it flies back up and lands on the driving side
+  EXPECT_EQ(events.front().side, ContactSide::kDriving);
+}
+
+// Bounce trains: every entry is counted, events alternate enter/leave on a side, entry
+// velocities point into the contact, and samples lie in the region they are tagged with.
+TEST(ExactSolver, RecordsBounceTrainsConsistently) {
+  const Model model = PaperModel(0.5, DampingLaw::kNonlinear);
+  SimulationOptions options;
+  options.t_end_s = 5 * model.Period();
+  options.sample_dt_s = 1e-5;
+  CollectingSink sink;
+  ASSERT_EQ(Simulate(model, options, &sink).outcome, RunOutcome::kCompleted);
+  ASSERT_GT(sink.events.size(), 40u);  // 15 entries per period at these defaults
+  for (std::size_t i = 0; i < sink.events.size(); ++i) {
+    const ContactEvent& e = sink.events[i];
+    if (i > 0) {
+      EXPECT_GT(e.t_s, sink.events[i - 1].t_s);
+      EXPECT_NE(e.transition, sink.events[i - 1].transition);
+    }
+    if (e.transition == ContactTransition::kEnter) {
+      EXPECT_EQ(e.v_m_s > 0.0, e.side == ContactSide::kDriving) << i;
+    } else {
+      EXPECT_EQ(sink.events[i - 1].side, e.side);
+    }
+  }
+  const double b = model.half_backlash_m;
+  // Samples sit at least within rounding (1e-12 b) of their region.
+  for (std::size_t i = 0; i < sink.samples.size(); ++i) {
+    const double x = sink.samples.x_m[i];
+    switch (static_cast<Region>(sink.samples.region[i])) {
+      case Region::kDrivingContact: EXPECT_GE(x, b * (1 - 1e-12)); break;
+      case Region::kDrivenContact: EXPECT_LE(x, -b * (1 - 1e-12)); break;
+      case Region::kFreeFlight: EXPECT_LE(std::abs(x), b * (1 + 1e-12)); break;
+    }
+  }
+}
+
+TEST(ExactSolver, SamplesAtTheFixedStepAndRequestedTimesOnceEach) {
+  const Model model = PaperModel(0.996, DampingLaw::kLinear);
+  SimulationOptions options;
+  options.t_end_s = 0.01;
+  options.sample_dt_s = 1e-3;
+  options.sample_times_s = {0.0, 0.0025, 0.003, 0.01};  // 0, 0.003 and 0.01 are on the grid
+  CollectingSink sink;
+  const SimulationSummary summary = Simulate(model, options, &sink);
+  ASSERT_EQ(summary.outcome, RunOutcome::kCompleted);
+  ASSERT_EQ(sink.samples.size(), 12u);  // 11 grid points plus 0.0025
+  EXPECT_EQ(summary.samples_written, 12);
+  for (std::size_t i = 1; i < sink.samples.size(); ++i) {
+    EXPECT_LT(sink.samples.t_s[i - 1], sink.samples.t_s[i]);
+  }
+  EXPECT_EQ(sink.samples.t_s.back(), 0.01);
+  EXPECT_EQ(sink.samples.x_m.front(), 0.0);  // the initial state itself
+}
+
+class BlockSizeSink : public TrajectorySink {
+ public:
+  void OnSamples(const SampleBlock& block) override {
+    largest = std::max(largest, block.size());
+    total += block.size();
+  }
+  void OnContactEvent(const ContactEvent&) override {}
+  std::size_t largest = 0, total = 0;
+};
+
+// Memory does not grow with the run: the sink never sees more than one block at a time.
+TEST(ExactSolver, StreamsLongRunsInBoundedBlocks) {
+  const Model model = PaperModel(0.5, DampingLaw::kNonlinear);
+  SimulationOptions options;
+  options.t_end_s = 20 * model.Period();
+  options.sample_dt_s = 1e-6;
+  options.block_size = 1000;
+  BlockSizeSink sink;
+  const SimulationSummary summary = Simulate(model, options, &sink);
+  ASSERT_EQ(summary.outcome, RunOutcome::kCompleted);
+  EXPECT_LE(sink.largest, 1000u);
+  EXPECT_EQ(sink.total, 1000001u);
+}
+
+// Time is kept inside the forcing period, so a long run lands on the steady orbit's
+// strobe point: both are iterates of the same contracting map.
+TEST(ExactSolver, LongRunReachesTheSteadyStrobePoint) {
+  const Model model = PaperModel(0.5, DampingLaw::kLinear);
+  SimulationOptions options;
+  options.t_end_s = 1000 * model.Period();
+  CollectingSink sink;
+  const SimulationSummary summary = Simulate(model, options, &sink);
+  SteadyStateOptions steady;
+  steady.keep_orbit_samples = false;
+  const SteadyStateResult r = SolveSteadyState(model, steady);
+  ASSERT_TRUE(r.converged());
+  // The map converges to the last bits (1e-17 m criterion); allow 1e-15 m for the
+  // bits that a fixed point of a floating-point map may still cycle through.
+  EXPECT_NEAR(summary.final_state.x_m, r.poincare_points.back().x_m, 1e-15);
+  EXPECT_NEAR(summary.final_state.v_m_s, r.poincare_points.back().v_m_s,
+              1e-15 * model.NaturalFrequency());
+}
+
+TEST(ExactSolver, IsBitwiseDeterministic) {
+  const Model model = PaperModel(0.9, DampingLaw::kNonlinear, 10.0);
+  SimulationOptions options;
+  options.t_end_s = 0.3;
+  options.sample_dt_s = 1e-5;
+  CollectingSink first, second;
+  Simulate(model, options, &first);
+  Simulate(model, options, &second);
+  ASSERT_EQ(first.samples.size(), second.samples.size());
+  EXPECT_EQ(0, std::memcmp(first.samples.x_m.data(), second.samples.x_m.data(),
+                           first.samples.size() * sizeof(double)));
+  EXPECT_EQ(0, std::memcmp(first.samples.a_m_s2.data(), second.samples.a_m_s2.data(),
+                           first.samples.size() * sizeof(double)));
+  ASSERT_EQ(first.events.size(), second.events.size());
+}
+
+TEST(ExactSolver, StopsWhenCancelledBeforeStarting) {
+  const Model model = PaperModel(0.5, DampingLaw::kNonlinear);
+  CancellationToken token;
+  token.Cancel();
+  SimulationOptions options;
+  options.t_end_s = 100.0;
+  CollectingSink sink;
+  EXPECT_EQ(Simulate(model, options, &sink, &token).outcome, RunOutcome::kCancelled);
+  EXPECT_EQ(SolveSteadyState(model, SteadyStateOptions{}, &token).outcome,
+            SteadyOutcome::kCancelled);
+}
+
+TEST(ExactSolver, StopsWhenCancelledWhileRunning) {
+  const Model model = PaperModel(0.5, DampingLaw::kNonlinear);
+  SimulationOptions options;
+  options.t_end_s = 1e5;  // hours of work if it ran to the end
+  CollectingSink sink;
+  CancellationToken token;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    token.Cancel();
+  });
+  const SimulationSummary summary = Simulate(model, options, &sink, &token);
+  canceller.join();
+  EXPECT_EQ(summary.outcome, RunOutcome::kCancelled);
+  EXPECT_LT(summary.t_reached_s, options.t_end_s);
+}
+
+// A state that starts exactly on a boundary moves by its velocity, not by its position.
+TEST(ExactSolver, StartsOnABoundaryInTheRegionItsVelocityPointsTo) {
+  const Model model = PaperModel(0.5, DampingLaw::kNonlinear);
+  const double b = model.half_backlash_m;
+  EXPECT_EQ(internal::InitialRegion(model, {b, 0.1}, 0.0), Region::kDrivingContact);
+  EXPECT_EQ(internal::InitialRegion(model, {b, -0.1}, 0.0), Region::kFreeFlight);
+  EXPECT_EQ(internal::InitialRegion(model, {-b, -0.1}, 0.0), Region::kDrivenContact);
+  EXPECT_EQ(internal::InitialRegion(model, {-b, 0.1}, 0.0), Region::kFreeFlight);
+  // At rest on the driving boundary the force (F_m > 0) pushes into contact.
+  EXPECT_EQ(internal::InitialRegion(model, {b, 0.0}, 0.0), Region::kDrivingContact);
+  // And leaving from there must not teleport across the gap: the first event is a
+  // leave on the driving side, not an entry on the driven side.
+  SimulationOptions options;
+  options.initial_state = {b, -0.1};
+  options.t_end_s = 1e-3;
+  CollectingSink sink;
+  Simulate(model, options, &sink);
+  ASSERT_FALSE(sink.events.empty());
+  EXPECT_FALSE(sink.events.front().side == ContactSide::kDriven &&
+               sink.events.front().t_s < 1e-9);
+}
+
+TEST(SteadyState, ReportsNotConvergedWhenThePeriodCapIsTooSmall) {
+  // Near w_n / 2 the map contracts slowly (docs/model.md): 3 periods cannot settle it.
+  const Model at_defaults = PaperModel(2.0, DampingLaw::kLinear);
+  const Model model = PaperModel(2.0, DampingLaw::kLinear,
+                                 at_defaults.NaturalFrequency() / (4.0 * M_PI));
+  SteadyStateOptions options;
+  options.max_periods = 3;
+  const SteadyStateResult r = SolveSteadyState(model, options);
+  EXPECT_EQ(r.outcome, SteadyOutcome::kNotConverged);
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_EQ(r.periods_to_converge, -1);
+}
+
+TEST(SteadyState, OrbitSamplesCoverThePeriodAndCloseOnTheStrobePoint) {
+  const Model model = PaperModel(0.5, DampingLaw::kNonlinear);
+  SteadyStateOptions options;
+  options.samples_per_period = 500;
+  const SteadyStateResult r = SolveSteadyState(model, options);
+  ASSERT_TRUE(r.converged());
+  ASSERT_EQ(r.orbit.size(), 501u);
+  EXPECT_EQ(r.orbit.t_s.front(), 0.0);
+  EXPECT_DOUBLE_EQ(r.orbit.t_s.back(), model.Period());
+  // The orbit starts and (being periodic) ends on the strobe point: to the map's
+  // convergence tolerance, 1e-17 m.
+  EXPECT_EQ(r.orbit.x_m.front(), r.poincare_points.back().x_m);
+  EXPECT_NEAR(r.orbit.x_m.back(), r.poincare_points.back().x_m, 1e-16);
+  // Extremes bound every sample.
+  for (std::size_t i = 0; i < r.orbit.size(); ++i) {
+    EXPECT_LE(r.orbit.x_m[i], r.metrics.x_max_m);
+    EXPECT_GE(r.orbit.a_m_s2[i], r.metrics.a_min_m_s2);
+  }
+  const double fractions = r.metrics.fraction_driving_contact + r.metrics.fraction_free_flight +
+                           r.metrics.fraction_driven_contact;
+  EXPECT_NEAR(fractions, 1.0, 1e-12);  // sums of arc lengths in one period
+  EXPECT_EQ(r.metrics.impact_velocities_driving_m_s.size(),
+            static_cast<std::size_t>(r.metrics.entries_driving));
+  EXPECT_FALSE(r.metrics.x_envelope.empty());
+  EXPECT_NEAR(r.metrics.peak_stiffness_force_n,
+              model.stiffness_n_per_m * (r.metrics.x_max_m - model.half_backlash_m), 1e-9);
+}
+
+}  // namespace
+}  // namespace gearrattle::core
