@@ -1,6 +1,7 @@
 #include "contact_motion.h"
 
 #include <cmath>
+#include <limits>
 
 namespace gearrattle::core::internal {
 namespace {
@@ -30,13 +31,25 @@ ContactConstants::ContactConstants(const Model& model)
 
 ContactMotion::ContactMotion(const Model& model, const ContactConstants& constants, int side,
                              double theta0, double x0, double v0)
-    : c_(&constants), offset_(side * model.half_backlash_m), x0_(x0), v0_(v0) {
+    : c_(&constants), offset_(side * model.half_backlash_m), side_(side), x0_(x0), v0_(v0) {
   phasor0_ = constants.gain * std::complex<double>(std::cos(theta0), std::sin(theta0));
   const double yp0 = constants.static_deflection + phasor0_.imag();
   const double vp0 = constants.omega * phasor0_.real();
   const double y0 = x0 - offset_;
   h0_ = y0 - yp0;
   h1_ = (v0 - vp0 + constants.sigma * h0_) / constants.damped_frequency;
+}
+
+double ContactMotion::ContactHorizon(double s) const {
+  const std::complex<double> p =
+      phasor0_ * std::complex<double>(std::cos(c_->omega * s), std::sin(c_->omega * s));
+  const double forced_penetration = side_ * (c_->static_deflection + p.imag());
+  const double transient_bound = std::exp(-c_->sigma * s) * std::hypot(h0_, h1_);
+  const double margin = forced_penetration - transient_bound;
+  if (!(margin > 0.0)) return 0.0;
+  const double rate = c_->omega * std::abs(phasor0_);
+  // Half the margin is kept in reserve, far more than the rounding of these bounds.
+  return rate > 0.0 ? 0.5 * margin / rate : std::numeric_limits<double>::infinity();
 }
 
 Kinematics ContactMotion::At(double s) const {

@@ -36,10 +36,17 @@ class ContactMotion {
 
   Kinematics At(double s) const;
 
+  // A time H such that the teeth provably stay in contact on [s, s + H]: the forced part
+  // moves at most w |Z| H, the homogeneous part is bounded by its decaying envelope.
+  // Zero when no such guarantee holds. Lets the switch search stride over the long
+  // quasi-static stretches of contact when no turning points are wanted.
+  double ContactHorizon(double s) const;
+
  private:
   const ContactConstants* c_;
   double offset_;                // side * b
   std::complex<double> phasor0_; // Z e^(i theta0)
+  int side_;
   double x0_, v0_;
   double h0_, h1_;               // C, D of y_h
 };

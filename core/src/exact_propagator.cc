@@ -189,6 +189,15 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
   double left = 0.0;
   ArcEnd end;
   while (left < s_max) {
+    if (!want_critical) {
+      // Stride over stretches where no switch is possible (nothing else is wanted there).
+      const double horizon = motion.ContactHorizon(left);
+      if (horizon > 0.0 && left + horizon > next_cut(left)) {
+        left = std::min(left + horizon, s_max);
+        k_left = motion.At(left);
+        continue;
+      }
+    }
     const double right = std::min(next_cut(left), s_max);
     const Kinematics k_right = motion.At(right);
     // Split at the turning point so that x is monotone on each sub-piece.

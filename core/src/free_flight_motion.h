@@ -29,6 +29,8 @@ class FreeFlightMotion {
   FreeFlightMotion(const Model& model, double theta0, double x0, double v0);
 
   Kinematics At(double s) const;
+  // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
+  double ContactHorizon(double /*s*/) const { return 0.0; }
 
  private:
   double inverse_mass_;
