@@ -27,6 +27,10 @@ if(TARGET gearrattle::server)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     gtest_discover_tests(${name} PROPERTIES LABELS "service" DISCOVERY_TIMEOUT 60)
   endforeach()
+  if(TARGET cache_test)
+    # The cache tests damage entries in the SQLite file through a connection of their own.
+    target_link_libraries(cache_test PRIVATE SQLite::SQLite3)
+  endif()
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)

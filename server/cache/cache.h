@@ -23,11 +23,17 @@ class CacheBackend {
 };
 
 // Parses a --cache specification: "sqlite:PATH", "memory" or "none". An empty spec
-// selects sqlite at DefaultCachePath(). A SQLite file that cannot be opened logs a
-// warning and falls back to the memory LRU (the server keeps serving).
+// selects sqlite at DefaultCachePath(). SQLite comes with a memory LRU of lru_entries
+// in front; "memory" is that LRU alone; "none" stores nothing. A SQLite file that
+// cannot be opened for writing logs a warning and falls back to the memory LRU (the
+// server keeps serving); Describe() then says "memory(lru N) instead of sqlite:PATH:
+// <reason>". Any other spec throws std::invalid_argument naming it and the accepted
+// forms, so that the server can validate its flag with this function.
 std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::size_t lru_entries);
 
-// $XDG_CACHE_HOME/gearrattle/steady.sqlite, else ~/.cache/gearrattle/steady.sqlite.
+// $XDG_CACHE_HOME/gearrattle/steady.sqlite, else ~/.cache/gearrattle/steady.sqlite
+// (relative values of either variable are ignored, as the XDG spec says), else
+// <temp dir>/gearrattle/steady.sqlite.
 std::string DefaultCachePath();
 
 }  // namespace gearrattle::server

@@ -17,11 +17,28 @@ inline constexpr int kCacheKeySchemaVersion = 1;
 // Key of a steady-state computation: the resolved SI model (so that requests that differ
 // only in how they were expressed share a key), the initial state, the solver and
 // every option that changes the result, the model/solver versions and a deployment salt.
-// -0.0 is folded to +0.0; NaN and infinities are rejected before this point.
+// -0.0 is folded to +0.0; NaN and infinities are rejected before this point (meeting
+// one anyway throws core::InvalidInputError naming the field).
+//
+// The encoding, in order (integers as 8-byte little-endian, doubles as the 8-byte
+// little-endian IEEE-754 bit pattern, strings as their length then their bytes):
+//   "gearrattle-steady-key", kCacheKeySchemaVersion, core::kModelVersion,
+//   core::kSolverVersion, salt;
+//   the model: mass, b, k, c, F_m, F_p, omega, phase, damping law (a fixed code);
+//   the initial state x, v;
+//   the solver kind (a fixed code) and, for CVODE only, its method, relative and
+//   absolute tolerances, max steps per period and the SUNDIALS version;
+//   max_periods, max_multiplicity, EffectiveTolerance(), samples_per_period.
+// keep_orbit_samples is not part of it: it changes what is returned, not what is
+// computed (the server stores the orbit and strips it).
 std::string SteadyStateCacheKey(const core::Model& model, const core::SteadyStateOptions& options,
                                 std::string_view salt);
 
-// Key of a simulation (reported in its header; simulations are not cached).
+// Key of a simulation (reported in its header; simulations are not cached). The same
+// header, model, initial state and solver as above under the tag
+// "gearrattle-simulation-key", then t_end, sample_dt and the sample times (count, then
+// each). block_size and report_events only change how the same motion is delivered
+// and are left out.
 std::string SimulationCacheKey(const core::Model& model, const core::SimulationOptions& options,
                                std::string_view salt);
 

@@ -3,14 +3,22 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 
 namespace gearrattle::server {
 
+// How a call to GetOrCompute got its value. Exactly one of the three is true.
 struct CachedValue {
   std::string value;
-  bool cache_hit = false;   // served from the cache (or from another caller's computation)
-  bool computed = false;    // this call ran the computation
+  // Read from the backend.
+  bool cache_hit = false;
+  // This call ran the computation.
+  bool computed = false;
+  // Waited for the computation of a concurrent caller of the same key. Reported apart
+  // from cache_hit (which stays false) because the value was not served by the cache:
+  // it may even be one the cache refused to keep (not cacheable).
+  bool shared = false;
 };
 
 class CacheBackend;
@@ -18,8 +26,18 @@ class CacheBackend;
 // Looks `key` up in `backend`; on a miss runs `compute` once for all concurrent callers of
 // the key. compute returns the value and whether it may be stored (failures and
 // non-converged results are not). Exceptions from compute propagate to every waiter.
+//
+// Every caller of a key in flight receives the computing caller's result, including a
+// non-cacheable one: if compute can return something that depends on its caller (a
+// cancellation of that caller's request, say), the caller must not use it for its own
+// request and should call again, which then computes anew.
+//
+// After a computation ends, successfully or not, the key is released: a later call
+// reads the stored value or, if nothing was stored (not cacheable, or an exception),
+// computes again. Thread-safe; destroy only when no call is in progress.
 class SingleFlightCache {
  public:
+  // `backend` (not owned, not null) must outlive this object.
   explicit SingleFlightCache(CacheBackend* backend);
   ~SingleFlightCache();
   SingleFlightCache(const SingleFlightCache&) = delete;
@@ -33,7 +51,7 @@ class SingleFlightCache {
 
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace gearrattle::server

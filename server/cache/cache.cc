@@ -1,0 +1,99 @@
+// MakeCacheBackend and DefaultCachePath (cache.h): the choice of backend from a flag.
+#include "cache/cache.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
+
+#include "cache/memory_lru.h"
+#include "cache/sqlite_cache.h"
+#include "cache/tiered_cache.h"
+
+namespace gearrattle::server {
+namespace {
+
+constexpr std::string_view kSqlitePrefix = "sqlite:";
+
+// --cache none: every lookup misses and nothing is kept.
+class NullCache final : public CacheBackend {
+ public:
+  std::optional<std::string> Get(const std::string&) override { return std::nullopt; }
+  void Put(const std::string&, const std::string&) override {}
+  std::string Describe() const override { return "none"; }
+};
+
+// The memory LRU standing in for a persistent backend that could not be opened; it
+// says so in Describe() so that the health report and the startup log show it.
+class FallbackCache final : public CacheBackend {
+ public:
+  FallbackCache(std::size_t lru_entries, std::string unavailable)
+      : lru_(lru_entries), unavailable_(std::move(unavailable)) {}
+
+  std::optional<std::string> Get(const std::string& key) override { return lru_.Get(key); }
+  void Put(const std::string& key, const std::string& value) override { lru_.Put(key, value); }
+  std::string Describe() const override {
+    return lru_.Describe() + " instead of " + unavailable_;
+  }
+
+ private:
+  MemoryLruCache lru_;
+  const std::string unavailable_;
+};
+
+// The XDG base directory spec ignores relative values.
+std::filesystem::path AbsoluteDirectoryFromEnvironment(const char* name) {
+  const char* value = std::getenv(name);
+  if (value == nullptr || *value == '\0') return {};
+  std::filesystem::path path(value);
+  return path.is_absolute() ? path : std::filesystem::path();
+}
+
+}  // namespace
+
+std::string DefaultCachePath() {
+  std::filesystem::path base = AbsoluteDirectoryFromEnvironment("XDG_CACHE_HOME");
+  if (base.empty()) {
+    const std::filesystem::path home = AbsoluteDirectoryFromEnvironment("HOME");
+    // Without a home (some service managers), the temp directory still gives a cache
+    // that survives restarts of the server, if not of the machine.
+    base = home.empty() ? std::filesystem::temp_directory_path() : home / ".cache";
+  }
+  return (base / "gearrattle" / "steady.sqlite").string();
+}
+
+std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::size_t lru_entries) {
+  if (spec == "none") return std::make_unique<NullCache>();
+  if (spec == "memory") return std::make_unique<MemoryLruCache>(lru_entries);
+
+  std::string path;
+  if (spec.empty()) {
+    path = DefaultCachePath();
+  } else if (spec.starts_with(kSqlitePrefix)) {
+    path = spec.substr(kSqlitePrefix.size());
+    if (path.empty()) {
+      throw std::invalid_argument("cache spec \"" + spec +
+                                  "\": sqlite: needs a file path, e.g. sqlite:" +
+                                  DefaultCachePath());
+    }
+  } else {
+    throw std::invalid_argument("cache spec \"" + spec +
+                                "\": must be sqlite:PATH, memory, none, or empty for sqlite:" +
+                                DefaultCachePath());
+  }
+
+  std::string error;
+  std::unique_ptr<SqliteCache> sqlite = SqliteCache::Open(path, &error);
+  if (sqlite == nullptr) {
+    spdlog::warn("cache {}; falling back to the memory LRU ({} entries), results will not "
+                 "persist across restarts",
+                 error, lru_entries);
+    return std::make_unique<FallbackCache>(lru_entries, error);
+  }
+  return std::make_unique<TieredCache>(lru_entries, std::move(sqlite));
+}
+
+}  // namespace gearrattle::server

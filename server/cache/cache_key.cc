@@ -1,0 +1,130 @@
+// The canonical encodings behind the cache keys. Their layout is versioned by
+// kCacheKeySchemaVersion (cache_key.h): any change here, including a new field or a
+// new order, must bump it so that old entries stop matching instead of being misread.
+#include "cache/cache_key.h"
+
+#include <cstdint>
+#include <stdexcept>
+
+#include "cache/canonical_encoder.h"
+#include "gearrattle/version.h"
+
+namespace gearrattle::server {
+namespace {
+
+using internal::CanonicalEncoder;
+
+constexpr std::string_view kSteadyTag = "gearrattle-steady-key";
+constexpr std::string_view kSimulationTag = "gearrattle-simulation-key";
+
+// Enums are written as codes fixed here rather than as their underlying values, so
+// that reordering an enum in core cannot silently change (or alias) keys.
+std::uint64_t CodeOf(core::DampingLaw law) {
+  switch (law) {
+    case core::DampingLaw::kNonlinear: return 1;
+    case core::DampingLaw::kLinear: return 2;
+  }
+  throw std::logic_error("cache key: unknown DampingLaw " +
+                         std::to_string(static_cast<int>(law)));
+}
+
+std::uint64_t CodeOf(core::SolverKind kind) {
+  switch (kind) {
+    case core::SolverKind::kExact: return 1;
+    case core::SolverKind::kCvode: return 2;
+  }
+  throw std::logic_error("cache key: unknown SolverKind " +
+                         std::to_string(static_cast<int>(kind)));
+}
+
+std::uint64_t CodeOf(core::CvodeMethod method) {
+  switch (method) {
+    case core::CvodeMethod::kAdams: return 1;
+    case core::CvodeMethod::kBdf: return 2;
+  }
+  throw std::logic_error("cache key: unknown CvodeMethod " +
+                         std::to_string(static_cast<int>(method)));
+}
+
+// What every key starts with: which computation, the encoding and the code versions
+// that produced the result, and the deployment salt (which lets an operator
+// invalidate a shared cache without touching its storage).
+void AppendHeader(std::string_view tag, std::string_view salt, CanonicalEncoder* out) {
+  out->AppendString(tag);
+  out->AppendUint64(kCacheKeySchemaVersion);
+  out->AppendString(core::kModelVersion);
+  out->AppendString(core::kSolverVersion);
+  out->AppendString(salt);
+}
+
+void AppendModel(const core::Model& m, CanonicalEncoder* out) {
+  out->AppendDouble("model.mass_kg", m.mass_kg);
+  out->AppendDouble("model.half_backlash_m", m.half_backlash_m);
+  out->AppendDouble("model.stiffness_n_per_m", m.stiffness_n_per_m);
+  out->AppendDouble("model.damping_n_s_per_m", m.damping_n_s_per_m);
+  out->AppendDouble("model.mean_force_n", m.mean_force_n);
+  out->AppendDouble("model.force_amplitude_n", m.force_amplitude_n);
+  out->AppendDouble("model.omega_rad_s", m.omega_rad_s);
+  out->AppendDouble("model.phase_rad", m.phase_rad);
+  out->AppendUint64(CodeOf(m.damping_law));
+}
+
+void AppendInitialState(const core::State& state, CanonicalEncoder* out) {
+  out->AppendDouble("initial_state.x_m", state.x_m);
+  out->AppendDouble("initial_state.v_m_s", state.v_m_s);
+}
+
+void AppendSolver(const core::SolverOptions& solver, CanonicalEncoder* out) {
+  out->AppendUint64(CodeOf(solver.kind));
+  // The exact solver has no settings: CVODE's are left out so that they cannot split
+  // the key of a computation they do not influence.
+  if (solver.kind != core::SolverKind::kCvode) return;
+  const core::CvodeOptions& cvode = solver.cvode;
+  out->AppendUint64(CodeOf(cvode.method));
+  out->AppendDouble("solver.cvode.relative_tolerance", cvode.relative_tolerance);
+  out->AppendDouble("solver.cvode.absolute_tolerance_m", cvode.absolute_tolerance_m);
+  // The step limit decides whether a run fails rather than what a successful run
+  // returns; it is kept anyway because leaving out a field that matters would serve
+  // wrong results, while keeping one that does not only costs a recomputation.
+  out->AppendInt64(cvode.max_steps_per_period);
+  // CVODE results move in their last bits between SUNDIALS releases (v6 -> v7).
+  out->AppendString(core::SundialsVersion());
+}
+
+}  // namespace
+
+std::string SteadyStateCacheKey(const core::Model& model, const core::SteadyStateOptions& options,
+                                std::string_view salt) {
+  CanonicalEncoder encoder;
+  AppendHeader(kSteadyTag, salt, &encoder);
+  AppendModel(model, &encoder);
+  AppendInitialState(options.initial_state, &encoder);
+  AppendSolver(options.solver, &encoder);
+  encoder.AppendInt64(options.max_periods);
+  encoder.AppendInt64(options.max_multiplicity);
+  // The tolerance in force, so that 0 ("the solver's default") and that default
+  // spelled out share a key.
+  encoder.AppendDouble("x_tolerance_m", options.EffectiveTolerance());
+  encoder.AppendInt64(options.samples_per_period);
+  // keep_orbit_samples is left out: it selects what is returned, not what is computed,
+  // and the server stores the orbit and strips it from the answer when not wanted.
+  return Sha256Hex(encoder.bytes());
+}
+
+std::string SimulationCacheKey(const core::Model& model, const core::SimulationOptions& options,
+                               std::string_view salt) {
+  CanonicalEncoder encoder;
+  AppendHeader(kSimulationTag, salt, &encoder);
+  AppendModel(model, &encoder);
+  AppendInitialState(options.initial_state, &encoder);
+  AppendSolver(options.solver, &encoder);
+  encoder.AppendDouble("t_end_s", options.t_end_s);
+  encoder.AppendDouble("sample_dt_s", options.sample_dt_s);
+  encoder.AppendUint64(options.sample_times_s.size());
+  for (const double t : options.sample_times_s) encoder.AppendDouble("sample_times_s", t);
+  // block_size only cuts the same samples into different pieces, and report_events
+  // only selects whether the events are delivered: neither changes the motion.
+  return Sha256Hex(encoder.bytes());
+}
+
+}  // namespace gearrattle::server

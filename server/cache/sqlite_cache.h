@@ -1,0 +1,60 @@
+// The embedded persistent backend: one SQLite file (WAL), shared safely by several
+// processes on one host and surviving restarts.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "cache/cache.h"
+
+namespace gearrattle::server {
+
+// Version of a stored entry: the table layout and the meaning of its columns. Entries
+// written under another version are dropped on read.
+inline constexpr int kCacheEntrySchemaVersion = 1;
+
+// The code versions an entry was computed with ("<model version>/<solver version>"),
+// stored beside it and checked on read. The key already covers them; the check is
+// there so that no mix-up of files or keys can ever serve a stale result.
+std::string CacheEntryModelVersion();
+
+// Table `entries` (key TEXT PRIMARY KEY, schema INTEGER, model_version TEXT,
+// checksum TEXT, value BLOB, created_at INTEGER), where checksum is Sha256Hex(value)
+// and created_at is in seconds since the Unix epoch.
+//
+// Every SQLite error after opening is logged with spdlog::warn and swallowed: Get
+// reports a miss and Put drops the value, so that the service keeps answering by
+// computing. One connection guarded by a mutex serves all threads.
+class SqliteCache final : public CacheBackend {
+ public:
+  // Opens `path` for reading and writing, creating the file, its parent directories
+  // and the table as needed. Returns nullptr and explains in *error (which may be
+  // null) when that fails, including when the file could only be opened read-only.
+  static std::unique_ptr<SqliteCache> Open(const std::string& path, std::string* error);
+  ~SqliteCache() override;
+  SqliteCache(const SqliteCache&) = delete;
+  SqliteCache& operator=(const SqliteCache&) = delete;
+
+  // An entry whose schema, model version or checksum does not match is deleted and
+  // reported as a miss, so that it is recomputed and overwritten.
+  std::optional<std::string> Get(const std::string& key) override;
+  // Insert or replace, in a transaction of its own.
+  void Put(const std::string& key, const std::string& value) override;
+  std::string Describe() const override;  // "sqlite:PATH"
+
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Connection;  // keeps sqlite3.h out of this header
+  SqliteCache(std::string path, std::unique_ptr<Connection> connection);
+
+  void DeleteLocked(const std::string& key);
+
+  const std::string path_;
+  std::mutex mutex_;  // guards connection_ and its prepared statements
+  std::unique_ptr<Connection> connection_;
+};
+
+}  // namespace gearrattle::server

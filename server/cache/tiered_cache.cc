@@ -1,0 +1,31 @@
+#include "cache/tiered_cache.h"
+
+#include <stdexcept>
+#include <utility>
+
+namespace gearrattle::server {
+
+TieredCache::TieredCache(std::size_t lru_entries, std::unique_ptr<CacheBackend> persistent)
+    : front_(lru_entries), persistent_(std::move(persistent)) {
+  if (persistent_ == nullptr) {
+    throw std::invalid_argument("TieredCache: the persistent backend is null");
+  }
+}
+
+std::optional<std::string> TieredCache::Get(const std::string& key) {
+  if (std::optional<std::string> value = front_.Get(key)) return value;
+  std::optional<std::string> value = persistent_->Get(key);
+  if (value.has_value()) front_.Put(key, *value);
+  return value;
+}
+
+void TieredCache::Put(const std::string& key, const std::string& value) {
+  front_.Put(key, value);
+  persistent_->Put(key, value);
+}
+
+std::string TieredCache::Describe() const {
+  return persistent_->Describe() + " (lru " + std::to_string(front_.capacity()) + ")";
+}
+
+}  // namespace gearrattle::server

@@ -1,0 +1,31 @@
+// The memory LRU in front of a persistent backend.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cache/cache.h"
+#include "cache/memory_lru.h"
+
+namespace gearrattle::server {
+
+// Read-through: a hit in the persistent backend is copied into the LRU, so that a hot
+// key is read from (and checksummed by) the backend once. Write-through: Put stores in
+// both. Thread-safe when the persistent backend is.
+class TieredCache final : public CacheBackend {
+ public:
+  // `persistent` must not be null.
+  TieredCache(std::size_t lru_entries, std::unique_ptr<CacheBackend> persistent);
+
+  std::optional<std::string> Get(const std::string& key) override;
+  void Put(const std::string& key, const std::string& value) override;
+  std::string Describe() const override;  // "<persistent> (lru N)"
+
+ private:
+  MemoryLruCache front_;
+  const std::unique_ptr<CacheBackend> persistent_;
+};
+
+}  // namespace gearrattle::server
