@@ -24,7 +24,9 @@ struct SteadyStateOptions {
   // points, |x_n - x_(n-k)| < x_tolerance and |v_n - v_(n-k)| < x_tolerance * w_n.
   // 0 selects the solver's default: 1e-17 m for the exact solver (a few hundred ulps
   // of b: the exact map converges to the last bits) and 1e-13 m for CVODE, whose
-  // per-period error sits far above that.
+  // per-period error sits far above that. No-contact orbits are only neutrally stable in
+  // x (nothing restores the position in free flight), so CVODE's per-period error of a
+  // few 1e-12 m never decays there: give such runs a looser tolerance (1e-11 m).
   double x_tolerance_m = 0.0;
 
   // Density of the orbit samples returned (per forcing period) and used for the RMS.
