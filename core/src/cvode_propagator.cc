@@ -566,7 +566,8 @@ RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
   int arcs_without_progress = 0;
   bool ended_on_switch = false;
   if (want_critical) {
-    observer->OnCriticalPoint(CriticalKind::kArcStart, sample_of(previous, callback_data_.region));
+    observer->OnCriticalPoint(CriticalKind::kArcStart, sample_of(previous, callback_data_.region),
+                              false);
   }
 
   for (;;) {
@@ -589,7 +590,7 @@ RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
     std::optional<Switch> event;
     if (!FindGrazingCrossing(previous, reached, &event)) return Fail(failure_ + where(reached.tau));
     const bool grazed = event.has_value();
-    bool critical_found[kAllRootCount] = {};
+    int critical_found[kAllRootCount] = {};  // CVODE root directions, 0 = none
     if (flag == CV_ROOT_RETURN) {
       ++statistics_.root_returns;
       if (!Check(CVodeGetRootInfo(cvode_.get(), roots_found_.data()), "CVodeGetRootInfo")) {
@@ -604,7 +605,7 @@ RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
           event = Switch{reached, next, root == kUpperBoundaryRoot ? +1 : -1};
         }
         for (int root = kVelocityRoot; root < root_count_; ++root) {
-          critical_found[root] = roots_found_[root] != 0;
+          critical_found[root] = roots_found_[root];
         }
       }
     }
@@ -616,9 +617,11 @@ RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
                                                 CriticalKind::kVExtremum,
                                                 CriticalKind::kAExtremum};
       for (int root = kVelocityRoot; root < kAllRootCount; ++root) {
-        if (critical_found[root]) {
+        if (critical_found[root] != 0) {
+          // CVODE reports -1 where the root function decreases: its integral peaks.
           observer->OnCriticalPoint(kKinds[root - kVelocityRoot],
-                                    sample_of(reached, callback_data_.region));
+                                    sample_of(reached, callback_data_.region),
+                                    critical_found[root] < 0);
         }
       }
     }
@@ -639,9 +642,11 @@ RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
     }
     const bool at_end = tau_end - at.tau <= kNegligibleRemainder * std::abs(tau_end);
     if (want_critical) {
-      observer->OnCriticalPoint(CriticalKind::kArcEnd, sample_of(at, old_region));
+      observer->OnCriticalPoint(CriticalKind::kArcEnd, sample_of(at, old_region), false);
       // At the very end the new arc starts in the next Advance(), which reports it.
-      if (!at_end) observer->OnCriticalPoint(CriticalKind::kArcStart, sample_of(at, event->next));
+      if (!at_end) {
+        observer->OnCriticalPoint(CriticalKind::kArcStart, sample_of(at, event->next), false);
+      }
     }
     if (observer != nullptr) {
       ContactEvent contact;
@@ -677,7 +682,8 @@ RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
       observer->OnArc(callback_data_.region, time_origin + arc_start, time_origin + tau_end);
     }
     if (want_critical) {
-      observer->OnCriticalPoint(CriticalKind::kArcEnd, sample_of(previous, callback_data_.region));
+      observer->OnCriticalPoint(CriticalKind::kArcEnd, sample_of(previous, callback_data_.region),
+                                false);
     }
   }
   if (!PublishStatistics()) return Fail("");

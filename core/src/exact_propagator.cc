@@ -132,8 +132,9 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
   const int side = SideSign(region);
   const bool want_critical = observer != nullptr && observer->WantsCriticalPoints();
   auto tolerance = [&](double s) { return TimeTolerance(tau0 + s); };
-  auto report = [&](CriticalKind kind, double s, const Kinematics& k) {
-    observer->OnCriticalPoint(kind, KinematicSample(model_, time_origin + tau0 + s, region, k));
+  auto report = [&](CriticalKind kind, double s, const Kinematics& k, bool is_maximum = false) {
+    observer->OnCriticalPoint(kind, KinematicSample(model_, time_origin + tau0 + s, region, k),
+                              is_maximum);
   };
   // Interior zeros of v, a and jerk on [l, r] (at most one each on a cut piece).
   auto report_critical = [&](double l, const Kinematics& kl, double r, const Kinematics& kr) {
@@ -143,7 +144,7 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
       if (!(fl * fr < 0.0)) return;
       const double s = FindSignChange(
           [&](double t) { return motion.At(t).*component; }, l, r, fl, fr, tolerance(r));
-      report(kind, s, motion.At(s));
+      report(kind, s, motion.At(s), /*is_maximum=*/fl > 0.0);
     };
     scan(CriticalKind::kXExtremum, &Kinematics::v);
     scan(CriticalKind::kVExtremum, &Kinematics::a);

@@ -65,20 +65,15 @@ void OrbitObserver::Consider(const Sample& s) {
       std::max(metrics_.peak_stiffness_force_n, std::abs(s.stiffness_force_n));
 }
 
-void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample) {
+void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, bool is_maximum) {
   Consider(sample);
   switch (kind) {
     case CriticalKind::kXExtremum:
-      // v = 0 with x'' < 0 is a maximum.
-      metrics_.x_envelope.push_back({sample.t_s, sample.x_m, sample.a_m_s2 < 0.0});
+      metrics_.x_envelope.push_back({sample.t_s, sample.x_m, is_maximum});
       break;
-    case CriticalKind::kAExtremum: {
-      // Classified against the previous envelope point: extrema alternate.
-      const auto& env = metrics_.a_envelope;
-      const bool is_max = env.empty() ? sample.a_m_s2 > 0.0 : sample.a_m_s2 > env.back().value;
-      metrics_.a_envelope.push_back({sample.t_s, sample.a_m_s2, is_max});
+    case CriticalKind::kAExtremum:
+      metrics_.a_envelope.push_back({sample.t_s, sample.a_m_s2, is_maximum});
       break;
-    }
     case CriticalKind::kArcEnd:
       pending_arc_end_ = sample;
       break;

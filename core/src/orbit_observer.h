@@ -21,7 +21,7 @@ class OrbitObserver final : public PropagationObserver {
   void OnContactEvent(const ContactEvent& event) override;
   void OnArc(Region region, double t_begin, double t_end) override;
   bool WantsCriticalPoints() const override { return true; }
-  void OnCriticalPoint(CriticalKind kind, const Sample& sample) override;
+  void OnCriticalPoint(CriticalKind kind, const Sample& sample, bool is_maximum) override;
 
   void AddClosingSample(const Sample& sample);
   OrbitMetrics Finish();

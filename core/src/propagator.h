@@ -46,9 +46,12 @@ class PropagationObserver {
   // Every arc [t_begin, t_end] spent in one region, in order.
   virtual void OnArc(Region /*region*/, double /*t_begin*/, double /*t_end*/) {}
   // Candidates for extrema of x, v, a and the mesh forces; only requested when
-  // WantsCriticalPoints() (the search costs extra evaluations).
+  // WantsCriticalPoints() (the search costs extra evaluations). For the interior
+  // extrema, is_maximum tells a maximum (the derivative falls through zero) from a
+  // minimum; it means nothing for arc ends.
   virtual bool WantsCriticalPoints() const { return false; }
-  virtual void OnCriticalPoint(CriticalKind /*kind*/, const Sample& /*sample*/) {}
+  virtual void OnCriticalPoint(CriticalKind /*kind*/, const Sample& /*sample*/,
+                               bool /*is_maximum*/) {}
 };
 
 class Propagator {

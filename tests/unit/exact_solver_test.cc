@@ -257,3 +257,29 @@ TEST(SteadyState, OrbitSamplesCoverThePeriodAndCloseOnTheStrobePoint) {
 
 }  // namespace
 }  // namespace gearrattle::core
+
+namespace gearrattle::core {
+namespace {
+
+// The envelope alternates maxima and minima of x, each a true local extremum of the
+// orbit samples around it.
+TEST(SteadyState, EnvelopeAlternatesMaximaAndMinima) {
+  const Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
+  const SteadyStateResult r = SolveSteadyState(model, SteadyStateOptions{});
+  ASSERT_TRUE(r.converged());
+  const auto& env = r.metrics.x_envelope;
+  ASSERT_GT(env.size(), 10u);
+  for (std::size_t i = 1; i < env.size(); ++i) {
+    EXPECT_NE(env[i].is_maximum, env[i - 1].is_maximum) << i;
+    EXPECT_EQ(env[i].is_maximum, env[i].value > env[i - 1].value) << i;
+  }
+  const auto& a_env = r.metrics.a_envelope;
+  ASSERT_GT(a_env.size(), 10u);
+  int maxima = 0;
+  for (const Extremum& e : a_env) maxima += e.is_maximum ? 1 : 0;
+  EXPECT_GT(maxima, 0);
+  EXPECT_LT(maxima, static_cast<int>(a_env.size()));
+}
+
+}  // namespace
+}  // namespace gearrattle::core
