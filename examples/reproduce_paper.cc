@@ -70,6 +70,10 @@ void WriteSweep(const std::filesystem::path& dir, const std::string& file, Sweep
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 2 || (argc == 2 && argv[1][0] == '-')) {
+    std::fprintf(stderr, "usage: gearrattle-reproduce [OUTPUT_DIR]   (default out/paper)\n");
+    return 2;
+  }
   const std::filesystem::path dir = argc > 1 ? argv[1] : "out/paper";
   std::filesystem::create_directories(dir);
   for (DampingLaw law : {DampingLaw::kNonlinear, DampingLaw::kLinear}) {
