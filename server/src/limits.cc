@@ -1,0 +1,54 @@
+#include "src/limits.h"
+
+#include <string>
+
+#include "gearrattle/input_error.h"
+#include "src/status.h"
+
+namespace gearrattle::server {
+namespace {
+
+[[noreturn]] void Exceeded(const std::string& field, const std::string& value,
+                           const std::string& limit) {
+  throw ServiceError(ServiceError::Kind::kLimit,
+                     field + " = " + value + " exceeds this server's limit of " + limit);
+}
+
+}  // namespace
+
+void CheckSimulationLimits(const core::SimulationOptions& options, std::uint64_t expected_samples,
+                           const ServiceLimits& limits) {
+  if (options.t_end_s > limits.max_simulated_time_s) {
+    Exceeded("t_end_s", core::FormatDouble(options.t_end_s),
+             core::FormatDouble(limits.max_simulated_time_s) + " s");
+  }
+  if (expected_samples > limits.max_samples_per_simulation) {
+    Exceeded("samples (floor(t_end_s / sample_dt_s) + 1 + len(sample_times_s))",
+             std::to_string(expected_samples),
+             std::to_string(limits.max_samples_per_simulation) + " samples per simulation");
+  }
+  if (options.block_size > limits.max_chunk_samples) {
+    Exceeded("chunk_samples", std::to_string(options.block_size),
+             std::to_string(limits.max_chunk_samples));
+  }
+}
+
+void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits) {
+  if (options.max_periods > limits.max_periods) {
+    Exceeded("options.max_periods", std::to_string(options.max_periods),
+             std::to_string(limits.max_periods));
+  }
+  if (options.samples_per_period > limits.max_samples_per_period) {
+    Exceeded("options.samples_per_period", std::to_string(options.samples_per_period),
+             std::to_string(limits.max_samples_per_period));
+  }
+}
+
+void CheckSweepLimits(std::uint64_t points, const ServiceLimits& limits) {
+  if (points > limits.max_sweep_points) {
+    Exceeded("sweep points (len(inner.values) * len(outer.values))", std::to_string(points),
+             std::to_string(limits.max_sweep_points) + " points per sweep");
+  }
+}
+
+}  // namespace gearrattle::server

@@ -1,0 +1,41 @@
+// What a single request may ask of this server. Over a limit the answer is
+// RESOURCE_EXHAUSTED (the request is well formed, the deployment will not run it); the
+// values are reported by Describe so that clients can split work beforehand.
+#pragma once
+
+#include <cstdint>
+
+#include "gearrattle/simulate.h"
+#include "gearrattle/steady_state.h"
+
+namespace gearrattle::server {
+
+struct ServiceLimits {
+  // Samples one Simulate stream may carry (10^8 required: about 5 GB on the wire with
+  // every channel, streamed in chunks, never held in memory).
+  std::uint64_t max_samples_per_simulation = 100'000'000;
+  // Simulated time of one Simulate call. The exact solver covers about 6000 periods of
+  // the default model a second on one core, so 10^4 s at 20 Hz is about half a minute
+  // of solver work (plus the samples: about 2 * 10^7 a second).
+  double max_simulated_time_s = 1e4;
+  // Grid points of one Sweep (10^5 required).
+  std::uint64_t max_sweep_points = 100'000;
+  // SteadyOptions.max_periods, per SteadyState call and per sweep point.
+  int max_periods = 1'000'000;
+  // SteadyOptions.samples_per_period: the orbit of a steady state is held in memory and
+  // returned in one message (k samples_per_period + 1 samples, about 50 bytes each).
+  int max_samples_per_period = 8192;
+  // Samples per SimulateChunk: the default, and the largest a request may ask for
+  // (32768 samples with every channel is about 1.6 MB, far below the 4 MiB message
+  // limit of default clients).
+  std::uint32_t default_chunk_samples = 4096;
+  std::uint32_t max_chunk_samples = 32768;
+};
+
+// Throw ServiceError(kLimit) naming the field, its value and the limit.
+void CheckSimulationLimits(const core::SimulationOptions& options, std::uint64_t expected_samples,
+                           const ServiceLimits& limits);
+void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits);
+void CheckSweepLimits(std::uint64_t points, const ServiceLimits& limits);
+
+}  // namespace gearrattle::server

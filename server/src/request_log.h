@@ -1,0 +1,38 @@
+// One spdlog info line per request, written when the call finishes:
+//   rpc=SteadyState key=3fa4... cache=hit ms=0.8 status=OK
+#pragma once
+
+#include <chrono>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include <grpcpp/support/status.h>
+
+namespace gearrattle::server {
+
+class RequestLog {
+ public:
+  explicit RequestLog(std::string_view method)
+      : method_(method), started_(std::chrono::steady_clock::now()) {}
+
+  void set_cache_key(std::string key) { cache_key_ = std::move(key); }
+  // "hit", "miss", or for a sweep "hits/points" ("-" when the call used no cache).
+  void set_cache(std::string cache) { cache_ = std::move(cache); }
+  // Extra context, e.g. "samples=4096".
+  void set_detail(std::string detail) { detail_ = std::move(detail); }
+
+  void Write(const grpc::Status& status) const;
+
+ private:
+  std::string method_;
+  std::chrono::steady_clock::time_point started_;
+  std::string cache_key_ = "-";
+  std::string cache_ = "-";
+  std::string detail_;
+};
+
+// "OK", "INVALID_ARGUMENT", ...
+std::string_view StatusCodeName(grpc::StatusCode code);
+
+}  // namespace gearrattle::server

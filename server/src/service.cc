@@ -1,0 +1,112 @@
+#include "src/service.h"
+
+#include <thread>
+
+#include <grpcpp/grpcpp.h>
+
+#include "gearrattle/sweep.h"
+#include "gearrattle/version.h"
+#include "src/calls.h"
+#include "src/conversion.h"
+#include "src/request_log.h"
+
+namespace gearrattle::server {
+namespace {
+
+#ifndef GEARRATTLE_VERSION
+#define GEARRATTLE_VERSION "unknown"
+#endif
+#ifndef GEARRATTLE_BUILD_INFO
+#define GEARRATTLE_BUILD_INFO "unknown"
+#endif
+
+int EffectiveWorkers(int workers) {
+  if (workers > 0) return workers;
+  const unsigned hardware = std::thread::hardware_concurrency();
+  return hardware > 0 ? static_cast<int>(hardware) : 1;
+}
+
+void FillLimits(const ServiceLimits& limits, v1::Limits* out) {
+  out->set_max_samples_per_simulation(limits.max_samples_per_simulation);
+  out->set_max_simulated_time_s(limits.max_simulated_time_s);
+  out->set_max_sweep_points(limits.max_sweep_points);
+  out->set_max_periods(limits.max_periods);
+  out->set_max_samples_per_period(limits.max_samples_per_period);
+  out->set_max_chunk_samples(limits.max_chunk_samples);
+  out->set_default_chunk_samples(limits.default_chunk_samples);
+}
+
+}  // namespace
+
+GearRattleService::GearRattleService(const ServiceConfig& config) : config_(config) {
+  CacheBackend* backend = config.cache;
+  if (backend == nullptr) {
+    no_cache_ = MakeCacheBackend("none", 0);
+    backend = no_cache_.get();
+  }
+  context_ = std::make_unique<ServiceContext>(
+      config.limits, config.cache_salt, backend,
+      EffectiveWorkers(config.workers), config.queue_capacity, config.max_sweep_threads);
+}
+
+GearRattleService::~GearRattleService() = default;
+
+grpc::ServerWriteReactor<v1::SimulateResponse>* GearRattleService::Simulate(
+    grpc::CallbackServerContext* /*context*/, const v1::SimulateRequest* request) {
+  return StartSimulateCall(context_.get(), *request);
+}
+
+grpc::ServerUnaryReactor* GearRattleService::SteadyState(grpc::CallbackServerContext* /*context*/,
+                                                         const v1::SteadyStateRequest* request,
+                                                         v1::SteadyStateResponse* response) {
+  return StartSteadyStateCall(context_.get(), *request, response);
+}
+
+grpc::ServerWriteReactor<v1::SweepPoint>* GearRattleService::Sweep(
+    grpc::CallbackServerContext* /*context*/, const v1::SweepRequest* request) {
+  return StartSweepCall(context_.get(), *request);
+}
+
+grpc::ServerUnaryReactor* GearRattleService::Describe(grpc::CallbackServerContext* context,
+                                                      const v1::DescribeRequest* /*request*/,
+                                                      v1::DescribeResponse* response) {
+  // Cheap and bounded: answered on the gRPC thread, without the pool.
+  RequestLog log("Describe");
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (context_->tracker.draining()) {
+    const grpc::Status status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+    log.Write(status);
+    reactor->Finish(status);
+    return reactor;
+  }
+  response->set_server_version(GEARRATTLE_VERSION);
+  response->set_model_version(std::string(core::kModelVersion));
+  response->set_solver_version(std::string(core::kSolverVersion));
+  response->set_sundials_version(std::string(core::SundialsVersion()));
+  response->set_grpc_version(grpc::Version());
+  response->set_build(GEARRATTLE_BUILD_INFO);
+  FillLimits(config_.limits, response->mutable_limits());
+  *response->mutable_defaults() = DefaultModelSpec();
+  *response->mutable_steady_defaults() = DefaultSteadyOptions();
+  for (int i = 0; i <= static_cast<int>(core::SweepParameter::kGearTeeth); ++i) {
+    response->add_sweep_parameters(std::string(core::ToString(static_cast<core::SweepParameter>(i))));
+  }
+  response->set_cache_backend(context_->backend->Describe());
+  response->set_workers(context_->pool.threads());
+  response->set_queue_capacity(context_->pool.queue_capacity());
+  log.Write(grpc::Status::OK);
+  reactor->Finish(grpc::Status::OK);
+  return reactor;
+}
+
+void GearRattleService::StartDraining() { context_->tracker.StartDraining(); }
+
+bool GearRattleService::WaitUntilIdle(std::chrono::steady_clock::duration timeout) {
+  return context_->tracker.WaitUntilIdle(timeout);
+}
+
+void GearRattleService::CancelAll() { context_->tracker.CancelAll(); }
+
+std::size_t GearRattleService::active_calls() const { return context_->tracker.active(); }
+
+}  // namespace gearrattle::server

@@ -1,0 +1,46 @@
+#include "src/status.h"
+
+#include "google/rpc/error_details.pb.h"
+#include "google/rpc/status.pb.h"
+
+namespace gearrattle::server {
+
+grpc::Status InvalidArgumentStatus(const std::vector<ProtoFieldViolation>& violations) {
+  const std::string message = DescribeViolations(violations);
+  google::rpc::BadRequest bad_request;
+  for (const ProtoFieldViolation& v : violations) {
+    google::rpc::BadRequest::FieldViolation* out = bad_request.add_field_violations();
+    out->set_field(v.field);
+    out->set_description(v.description);
+  }
+  google::rpc::Status status;
+  status.set_code(grpc::StatusCode::INVALID_ARGUMENT);
+  status.set_message(message);
+  status.add_details()->PackFrom(bad_request);
+  // The three-argument constructor sends the bytes as "grpc-status-details-bin".
+  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message, status.SerializeAsString());
+}
+
+grpc::Status ToGrpcStatus(const std::exception_ptr& error,
+                          const std::vector<FieldRename>& renames) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const core::InvalidInputError& e) {
+    return InvalidArgumentStatus(ToProtoViolations(e, renames));
+  } catch (const ServiceError& e) {
+    switch (e.kind()) {
+      case ServiceError::Kind::kLimit:
+      case ServiceError::Kind::kCapacity:
+        return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
+      case ServiceError::Kind::kDraining:
+        return grpc::Status(grpc::StatusCode::UNAVAILABLE, e.what());
+    }
+    return grpc::Status(grpc::StatusCode::INTERNAL, e.what());
+  } catch (const std::exception& e) {
+    return grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return grpc::Status(grpc::StatusCode::INTERNAL, "internal error");
+  }
+}
+
+}  // namespace gearrattle::server

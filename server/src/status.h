@@ -1,0 +1,47 @@
+// The one boundary where errors become gRPC statuses.
+//
+//   core::InvalidInputError      -> INVALID_ARGUMENT, with a google.rpc.Status whose
+//                                   details hold a packed google.rpc.BadRequest (one
+//                                   FieldViolation per bad field, proto paths), sent as
+//                                   the binary "grpc-status-details-bin" trailer
+//   ServiceError(kLimit)         -> RESOURCE_EXHAUSTED (a request over a server limit)
+//   ServiceError(kCapacity)      -> RESOURCE_EXHAUSTED (the worker queue is full)
+//   ServiceError(kDraining)      -> UNAVAILABLE (the server is shutting down)
+//   anything else                -> INTERNAL
+//
+// Numerical outcomes (not converged, solver failure) are results, not errors, and never
+// reach this file.
+#pragma once
+
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <grpcpp/support/status.h>
+
+#include "gearrattle/input_error.h"
+#include "src/conversion.h"
+
+namespace gearrattle::server {
+
+class ServiceError : public std::runtime_error {
+ public:
+  enum class Kind { kLimit, kCapacity, kDraining };
+  ServiceError(Kind kind, const std::string& message)
+      : std::runtime_error(message), kind_(kind) {}
+  Kind kind() const { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+// The status for the exception in `error`. `renames` is passed to ToProtoViolations for
+// an InvalidInputError (a sweep uses it to name axis values).
+grpc::Status ToGrpcStatus(const std::exception_ptr& error,
+                          const std::vector<FieldRename>& renames = {});
+
+// INVALID_ARGUMENT with the BadRequest details described above.
+grpc::Status InvalidArgumentStatus(const std::vector<ProtoFieldViolation>& violations);
+
+}  // namespace gearrattle::server
