@@ -1,0 +1,55 @@
+# Clients of gearrattle-server. They link the generated proto library, never core: the
+# wire API is their only contract with the numerics.
+find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# gearrattle: the command-line client.
+file(GLOB gearrattle_cli_sources CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/check/*.cc)
+add_executable(gearrattle ${gearrattle_cli_sources})
+target_link_libraries(gearrattle PRIVATE gearrattle::proto nlohmann_json::nlohmann_json
+                      gearrattle::warnings)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(gearrattle PRIVATE CLI11::CLI11)
+endif()
+target_compile_definitions(gearrattle PRIVATE GEARRATTLE_VERSION="${PROJECT_VERSION}")
+
+# python_stubs: Python messages and gRPC stubs for client/python, generated into
+# <build>/python (put it on PYTHONPATH with client/python). The health proto is left out
+# on purpose: a generated grpc/health/v1 package would sit under the name of the grpcio
+# package itself and could never be imported.
+find_program(GEARRATTLE_GRPC_PYTHON_PLUGIN grpc_python_plugin)
+if(GEARRATTLE_GRPC_PYTHON_PLUGIN)
+  set(GEARRATTLE_PYTHON_OUT ${CMAKE_BINARY_DIR}/python)
+  set(python_protos
+    gearrattle/v1/gearrattle.proto
+    google/rpc/status.proto
+    google/rpc/error_details.proto)
+  set(python_outputs
+    ${GEARRATTLE_PYTHON_OUT}/gearrattle/v1/gearrattle_pb2.py
+    ${GEARRATTLE_PYTHON_OUT}/gearrattle/v1/gearrattle_pb2_grpc.py
+    ${GEARRATTLE_PYTHON_OUT}/google/rpc/status_pb2.py
+    ${GEARRATTLE_PYTHON_OUT}/google/rpc/error_details_pb2.py)
+  set(python_proto_sources)
+  foreach(proto ${python_protos})
+    list(APPEND python_proto_sources ${PROJECT_SOURCE_DIR}/proto/${proto})
+  endforeach()
+  add_custom_command(
+    OUTPUT ${python_outputs}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${GEARRATTLE_PYTHON_OUT}
+    COMMAND protobuf::protoc
+      --proto_path=${PROJECT_SOURCE_DIR}/proto
+      --python_out=${GEARRATTLE_PYTHON_OUT}
+      --grpc_python_out=${GEARRATTLE_PYTHON_OUT}
+      --plugin=protoc-gen-grpc_python=${GEARRATTLE_GRPC_PYTHON_PLUGIN}
+      ${python_protos}
+    DEPENDS ${python_proto_sources}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/proto
+    COMMENT "Generating Python stubs in ${GEARRATTLE_PYTHON_OUT}"
+    VERBATIM)
+  add_custom_target(python_stubs ALL DEPENDS ${python_outputs})
+else()
+  message(STATUS "grpc_python_plugin not found: no python_stubs target")
+endif()

@@ -1,0 +1,248 @@
+// `gearrattle simulate`: a time history streamed from the server and written as it
+// arrives, as CSV (default) or as JSON Lines (one object per message: header, chunks,
+// summary). Contact events go to --events FILE as CSV.
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "../csv_writer.h"
+#include "../errors.h"
+#include "../exit_codes.h"
+#include "../json_output.h"
+#include "../model_flags.h"
+#include "../number_parsing.h"
+#include "../rpc_errors.h"
+#include "command.h"
+#include "gearrattle/v1/gearrattle.grpc.pb.h"
+
+namespace gearrattle::cli {
+namespace v1 = gearrattle::v1;
+namespace {
+
+struct SimulateCommandOptions {
+  ModelInputs inputs;
+  std::optional<double> t_end_s;
+  std::optional<double> sample_dt_s;
+  std::optional<std::vector<double>> sample_times_s;
+  std::optional<int> chunk_samples;
+  std::string format = "csv";
+  std::string output_path;  // empty: stdout
+  std::string events_path;  // empty: no events file
+};
+
+v1::SimulateRequest BuildRequest(const SimulateCommandOptions& options) {
+  if (!options.t_end_s) throw UsageError("--t-end is required (end time of the run, s)");
+  if (!(*options.t_end_s > 0.0)) {
+    throw UsageError("--t-end = " + FormatDouble(*options.t_end_s) +
+                     " is outside the allowed range (0, inf) s");
+  }
+  if (!options.sample_dt_s && !options.sample_times_s) {
+    throw UsageError("give --sample-dt S (samples every S seconds) or --times t1,t2,...");
+  }
+  if (options.sample_dt_s && !(*options.sample_dt_s > 0.0)) {
+    throw UsageError("--sample-dt = " + FormatDouble(*options.sample_dt_s) +
+                     " is outside the allowed range (0, t-end] s");
+  }
+  if (options.format != "csv" && options.format != "json") {
+    throw UsageError("--format = '" + options.format + "' is not one of: csv, json");
+  }
+  if (options.chunk_samples && *options.chunk_samples < 1) {
+    throw UsageError("--chunk-samples = " + std::to_string(*options.chunk_samples) +
+                     " is outside the allowed range [1, server limit]");
+  }
+
+  v1::SimulateRequest request;
+  *request.mutable_model() = ToModelSpec(options.inputs);
+  request.set_t_end_s(*options.t_end_s);
+  if (options.sample_dt_s) request.set_sample_dt_s(*options.sample_dt_s);
+  if (options.sample_times_s) {
+    double previous = 0.0;
+    for (double t : *options.sample_times_s) {
+      if (t < previous || t > *options.t_end_s) {
+        throw UsageError("--times: " + FormatDouble(t) +
+                         " breaks the rule: ascending, within [0, t-end = " +
+                         FormatDouble(*options.t_end_s) + "] s");
+      }
+      previous = t;
+      request.add_sample_times_s(t);
+    }
+  }
+  if (options.chunk_samples)
+    request.set_chunk_samples(static_cast<unsigned>(*options.chunk_samples));
+  // Events cost the server little, but they are skipped unless someone will read them.
+  request.set_omit_events(options.events_path.empty() && options.format != "json");
+  return request;
+}
+
+Json HeaderToJson(const v1::SimulateHeader& header) {
+  Json json = Json::object();
+  json["type"] = "header";
+  json["cache_key"] = header.cache_key();
+  json["expected_samples"] = header.expected_samples();
+  json["resolved"] = ResolvedModelToJson(header.model());
+  return json;
+}
+
+Json ChunkToJson(const v1::SimulateChunk& chunk) {
+  const v1::SampleColumns& samples = chunk.samples();
+  Json json = Json::object();
+  json["type"] = "chunk";
+  json["first_sample_index"] = chunk.first_sample_index();
+  json["t_s"] = samples.t_s();
+  json["x_m"] = samples.x_m();
+  json["v_m_s"] = samples.v_m_s();
+  json["a_m_s2"] = samples.a_m_s2();
+  json["damping_force_n"] = samples.damping_force_n();
+  json["stiffness_force_n"] = samples.stiffness_force_n();
+  json["region"] = samples.region();
+  Json events = Json::array();
+  for (const v1::ContactEvent& event : chunk.events()) {
+    events.push_back({{"t_s", event.t_s()},
+                      {"side", ContactSideName(event.side())},
+                      {"transition", event.enter() ? "enter" : "leave"},
+                      {"v_m_s", event.v_m_s()}});
+  }
+  json["events"] = std::move(events);
+  return json;
+}
+
+Json SummaryToJson(const v1::SimulateSummary& summary) {
+  Json json = Json::object();
+  json["type"] = "summary";
+  json["outcome"] = RunOutcomeName(summary.outcome());
+  json["message"] = summary.message();
+  json["t_reached_s"] = summary.t_reached_s();
+  json["final_x_m"] = summary.final_state().x_m();
+  json["final_v_m_s"] = summary.final_state().v_m_s();
+  json["samples"] = summary.samples();
+  json["events"] = summary.events();
+  json["statistics"] = StatisticsToJson(summary.statistics());
+  json["wall_time_s"] = summary.wall_time_s();
+  return json;
+}
+
+std::ofstream OpenForWriting(const std::string& path, const char* flag) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) throw UsageError(std::string(flag) + ": cannot write '" + path + "'");
+  return file;
+}
+
+int RunSimulate(const SimulateCommandOptions& options, const GlobalOptions& global) {
+  const v1::SimulateRequest request = BuildRequest(options);
+
+  std::ofstream output_file;
+  if (!options.output_path.empty()) output_file = OpenForWriting(options.output_path, "--output");
+  std::ostream& out = options.output_path.empty() ? std::cout : output_file;
+  std::ofstream events_file;
+  std::optional<EventCsvWriter> events;
+  if (!options.events_path.empty()) {
+    events_file = OpenForWriting(options.events_path, "--events");
+    events.emplace(&events_file);
+    events->WriteHeader();
+  }
+  const bool csv = options.format == "csv";
+  SampleCsvWriter samples(&out);
+  if (csv) samples.WriteHeader();
+
+  auto stub = v1::GearRattle::NewStub(OpenChannel(global));
+  grpc::ClientContext context;
+  ApplyDeadline(global, std::nullopt, &context);
+  auto reader = stub->Simulate(&context, request);
+
+  v1::SimulateResponse message;
+  std::optional<v1::SimulateSummary> summary;
+  std::uint64_t samples_received = 0;
+  while (reader->Read(&message)) {
+    switch (message.payload_case()) {
+      case v1::SimulateResponse::kHeader:
+        if (!csv) out << HeaderToJson(message.header()).dump() << '\n';
+        break;
+      case v1::SimulateResponse::kChunk:
+        samples_received += static_cast<std::uint64_t>(message.chunk().samples().t_s_size());
+        if (csv) {
+          samples.WriteChunk(message.chunk().samples());
+        } else {
+          out << ChunkToJson(message.chunk()).dump() << '\n';
+        }
+        if (events) events->WriteEvents(message.chunk().events());
+        out.flush();  // a reader at the other end of a pipe sees each chunk when it lands
+        break;
+      case v1::SimulateResponse::kSummary:
+        summary = message.summary();
+        if (!csv) out << SummaryToJson(message.summary()).dump() << '\n';
+        break;
+      case v1::SimulateResponse::PAYLOAD_NOT_SET:
+        break;
+    }
+  }
+  const grpc::Status status = reader->Finish();
+  out.flush();
+  if (!status.ok()) throw RpcFailure("Simulate on " + global.server, status);
+  if (!summary) {
+    std::cerr << "error: the Simulate stream ended without a summary\n";
+    return kExitServer;
+  }
+  std::cerr << "simulate: " << RunOutcomeName(summary->outcome()) << ", " << samples_received
+            << " samples, " << summary->events() << " events, t reached "
+            << FormatDouble(summary->t_reached_s()) << " s, wall " << summary->wall_time_s()
+            << " s\n";
+  if (summary->outcome() != v1::RUN_OUTCOME_COMPLETED) {
+    std::cerr << "error: the run did not complete: " << summary->message() << '\n';
+    return kExitServer;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+Command AddSimulateCommand(CLI::App* app, const GlobalOptions* global) {
+  auto options = std::make_shared<SimulateCommandOptions>();
+  CLI::App* command = app->add_subcommand(
+      "simulate", "Time history over [0, t-end], streamed as CSV (units in the header) or JSON");
+  AddModelFlags(command, &options->inputs);
+  command
+      ->add_option_function<std::string>(
+          "--t-end",
+          [options](const std::string& text) {
+            options->t_end_s = ParseFiniteDouble("--t-end", text);
+          },
+          "end time (s) > 0 (required)")
+      ->type_name("S");
+  CLI::Option* sample_dt = command
+                               ->add_option_function<std::string>(
+                                   "--sample-dt",
+                                   [options](const std::string& text) {
+                                     options->sample_dt_s = ParseFiniteDouble("--sample-dt", text);
+                                   },
+                                   "a sample every S seconds from t = 0 (both ends included)")
+                               ->type_name("S");
+  command
+      ->add_option_function<std::string>(
+          "--times",
+          [options](const std::string& text) {
+            options->sample_times_s = ParseDoubleList("--times", text);
+          },
+          "samples at these times (s), ascending, comma separated; instead of --sample-dt")
+      ->type_name("T1,T2,...")
+      ->excludes(sample_dt);
+  command->add_option("--format", options->format, "csv (default) | json (JSON Lines)")
+      ->type_name("FORMAT");
+  command->add_option("--output,-o", options->output_path, "write the samples to FILE, not stdout")
+      ->type_name("FILE");
+  command
+      ->add_option("--events", options->events_path,
+                   "write contact events to FILE as CSV: t_s,side,transition,v_m_s")
+      ->type_name("FILE");
+  command
+      ->add_option_function<std::string>(
+          "--chunk-samples",
+          [options](const std::string& text) {
+            options->chunk_samples = ParseInt("--chunk-samples", text);
+          },
+          "samples per streamed chunk (server default 4096)")
+      ->type_name("N");
+  return {command, [options, global] { return RunSimulate(*options, *global); }};
+}
+
+}  // namespace gearrattle::cli

@@ -1,0 +1,18 @@
+// Turning a failed RPC into a message a person can act on: the status code's name, the
+// server's message and, for INVALID_ARGUMENT, each google.rpc.BadRequest field violation
+// carried in the rich status details (grpc-status-details-bin).
+#pragma once
+
+#include <grpcpp/support/status.h>
+
+#include <string>
+
+namespace gearrattle::cli {
+
+// "INVALID_ARGUMENT", "UNAVAILABLE", ...
+std::string StatusCodeName(grpc::StatusCode code);
+
+// Multi-line description: "<CODE>: <message>" then "  <field>: <description>" lines.
+std::string DescribeRpcStatus(const grpc::Status& status);
+
+}  // namespace gearrattle::cli

@@ -1,0 +1,31 @@
+// The unary calls several commands make, each with its deadline and its failure turned
+// into an RpcFailure (exit 3).
+#pragma once
+
+#include <optional>
+
+#include "cli_json.h"
+#include "connection.h"
+#include "gearrattle/v1/gearrattle.grpc.pb.h"
+
+namespace gearrattle::cli {
+
+gearrattle::v1::SteadyStateResponse CallSteadyState(gearrattle::v1::GearRattle::Stub& stub,
+                                                    const GlobalOptions& global,
+                                                    const gearrattle::v1::ModelSpec& model,
+                                                    const gearrattle::v1::SteadyOptions& options);
+
+gearrattle::v1::DescribeResponse CallDescribe(gearrattle::v1::GearRattle::Stub& stub,
+                                              const GlobalOptions& global);
+
+// The server's fully defaulted ModelSpec, or nullopt (with a warning on stderr) when
+// Describe fails: the caller then reports only the inputs that were set explicitly.
+std::optional<gearrattle::v1::ModelSpec> FetchServerDefaults(gearrattle::v1::GearRattle::Stub& stub,
+                                                             const GlobalOptions& global);
+
+// The params object of a request: every input, defaults included when known.
+Json FullParams(const std::optional<gearrattle::v1::ModelSpec>& defaults,
+                const gearrattle::v1::ModelSpec& request,
+                const gearrattle::v1::SteadyOptions& options);
+
+}  // namespace gearrattle::cli
