@@ -6,12 +6,13 @@ set(GEARRATTLE_PROTOS
   ${CMAKE_CURRENT_SOURCE_DIR}/google/rpc/error_details.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/grpc/health/v1/health.proto
 )
-add_library(gearrattle_proto ${GEARRATTLE_PROTOS})
+add_library(gearrattle_proto ${GEARRATTLE_PROTOS} support/status_code_name.cc)
 add_library(gearrattle::proto ALIAS gearrattle_proto)
 target_link_libraries(gearrattle_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 set(GEARRATTLE_PROTO_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${GEARRATTLE_PROTO_OUT})
 target_include_directories(gearrattle_proto SYSTEM PUBLIC ${GEARRATTLE_PROTO_OUT})
+target_include_directories(gearrattle_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 protobuf_generate(TARGET gearrattle_proto LANGUAGE cpp
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${GEARRATTLE_PROTO_OUT})

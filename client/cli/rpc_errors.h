@@ -7,10 +7,12 @@
 
 #include <string>
 
+#include "support/status_code_name.h"
+
 namespace gearrattle::cli {
 
-// "INVALID_ARGUMENT", "UNAVAILABLE", ...
-std::string StatusCodeName(grpc::StatusCode code);
+// "INVALID_ARGUMENT", "UNAVAILABLE", ... (shared with the server's request log).
+using rpc::StatusCodeName;
 
 // Multi-line description: "<CODE>: <message>" then "  <field>: <description>" lines.
 std::string DescribeRpcStatus(const grpc::Status& status);

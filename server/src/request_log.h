@@ -32,7 +32,5 @@ class RequestLog {
   std::string detail_;
 };
 
-// "OK", "INVALID_ARGUMENT", ...
-std::string_view StatusCodeName(grpc::StatusCode code);
 
 }  // namespace gearrattle::server
