@@ -108,6 +108,10 @@ int Serve(const Flags& flags, const sigset_t& signals) {
     spdlog::critical("cannot listen on {}", flags.listen);
     return kExitStartFailure;
   }
+  // The whole server ("") is registered by gRPC; name the service too, so that probes
+  // may ask for either. Draining sets both to NOT_SERVING.
+  server->GetHealthCheckService()->SetServingStatus(
+      gearrattle::v1::GearRattle::service_full_name(), true);
   const std::string address = BoundAddress(flags.listen, port);
   spdlog::info("cache {}, {} workers, queue {}", cache->Describe(), config.workers,
                config.queue_capacity);

@@ -17,7 +17,7 @@ class RequestLog {
       : method_(method), started_(std::chrono::steady_clock::now()) {}
 
   void set_cache_key(std::string key) { cache_key_ = std::move(key); }
-  // "hit", "miss", or for a sweep "hits/points" ("-" when the call used no cache).
+  // "hit", "miss", or for a sweep "H/N" (H hits among N points) ("-" when the call used no cache).
   void set_cache(std::string cache) { cache_ = std::move(cache); }
   // Extra context, e.g. "samples=4096".
   void set_detail(std::string detail) { detail_ = std::move(detail); }

@@ -267,7 +267,7 @@ class SweepCall final : public StreamWriter<v1::SweepPoint> {
     } else if (cancelled()) {
       status = grpc::Status(grpc::StatusCode::CANCELLED, "the sweep was cancelled");
     }
-    log_.set_cache(std::to_string(cache_hits_) + "/" + std::to_string(completed_) + " hits");
+    log_.set_cache(std::to_string(cache_hits_) + "/" + std::to_string(completed_));
     log_.set_detail("points=" + std::to_string(completed_) + "/" + std::to_string(total_));
     Complete(std::move(status));
   }

@@ -54,6 +54,14 @@ def test_health_reports_serving(cli, server):
     assert result.stdout.strip() == "SERVING"
 
 
+def test_health_knows_the_service_by_name_and_nothing_else(cli, server):
+    result = cli("health", "--service", "gearrattle.v1.GearRattle", server=server.address)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "SERVING"
+    unknown = cli("health", "--service", "no.such.Service", server=server.address)
+    assert unknown.returncode == 3
+
+
 def test_steady_json_has_every_key_with_its_type(cli, server):
     output = steady_json(cli, server, "--damping", "nonlinear", "--load-ratio", "0.5")
     for key, expected_type in STEADY_KEYS.items():
