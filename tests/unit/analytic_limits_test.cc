@@ -63,7 +63,7 @@ TEST_P(NonImpactTest, ResponseEqualsLinearForcedResponse) {
 
 INSTANTIATE_TEST_SUITE_P(BothDampingLaws, NonImpactTest,
                          ::testing::Values(DampingLaw::kNonlinear, DampingLaw::kLinear),
-                         [](const auto& info) { return std::string(ToString(info.param)); });
+                         [](const auto& param_info) { return std::string(ToString(param_info.param)); });
 
 // In a non-impact orbit the damper always acts, so the two laws are the same equation.
 TEST(DampingLaws, AgreeExactlyWhenContactIsNeverLost) {

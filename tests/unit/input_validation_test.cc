@@ -69,7 +69,7 @@ INSTANTIATE_TEST_SUITE_P(
         GearCase{"gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = 1.0; }},
         GearCase{"gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = -0.01; }},
         GearCase{"gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = kNaN; }}),
-    [](const auto& info) { return "case" + std::to_string(info.index); });
+    [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 struct LoadingCase {
   std::string field;
@@ -104,7 +104,7 @@ INSTANTIATE_TEST_SUITE_P(
         LoadingCase{"loading.load_ratio", [](LoadingSpec* l) { l->torques = TorqueLoading{1, 1, 1, 1}; l->load_ratio = 0.5; }},
         LoadingCase{"loading.torques", [](LoadingSpec* l) { l->torques = TorqueLoading{5, 0, 3, 0}; }},
         LoadingCase{"loading.torques.load_mean_nm", [](LoadingSpec* l) { l->torques = TorqueLoading{5, 1, kNaN, 0}; }}),
-    [](const auto& info) { return "case" + std::to_string(info.index); });
+    [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(ModelResolution, ReportsEveryViolationAtOnce) {
   GearPairSpec gear;

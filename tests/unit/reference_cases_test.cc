@@ -122,8 +122,8 @@ TEST_P(ReferenceCaseTest, TransientSamplesMatchReference) {
 
 INSTANTIATE_TEST_SUITE_P(PublicReference, ReferenceCaseTest,
                          ::testing::ValuesIn(ReferenceCases()),
-                         [](const auto& info) {
-                           std::string name = info.param.name;
+                         [](const auto& param_info) {
+                           std::string name = param_info.param.name;
                            for (char& ch : name) {
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            }
@@ -169,7 +169,7 @@ TEST_P(ReferenceThresholdTest, StatusThresholdsAt50HzMatchReference) {
 
 INSTANTIATE_TEST_SUITE_P(BothDampingLaws, ReferenceThresholdTest,
                          ::testing::Values(DampingLaw::kNonlinear, DampingLaw::kLinear),
-                         [](const auto& info) { return std::string(ToString(info.param)); });
+                         [](const auto& param_info) { return std::string(ToString(param_info.param)); });
 
 }  // namespace
 }  // namespace gearrattle::core

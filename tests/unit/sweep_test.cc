@@ -55,8 +55,12 @@ TEST(Sweep, AlphaSweepVisitsTheStatusesInThePapersOrder) {
                                                                          : 2;
     EXPECT_GE(this_stage, stage) << "alpha " << p.inner_value;
     stage = std::max(stage, this_stage);
-    if (p.inner_value < 0.99) EXPECT_EQ(status, ImpactStatus::kDoubleSided) << p.inner_value;
-    if (p.inner_value > 1.001) EXPECT_EQ(status, ImpactStatus::kNonImpact) << p.inner_value;
+    if (p.inner_value < 0.99) {
+      EXPECT_EQ(status, ImpactStatus::kDoubleSided) << p.inner_value;
+    }
+    if (p.inner_value > 1.001) {
+      EXPECT_EQ(status, ImpactStatus::kNonImpact) << p.inner_value;
+    }
   }
   EXPECT_EQ(stage, 2);
 }
