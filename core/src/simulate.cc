@@ -78,7 +78,10 @@ class SinkObserver final : public internal::PropagationObserver {
   std::int64_t events_written_ = 0;
 };
 
-void CheckSimulationOptions(const SimulationOptions& o, ViolationCollector* v) {
+}  // namespace
+
+void SimulationOptions::CheckInto(ViolationCollector* v) const {
+  const SimulationOptions& o = *this;
   o.solver.CheckInto(v);
   v->RequireFinite("initial_state.x_m", o.initial_state.x_m);
   v->RequireFinite("initial_state.v_m_s", o.initial_state.v_m_s);
@@ -101,7 +104,22 @@ void CheckSimulationOptions(const SimulationOptions& o, ViolationCollector* v) {
   }
 }
 
+namespace {
+// Periods are counted in doubles and int64; 2^53 keeps every count exact.
+constexpr double kMaxPeriodsPerRun = 9007199254740992.0;
 }  // namespace
+
+void ValidateSimulation(const Model& model, const SimulationOptions& options) {
+  ValidateModel(model);
+  ViolationCollector violations;
+  options.CheckInto(&violations);
+  if (violations.empty() && !(options.t_end_s / model.Period() <= kMaxPeriodsPerRun)) {
+    violations.Add("t_end_s", FormatDouble(options.t_end_s),
+                   "at most 2^53 forcing periods (" +
+                       FormatDouble(kMaxPeriodsPerRun * model.Period()) + " s here)");
+  }
+  violations.ThrowIfAny();
+}
 
 std::string_view ToString(RunOutcome outcome) {
   switch (outcome) {
@@ -114,7 +132,7 @@ std::string_view ToString(RunOutcome outcome) {
 
 bool SimulationOptions::IsValid(std::string* error) const {
   ViolationCollector v;
-  CheckSimulationOptions(*this, &v);
+  CheckInto(&v);
   if (!v.empty() && error != nullptr) *error = InvalidInputError(v.violations()).what();
   return v.empty();
 }
@@ -130,11 +148,8 @@ std::string SimulationSummary::BriefReport() const {
 
 SimulationSummary Simulate(const Model& model, const SimulationOptions& options,
                            TrajectorySink* sink, const CancellationToken* cancel) {
-  ValidateModel(model);
-  ViolationCollector violations;
-  CheckSimulationOptions(options, &violations);
-  if (sink == nullptr) violations.Add("sink", "null", "a TrajectorySink");
-  violations.ThrowIfAny();
+  ValidateSimulation(model, options);
+  if (sink == nullptr) throw InvalidInputError({{"sink", "null", "a TrajectorySink"}});
 
   const auto started = std::chrono::steady_clock::now();
   auto propagator = internal::MakePropagator(model, options.solver);

@@ -17,7 +17,10 @@ namespace {
 constexpr double kExactTolerance = 1e-17;
 constexpr double kCvodeTolerance = 1e-13;
 
-void CheckSteadyOptions(const SteadyStateOptions& o, ViolationCollector* v) {
+}  // namespace
+
+void SteadyStateOptions::CheckInto(ViolationCollector* v) const {
+  const SteadyStateOptions& o = *this;
   o.solver.CheckInto(v);
   v->RequireFinite("initial_state.x_m", o.initial_state.x_m);
   v->RequireFinite("initial_state.v_m_s", o.initial_state.v_m_s);
@@ -28,6 +31,15 @@ void CheckSteadyOptions(const SteadyStateOptions& o, ViolationCollector* v) {
   }
   v->RequireIntInRange("steady.samples_per_period", o.samples_per_period, 1, 10000000);
 }
+
+void ValidateSteadyState(const Model& model, const SteadyStateOptions& options) {
+  ValidateModel(model);
+  ViolationCollector violations;
+  options.CheckInto(&violations);
+  violations.ThrowIfAny();
+}
+
+namespace {
 
 // Points of a genuine period-k cycle (k > 1) are distinct by far more than the strobe
 // tolerance; see DetectMultiplicity.
@@ -86,7 +98,7 @@ double SteadyStateOptions::EffectiveTolerance() const {
 
 bool SteadyStateOptions::IsValid(std::string* error) const {
   ViolationCollector v;
-  CheckSteadyOptions(*this, &v);
+  CheckInto(&v);
   if (!v.empty() && error != nullptr) *error = InvalidInputError(v.violations()).what();
   return v.empty();
 }
@@ -106,10 +118,7 @@ std::string SteadyStateResult::BriefReport() const {
 
 SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions& options,
                                    const CancellationToken* cancel) {
-  ValidateModel(model);
-  ViolationCollector violations;
-  CheckSteadyOptions(options, &violations);
-  violations.ThrowIfAny();
+  ValidateSteadyState(model, options);
 
   const auto started = std::chrono::steady_clock::now();
   SteadyStateResult result;

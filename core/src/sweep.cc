@@ -56,8 +56,10 @@ void CheckAxis(const SweepAxis& axis, const std::string& name, const SweepSpec& 
       v->Add(field, FormatDouble(value), "a finite number");
       return;
     }
-    if (IsIntegerParameter(axis.parameter) && value != std::round(value)) {
-      v->Add(field, FormatDouble(value), "an integer (a number of teeth)");
+    // Checked before the conversion to int, which is undefined outside int's range.
+    if (IsIntegerParameter(axis.parameter) &&
+        (value != std::round(value) || value < 1.0 || value > 100000.0)) {
+      v->Add(field, FormatDouble(value), "an integer number of teeth in [1, 100000]");
       return;
     }
   }

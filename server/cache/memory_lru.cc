@@ -10,7 +10,8 @@ constexpr std::size_t kMaxInitialBuckets = 4096;
 
 }  // namespace
 
-MemoryLruCache::MemoryLruCache(std::size_t capacity) : capacity_(capacity) {
+MemoryLruCache::MemoryLruCache(std::size_t capacity, std::size_t max_bytes)
+    : capacity_(capacity), max_bytes_(max_bytes) {
   index_.reserve(std::min(capacity, kMaxInitialBuckets));
 }
 
@@ -23,25 +24,39 @@ std::optional<std::string> MemoryLruCache::Get(const std::string& key) {
 }
 
 void MemoryLruCache::Put(const std::string& key, const std::string& value) {
-  if (capacity_ == 0) return;
+  if (capacity_ == 0 || key.size() + value.size() > max_bytes_) return;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = index_.find(key);
   if (found != index_.end()) {
+    bytes_ = bytes_ - found->second->second.size() + value.size();
     found->second->second = value;
     entries_.splice(entries_.begin(), entries_, found->second);
-    return;
+  } else {
+    entries_.emplace_front(key, value);
+    index_.emplace(entries_.front().first, entries_.begin());
+    bytes_ += key.size() + value.size();
   }
-  if (entries_.size() == capacity_) {
+  EvictUntilWithinBounds();
+}
+
+void MemoryLruCache::EvictUntilWithinBounds() {
+  // The newest entry fits by itself (checked in Put), so this never evicts it.
+  while (entries_.size() > capacity_ || bytes_ > max_bytes_) {
+    const Entry& oldest = entries_.back();
+    bytes_ -= oldest.first.size() + oldest.second.size();
     // Unindex before the node (and the key the index views) goes away.
-    index_.erase(entries_.back().first);
+    index_.erase(oldest.first);
     entries_.pop_back();
   }
-  entries_.emplace_front(key, value);
-  index_.emplace(entries_.front().first, entries_.begin());
 }
 
 std::string MemoryLruCache::Describe() const {
   return "memory(lru " + std::to_string(capacity_) + ")";
+}
+
+std::size_t MemoryLruCache::bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return bytes_;
 }
 
 std::size_t MemoryLruCache::size() const {

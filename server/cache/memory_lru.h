@@ -15,12 +15,15 @@
 
 namespace gearrattle::server {
 
-// Holds at most `capacity` entries (a count, not bytes: values are results of similar
-// size), evicting the least recently used one. Get and Put are O(1) and thread-safe.
-// A capacity of 0 stores nothing.
+// Holds at most `capacity` entries and at most `max_bytes` of keys and values, evicting
+// the least recently used entries. Both bounds matter: most results are ~100 KB, but an
+// orbit of high multiplicity is ~3 MB, so a count alone does not bound memory. Get and
+// Put are O(1) (amortized for eviction) and thread-safe. A capacity of 0 stores nothing;
+// a value larger than max_bytes is not stored.
 class MemoryLruCache final : public CacheBackend {
  public:
-  explicit MemoryLruCache(std::size_t capacity);
+  static constexpr std::size_t kDefaultMaxBytes = std::size_t{256} << 20;  // 256 MiB
+  explicit MemoryLruCache(std::size_t capacity, std::size_t max_bytes = kDefaultMaxBytes);
   MemoryLruCache(const MemoryLruCache&) = delete;
   MemoryLruCache& operator=(const MemoryLruCache&) = delete;
 
@@ -32,12 +35,17 @@ class MemoryLruCache final : public CacheBackend {
 
   std::size_t capacity() const { return capacity_; }
   std::size_t size() const;
+  std::size_t bytes() const;
 
  private:
   using Entry = std::pair<std::string, std::string>;  // key, value
 
+  void EvictUntilWithinBounds();  // with mutex_ held
+
   const std::size_t capacity_;
+  const std::size_t max_bytes_;
   mutable std::mutex mutex_;
+  std::size_t bytes_ = 0;  // sum of key and value sizes held
   // Most recently used first. The index points into it and its keys view the keys
   // stored in the list nodes, which never move, so each key is held once.
   std::list<Entry> entries_;

@@ -206,21 +206,6 @@ core::SimulationOptions ToSimulationOptions(const v1::SimulateRequest& request,
   return out;
 }
 
-void ValidateSimulation(const core::Model& model, const core::SimulationOptions& options) {
-  // core::Simulate checks the model and every option before it integrates, collects all
-  // violations and reports a null sink as one more of them. Calling it without a sink
-  // therefore runs exactly core's checks, with no copy of its rules here to drift.
-  try {
-    core::Simulate(model, options, nullptr);
-  } catch (const InvalidInputError& error) {
-    std::vector<FieldViolation> remaining;
-    for (const FieldViolation& v : error.violations()) {
-      if (v.field != "sink") remaining.push_back(v);
-    }
-    if (!remaining.empty()) throw InvalidInputError(std::move(remaining));
-  }
-}
-
 ChannelSelection ToChannelSelection(const google::protobuf::RepeatedField<int>& channels) {
   if (channels.empty()) return ChannelSelection{};
   ChannelSelection out{false, false, false, false, false, false};

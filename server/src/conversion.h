@@ -61,9 +61,6 @@ core::SimulationOptions ToSimulationOptions(const v1::SimulateRequest& request,
                                             const ModelInputs& inputs,
                                             std::size_t default_chunk_samples);
 
-// Runs exactly core::Simulate's validation of (model, options) without integrating
-// anything; throws InvalidInputError (core field names) when it fails.
-void ValidateSimulation(const core::Model& model, const core::SimulationOptions& options);
 
 // Which columns a Simulate stream carries besides t_s. Empty `channels` selects all.
 struct ChannelSelection {

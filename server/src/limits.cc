@@ -16,11 +16,17 @@ namespace {
 
 }  // namespace
 
-void CheckSimulationLimits(const core::SimulationOptions& options, std::uint64_t expected_samples,
-                           const ServiceLimits& limits) {
+void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
+                           std::uint64_t expected_samples, const ServiceLimits& limits) {
   if (options.t_end_s > limits.max_simulated_time_s) {
     Exceeded("t_end_s", core::FormatDouble(options.t_end_s),
              core::FormatDouble(limits.max_simulated_time_s) + " s");
+  }
+  const double periods = options.t_end_s / model.Period();
+  if (!(periods <= limits.max_simulated_periods)) {
+    Exceeded("t_end_s", core::FormatDouble(options.t_end_s) + " (" +
+                            core::FormatDouble(periods) + " forcing periods)",
+             core::FormatDouble(limits.max_simulated_periods) + " forcing periods");
   }
   if (expected_samples > limits.max_samples_per_simulation) {
     Exceeded("samples (floor(t_end_s / sample_dt_s) + 1 + len(sample_times_s))",
@@ -41,6 +47,13 @@ void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLim
   if (options.samples_per_period > limits.max_samples_per_period) {
     Exceeded("options.samples_per_period", std::to_string(options.samples_per_period),
              std::to_string(limits.max_samples_per_period));
+  }
+  const std::int64_t orbit_samples =
+      std::int64_t{options.max_multiplicity} * options.samples_per_period + 1;
+  if (orbit_samples > limits.max_orbit_samples) {
+    Exceeded("options.max_multiplicity * options.samples_per_period + 1",
+             std::to_string(orbit_samples),
+             std::to_string(limits.max_orbit_samples) + " samples per steady orbit");
   }
 }
 

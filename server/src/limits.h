@@ -18,6 +18,10 @@ struct ServiceLimits {
   // the default model a second on one core, so 10^4 s at 20 Hz is about half a minute
   // of solver work (plus the samples: about 2 * 10^7 a second).
   double max_simulated_time_s = 1e4;
+  // Forcing periods of one Simulate call: simulated seconds alone do not bound the work,
+  // since the frequency may be up to 1000 w_n. 10^6 periods is a few minutes of exact
+  // solver work at worst (it covers about 6000 periods of the default model a second).
+  double max_simulated_periods = 1e6;
   // Grid points of one Sweep (10^5 required).
   std::uint64_t max_sweep_points = 100'000;
   // SteadyOptions.max_periods, per SteadyState call and per sweep point.
@@ -25,6 +29,10 @@ struct ServiceLimits {
   // SteadyOptions.samples_per_period: the orbit of a steady state is held in memory and
   // returned in one message (k samples_per_period + 1 samples, about 50 bytes each).
   int max_samples_per_period = 8192;
+  // Samples of one steady orbit, max_multiplicity * samples_per_period + 1 at most: one
+  // response message and one cache entry (about 50 bytes a sample: 3.3 MB, below the
+  // 4 MiB default message limit of clients).
+  std::int64_t max_orbit_samples = 65536;
   // Samples per SimulateChunk: the default, and the largest a request may ask for
   // (32768 samples with every channel is about 1.6 MB, far below the 4 MiB message
   // limit of default clients).
@@ -33,8 +41,8 @@ struct ServiceLimits {
 };
 
 // Throw ServiceError(kLimit) naming the field, its value and the limit.
-void CheckSimulationLimits(const core::SimulationOptions& options, std::uint64_t expected_samples,
-                           const ServiceLimits& limits);
+void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
+                           std::uint64_t expected_samples, const ServiceLimits& limits);
 void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits);
 void CheckSweepLimits(std::uint64_t points, const ServiceLimits& limits);
 

@@ -34,6 +34,8 @@ void FillLimits(const ServiceLimits& limits, v1::Limits* out) {
   out->set_max_samples_per_period(limits.max_samples_per_period);
   out->set_max_chunk_samples(limits.max_chunk_samples);
   out->set_default_chunk_samples(limits.default_chunk_samples);
+  out->set_max_simulated_periods(limits.max_simulated_periods);
+  out->set_max_orbit_samples(limits.max_orbit_samples);
 }
 
 }  // namespace

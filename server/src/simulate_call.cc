@@ -100,9 +100,9 @@ class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
     resolved_ = ResolveModelSpec(request.model());
     options_ = ToSimulationOptions(request, resolved_.inputs, service_->limits.default_chunk_samples);
     channels_ = ToChannelSelection(request.channels());
-    ValidateSimulation(resolved_.resolved.model, options_);
+    core::ValidateSimulation(resolved_.resolved.model, options_);  // core's own rules
     expected_samples_ = ExpectedSampleCount(options_);
-    CheckSimulationLimits(options_, expected_samples_, service_->limits);
+    CheckSimulationLimits(resolved_.resolved.model, options_, expected_samples_, service_->limits);
     cache_key_ = SimulationCacheKey(resolved_.resolved.model, options_, service_->cache_salt);
     log_.set_cache_key(cache_key_);
   }

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "cache/cache_key.h"
+#include "gearrattle/steady_state.h"
 #include "src/call_tracker.h"
 #include "src/calls.h"
 #include "src/conversion.h"
@@ -32,6 +33,9 @@ class SteadyStateCall final : public grpc::ServerUnaryReactor {
     try {
       resolved_ = ResolveModelSpec(request.model());
       options_ = ToSteadyStateOptions(request.options(), resolved_.inputs);
+      // Every bad field is reported here, on the gRPC thread: before the cache key (whose
+      // encoder rejects non-finite values one at a time) and before queueing.
+      core::ValidateSteadyState(resolved_.resolved.model, options_);
       CheckSteadyLimits(options_, service_->limits);
       key_ = SteadyStateCacheKey(resolved_.resolved.model, options_, service_->cache_salt);
       log_.set_cache_key(key_);

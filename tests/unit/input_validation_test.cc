@@ -193,6 +193,17 @@ TEST(SimulationOptionsValidation, RejectsEveryBadField) {
   check("block_size", [](SimulationOptions* o) { o->block_size = 0; });
 }
 
+TEST(SimulationOptionsValidation, RejectsMoreForcingPeriodsThanCanBeCounted) {
+  GearPairSpec gear;
+  gear.mesh_stiffness_n_per_m = 1e30;
+  LoadingSpec loading;
+  loading.frequency_hz = 1e15;
+  const Model model = ResolveModel(gear, loading, DampingLaw::kNonlinear).model;
+  SimulationOptions options;
+  options.t_end_s = 1e4;  // 1e19 periods
+  EXPECT_TRUE(Names(Violations([&] { ValidateSimulation(model, options); }), "t_end_s"));
+}
+
 TEST(SteadyOptionsValidation, RejectsEveryBadField) {
   const Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
   auto check = [&](const std::string& field, const std::function<void(SteadyStateOptions*)>& spoil) {
@@ -222,6 +233,8 @@ TEST(SweepValidation, RejectsEmptyAxesNonFiniteValuesAndForcesWithTorques) {
   spec.inner.values = {0.5, kNaN};
   EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.values[1]"));
   spec.inner = {SweepParameter::kPinionTeeth, {25.5}};
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.values[0]"));
+  spec.inner = {SweepParameter::kGearTeeth, {4294967297.0}};  // would wrap to 1 as an int
   EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.values[0]"));
   spec.inner = {SweepParameter::kMeanForce, {100.0}};
   spec.loading.torques = TorqueLoading{1, 1, 0, 0};

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gearrattle/cancellation.h"
+#include "gearrattle/input_error.h"
 #include "gearrattle/model.h"
 #include "gearrattle/solver_options.h"
 #include "gearrattle/trajectory.h"
@@ -23,6 +24,8 @@ struct SimulationOptions {
   std::size_t block_size = 4096;  // samples per SampleBlock handed to the sink
 
   bool IsValid(std::string* error) const;
+  // Records every violation of the options alone (field names as in this struct).
+  void CheckInto(ViolationCollector* violations) const;
 };
 
 enum class RunOutcome {
@@ -44,6 +47,11 @@ struct SimulationSummary {
 
   std::string BriefReport() const;
 };
+
+// Throws InvalidInputError naming every bad field of the model and the options, and a
+// run longer than 2^53 forcing periods (beyond that the period count loses integers).
+// Simulate() calls it first; services call it to reject a request before queueing it.
+void ValidateSimulation(const Model& model, const SimulationOptions& options);
 
 // Throws InvalidInputError on invalid model or options. Outcomes (cancelled, solver
 // failure) are reported in the summary.

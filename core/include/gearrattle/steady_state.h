@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gearrattle/cancellation.h"
+#include "gearrattle/input_error.h"
 #include "gearrattle/model.h"
 #include "gearrattle/orbit_metrics.h"
 #include "gearrattle/solver_options.h"
@@ -35,6 +36,8 @@ struct SteadyStateOptions {
   bool keep_orbit_samples = true;
 
   bool IsValid(std::string* error) const;
+  // Records every violation (field names "steady.*", "initial_state.*", "solver.*").
+  void CheckInto(ViolationCollector* violations) const;
   double EffectiveTolerance() const;
 };
 
@@ -66,6 +69,10 @@ struct SteadyStateResult {
   bool converged() const { return outcome == SteadyOutcome::kConverged; }
   std::string BriefReport() const;
 };
+
+// Throws InvalidInputError naming every bad field of the model and the options.
+// SolveSteadyState() calls it first; services call it before queueing a request.
+void ValidateSteadyState(const Model& model, const SteadyStateOptions& options);
 
 // Throws InvalidInputError on an invalid model or options.
 SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions& options,
