@@ -33,6 +33,10 @@ constexpr const char* kUpsert =
     "INSERT OR REPLACE INTO entries (key, schema, model_version, checksum, value, created_at)"
     " VALUES (?1, ?2, ?3, ?4, ?5, ?6)";
 constexpr const char* kDelete = "DELETE FROM entries WHERE key = ?1";
+// Deletes the oldest entries beyond ?1 (created_at, then insertion order).
+constexpr const char* kPrune =
+    "DELETE FROM entries WHERE rowid IN (SELECT rowid FROM entries ORDER BY created_at, rowid"
+    " LIMIT max(0, (SELECT COUNT(*) FROM entries) - ?1))";
 
 struct DatabaseCloser {
   void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
@@ -123,13 +127,15 @@ struct SqliteCache::Connection {
   Statement select;
   Statement upsert;
   Statement remove;
+  Statement prune;
 };
 
 std::string CacheEntryModelVersion() {
   return std::string(core::kModelVersion) + "/" + std::string(core::kSolverVersion);
 }
 
-std::unique_ptr<SqliteCache> SqliteCache::Open(const std::string& path, std::string* error) {
+std::unique_ptr<SqliteCache> SqliteCache::Open(const std::string& path, std::string* error,
+                                               std::int64_t max_entries) {
   std::string ignored;
   if (error == nullptr) error = &ignored;
   const auto fail = [&](const std::string& why) -> std::unique_ptr<SqliteCache> {
@@ -174,17 +180,19 @@ std::unique_ptr<SqliteCache> SqliteCache::Open(const std::string& path, std::str
 
   for (const auto& [sql, statement] :
        {std::pair{kSelect, &connection->select}, std::pair{kUpsert, &connection->upsert},
-        std::pair{kDelete, &connection->remove}}) {
+        std::pair{kDelete, &connection->remove}, std::pair{kPrune, &connection->prune}}) {
     rc = Prepare(db, sql, statement);
     if (rc != SQLITE_OK) {
       return fail("cannot prepare \"" + std::string(sql) + "\": " + ErrorText(db, rc));
     }
   }
-  return std::unique_ptr<SqliteCache>(new SqliteCache(path, std::move(connection)));
+  return std::unique_ptr<SqliteCache>(
+      new SqliteCache(path, std::move(connection), max_entries));
 }
 
-SqliteCache::SqliteCache(std::string path, std::unique_ptr<Connection> connection)
-    : path_(std::move(path)), connection_(std::move(connection)) {}
+SqliteCache::SqliteCache(std::string path, std::unique_ptr<Connection> connection,
+                         std::int64_t max_entries)
+    : path_(std::move(path)), connection_(std::move(connection)), max_entries_(max_entries) {}
 
 SqliteCache::~SqliteCache() = default;
 
@@ -251,6 +259,9 @@ void SqliteCache::Put(const std::string& key, const std::string& value) {
     if (rc != SQLITE_DONE) {
       spdlog::warn("cache sqlite:{}: write of {} ({} bytes) failed: {}", path_, key,
                    value.size(), ErrorText(db, rc));
+    } else if (++writes_since_prune_ >= kPruneInterval) {
+      writes_since_prune_ = 0;
+      PruneLocked();
     }
   } catch (const std::exception& e) {
     spdlog::warn("cache sqlite:{}: write of {} failed: {}", path_, key, e.what());
@@ -258,6 +269,16 @@ void SqliteCache::Put(const std::string& key, const std::string& value) {
 }
 
 std::string SqliteCache::Describe() const { return "sqlite:" + path_; }
+
+void SqliteCache::PruneLocked() {
+  const StatementUse use(connection_->prune);
+  int rc = sqlite3_bind_int64(use.get(), 1, max_entries_);
+  if (rc == SQLITE_OK) rc = sqlite3_step(use.get());
+  if (rc != SQLITE_DONE) {
+    spdlog::warn("cache sqlite:{}: pruning to {} entries failed: {}", path_, max_entries_,
+                 ErrorText(connection_->db.get(), rc));
+  }
+}
 
 void SqliteCache::DeleteLocked(const std::string& key) {
   const StatementUse use(connection_->remove);

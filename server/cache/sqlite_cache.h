@@ -2,6 +2,7 @@
 // processes on one host and surviving restarts.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -32,7 +33,12 @@ class SqliteCache final : public CacheBackend {
   // Opens `path` for reading and writing, creating the file, its parent directories
   // and the table as needed. Returns nullptr and explains in *error (which may be
   // null) when that fails, including when the file could only be opened read-only.
-  static std::unique_ptr<SqliteCache> Open(const std::string& path, std::string* error);
+  // At most `max_entries` are kept: past that the oldest (by creation time) are pruned,
+  // checked every kPruneInterval writes, so the file cannot grow without bound.
+  static constexpr std::int64_t kDefaultMaxEntries = 20000;  // ~2 GB at ~100 KB a result
+  static constexpr int kPruneInterval = 64;
+  static std::unique_ptr<SqliteCache> Open(const std::string& path, std::string* error,
+                                           std::int64_t max_entries = kDefaultMaxEntries);
   ~SqliteCache() override;
   SqliteCache(const SqliteCache&) = delete;
   SqliteCache& operator=(const SqliteCache&) = delete;
@@ -48,13 +54,17 @@ class SqliteCache final : public CacheBackend {
 
  private:
   struct Connection;  // keeps sqlite3.h out of this header
-  SqliteCache(std::string path, std::unique_ptr<Connection> connection);
+  SqliteCache(std::string path, std::unique_ptr<Connection> connection,
+              std::int64_t max_entries);
 
   void DeleteLocked(const std::string& key);
+  void PruneLocked();
 
   const std::string path_;
   std::mutex mutex_;  // guards connection_ and its prepared statements
   std::unique_ptr<Connection> connection_;
+  const std::int64_t max_entries_;
+  int writes_since_prune_ = 0;
 };
 
 }  // namespace gearrattle::server
