@@ -1,5 +1,6 @@
-// The two ways a command fails, each mapped to one exit code in main.cc: a UsageError
-// (exit 2) before anything is sent, an RpcFailure (exit 3) when the server says no.
+// The ways a command fails, each mapped to one exit code in main.cc: a UsageError
+// (exit 2) before anything is sent, an RpcFailure (exit 3) when the server says no, an
+// OutputError (exit 5) when the results could not be written out in full.
 #pragma once
 
 #include <grpcpp/support/status.h>
@@ -27,6 +28,13 @@ class RpcFailure : public std::runtime_error {
 
  private:
   grpc::Status status_;
+};
+
+// Writing stdout, --output or --events failed (disk full, /dev/full, I/O error): the
+// output is incomplete, whatever the server answered. The message says which output.
+class OutputError : public std::runtime_error {
+ public:
+  explicit OutputError(const std::string& message) : std::runtime_error(message) {}
 };
 
 }  // namespace gearrattle::cli

@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "exit_codes.h"
 #include "number_parsing.h"
+#include "output_stream.h"
 #include "rpc_errors.h"
 
 #ifndef GEARRATTLE_VERSION
@@ -16,6 +17,35 @@
 
 namespace gearrattle::cli {
 namespace {
+
+int RunCommandLine(CLI::App& app, const std::vector<Command>& commands, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+    for (const Command& command : commands) {
+      if (command.subcommand->parsed()) return command.run();
+    }
+    std::cerr << "error: no command given; one of: simulate, steady, sweep, check, describe, "
+                 "health\n(see `gearrattle --help`)\n";
+    return kExitUsage;
+  } catch (const CLI::ParseError& error) {
+    // --help and --version arrive here too, with exit code 0.
+    const int code = app.exit(error);
+    return code == 0 ? kExitSuccess : kExitUsage;
+  } catch (const UsageError& error) {
+    std::cerr << "error: " << error.what() << "\n(see `gearrattle --help`)\n";
+    return kExitUsage;
+  } catch (const RpcFailure& failure) {
+    std::cerr << "error: " << failure.what() << " failed: " << DescribeRpcStatus(failure.status())
+              << '\n';
+    return kExitServer;
+  } catch (const OutputError& error) {
+    std::cerr << "error: " << error.what() << '\n';
+    return kExitOutput;
+  } catch (const std::exception& error) {
+    std::cerr << "error: " << error.what() << '\n';
+    return kExitServer;
+  }
+}
 
 int Main(int argc, char** argv) {
   CLI::App app{"gearrattle: client of the GearRattle gear-rattle simulation service"};
@@ -52,29 +82,18 @@ int Main(int argc, char** argv) {
       AddDescribeCommand(&app, &global), AddHealthCommand(&app, &global),
   };
 
-  try {
-    app.parse(argc, argv);
-    for (const Command& command : commands) {
-      if (command.subcommand->parsed()) return command.run();
+  int code = RunCommandLine(app, commands, argc, argv);
+  // Every command checks its own output as it goes; this catches what remains in stdout's
+  // buffer (tables, --help), so that no exit status claims output that was lost.
+  if (code != kExitOutput) {
+    try {
+      RequireWritten(std::cout, "stdout");
+    } catch (const OutputError& error) {
+      std::cerr << "error: " << error.what() << '\n';
+      code = kExitOutput;
     }
-    std::cerr << "error: no command given; one of: simulate, steady, sweep, check, describe, "
-                 "health\n(see `gearrattle --help`)\n";
-    return kExitUsage;
-  } catch (const CLI::ParseError& error) {
-    // --help and --version arrive here too, with exit code 0.
-    const int code = app.exit(error);
-    return code == 0 ? kExitSuccess : kExitUsage;
-  } catch (const UsageError& error) {
-    std::cerr << "error: " << error.what() << "\n(see `gearrattle --help`)\n";
-    return kExitUsage;
-  } catch (const RpcFailure& failure) {
-    std::cerr << "error: " << failure.what() << " failed: " << DescribeRpcStatus(failure.status())
-              << '\n';
-    return kExitServer;
-  } catch (const std::exception& error) {
-    std::cerr << "error: " << error.what() << '\n';
-    return kExitServer;
   }
+  return code;
 }
 
 }  // namespace

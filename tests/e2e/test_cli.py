@@ -2,14 +2,19 @@
 
 Covers the contracts that scripts rely on: the keys and types of `steady --json`, the
 cache (hit on repeat, kept across a restart), streamed CSV, ordered sweep output, `check`
-with its exit code 4, and the exit codes 2 (usage) and 3 (server or RPC error).
+with its exit code 4 (also for a case that compares nothing), and the exit codes 2
+(usage), 3 (server or RPC error, also for sweep points that failed) and 5 (output that
+could not be written: /dev/full). Outcomes the real server cannot be made to produce on
+demand (solver_failure, cancelled points) come from a small in-process fake server.
 """
 
+import concurrent.futures
 import csv
 import io
 import json
 import os
 import socket
+import subprocess
 
 import pytest
 
@@ -245,3 +250,217 @@ def test_describe_json_lists_defaults_and_sweep_parameters(cli, server):
     description = json.loads(result.stdout)
     assert "load_ratio" in description["sweep_parameters"]
     assert description["defaults"]["damping"] == "nonlinear"
+
+
+# ---------------------------------------------------------------------------------
+# Output that cannot be written (exit 5). /dev/full accepts open() and fails every write
+# with ENOSPC, like a full disk.
+
+needs_dev_full = pytest.mark.skipif(not os.path.exists("/dev/full"), reason="no /dev/full")
+
+
+def run_with_stdout_to_dev_full(cli, server, *args):
+    """Runs the CLI like the `cli` fixture does, but with stdout on /dev/full."""
+    environment = dict(os.environ)
+    environment.pop("GEARRATTLE_SERVER", None)
+    with open("/dev/full", "w") as full:
+        return subprocess.run([cli.binary, "--server", server.address, *map(str, args)],
+                              stdout=full, stderr=subprocess.PIPE, text=True, timeout=120,
+                              env=environment)
+
+
+@needs_dev_full
+def test_simulate_output_file_that_cannot_be_written_exits_5(cli, server):
+    result = cli("simulate", "--t-end", "0.05", "--sample-dt", "1e-4", "-o", "/dev/full",
+                 server=server.address)
+    assert result.returncode == 5, result.stderr
+    assert "--output '/dev/full'" in result.stderr
+    assert "No space left on device" in result.stderr
+
+
+@needs_dev_full
+def test_simulate_events_file_that_cannot_be_written_exits_5(cli, server, tmp_path):
+    result = cli("simulate", "--t-end", "0.05", "--sample-dt", "1e-4", "-o", tmp_path / "x.csv",
+                 "--events", "/dev/full", server=server.address)
+    assert result.returncode == 5, result.stderr
+    assert "--events '/dev/full'" in result.stderr
+
+
+@needs_dev_full
+def test_a_long_simulate_into_a_full_output_stops_early(cli, server):
+    # 2e6 samples: the first failed chunk ends the run (and cancels the stream).
+    result = cli("simulate", "--t-end", "20", "--sample-dt", "1e-5", "-o", "/dev/full",
+                 server=server.address, timeout_s=30)
+    assert result.returncode == 5, result.stderr
+    assert "simulate: completed" not in result.stderr
+
+
+@needs_dev_full
+@pytest.mark.parametrize("args", [
+    ["simulate", "--t-end", "0.05", "--sample-dt", "1e-4"],
+    ["simulate", "--t-end", "0.05", "--sample-dt", "1e-4", "--format", "json"],
+    ["sweep", "--param", "load_ratio", "--values", "0.5,0.6", "--json"],
+    ["sweep", "--param", "load_ratio", "--values", "0.5,0.6"],
+    ["steady", "--json"],
+    ["steady"],
+    ["describe"],
+    ["describe", "--json"],
+    ["health"],
+], ids=" ".join)
+def test_stdout_that_cannot_be_written_exits_5(cli, server, args):
+    result = run_with_stdout_to_dev_full(cli, server, *args)
+    assert result.returncode == 5, result.stderr
+    assert "writing stdout failed" in result.stderr
+    assert "No space left on device" in result.stderr
+
+
+@needs_dev_full
+def test_check_with_lost_output_exits_5_not_0(cli, server, tmp_path):
+    reference = tmp_path / "cases.json"
+    reference.write_text(json.dumps({"cases": [{
+        "name": "status_only", "params": {"load_ratio": 0.5},
+        "expected": {"status": "double_sided"}}]}))
+    result = run_with_stdout_to_dev_full(cli, server, "check", "--reference", reference)
+    assert result.returncode == 5, result.stderr
+
+
+def test_help_documents_the_exit_codes(cli):
+    result = cli("--help")
+    assert result.returncode == 0, result.stderr
+    for code in ("0", "2", "3", "4", "5"):
+        assert f"\n  {code}  " in result.stdout, code
+    assert "local output error" in result.stdout
+
+
+# ---------------------------------------------------------------------------------
+# check must compare something.
+
+def test_check_fails_with_4_when_a_case_compares_no_field(cli, server, tmp_path):
+    reference = tmp_path / "cases.json"
+    reference.write_text(json.dumps({"cases": [{
+        "name": "real", "params": {"load_ratio": 0.5},
+        "expected": {"status": "double_sided"},
+    }, {
+        "name": "compares_nothing", "params": {"load_ratio": 0.5},
+        "expected": {"no_such_field_m": 1.0, "_note": "diagnostics are never compared"},
+    }]}))
+    result = cli("check", "--reference", reference, server=server.address)
+    assert result.returncode == 4, result.stdout + result.stderr
+    assert "0 mismatch" in result.stdout
+    assert "1 case(s) compared nothing" in result.stdout
+    assert "case 'compares_nothing': no field compared" in result.stderr
+    assert "'real'" not in result.stderr
+
+    only_diagnostics = tmp_path / "diagnostics.json"
+    only_diagnostics.write_text(json.dumps({"cases": [{
+        "name": "diagnostics_only", "params": {"load_ratio": 0.5},
+        "expected": {"_note": "x"}}]}))
+    result = cli("check", "--reference", only_diagnostics, "--only-failures",
+                 server=server.address)
+    assert result.returncode == 4, result.stdout + result.stderr
+    assert "case 'diagnostics_only': no field compared" in result.stderr
+
+
+def test_check_counts_equal_empty_arrays_as_compared(cli, server, tmp_path):
+    # alpha = 2 with linear damping never leaves contact: no impact velocities at all.
+    reference = tmp_path / "cases.json"
+    reference.write_text(json.dumps({"cases": [{
+        "name": "no_impacts", "params": {"load_ratio": 2, "damping": "linear"},
+        "expected": {"impact_velocities_driving_m_s": []}}]}))
+    result = cli("check", "--reference", reference, server=server.address)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "1 field(s) compared" in result.stdout
+
+
+@pytest.mark.parametrize("content", ['{"cases": []}', "[]", "", "\n\n"],
+                         ids=["no_cases", "empty_array", "empty_file", "blank_lines"])
+def test_check_rejects_a_reference_without_cases(cli, server, tmp_path, content):
+    reference = tmp_path / "empty.json"
+    reference.write_text(content)
+    result = cli("check", "--reference", reference, server=server.address)
+    # Found before anything is sent: a malformed reference file, exit 2, never 0.
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert "holds no case" in result.stderr
+
+
+# ---------------------------------------------------------------------------------
+# Outcomes the real server does not produce on demand, from a fake server: the load
+# ratio of a request or sweep point picks the outcome.
+
+FAKE_OUTCOMES = {1.0: "CONVERGED", 2.0: "NOT_CONVERGED", 3.0: "SOLVER_FAILURE",
+                 4.0: "CANCELLED"}
+
+
+@pytest.fixture(scope="module")
+def fake_server():
+    """A GearRattle server in this process whose outcomes follow FAKE_OUTCOMES."""
+    grpc = pytest.importorskip("grpc")
+    pb = pytest.importorskip("gearrattle.v1.gearrattle_pb2")
+    pb_grpc = pytest.importorskip("gearrattle.v1.gearrattle_pb2_grpc")
+
+    def outcome(load_ratio):
+        return pb.SteadyOutcome.Value("STEADY_OUTCOME_" + FAKE_OUTCOMES[load_ratio])
+
+    def metrics():
+        return pb.OrbitMetrics(status=pb.IMPACT_STATUS_DOUBLE_SIDED, x_max_m=6e-5, x_min_m=-6e-5)
+
+    class FakeGearRattle(pb_grpc.GearRattleServicer):
+        def SteadyState(self, request, context):
+            return pb.SteadyStateResponse(
+                outcome=outcome(request.model.loading.load_ratio), metrics=metrics(),
+                multiplicity=1, message="from the fake server", cache_key="0" * 64)
+
+        def Sweep(self, request, context):
+            values = list(request.inner.values)
+            # Last point first: the CLI must still print them in index order.
+            for index in reversed(range(len(values))):
+                yield pb.SweepPoint(index=index, inner_index=index, inner_value=values[index],
+                                    valid=True, outcome=outcome(values[index]),
+                                    metrics=metrics(), multiplicity=1,
+                                    completed=len(values) - index, total=len(values))
+
+        def Describe(self, request, context):
+            return pb.DescribeResponse()
+
+    server = grpc.server(concurrent.futures.ThreadPoolExecutor(max_workers=4))
+    pb_grpc.add_GearRattleServicer_to_server(FakeGearRattle(), server)
+    port = server.add_insecure_port("127.0.0.1:0")
+    server.start()
+    try:
+        yield f"127.0.0.1:{port}"
+    finally:
+        server.stop(grace=None)
+
+
+@pytest.mark.parametrize("load_ratio, expected_code", [(1, 0), (2, 0), (3, 3), (4, 3)],
+                         ids=["converged", "not_converged", "solver_failure", "cancelled"])
+def test_steady_exit_code_follows_the_outcome(cli, fake_server, load_ratio, expected_code):
+    result = cli("steady", "--json", "--load-ratio", load_ratio, server=fake_server)
+    assert result.returncode == expected_code, result.stderr
+    assert json.loads(result.stdout)["outcome"] == FAKE_OUTCOMES[load_ratio].lower()
+
+
+@pytest.mark.parametrize("json_flag", [["--json"], []], ids=["json", "table"])
+def test_sweep_exits_3_after_printing_every_point_when_some_failed(cli, fake_server, json_flag):
+    result = cli("sweep", "--param", "load_ratio", "--values", "1,3,2,4,1", *json_flag,
+                 server=fake_server)
+    assert result.returncode == 3, result.stdout + result.stderr
+    assert "could not compute 2 point(s) (index 1, 3)" in result.stderr
+    if json_flag:
+        points = [json.loads(line) for line in result.stdout.splitlines()]
+        assert [point["index"] for point in points] == [0, 1, 2, 3, 4]
+        assert [point["outcome"] for point in points] == [
+            "converged", "solver_failure", "not_converged", "cancelled", "converged"]
+    else:
+        rows = result.stdout.splitlines()[1:]
+        assert len(rows) == 5
+        assert "solver_failure" in rows[1] and "cancelled" in rows[3]
+
+
+def test_sweep_not_converged_points_are_a_result_exit_0(cli, fake_server):
+    result = cli("sweep", "--param", "load_ratio", "--values", "1,2,2", "--json",
+                 server=fake_server)
+    assert result.returncode == 0, result.stderr
+    outcomes = [json.loads(line)["outcome"] for line in result.stdout.splitlines()]
+    assert outcomes == ["converged", "not_converged", "not_converged"]
+    assert result.stderr == ""

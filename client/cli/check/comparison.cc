@@ -93,6 +93,15 @@ void CompareValue(const std::string& field, const Json& expected, const Json& go
       results->push_back(row);
       return;
     }
+    if (expected.empty()) {
+      // Two empty arrays agree: a row of its own, since there is no element to show it
+      // (and `check` fails a case that compared nothing).
+      row.expected = row.got = "0 values";
+      row.field = field + " (length)";
+      row.tolerance = "exact";
+      results->push_back(row);
+      return;
+    }
     for (std::size_t i = 0; i < expected.size(); ++i) {
       CompareValue(field + "[" + std::to_string(i) + "]", expected[i], got[i], tolerance, context,
                    results);

@@ -1,8 +1,12 @@
 // `gearrattle check`: re-run each reference case with SteadyState and compare the result
 // field by field within stated tolerances (check/comparison.h). Made for CI: exit 4 on any
-// mismatch, 3 when a case could not be run, 0 when everything agrees.
+// mismatch or on a case that compared no field at all (every expected field skipped: a
+// check that compares nothing must not pass), 3 when a case could not be run, 0 when
+// everything agrees. A file with no case is rejected when read (exit 2).
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "../check/comparison.h"
 #include "../check/reference_file.h"
@@ -57,6 +61,7 @@ int RunCheck(const CheckCommandOptions& options, const GlobalOptions& global) {
   int compared = 0;
   int skipped = 0;
   int failed_cases = 0;
+  std::vector<std::string> empty_cases;  // run, but not one field compared
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const ReferenceCase& reference = cases[i];
     v1::SteadyStateResponse response;
@@ -78,14 +83,17 @@ int RunCheck(const CheckCommandOptions& options, const GlobalOptions& global) {
                           ? response.model().natural_frequency_rad_s()
                           : 1.0;
     const ToleranceContext context{b, wn, options.tolerance_scale};
+    int compared_in_case = 0;
     for (const FieldComparison& row :
          CompareFields(reference.expected, got, reference.tolerances, context)) {
       switch (row.verdict) {
         case FieldComparison::Verdict::kOk:
           ++compared;
+          ++compared_in_case;
           break;
         case FieldComparison::Verdict::kMismatch:
           ++compared;
+          ++compared_in_case;
           ++mismatches;
           break;
         case FieldComparison::Verdict::kSkipped:
@@ -96,15 +104,22 @@ int RunCheck(const CheckCommandOptions& options, const GlobalOptions& global) {
       table.AddRow({reference.name, row.field, row.expected, row.got, row.difference, row.tolerance,
                     VerdictText(row.verdict)});
     }
+    if (compared_in_case == 0) empty_cases.push_back(reference.name);
   }
   if (!table.empty()) table.Print(std::cout);
   std::cout << "check: " << cases.size() << " case(s), " << compared << " field(s) compared, "
             << mismatches << " mismatch(es), " << skipped
             << " skipped (not returned by the server)";
   if (failed_cases > 0) std::cout << ", " << failed_cases << " case(s) not run";
+  if (!empty_cases.empty()) std::cout << ", " << empty_cases.size() << " case(s) compared nothing";
   std::cout << '\n';
+  for (const std::string& name : empty_cases) {
+    std::cerr << "error: case '" << name
+              << "': no field compared: every expected field is one the server does not "
+                 "return (skip) or a _diagnostic; a check must compare something\n";
+  }
   if (failed_cases > 0) return kExitServer;
-  return mismatches > 0 ? kExitMismatch : kExitSuccess;
+  return mismatches > 0 || !empty_cases.empty() ? kExitMismatch : kExitSuccess;
 }
 
 }  // namespace

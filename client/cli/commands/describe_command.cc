@@ -5,6 +5,7 @@
 #include "../exit_codes.h"
 #include "../json_output.h"
 #include "../model_params_json.h"
+#include "../output_stream.h"
 #include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
@@ -62,6 +63,7 @@ int RunDescribe(bool json, const GlobalOptions& global) {
   } else {
     PrintDescribeTable(description, std::cout);
   }
+  RequireWritten(std::cout, "stdout");
   return kExitSuccess;
 }
 

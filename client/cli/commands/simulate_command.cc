@@ -12,6 +12,7 @@
 #include "../json_output.h"
 #include "../model_flags.h"
 #include "../number_parsing.h"
+#include "../output_stream.h"
 #include "../rpc_errors.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -134,6 +135,9 @@ int RunSimulate(const SimulateCommandOptions& options, const GlobalOptions& glob
   std::ofstream output_file;
   if (!options.output_path.empty()) output_file = OpenForWriting(options.output_path, "--output");
   std::ostream& out = options.output_path.empty() ? std::cout : output_file;
+  const std::string out_name =
+      options.output_path.empty() ? "stdout" : "--output '" + options.output_path + "'";
+  const std::string events_name = "--events '" + options.events_path + "'";
   std::ofstream events_file;
   std::optional<EventCsvWriter> events;
   if (!options.events_path.empty()) {
@@ -149,6 +153,17 @@ int RunSimulate(const SimulateCommandOptions& options, const GlobalOptions& glob
   grpc::ClientContext context;
   ApplyDeadline(global, std::nullopt, &context);
   auto reader = stub->Simulate(&context, request);
+  // Output that cannot be written ends the run: the server stops computing samples that
+  // nobody will see, and the exit code says the output is incomplete.
+  const auto require_written = [&](std::ostream& stream, const std::string& name) {
+    try {
+      RequireWritten(stream, name);
+    } catch (const OutputError&) {
+      context.TryCancel();
+      static_cast<void>(reader->Finish());
+      throw;
+    }
+  };
 
   v1::SimulateResponse message;
   std::optional<v1::SimulateSummary> summary;
@@ -165,8 +180,12 @@ int RunSimulate(const SimulateCommandOptions& options, const GlobalOptions& glob
         } else {
           out << ChunkToJson(message.chunk()).dump() << '\n';
         }
-        if (events) events->WriteEvents(message.chunk().events());
-        out.flush();  // a reader at the other end of a pipe sees each chunk when it lands
+        // A reader at the other end of a pipe sees each chunk when it lands.
+        require_written(out, out_name);
+        if (events) {
+          events->WriteEvents(message.chunk().events());
+          require_written(events_file, events_name);
+        }
         break;
       case v1::SimulateResponse::kSummary:
         summary = message.summary();
@@ -177,7 +196,13 @@ int RunSimulate(const SimulateCommandOptions& options, const GlobalOptions& glob
     }
   }
   const grpc::Status status = reader->Finish();
-  out.flush();
+  // Lost output first: whatever the server said, the file or the pipe does not hold it.
+  if (options.output_path.empty()) {
+    RequireWritten(out, out_name);
+  } else {
+    CloseWritten(output_file, out_name);
+  }
+  if (events) CloseWritten(events_file, events_name);
   if (!status.ok()) throw RpcFailure("Simulate on " + global.server, status);
   if (!summary) {
     std::cerr << "error: the Simulate stream ended without a summary\n";

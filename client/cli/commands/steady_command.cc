@@ -6,6 +6,7 @@
 #include "../exit_codes.h"
 #include "../json_output.h"
 #include "../model_flags.h"
+#include "../output_stream.h"
 #include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
@@ -70,6 +71,7 @@ int RunSteady(const SteadyCommandOptions& options, const GlobalOptions& global) 
   } else {
     PrintSteadyTable(response, std::cout);
   }
+  RequireWritten(std::cout, "stdout");  // a lost result is exit 5, whatever the outcome
   // Not converging is a result about the model (chaos?); failing to compute is not.
   if (response.outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
       response.outcome() == v1::STEADY_OUTCOME_CANCELLED) {

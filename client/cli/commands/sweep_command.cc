@@ -6,12 +6,15 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../json_output.h"
 #include "../model_flags.h"
 #include "../number_parsing.h"
+#include "../output_stream.h"
 #include "../progress_bar.h"
 #include "../server_calls.h"
 #include "../text_table.h"
@@ -148,18 +151,26 @@ class OrderedSweepPrinter {
   }
 
   std::uint64_t printed() const { return next_index_; }
-  std::uint64_t invalid_points() const { return invalid_points_; }
+  // Indices of the points whose inputs the server rejected ("valid": false).
+  const std::vector<std::uint64_t>& invalid_points() const { return invalid_points_; }
+  // Indices of the valid points the server could not compute: solver_failure, cancelled.
+  const std::vector<std::uint64_t>& failed_points() const { return failed_points_; }
   std::size_t still_pending() const { return pending_.size(); }
 
  private:
   void Print(const v1::SweepPoint& point) {
-    if (!point.valid()) ++invalid_points_;
+    if (!point.valid()) {
+      invalid_points_.push_back(point.index());
+    } else if (point.outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
+               point.outcome() == v1::STEADY_OUTCOME_CANCELLED) {
+      failed_points_.push_back(point.index());
+    }
     if (json_) {
       std::cout << PointToJson(point).dump() << '\n';
     } else {
       PrintRow(point);
     }
-    std::cout.flush();
+    RequireWritten(std::cout, "stdout");  // throws OutputError: the rest would be lost too
   }
 
   Json PointToJson(const v1::SweepPoint& point) const {
@@ -238,8 +249,21 @@ class OrderedSweepPrinter {
   const std::optional<v1::ModelSpec> defaults_;
   std::map<std::uint64_t, v1::SweepPoint> pending_;
   std::uint64_t next_index_ = 0;
-  std::uint64_t invalid_points_ = 0;
+  std::vector<std::uint64_t> invalid_points_;
+  std::vector<std::uint64_t> failed_points_;
 };
+
+// "3, 7, 12" or "3, 7, 12, ... (40 in all)": which points to look at.
+std::string IndexList(const std::vector<std::uint64_t>& indices) {
+  constexpr std::size_t kShown = 10;
+  std::string text;
+  for (std::size_t i = 0; i < indices.size() && i < kShown; ++i) {
+    if (i > 0) text += ", ";
+    text += std::to_string(indices[i]);
+  }
+  if (indices.size() > kShown) text += ", ... (" + std::to_string(indices.size()) + " in all)";
+  return text;
+}
 
 v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
   if (options.inner.parameter.empty()) {
@@ -286,7 +310,14 @@ int RunSweep(const SweepCommandOptions& options, const GlobalOptions& global) {
   while (reader->Read(&point)) {
     ++received;
     progress.Finish();  // keep the bar off the lines printed to a terminal's stdout
-    printer.Add(point);
+    try {
+      printer.Add(point);
+    } catch (const OutputError&) {
+      // Nobody will see the remaining points: stop the server computing them.
+      context.TryCancel();
+      static_cast<void>(reader->Finish());
+      throw;
+    }
     progress.Update(received, point.total() > 0 ? point.total() : total);
   }
   progress.Finish();
@@ -298,12 +329,23 @@ int RunSweep(const SweepCommandOptions& options, const GlobalOptions& global) {
               << " received out of turn and never completed)\n";
     return kExitServer;
   }
-  if (printer.invalid_points() > 0) {
-    std::cerr << "error: the server rejected the inputs of " << printer.invalid_points()
-              << " point(s); see their \"error\"\n";
-    return kExitServer;
+  // As for `steady`: not converging is a result about the model, exit 0; a point the
+  // server rejected or could not compute (solver_failure, cancelled) is a failure, exit 3,
+  // reported once every point has been printed.
+  int code = kExitSuccess;
+  if (!printer.invalid_points().empty()) {
+    std::cerr << "error: the server rejected the inputs of " << printer.invalid_points().size()
+              << " point(s) (index " << IndexList(printer.invalid_points())
+              << "); see their \"error\"\n";
+    code = kExitServer;
   }
-  return kExitSuccess;
+  if (!printer.failed_points().empty()) {
+    std::cerr << "error: the server could not compute " << printer.failed_points().size()
+              << " point(s) (index " << IndexList(printer.failed_points())
+              << "): outcome solver_failure or cancelled; see their \"outcome\"\n";
+    code = kExitServer;
+  }
+  return code;
 }
 
 void AddAxisFlags(CLI::App* command, AxisFlags* axis, const std::string& prefix,
