@@ -1,5 +1,6 @@
 #include "contact_motion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -50,6 +51,29 @@ double ContactMotion::ContactHorizon(double s) const {
   const double rate = c_->omega * std::abs(phasor0_);
   // Half the margin is kept in reserve, far more than the rounding of these bounds.
   return rate > 0.0 ? 0.5 * margin / rate : std::numeric_limits<double>::infinity();
+}
+
+double ContactMotion::QuietHorizon(double s) const {
+  double horizon = ContactHorizon(s);
+  if (!(horizon > 0.0)) return 0.0;
+  const double w = c_->omega;
+  const std::complex<double> p =
+      phasor0_ * std::complex<double>(std::cos(w * s), std::sin(w * s));
+  const double envelope = std::exp(-c_->sigma * s);
+  // Forced parts of v, a and jerk: w Re p, -w^2 Im p, -w^3 Re p; each changes at most at
+  // the rate of the next derivative's amplitude, w^(n+1) |p|.
+  const double forced[3] = {w * p.real(), -w * w * p.imag(), -w * w * w * p.real()};
+  double rate = w * w * std::abs(p);
+  Coefficients h{h0_, h1_};
+  for (const double q_p : forced) {
+    h = Differentiate(h, c_->sigma, c_->damped_frequency);
+    const double margin = std::abs(q_p) - envelope * std::hypot(h.cosine, h.sine);
+    if (!(margin > 0.0)) return 0.0;
+    // Half the margin is kept in reserve, as in ContactHorizon.
+    if (rate > 0.0) horizon = std::min(horizon, 0.5 * margin / rate);
+    rate *= w;
+  }
+  return horizon;
 }
 
 Kinematics ContactMotion::At(double s) const {

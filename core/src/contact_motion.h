@@ -41,6 +41,11 @@ class ContactMotion {
   // Zero when no such guarantee holds. Lets the switch search stride over the long
   // quasi-static stretches of contact when no turning points are wanted.
   double ContactHorizon(double s) const;
+  // Like ContactHorizon, and moreover v, a and the jerk provably keep their signs on
+  // [s, s + H]: no turning point of x, v or a lies there either, so the search for them
+  // (the orbit metrics) may stride too. Each part q = q_p + q_h is bounded the same way:
+  // q_p moves at most w^(n+1) |Z| H, |q_h| is at most its decaying envelope.
+  double QuietHorizon(double s) const;
 
  private:
   const ContactConstants* c_;

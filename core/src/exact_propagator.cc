@@ -190,9 +190,11 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
   double left = 0.0;
   ArcEnd end;
   while (left < s_max) {
-    if (!want_critical) {
-      // Stride over stretches where no switch is possible (nothing else is wanted there).
-      const double horizon = motion.ContactHorizon(left);
+    {
+      // Stride over stretches where provably nothing happens: no switch, and when
+      // turning points are wanted, none of those either.
+      const double horizon =
+          want_critical ? motion.QuietHorizon(left) : motion.ContactHorizon(left);
       if (horizon > 0.0 && left + horizon > next_cut(left)) {
         left = std::min(left + horizon, s_max);
         k_left = motion.At(left);

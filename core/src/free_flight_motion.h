@@ -31,6 +31,7 @@ class FreeFlightMotion {
   Kinematics At(double s) const;
   // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
   double ContactHorizon(double /*s*/) const { return 0.0; }
+  double QuietHorizon(double /*s*/) const { return 0.0; }
 
  private:
   double inverse_mass_;
