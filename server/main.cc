@@ -77,6 +77,32 @@ std::string BoundAddress(const std::string& listen, int port) {
   return listen.substr(0, colon + 1) + std::to_string(port);
 }
 
+// A peer that vanishes without closing its connection (a crashed host, a dropped NAT
+// entry) would otherwise keep its calls, and the workers computing for them, until
+// their deadlines, or for ever without one: a stalled stream and a long unary call
+// send no data that could fail. Pings notice it within about 40 s (time + timeout);
+// gRPC then cancels the calls, which stop their computations.
+constexpr int kKeepaliveTimeMs = 30'000;
+constexpr int kKeepaliveTimeoutMs = 10'000;
+// The shortest interval between client pings the server accepts without data. gRPC's
+// default, 5 minutes, answers a client keepalive of 30 s or so with GOAWAY
+// "too_many_pings"; 10 s admits any sensible client setting.
+constexpr int kMinClientPingIntervalMs = 10'000;
+
+void AddKeepalive(grpc::ServerBuilder* builder) {
+  builder->AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, kKeepaliveTimeMs);
+  builder->AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, kKeepaliveTimeoutMs);
+  // Idle connections too: a dead one still holds a socket. On the server this also
+  // lets clients that keep idle connections alive ping at the interval below.
+  builder->AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  // Unlimited pings without data: by default gRPC stops pinging after two of them
+  // until data is sent, exactly the case of a stalled stream or a minutes-long unary
+  // call.
+  builder->AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  builder->AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
+                              kMinClientPingIntervalMs);
+}
+
 int Serve(const Flags& flags, const sigset_t& signals) {
   std::unique_ptr<gearrattle::server::CacheBackend> cache;
   try {
@@ -102,6 +128,7 @@ int Serve(const Flags& flags, const sigset_t& signals) {
   grpc::ServerBuilder builder;
   int port = 0;
   builder.AddListeningPort(flags.listen, grpc::InsecureServerCredentials(), &port);
+  AddKeepalive(&builder);
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (server == nullptr || port == 0) {

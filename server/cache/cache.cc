@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string_view>
+#include <system_error>
 #include <utility>
 
 #include "cache/memory_lru.h"
@@ -60,7 +61,15 @@ std::string DefaultCachePath() {
     const std::filesystem::path home = AbsoluteDirectoryFromEnvironment("HOME");
     // Without a home (some service managers), the temp directory still gives a cache
     // that survives restarts of the server, if not of the machine.
-    base = home.empty() ? std::filesystem::temp_directory_path() : home / ".cache";
+    if (home.empty()) {
+      // Never throws: this also runs for --help, with whatever TMPDIR the caller has
+      // (a missing directory makes the throwing overload fail).
+      std::error_code error;
+      base = std::filesystem::temp_directory_path(error);
+      if (error || base.empty()) base = "/tmp";
+    } else {
+      base = home / ".cache";
+    }
   }
   return (base / "gearrattle" / "steady.sqlite").string();
 }

@@ -6,9 +6,11 @@
 #include <memory>
 #include <string>
 
+#include "gearrattle/cancellation.h"
+
 namespace gearrattle::server {
 
-// How a call to GetOrCompute got its value. Exactly one of the three is true.
+// How a call to GetOrCompute got its value. Exactly one of the four is true.
 struct CachedValue {
   std::string value;
   // Read from the backend.
@@ -19,6 +21,9 @@ struct CachedValue {
   // from cache_hit (which stays false) because the value was not served by the cache:
   // it may even be one the cache refused to keep (not cacheable).
   bool shared = false;
+  // Gave up waiting for a concurrent caller's computation because this caller's own
+  // token fired; `value` is empty. The computation goes on for its owner.
+  bool cancelled = false;
 };
 
 class CacheBackend;
@@ -32,9 +37,16 @@ class CacheBackend;
 // cancellation of that caller's request, say), the caller must not use it for its own
 // request and should call again, which then computes anew.
 //
+// A waiting caller stops waiting when its own `cancel` token fires (polled every 10 ms or
+// so) and returns at once with `cancelled`: its request may have a much shorter deadline
+// than the computing caller's, and its thread is wanted elsewhere. The computing caller
+// polls its token only through `compute`.
+//
 // After a computation ends, successfully or not, the key is released: a later call
 // reads the stored value or, if nothing was stored (not cacheable, or an exception),
-// computes again. Thread-safe; destroy only when no call is in progress.
+// computes again. A non-cacheable result or an exception is published only after the
+// release, so that a waiter calling again never finds the same finished computation.
+// Thread-safe; destroy only when no call is in progress.
 class SingleFlightCache {
  public:
   // `backend` (not owned, not null) must outlive this object.
@@ -47,7 +59,12 @@ class SingleFlightCache {
     std::string value;
     bool cacheable = false;
   };
-  CachedValue GetOrCompute(const std::string& key, const std::function<Computed()>& compute);
+  CachedValue GetOrCompute(const std::string& key, const std::function<Computed()>& compute,
+                           const core::CancellationToken* cancel = nullptr);
+
+  // Stores a value computed outside GetOrCompute (a caller that gave up on sharing),
+  // replacing what the backend holds for `key`.
+  void Put(const std::string& key, const std::string& value);
 
  private:
   struct Impl;

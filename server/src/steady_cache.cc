@@ -8,8 +8,10 @@ namespace gearrattle::server {
 namespace {
 
 // A caller that joins another's computation of the same key gets that computation's
-// result, cancelled if its owner cancelled. A few retries make the joiner compute on
-// its own; a bound keeps a pathological stream of cancellations from looping.
+// result, cancelled if its owner cancelled; it then calls again, which starts a new
+// flight (or joins a newer one, or reads the stored value). A bound keeps a
+// pathological stream of cancellations from looping; past it the caller computes on
+// its own.
 constexpr int kAttempts = 3;
 
 SingleFlightCache::Computed Compute(const core::Model& model,
@@ -21,6 +23,17 @@ SingleFlightCache::Computed Compute(const core::Model& model,
   return {response.SerializeAsString(), result.converged()};
 }
 
+// What core answers for a computation cancelled by its caller, for a caller whose
+// cancellation ended its wait for someone else's computation.
+v1::SteadyStateResponse CancelledResult() {
+  core::SteadyStateResult result;
+  result.outcome = core::SteadyOutcome::kCancelled;
+  result.message = "cancelled by the caller";
+  v1::SteadyStateResponse response;
+  ToProto(result, &response);
+  return response;
+}
+
 }  // namespace
 
 SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string& key,
@@ -29,11 +42,18 @@ SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string&
                                     const core::CancellationToken* cancel) {
   SteadyLookup lookup;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    const CachedValue value =
-        cache->GetOrCompute(key, [&] { return Compute(model, options, cancel); });
+    const CachedValue value = cache->GetOrCompute(
+        key, [&] { return Compute(model, options, cancel); }, cancel);
+    if (value.cancelled) {
+      // Our own cancellation, not the owner's: no retry, the request is over.
+      lookup.result = CancelledResult();
+      lookup.cache_hit = false;
+      lookup.shared = true;
+      return lookup;
+    }
     if (!lookup.result.ParseFromString(value.value)) {
       // The backends checksum their entries, so this is a bug rather than bit rot;
-      // computing keeps the client served either way.
+      // computing keeps the client served either way (and replaces the entry).
       spdlog::warn("cache entry {} does not parse; recomputing", key);
       break;
     }
@@ -43,8 +63,12 @@ SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string&
                                      !core::IsCancelled(cancel) && value.shared;
     if (!cancelled_elsewhere) return lookup;
   }
+  // Outside single flight, but stored like any other result: a converged one is as
+  // good for later callers, and it replaces an entry that did not parse.
+  const SingleFlightCache::Computed computed = Compute(model, options, cancel);
+  if (computed.cacheable) cache->Put(key, computed.value);
   lookup.result.Clear();
-  lookup.result.ParseFromString(Compute(model, options, cancel).value);
+  lookup.result.ParseFromString(computed.value);
   lookup.cache_hit = false;
   lookup.shared = false;
   return lookup;

@@ -51,7 +51,8 @@ class SteadyStateCall final : public grpc::ServerUnaryReactor {
   }
 
   // Deadline or client cancel. A computation shared with other callers of the same key
-  // (single flight) stops only if its owner is cancelled; a joiner waits it out.
+  // (single flight) stops only if its owner is cancelled; a cancelled joiner stops
+  // waiting within ~10 ms and leaves the owner computing for the others.
   void OnCancel() override { cancel_.Cancel(); }
   void OnDone() override {
     tracked_.Release();  // before destruction starts: see TrackedCall

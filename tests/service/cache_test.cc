@@ -14,6 +14,7 @@
 #include <fstream>
 #include <future>
 #include <latch>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -25,8 +26,12 @@
 #include "cache/single_flight.h"
 #include "cache/sqlite_cache.h"
 #include "cache/tiered_cache.h"
+#include "gearrattle/cancellation.h"
 #include "gearrattle/input_error.h"
 #include "gearrattle/model.h"
+#include "gearrattle/steady_state.h"
+#include "gearrattle/v1/gearrattle.pb.h"
+#include "src/steady_cache.h"
 
 namespace gearrattle::server {
 namespace {
@@ -624,6 +629,43 @@ TEST(DefaultCachePath, IgnoresARelativeXdgCacheHome) {
   EXPECT_TRUE(fs::path(DefaultCachePath()).is_absolute());
 }
 
+// Sets (or, for nullptr, unsets) one environment variable for a scope.
+class ScopedEnvironment {
+ public:
+  ScopedEnvironment(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    if (value != nullptr) {
+      ::setenv(name, value, 1);
+    } else {
+      ::unsetenv(name);
+    }
+  }
+  ~ScopedEnvironment() {
+    if (old_) {
+      ::setenv(name_.c_str(), old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_.c_str());
+    }
+  }
+  ScopedEnvironment(const ScopedEnvironment&) = delete;
+  ScopedEnvironment& operator=(const ScopedEnvironment&) = delete;
+
+ private:
+  std::string name_;
+  std::optional<std::string> old_;
+};
+
+// `gearrattle-server --help` shows the default path, so this must not throw (the
+// throwing temp_directory_path() does for a TMPDIR that does not exist).
+TEST(DefaultCachePath, FallsBackToTmpWithoutAHomeAndWithAMissingTmpdir) {
+  const ScopedEnvironment xdg("XDG_CACHE_HOME", nullptr);
+  const ScopedEnvironment home("HOME", nullptr);
+  const ScopedEnvironment tmpdir("TMPDIR", "/nonexistent/gearrattle-cache-test");
+  std::string path;
+  ASSERT_NO_THROW(path = DefaultCachePath());
+  EXPECT_EQ(path, "/tmp/gearrattle/steady.sqlite");
+}
+
 TEST(MakeCacheBackend, RejectsAnUnknownSpecNamingIt) {
   try {
     MakeCacheBackend("redis://localhost", 16);
@@ -826,6 +868,188 @@ TEST(SingleFlightCache, ComputesDifferentKeysConcurrently) {
   });
   EXPECT_EQ(a.get().value, "overlapped");
   EXPECT_EQ(b.get().value, "overlapped");
+}
+
+// The owner computes until the test lets it finish; the waiter's token fires meanwhile.
+TEST(SingleFlightCache, AWaiterWhoseTokenFiresReturnsAtOnceWhileTheOwnerComputesOn) {
+  MemoryLruCache backend(16);
+  SingleFlightCache cache(&backend);
+  std::promise<void> owner_started;
+  std::promise<void> owner_may_finish;
+  std::shared_future<void> may_finish = owner_may_finish.get_future().share();
+  auto owner = std::async(std::launch::async, [&] {
+    return cache.GetOrCompute("k", [&] {
+      owner_started.set_value();
+      may_finish.wait_for(std::chrono::seconds(10));  // bounded if the test fails early
+      return SingleFlightCache::Computed{"the owner's value", true};
+    });
+  });
+  owner_started.get_future().wait();
+
+  core::CancellationToken token;
+  std::atomic<bool> waiter_computed = false;
+  auto waiter = std::async(std::launch::async, [&] {
+    return cache.GetOrCompute(
+        "k",
+        [&] {
+          waiter_computed = true;
+          return SingleFlightCache::Computed{"the waiter's value", true};
+        },
+        &token);
+  });
+  EXPECT_EQ(waiter.wait_for(std::chrono::milliseconds(100)), std::future_status::timeout)
+      << "the waiter did not wait for the owner";
+  token.Cancel();
+  // It polls every 10 ms or so; a second leaves room for a loaded machine.
+  const bool returned = waiter.wait_for(std::chrono::seconds(1)) == std::future_status::ready;
+  EXPECT_TRUE(returned) << "the waiter ignored its token";
+  EXPECT_EQ(owner.wait_for(std::chrono::seconds(0)), std::future_status::timeout)
+      << "the owner stopped computing";
+  owner_may_finish.set_value();
+
+  const CachedValue waited = waiter.get();
+  EXPECT_TRUE(waited.cancelled);
+  EXPECT_FALSE(waited.shared || waited.computed || waited.cache_hit);
+  EXPECT_TRUE(waited.value.empty());
+  EXPECT_FALSE(waiter_computed);
+  const CachedValue owned = owner.get();
+  EXPECT_TRUE(owned.computed);
+  EXPECT_FALSE(owned.cancelled);
+  EXPECT_EQ(owned.value, "the owner's value");
+  EXPECT_EQ(backend.Get("k"), "the owner's value");
+}
+
+TEST(SingleFlightCache, AnOwnerIgnoresItsTokenUnlessItsComputationPollsIt) {
+  MemoryLruCache backend(16);
+  SingleFlightCache cache(&backend);
+  core::CancellationToken token;
+  token.Cancel();
+  const CachedValue result = cache.GetOrCompute(
+      "k", [] { return SingleFlightCache::Computed{"v", true}; }, &token);
+  EXPECT_TRUE(result.computed);
+  EXPECT_FALSE(result.cancelled);
+  EXPECT_EQ(result.value, "v");
+}
+
+// A non-cacheable result (say the owner's request was cancelled) may be worthless to a
+// waiter, which then calls again: that call must compute anew, never find the finished
+// flight once more. A race, so several rounds of several waiters; each round is one
+// kComputeTime.
+TEST(SingleFlightCache, AWaiterCallingAgainAfterANonCacheableResultGetsAFreshComputation) {
+  MemoryLruCache backend(16);
+  SingleFlightCache cache(&backend);
+  constexpr int kRounds = 20;
+  std::atomic<int> stale = 0;
+  std::atomic<int> retries = 0;
+  for (int round = 0; round < kRounds; ++round) {
+    const std::string key = "k" + std::to_string(round);
+    std::latch start(kCallers);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < kCallers; ++i) {
+      threads.emplace_back([&] {
+        start.arrive_and_wait();
+        const CachedValue first = cache.GetOrCompute(key, [] {
+          std::this_thread::sleep_for(kComputeTime);
+          return SingleFlightCache::Computed{"cancelled", false};
+        });
+        if (!first.shared) return;
+        ++retries;
+        const CachedValue again = cache.GetOrCompute(
+            key, [] { return SingleFlightCache::Computed{"fresh", true}; });
+        if (again.value != "fresh") ++stale;
+      });
+    }
+    for (auto& thread : threads) thread.join();
+  }
+  EXPECT_GT(retries, 0);
+  EXPECT_EQ(stale, 0) << "of " << retries << " calls again";
+}
+
+TEST(SingleFlightCache, PutStoresInTheBackend) {
+  MemoryLruCache backend(16);
+  SingleFlightCache cache(&backend);
+  cache.Put("k", "old");
+  cache.Put("k", "new");
+  EXPECT_EQ(backend.Get("k"), "new");
+}
+
+// ---------------------------------------------------------------------------------------
+// Steady states through single flight (src/steady_cache)
+
+core::Model ConvergingModel() {
+  core::LoadingSpec loading;
+  loading.load_ratio = core::kDefaultLoadRatio;
+  return core::ResolveModel(core::GearPairSpec{}, loading, core::DampingLaw::kNonlinear).model;
+}
+
+TEST(SolveSteadyStateCached, ReplacesAnEntryThatDoesNotParseWithTheComputedResult) {
+  MemoryLruCache backend(16);
+  SingleFlightCache cache(&backend);
+  const core::Model model = ConvergingModel();
+  core::SteadyStateOptions options;
+  options.samples_per_period = 64;
+  const std::string key = SteadyKey(model, options);
+  const std::string garbage = "\xff\xff\xff\xff";  // a varint that never ends
+  ASSERT_FALSE(v1::SteadyStateResponse().ParseFromString(garbage));
+  backend.Put(key, garbage);
+
+  const SteadyLookup first = SolveSteadyStateCached(&cache, key, model, options, nullptr);
+  EXPECT_EQ(first.result.outcome(), v1::STEADY_OUTCOME_CONVERGED);
+  EXPECT_FALSE(first.cache_hit);
+  const std::optional<std::string> stored = backend.Get(key);
+  ASSERT_TRUE(stored.has_value());
+  v1::SteadyStateResponse parsed;
+  ASSERT_TRUE(parsed.ParseFromString(*stored));
+  EXPECT_EQ(parsed.outcome(), v1::STEADY_OUTCOME_CONVERGED);
+
+  const SteadyLookup second = SolveSteadyStateCached(&cache, key, model, options, nullptr);
+  EXPECT_TRUE(second.cache_hit);
+  EXPECT_EQ(second.result.periods_to_converge(), first.result.periods_to_converge());
+}
+
+// Undamped and started off the orbit: it never repeats, so only the owner's token (or a
+// million periods) ends it.
+core::Model NeverConvergingModel() {
+  core::GearPairSpec gear_pair;
+  gear_pair.damping_ratio = 0.0;
+  core::LoadingSpec loading;
+  loading.load_ratio = core::kDefaultLoadRatio;
+  return core::ResolveModel(gear_pair, loading, core::DampingLaw::kNonlinear).model;
+}
+
+TEST(SolveSteadyStateCached, AJoinerWhoseTokenFiresIsCancelledAtOnceAndTheOwnerComputesOn) {
+  MemoryLruCache backend(16);
+  SingleFlightCache cache(&backend);
+  const core::Model model = NeverConvergingModel();
+  core::SteadyStateOptions options;
+  options.max_periods = 1'000'000;
+  options.samples_per_period = 64;
+  options.initial_state = {10e-6, 0.0};
+  const std::string key = SteadyKey(model, options);
+
+  core::CancellationToken owner_token;
+  auto owner = std::async(std::launch::async, [&] {
+    return SolveSteadyStateCached(&cache, key, model, options, &owner_token);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the owner takes the key
+  core::CancellationToken joiner_token;
+  auto joiner = std::async(std::launch::async, [&] {
+    return SolveSteadyStateCached(&cache, key, model, options, &joiner_token);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  joiner_token.Cancel();
+  const bool returned = joiner.wait_for(std::chrono::seconds(1)) == std::future_status::ready;
+  EXPECT_TRUE(returned) << "the joiner waited for the owner";
+  EXPECT_EQ(owner.wait_for(std::chrono::seconds(0)), std::future_status::timeout)
+      << "the owner stopped computing";
+  owner_token.Cancel();
+
+  const SteadyLookup joined = joiner.get();
+  EXPECT_EQ(joined.result.outcome(), v1::STEADY_OUTCOME_CANCELLED);
+  EXPECT_TRUE(joined.shared);
+  EXPECT_FALSE(joined.cache_hit);
+  EXPECT_EQ(owner.get().result.outcome(), v1::STEADY_OUTCOME_CANCELLED);
+  EXPECT_EQ(backend.Get(key), std::nullopt);
 }
 
 TEST(SingleFlightCache, RejectsANullBackend) {

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <limits>
 #include <map>
 #include <memory>
@@ -62,8 +63,8 @@ class TestServer {
     builder.RegisterService(service_.get());
     server_ = builder.BuildAndStart();
     EXPECT_NE(port, 0);
-    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(port),
-                                   grpc::InsecureChannelCredentials());
+    address_ = "127.0.0.1:" + std::to_string(port);
+    channel_ = grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
     stub_ = v1::GearRattle::NewStub(channel_);
   }
 
@@ -82,6 +83,12 @@ class TestServer {
   }
 
   v1::GearRattle::Stub& stub() { return *stub_; }
+
+  // A stub on a channel (a connection) of its own, with `args`.
+  std::unique_ptr<v1::GearRattle::Stub> NewStub(const grpc::ChannelArguments& args) const {
+    return v1::GearRattle::NewStub(
+        grpc::CreateCustomChannel(address_, grpc::InsecureChannelCredentials(), args));
+  }
   GearRattleService& service() { return *service_; }
 
   // True once no call is in flight on the server, i.e. every computation has stopped
@@ -94,6 +101,7 @@ class TestServer {
   std::unique_ptr<CacheBackend> cache_;
   std::unique_ptr<GearRattleService> service_;
   std::unique_ptr<grpc::Server> server_;
+  std::string address_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::GearRattle::Stub> stub_;
 };
@@ -446,6 +454,59 @@ TEST(SteadyStateRpc, OptionsOverTheLimitsAreResourceExhausted) {
             grpc::StatusCode::RESOURCE_EXHAUSTED);
 }
 
+// Undamped and started off the orbit: it never repeats, so it runs for minutes (a
+// million periods) unless cancelled.
+v1::SteadyStateRequest LongSteadyState() {
+  v1::SteadyStateRequest request;
+  request.mutable_model()->mutable_gear_pair()->set_damping_ratio(0.0);
+  request.mutable_model()->mutable_initial_state()->set_x_m(10e-6);
+  request.mutable_options()->set_max_periods(1'000'000);
+  request.mutable_options()->set_samples_per_period(64);
+  return request;
+}
+
+// B joins A's computation of the same key. B's deadline must free B's worker at once
+// (the only free one: the queue holds nothing), while A's computation goes on.
+TEST(SteadyStateRpc, AJoinerWhoseDeadlinePassesFreesItsWorkerWhileTheOwnerComputesOn) {
+  ServiceConfig config = TestServer::DefaultConfig();
+  config.workers = 2;
+  config.queue_capacity = 0;
+  TestServer server(config);
+  const v1::SteadyStateRequest long_request = LongSteadyState();
+
+  grpc::ClientContext owner_context;
+  owner_context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  v1::SteadyStateResponse owner_response;
+  auto owner = std::async(std::launch::async, [&] {
+    return server.stub().SteadyState(&owner_context, long_request, &owner_response);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // A computes
+
+  grpc::ClientContext joiner_context;
+  joiner_context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(500));
+  v1::SteadyStateResponse joiner_response;
+  EXPECT_EQ(server.stub().SteadyState(&joiner_context, long_request, &joiner_response)
+                .error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+
+  // The client's deadline and the server's are separate timers, so allow a moment; a
+  // joiner that waited for A would hold its worker for as long as A runs.
+  const auto give_up = Clock::now() + std::chrono::seconds(2);
+  grpc::Status other;
+  v1::SteadyStateResponse other_response;
+  do {
+    other = CallSteadyState(server.stub(), v1::SteadyStateRequest{}, &other_response);
+  } while (other.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED && Clock::now() < give_up &&
+           (std::this_thread::sleep_for(std::chrono::milliseconds(20)), true));
+  EXPECT_TRUE(other.ok()) << other.error_message();
+  EXPECT_EQ(owner.wait_for(std::chrono::seconds(0)), std::future_status::timeout)
+      << "A's computation stopped with B";
+
+  owner_context.TryCancel();
+  EXPECT_EQ(owner.get().error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_TRUE(server.WaitUntilIdle());
+}
+
 // ---------------------------------------------------------------------------------
 // Sweep
 
@@ -641,6 +702,125 @@ TEST(SweepRpc, ABigSweepGivesBorrowedWorkersBackToOtherCalls) {
   while (reader->Read(&point)) {
   }
   reader->Finish();
+}
+
+// A client that stops reading: its stream fills up (a small window makes that quick),
+// and then only the sweep's own worker may wait for it. The borrowed one must go back,
+// so that SteadyState calls from elsewhere still run.
+grpc::ChannelArguments SmallWindowArguments() {
+  grpc::ChannelArguments args;
+  args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  args.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
+  return args;
+}
+
+TEST(SweepRpc, AClientThatStopsReadingHoldsOnlyTheSweepsOwnWorker) {
+  TestServer server;  // two workers: the sweep's own and one it borrows
+  const std::unique_ptr<v1::GearRattle::Stub> sweep_stub = server.NewStub(SmallWindowArguments());
+  v1::SweepRequest request;
+  request.mutable_inner()->set_parameter("load_ratio");
+  for (int i = 0; i < 20000; ++i) request.mutable_inner()->add_values(0.1 + 1e-5 * i);
+  request.mutable_options()->set_samples_per_period(64);
+  grpc::ClientContext context;
+  auto reader = sweep_stub->Sweep(&context, request);
+  v1::SweepPoint point;
+  ASSERT_TRUE(reader->Read(&point));
+  // Reads nothing more: the windows and the server's queue fill within milliseconds.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+
+  // Two at once, so that a single free worker serves them one after the other.
+  auto steady = [&server](double load_ratio) {
+    grpc::ClientContext steady_context;
+    steady_context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    v1::SteadyStateRequest steady_request;
+    steady_request.mutable_model()->mutable_loading()->set_load_ratio(load_ratio);
+    steady_request.mutable_options()->set_samples_per_period(64);
+    v1::SteadyStateResponse response;
+    return server.stub().SteadyState(&steady_context, steady_request, &response);
+  };
+  auto first = std::async(std::launch::async, steady, 3.0);
+  auto second = std::async(std::launch::async, steady, 4.0);
+  const grpc::Status first_status = first.get();
+  const grpc::Status second_status = second.get();
+  EXPECT_TRUE(first_status.ok()) << first_status.error_message();
+  EXPECT_TRUE(second_status.ok()) << second_status.error_message();
+
+  ASSERT_TRUE(reader->Read(&point));
+  EXPECT_LT(point.completed(), point.total());  // the sweep was still stalled
+  context.TryCancel();
+  while (reader->Read(&point)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_TRUE(server.WaitUntilIdle());
+}
+
+// A slow reader with a small window keeps the stream full, so that borrowed workers
+// leave in the middle of continuation lines and hand the rest back. The points must
+// still be exactly those of core's continuation, each started from its predecessor's
+// last strobe point: the start state is part of the cache key, so the keys show it
+// even where every start leads to the same orbit.
+void ExpectEachPointStartsFromItsPredecessor(v1::Continuation direction) {
+  SCOPED_TRACE(v1::Continuation_Name(direction));
+  ServiceConfig config = TestServer::DefaultConfig();
+  config.workers = 4;
+  TestServer server(config);
+  const std::unique_ptr<v1::GearRattle::Stub> sweep_stub = server.NewStub(SmallWindowArguments());
+  constexpr int kInner = 12;
+  v1::SweepRequest request;
+  request.mutable_inner()->set_parameter("load_ratio");
+  for (int i = 0; i < kInner; ++i) request.mutable_inner()->add_values(0.1 + 0.1 * i);
+  request.mutable_outer()->set_parameter("frequency_hz");
+  for (double f : {15.0, 20.0, 25.0, 30.0}) request.mutable_outer()->add_values(f);
+  request.mutable_options()->set_samples_per_period(64);
+  request.set_continuation(direction);
+  grpc::ClientContext context;
+  auto reader = sweep_stub->Sweep(&context, request);
+  SweepStream stream;
+  v1::SweepPoint point;
+  while (reader->Read(&point)) {
+    stream.points.push_back(point);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  stream.status = reader->Finish();
+  ASSERT_TRUE(stream.status.ok()) << stream.status.error_message();
+  for (std::size_t i = 0; i < stream.points.size(); ++i) {
+    EXPECT_EQ(stream.points[i].completed(), i + 1);
+  }
+  if (direction == v1::CONTINUATION_FORWARD) ExpectSameAsCore(stream, request);
+
+  const bool backward = direction == v1::CONTINUATION_BACKWARD;
+  std::map<std::uint64_t, const v1::SweepPoint*> by_index;
+  for (const v1::SweepPoint& p : stream.points) by_index[p.index()] = &p;
+  ASSERT_EQ(by_index.size(), 48u);
+  for (const auto& [index, p] : by_index) {
+    core::GearPairSpec gear_pair;
+    core::LoadingSpec loading;
+    loading.load_ratio = core::kDefaultLoadRatio;
+    core::ApplySweepValue(core::SweepParameter::kLoadRatio, p->inner_value(), &gear_pair,
+                          &loading);
+    core::ApplySweepValue(core::SweepParameter::kFrequencyHz, p->outer_value(), &gear_pair,
+                          &loading);
+    core::SteadyStateOptions options;
+    options.samples_per_period = 64;
+    if (backward ? p->inner_index() + 1 < kInner : p->inner_index() > 0) {
+      const v1::SweepPoint& before = *by_index.at(backward ? index + 1 : index - 1);
+      if (before.outcome() == v1::STEADY_OUTCOME_CONVERGED) {
+        const v1::StrobePoint& last = before.poincare_points(before.poincare_points_size() - 1);
+        options.initial_state = {last.x_m(), last.v_m_s()};
+      }
+    }
+    const core::Model model =
+        core::ResolveModel(gear_pair, loading, core::DampingLaw::kNonlinear).model;
+    EXPECT_EQ(p->cache_key(), SteadyStateCacheKey(model, options, "test")) << "point " << index;
+  }
+}
+
+TEST(SweepRpc, ForwardLinesHandedBackBySlowClientsStartEachPointFromItsPredecessor) {
+  ExpectEachPointStartsFromItsPredecessor(v1::CONTINUATION_FORWARD);
+}
+
+TEST(SweepRpc, BackwardLinesHandedBackBySlowClientsStartEachPointFromItsPredecessor) {
+  ExpectEachPointStartsFromItsPredecessor(v1::CONTINUATION_BACKWARD);
 }
 
 // ---------------------------------------------------------------------------------
