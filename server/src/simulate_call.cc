@@ -89,8 +89,7 @@ class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
       return;
     }
     if (!service_->pool.TrySubmit([this] { Run(); })) {
-      Complete(ToGrpcStatus(std::make_exception_ptr(ServiceError(
-          ServiceError::Kind::kCapacity, "all solver workers are busy and the queue is full"))));
+      Complete(PoolFullStatus());
     }
   }
 

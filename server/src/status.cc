@@ -43,4 +43,9 @@ grpc::Status ToGrpcStatus(const std::exception_ptr& error,
   }
 }
 
+grpc::Status PoolFullStatus() {
+  return ToGrpcStatus(std::make_exception_ptr(ServiceError(
+      ServiceError::Kind::kCapacity, "all solver workers are busy and the queue is full")));
+}
+
 }  // namespace gearrattle::server

@@ -41,6 +41,9 @@ class ServiceError : public std::runtime_error {
 grpc::Status ToGrpcStatus(const std::exception_ptr& error,
                           const std::vector<FieldRename>& renames = {});
 
+// RESOURCE_EXHAUSTED for a call the worker pool has no room for.
+grpc::Status PoolFullStatus();
+
 // INVALID_ARGUMENT with the BadRequest details described above.
 grpc::Status InvalidArgumentStatus(const std::vector<ProtoFieldViolation>& violations);
 

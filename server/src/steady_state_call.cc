@@ -45,8 +45,7 @@ class SteadyStateCall final : public grpc::ServerUnaryReactor {
       return;
     }
     if (!service_->pool.TrySubmit([this] { Run(); })) {
-      Complete(ToGrpcStatus(std::make_exception_ptr(ServiceError(
-          ServiceError::Kind::kCapacity, "all solver workers are busy and the queue is full"))));
+      Complete(PoolFullStatus());
     }
   }
 

@@ -91,8 +91,7 @@ class SweepCall final : public StreamWriter<v1::SweepPoint> {
     }
     active_helpers_ = 1;
     if (!service_->pool.TrySubmit([this] { RunFirst(); })) {
-      Complete(ToGrpcStatus(std::make_exception_ptr(ServiceError(
-          ServiceError::Kind::kCapacity, "all solver workers are busy and the queue is full"))));
+      Complete(PoolFullStatus());
     }
   }
 
