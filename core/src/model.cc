@@ -130,12 +130,6 @@ double Model::DampingIn(Region region) const {
   if (region == Region::kFreeFlight && damping_law == DampingLaw::kNonlinear) return 0.0;
   return damping_n_s_per_m;
 }
-Region Model::RegionOf(double x) const {
-  if (x >= half_backlash_m) return Region::kDrivingContact;
-  if (x <= -half_backlash_m) return Region::kDrivenContact;
-  return Region::kFreeFlight;
-}
-
 void ValidateModel(const Model& m) {
   ViolationCollector v;
   v.RequirePositive("model.mass_kg", m.mass_kg);

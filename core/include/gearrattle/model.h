@@ -34,8 +34,6 @@ struct Model {
   double Force(double t) const;
   // Damping coefficient that acts in a region under this model's law.
   double DampingIn(Region region) const;
-  // Region of a displacement, with the contact sides closed: |x| >= b is contact.
-  Region RegionOf(double x) const;
 };
 
 // The resolved inputs of a run, ready for the solvers.
