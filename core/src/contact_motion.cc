@@ -27,7 +27,11 @@ ContactConstants::ContactConstants(const Model& model)
       sigma(model.damping_n_s_per_m / (2.0 * model.mass_kg)),
       damped_frequency(0.0),
       natural_frequency_sq(model.stiffness_n_per_m / model.mass_kg) {
-  damped_frequency = std::sqrt(natural_frequency_sq - sigma * sigma);
+  // w_d = w_n sqrt((1 - zeta)(1 + zeta)): the product form keeps w_d > 0 for zeta just
+  // below 1, where w_n^2 - sigma^2 cancels to 0.
+  const double wn = std::sqrt(natural_frequency_sq);
+  const double zeta = sigma / wn;
+  damped_frequency = wn * std::sqrt((1.0 - zeta) * (1.0 + zeta));
 }
 
 ContactMotion::ContactMotion(const Model& model, const ContactConstants& constants, int side,
@@ -51,6 +55,13 @@ double ContactMotion::ContactHorizon(double s) const {
   const double rate = c_->omega * std::abs(phasor0_);
   // Half the margin is kept in reserve, far more than the rounding of these bounds.
   return rate > 0.0 ? 0.5 * margin / rate : std::numeric_limits<double>::infinity();
+}
+
+double ContactMotion::DerivativeBound(int n, double s) const {
+  Coefficients h{h0_, h1_};
+  for (int i = 0; i < n; ++i) h = Differentiate(h, c_->sigma, c_->damped_frequency);
+  return std::pow(c_->omega, n) * std::abs(phasor0_) +
+         std::exp(-c_->sigma * s) * std::hypot(h.cosine, h.sine);
 }
 
 double ContactMotion::QuietHorizon(double s) const {

@@ -46,6 +46,10 @@ class ContactMotion {
   // (the orbit metrics) may stride too. Each part q = q_p + q_h is bounded the same way:
   // q_p moves at most w^(n+1) |Z| H, |q_h| is at most its decaying envelope.
   double QuietHorizon(double s) const;
+  // A bound on |d^n x / dt^n| over [s, infinity) (n >= 1): the forced part's amplitude
+  // w^n |Z| plus the transient's envelope. n = 2, 3, 4 bound the curvature of x, v and a
+  // between two samples.
+  double DerivativeBound(int n, double s) const;
 
  private:
   const ContactConstants* c_;

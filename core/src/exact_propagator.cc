@@ -29,6 +29,10 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
+// Halvings of a contact piece whose chord bound cannot yet exclude a hidden crossing;
+// 2^-30 of the step is far below any bounce (contact phases last ~pi / w_d).
+constexpr int kMaxContactSubdivisions = 30;
+
 // Guard against a switching loop that makes no progress in time (it would mean a bug
 // or a degenerate input, never a physical motion: contact phases last ~pi / w_d).
 constexpr int kMaxArcsWithoutProgress = 64;
@@ -133,14 +137,22 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
   const bool want_critical = observer != nullptr && observer->WantsCriticalPoints();
   auto tolerance = [&](double s) { return TimeTolerance(tau0 + s); };
   auto report = [&](CriticalKind kind, double s, const Kinematics& k, bool is_maximum = false) {
-    observer->OnCriticalPoint(kind, KinematicSample(model_, time_origin + tau0 + s, region, k),
+    // time_origin + (tau0 + s): the same sum that stamps the next arc's start.
+    observer->OnCriticalPoint(kind, KinematicSample(model_, time_origin + (tau0 + s), region, k),
                               is_maximum);
   };
   // Interior zeros of v, a and jerk on [l, r] (at most one each on a cut piece).
-  auto report_critical = [&](double l, const Kinematics& kl, double r, const Kinematics& kr) {
+  // A zero exactly on a cut (in free flight the jerk vanishes with F', a cut) belongs to
+  // the piece it ends, unless that is the end of the arc, which is reported anyway.
+  auto report_critical = [&](double l, const Kinematics& kl, double r, const Kinematics& kr,
+                             bool r_is_interior) {
     auto scan = [&](CriticalKind kind, double Kinematics::*component) {
       const double fl = kl.*component;
       const double fr = kr.*component;
+      if (fr == 0.0 && fl != 0.0 && r_is_interior) {
+        report(kind, r, kr, /*is_maximum=*/fl > 0.0);
+        return;
+      }
       if (!(fl * fr < 0.0)) return;
       const double s = FindSignChange(
           [&](double t) { return motion.At(t).*component; }, l, r, fl, fr, tolerance(r));
@@ -155,11 +167,17 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
   auto find_switch = [&](double l, const Kinematics& kl, double r, const Kinematics& kr,
                          ArcEnd* end) -> bool {
     if (side == 0) {
-      if (kl.x < b && kr.x >= b) {
+      // The direction of the piece decides which boundary it can reach. A piece may start
+      // *on* that boundary: after a grazing exit the motion dips into the gap by less
+      // than rounding (x(turning point) == b) and comes straight back; the switch is then
+      // at the piece's start, not never (a strict x < b test let it fly through the
+      // tooth).
+      const bool rising = kl.v + kr.v > 0.0;
+      if (rising && kl.x <= b && kr.x >= b) {
         end->s = FindSignChange([&](double t) { return motion.At(t).x - b; }, l, r,
                                 kl.x - b, kr.x - b, tolerance(r));
         end->next_region = Region::kDrivingContact;
-      } else if (kl.x > -b && kr.x <= -b) {
+      } else if (!rising && kl.x >= -b && kr.x <= -b) {
         end->s = FindSignChange([&](double t) { return motion.At(t).x + b; }, l, r,
                                 kl.x + b, kr.x + b, tolerance(r));
         end->next_region = Region::kDrivenContact;
@@ -201,8 +219,31 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
         continue;
       }
     }
-    const double right = std::min(next_cut(left), s_max);
-    const Kinematics k_right = motion.At(right);
+    double right = std::min(next_cut(left), s_max);
+    Kinematics k_right = motion.At(right);
+    if (side != 0) {
+      // In contact the cuts alone do not make a piece simple: a bounce can leave and
+      // return between two samples (v with two zeros inside), or a bracket can hold three
+      // crossings. A function f cannot vanish on [l, r] if f(l) and f(r) share a sign and
+      // min |f| exceeds h^2 / 8 max |f''| (f stays above its chord minus that). The piece
+      // is halved until one of these holds: g has no zero (no switch at all), v has none
+      // (g monotone: at most one crossing, seen as a sign change), or a has none (v
+      // monotone: at most one turning point, where the search below splits).
+      auto cannot_vanish = [](double fl, double fr, double h, double curvature) {
+        return fl * fr > 0.0 && std::min(std::abs(fl), std::abs(fr)) > 0.125 * h * h * curvature;
+      };
+      for (int depth = 0; depth < kMaxContactSubdivisions; ++depth) {
+        const double h = right - left;
+        if (cannot_vanish(side * k_left.x - b, side * k_right.x - b, h,
+                          motion.DerivativeBound(2, left)) ||
+            cannot_vanish(k_left.v, k_right.v, h, motion.DerivativeBound(3, left)) ||
+            cannot_vanish(k_left.a, k_right.a, h, motion.DerivativeBound(4, left))) {
+          break;
+        }
+        right = left + 0.5 * h;
+        k_right = motion.At(right);
+      }
+    }
     // Split at the turning point so that x is monotone on each sub-piece.
     double split = right;
     Kinematics k_split = k_right;
@@ -214,12 +255,12 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
     if (find_switch(left, k_left, split, k_split, &end) ||
         (split < right && find_switch(split, k_split, right, k_right, &end))) {
       if (want_critical) {
-        report_critical(left, k_left, end.s, end.at_end);
+        report_critical(left, k_left, end.s, end.at_end, /*r_is_interior=*/false);
         report(CriticalKind::kArcEnd, end.s, end.at_end);
       }
       return end;
     }
-    if (want_critical) report_critical(left, k_left, right, k_right);
+    if (want_critical) report_critical(left, k_left, right, k_right, right < s_max);
     left = right;
     k_left = k_right;
   }

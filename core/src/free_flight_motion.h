@@ -32,6 +32,8 @@ class FreeFlightMotion {
   // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
   double ContactHorizon(double /*s*/) const { return 0.0; }
   double QuietHorizon(double /*s*/) const { return 0.0; }
+  // Not needed: the free-flight cuts are rigorous on their own.
+  double DerivativeBound(int /*n*/, double /*s*/) const { return 0.0; }
 
  private:
   double inverse_mass_;

@@ -16,6 +16,7 @@ constexpr double kPi = std::numbers::pi;
 // both bounds are far from any gearbox (the defaults sit at 3.2e-3).
 constexpr double kMinFrequencyRatio = 1e-6;
 constexpr double kMaxFrequencyRatio = 1e3;
+constexpr double kCriticalDampingMargin = 1e-12;
 
 double BaseRadius(double module_mm, int teeth, double pressure_angle_deg) {
   return module_mm * 1e-3 * teeth * std::cos(pressure_angle_deg * kPi / 180.0) / 2.0;
@@ -142,11 +143,14 @@ void ValidateModel(const Model& m) {
   v.RequireFinite("model.phase_rad", m.phase_rad);
   if (!v.empty()) v.ThrowIfAny();
 
+  // Strictly underdamped, with a margin for the rounding of c = 2 zeta sqrt(k m): at
+  // critical damping the contact solution changes form (w_d = 0).
   const double zeta = m.DampingRatio();
-  if (!(zeta < 1.0)) {
+  if (!(zeta < 1.0 - kCriticalDampingMargin)) {
     v.Add("model.damping_n_s_per_m", FormatDouble(m.damping_n_s_per_m),
           "below critical damping 2 sqrt(k m) = " +
-              FormatDouble(2.0 * std::sqrt(m.stiffness_n_per_m * m.mass_kg)));
+              FormatDouble(2.0 * std::sqrt(m.stiffness_n_per_m * m.mass_kg)) +
+              " (damping ratio below 1 - 1e-12)");
   }
   const double r = m.FrequencyRatio();
   if (!(r >= kMinFrequencyRatio && r <= kMaxFrequencyRatio)) {
@@ -188,7 +192,9 @@ ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loa
   m.stiffness_n_per_m = gear_pair.mesh_stiffness_n_per_m;
   m.damping_n_s_per_m = 2.0 * gear_pair.damping_ratio * std::sqrt(m.stiffness_n_per_m * m.mass_kg);
   m.omega_rad_s = 2.0 * kPi * loading.frequency_hz;
-  m.phase_rad = loading.phase_rad;
+  // Reduced to (-pi, pi]: w t + phi_0 with a huge phi_0 would lose the forcing's phase
+  // to rounding (phi_0 = 1e16 changed the answer). Equivalent phases share a cache key.
+  m.phase_rad = std::remainder(loading.phase_rad, 2.0 * kPi);
   m.damping_law = damping_law;
   ResolveForces(loading, ip, ig, rp, rg, &v, &m);
   v.ThrowIfAny();

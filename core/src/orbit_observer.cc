@@ -79,8 +79,11 @@ void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, boo
       break;
     case CriticalKind::kArcStart:
       // A jump of x'' at a switch (non-linear damping) adds both one-sided limits.
-      if (pending_arc_end_ && pending_arc_end_->t_s == sample.t_s &&
-          pending_arc_end_->a_m_s2 != sample.a_m_s2) {
+      // Only where the damping changes across the switch: elsewhere (period boundaries,
+      // every switch under linear damping) the two values are one acceleration that may
+      // differ in its last bit.
+      if (pending_arc_end_ &&
+          model_.DampingIn(pending_arc_end_->region) != model_.DampingIn(sample.region)) {
         const double before = pending_arc_end_->a_m_s2;
         const double after = sample.a_m_s2;
         metrics_.a_envelope.push_back({sample.t_s, before, before > after});

@@ -1,6 +1,7 @@
 #include "propagator.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "gearrattle/input_error.h"
 
@@ -47,9 +48,13 @@ Sample SampleFromState(const Model& model, double t, double tau, const PhaseStat
 }
 
 std::unique_ptr<Propagator> MakePropagator(const Model& model, const SolverOptions& options) {
+  // The forcing phase w tau + phi_0 is formed in every evaluation: keep phi_0 small so that
+  // it carries no rounding (models from ResolveModel already are; direct ones may not be).
+  Model normalized = model;
+  normalized.phase_rad = std::remainder(model.phase_rad, 2.0 * std::numbers::pi);
   switch (options.kind) {
-    case SolverKind::kExact: return MakeExactPropagator(model);
-    case SolverKind::kCvode: return MakeCvodePropagator(model, options.cvode);
+    case SolverKind::kExact: return MakeExactPropagator(normalized);
+    case SolverKind::kCvode: return MakeCvodePropagator(normalized, options.cvode);
   }
   throw InvalidInputError({{"solver.kind", "?", "exact or cvode"}});
 }

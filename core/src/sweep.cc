@@ -133,6 +133,17 @@ SweepSummary RunSweep(const SweepSpec& spec, const CancellationToken* cancel,
   violations.RequireIntInRange("sweep.threads", spec.threads, 1, 1024);
   std::string steady_error;
   if (!spec.steady.IsValid(&steady_error)) violations.Add("sweep.steady", "", steady_error);
+  if (spec.outer) {
+    // Two axes over the same input, or over both forms of the amplitude, would have the
+    // outer value silently override the inner one.
+    const SweepParameter a = spec.inner.parameter, c = spec.outer->parameter;
+    const bool both_amplitude = (a == SweepParameter::kLoadRatio || a == SweepParameter::kForceAmplitude) &&
+                                (c == SweepParameter::kLoadRatio || c == SweepParameter::kForceAmplitude);
+    if (a == c || both_amplitude) {
+      violations.Add("sweep.outer.parameter", std::string(ToString(c)),
+                     "an input other than the inner axis's (" + std::string(ToString(a)) + ")");
+    }
+  }
   violations.ThrowIfAny();
 
   const auto started = std::chrono::steady_clock::now();

@@ -9,6 +9,9 @@
 
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
+#include "contact_motion.h"
+#include "gearrattle/input_error.h"
+#include "orbit_observer.h"
 #include "propagator.h"
 #include "test_support.h"
 
@@ -279,6 +282,132 @@ TEST(SteadyState, EnvelopeAlternatesMaximaAndMinima) {
   for (const Extremum& e : a_env) maxima += e.is_maximum ? 1 : 0;
   EXPECT_GT(maxima, 0);
   EXPECT_LT(maxima, static_cast<int>(a_env.size()));
+}
+
+}  // namespace
+}  // namespace gearrattle::core
+
+// Regressions from the numerical review (docs/validation.md lists them).
+
+namespace gearrattle::core {
+namespace {
+
+// A free flight that starts on the driving boundary at rest (or leaving by less than
+// rounding) while the force pushes back in must re-enter contact at once, not fly on
+// through the tooth.
+TEST(ExactSolverReview, FreeFlightStartingOnTheBoundaryWithTheForceOutwardReentersContact) {
+  const Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
+  const double b = model.half_backlash_m;
+  const double tau = 0.25 * model.Period();  // phase pi/2: F = F_m + F_p > 0
+  for (double v0 : {0.0, -1e-12, -1e-9}) {
+    auto propagator = internal::MakeExactPropagator(model);
+    internal::PhaseState state{{b, v0}, Region::kFreeFlight};
+    EventRecorder recorder;
+    ASSERT_EQ(propagator->Advance(0, tau, tau + 1e-4, &state, &recorder, nullptr),
+              RunOutcome::kCompleted);
+    ASSERT_FALSE(recorder.events.empty()) << v0;
+    EXPECT_EQ(recorder.events.front().transition, ContactTransition::kEnter);
+    EXPECT_EQ(state.region, Region::kDrivingContact) << v0;
+    EXPECT_GE(state.state.x_m, b) << v0;
+  }
+}
+
+// In contact, a bounce that leaves and returns between two search points (three
+// crossings close together, near F = 0) is found crossing by crossing. The state is
+// built by running the contact closed form backwards from a point that just touches b.
+TEST(ExactSolverReview, FindsEveryCrossingOfAShortBounceInsideOneSearchStep) {
+  const Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
+  const internal::ContactConstants constants(model);
+  const double b = model.half_backlash_m;
+  const double w = model.omega_rad_s;
+  const double tau_star = (7.0 * M_PI / 6.0) / w;  // F = 600 - 1200 / 2 = 0 there
+  const double step = M_PI / (8.0 * constants.damped_frequency);
+  for (double eps : {1e-7, 1e-6}) {
+    for (double fraction : {0.5, 0.7, 0.99}) {
+      const internal::ContactMotion anchor(model, constants, +1, w * tau_star, b, eps);
+      const double back = fraction * step;
+      const internal::Kinematics start = anchor.At(-back);
+      ASSERT_GE(start.x, b);
+      // Brute force on the closed form: sign changes of x - b on a fine grid.
+      const internal::ContactMotion motion(model, constants, +1, w * (tau_star - back),
+                                           start.x, start.v);
+      int crossings = 0;
+      double previous = start.x - b;
+      for (int i = 1; i <= 30000; ++i) {
+        const double g = motion.At(3.0 * step * i / 30000).x - b;
+        if ((g < 0.0) != (previous < 0.0)) ++crossings;
+        previous = g;
+      }
+      ASSERT_EQ(crossings, 3) << eps << " " << fraction;
+      auto propagator = internal::MakeExactPropagator(model);
+      internal::PhaseState state{{start.x, start.v}, Region::kDrivingContact};
+      EventRecorder recorder;
+      const double t0 = tau_star - back;
+      ASSERT_EQ(propagator->Advance(0, t0, t0 + 3.0 * step, &state, &recorder, nullptr),
+                RunOutcome::kCompleted);
+      EXPECT_EQ(recorder.events.size(), 3u) << "eps " << eps << ", fraction " << fraction;
+    }
+  }
+}
+
+// phi_0 and phi_0 + 2 pi n are the same excitation; a huge phase must not turn into
+// rounding noise in w t + phi_0.
+TEST(ExactSolverReview, HugePhasesGiveTheSameOrbitAsTheirReducedValue) {
+  LoadingSpec loading;
+  loading.load_ratio = 0.5;
+  loading.phase_rad = 1e16;
+  const Model huge = ResolveModel(GearPairSpec{}, loading, DampingLaw::kNonlinear).model;
+  loading.phase_rad = std::remainder(1e16, 2.0 * M_PI);
+  const Model reduced = ResolveModel(GearPairSpec{}, loading, DampingLaw::kNonlinear).model;
+  SteadyStateOptions options;
+  options.keep_orbit_samples = false;
+  const SteadyStateResult a = SolveSteadyState(huge, options);
+  const SteadyStateResult b = SolveSteadyState(reduced, options);
+  EXPECT_EQ(a.metrics.x_max_m, b.metrics.x_max_m);
+  EXPECT_EQ(a.metrics.entries_driven, b.metrics.entries_driven);
+}
+
+// Just below critical damping the contact solution must stay finite (w_d was computed as
+// sqrt(w_n^2 - sigma^2), which cancels to 0), or the input is rejected.
+TEST(ExactSolverReview, NearCriticalDampingIsFiniteOrRejected) {
+  for (double zeta : {0.999999, 1.0 - 1e-11, std::nextafter(1.0, 0.0)}) {
+    GearPairSpec gear;
+    gear.damping_ratio = zeta;
+    LoadingSpec loading;
+    loading.load_ratio = 0.5;
+    try {
+      const Model model = ResolveModel(gear, loading, DampingLaw::kNonlinear).model;
+      SteadyStateOptions options;
+      options.keep_orbit_samples = false;
+      options.max_periods = 50;
+      const SteadyStateResult r = SolveSteadyState(model, options);
+      EXPECT_TRUE(std::isfinite(r.metrics.x_max_m)) << zeta;
+      EXPECT_TRUE(std::isfinite(r.poincare_points.back().x_m)) << zeta;
+    } catch (const InvalidInputError& error) {
+      EXPECT_NE(std::string(error.what()).find("damping"), std::string::npos) << zeta;
+    }
+  }
+}
+
+// The same period-1 orbit watched over three periods has three times the envelope of
+// one: the one-sided limits at switches pair up in every period, not only the first.
+TEST(ExactSolverReview, AccelerationEnvelopeScalesWithTheNumberOfPeriodsObserved) {
+  const Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
+  SteadyStateOptions options;
+  options.keep_orbit_samples = false;
+  const SteadyStateResult one = SolveSteadyState(model, options);
+  ASSERT_TRUE(one.converged());
+  const std::size_t per_period = one.metrics.a_envelope.size();
+  internal::PhaseState state{one.poincare_points.back(),
+                             internal::InitialRegion(model, one.poincare_points.back(),
+                                                     model.phase_rad)};
+  auto propagator = internal::MakeExactPropagator(model);
+  internal::OrbitObserver observer(model, 3 * model.Period(), 48, false);
+  for (int p = 0; p < 3; ++p) {
+    ASSERT_EQ(propagator->Advance(p, 0.0, model.Period(), &state, &observer, nullptr),
+              RunOutcome::kCompleted);
+  }
+  EXPECT_EQ(observer.Finish().a_envelope.size(), 3 * per_period);
 }
 
 }  // namespace

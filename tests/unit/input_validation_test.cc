@@ -240,6 +240,12 @@ TEST(SweepValidation, RejectsEmptyAxesNonFiniteValuesAndForcesWithTorques) {
   spec.loading.torques = TorqueLoading{1, 1, 0, 0};
   EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.parameter"));
   spec = SweepSpec{};
+  spec.inner = {SweepParameter::kLoadRatio, {0.5}};
+  spec.outer = SweepAxis{SweepParameter::kForceAmplitude, {100.0}};  // both set F_p
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.outer.parameter"));
+  spec.outer = SweepAxis{SweepParameter::kLoadRatio, {0.6}};
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.outer.parameter"));
+  spec = SweepSpec{};
   spec.inner.values = {0.5};
   spec.threads = 0;
   EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.threads"));
