@@ -43,25 +43,30 @@ ContactMotion::ContactMotion(const Model& model, const ContactConstants& constan
   const double y0 = x0 - offset_;
   h0_ = y0 - yp0;
   h1_ = (v0 - vp0 + constants.sigma * h0_) / constants.damped_frequency;
+  Coefficients h{h0_, h1_};
+  double forced = std::abs(phasor0_);
+  for (int n = 0; n < 5; ++n) {
+    transient_norm_[n] = std::hypot(h.cosine, h.sine);
+    forced_amplitude_[n] = forced;
+    h = Differentiate(h, constants.sigma, constants.damped_frequency);
+    forced *= constants.omega;
+  }
 }
 
 double ContactMotion::ContactHorizon(double s) const {
   const std::complex<double> p =
       phasor0_ * std::complex<double>(std::cos(c_->omega * s), std::sin(c_->omega * s));
   const double forced_penetration = side_ * (c_->static_deflection + p.imag());
-  const double transient_bound = std::exp(-c_->sigma * s) * std::hypot(h0_, h1_);
+  const double transient_bound = std::exp(-c_->sigma * s) * transient_norm_[0];
   const double margin = forced_penetration - transient_bound;
   if (!(margin > 0.0)) return 0.0;
-  const double rate = c_->omega * std::abs(phasor0_);
+  const double rate = forced_amplitude_[1];
   // Half the margin is kept in reserve, far more than the rounding of these bounds.
   return rate > 0.0 ? 0.5 * margin / rate : std::numeric_limits<double>::infinity();
 }
 
 double ContactMotion::DerivativeBound(int n, double s) const {
-  Coefficients h{h0_, h1_};
-  for (int i = 0; i < n; ++i) h = Differentiate(h, c_->sigma, c_->damped_frequency);
-  return std::pow(c_->omega, n) * std::abs(phasor0_) +
-         std::exp(-c_->sigma * s) * std::hypot(h.cosine, h.sine);
+  return forced_amplitude_[n] + std::exp(-c_->sigma * s) * transient_norm_[n];
 }
 
 double ContactMotion::QuietHorizon(double s) const {
@@ -74,15 +79,12 @@ double ContactMotion::QuietHorizon(double s) const {
   // Forced parts of v, a and jerk: w Re p, -w^2 Im p, -w^3 Re p; each changes at most at
   // the rate of the next derivative's amplitude, w^(n+1) |p|.
   const double forced[3] = {w * p.real(), -w * w * p.imag(), -w * w * w * p.real()};
-  double rate = w * w * std::abs(p);
-  Coefficients h{h0_, h1_};
-  for (const double q_p : forced) {
-    h = Differentiate(h, c_->sigma, c_->damped_frequency);
-    const double margin = std::abs(q_p) - envelope * std::hypot(h.cosine, h.sine);
+  for (int n = 1; n <= 3; ++n) {
+    const double margin = std::abs(forced[n - 1]) - envelope * transient_norm_[n];
     if (!(margin > 0.0)) return 0.0;
     // Half the margin is kept in reserve, as in ContactHorizon.
+    const double rate = forced_amplitude_[n + 1];
     if (rate > 0.0) horizon = std::min(horizon, 0.5 * margin / rate);
-    rate *= w;
   }
   return horizon;
 }

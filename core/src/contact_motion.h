@@ -46,7 +46,7 @@ class ContactMotion {
   // (the orbit metrics) may stride too. Each part q = q_p + q_h is bounded the same way:
   // q_p moves at most w^(n+1) |Z| H, |q_h| is at most its decaying envelope.
   double QuietHorizon(double s) const;
-  // A bound on |d^n x / dt^n| over [s, infinity) (n >= 1): the forced part's amplitude
+  // A bound on |d^n x / dt^n| over [s, infinity) (1 <= n <= 4): the forced part's amplitude
   // w^n |Z| plus the transient's envelope. n = 2, 3, 4 bound the curvature of x, v and a
   // between two samples.
   double DerivativeBound(int n, double s) const;
@@ -58,6 +58,10 @@ class ContactMotion {
   int side_;
   double x0_, v0_;
   double h0_, h1_;               // C, D of y_h
+  // |(C, D)| of the n-th derivative of y_h and w^n |Z|, n = 0..4: the bounds above are
+  // evaluated in the search's inner loop, and only their decay factor varies there.
+  double transient_norm_[5];
+  double forced_amplitude_[5];
 };
 
 }  // namespace gearrattle::core::internal
