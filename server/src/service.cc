@@ -9,6 +9,7 @@
 #include "src/calls.h"
 #include "src/conversion.h"
 #include "src/request_log.h"
+#include "src/status.h"
 
 namespace gearrattle::server {
 namespace {
@@ -76,7 +77,7 @@ grpc::ServerUnaryReactor* GearRattleService::Describe(grpc::CallbackServerContex
   RequestLog log("Describe");
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   if (context_->tracker.draining()) {
-    const grpc::Status status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+    const grpc::Status status = DrainingStatus();
     log.Write(status);
     reactor->Finish(status);
     return reactor;

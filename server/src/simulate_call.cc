@@ -79,7 +79,7 @@ class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
   SimulateCall(ServiceContext* service, const v1::SimulateRequest& request)
       : StreamWriter(&service->tracker, kQueuedMessages), service_(service), log_("Simulate") {
     if (!admitted()) {
-      Complete(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+      Complete(DrainingStatus());
       return;
     }
     try {

@@ -43,6 +43,11 @@ grpc::Status ToGrpcStatus(const std::exception_ptr& error,
   }
 }
 
+grpc::Status DrainingStatus() {
+  return ToGrpcStatus(std::make_exception_ptr(
+      ServiceError(ServiceError::Kind::kDraining, "the server is shutting down")));
+}
+
 grpc::Status PoolFullStatus() {
   return ToGrpcStatus(std::make_exception_ptr(ServiceError(
       ServiceError::Kind::kCapacity, "all solver workers are busy and the queue is full")));

@@ -43,6 +43,8 @@ grpc::Status ToGrpcStatus(const std::exception_ptr& error,
 
 // RESOURCE_EXHAUSTED for a call the worker pool has no room for.
 grpc::Status PoolFullStatus();
+// UNAVAILABLE for a call that arrives while the server drains.
+grpc::Status DrainingStatus();
 
 // INVALID_ARGUMENT with the BadRequest details described above.
 grpc::Status InvalidArgumentStatus(const std::vector<ProtoFieldViolation>& violations);

@@ -27,7 +27,7 @@ class SteadyStateCall final : public grpc::ServerUnaryReactor {
       : service_(service), response_(response), log_("SteadyState"),
         tracked_(&service->tracker, [this] { cancel_.Cancel(); }) {
     if (!tracked_.admitted()) {
-      Complete(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+      Complete(DrainingStatus());
       return;
     }
     try {

@@ -80,7 +80,7 @@ class SweepCall final : public StreamWriter<v1::SweepPoint> {
       // back in OnWriteDone just before StreamWriter pops its message.
       : StreamWriter(&service->tracker, kQueuedPoints + 1), service_(service), log_("Sweep") {
     if (!admitted()) {
-      Complete(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+      Complete(DrainingStatus());
       return;
     }
     try {
