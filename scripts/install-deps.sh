@@ -14,6 +14,8 @@ packages=(
   libspdlog-dev libsqlite3-dev libssl-dev libcli11-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # fault and access tests: TLS certificates made in the test, tmpfs/netns helpers
+  openssl util-linux mount iproute2
   # python client and figures
   python3 python3-grpcio python3-protobuf python3-numpy python3-matplotlib python3-pytest
 )

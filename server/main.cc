@@ -25,6 +25,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cache/cache.h"
+#include "src/auth.h"
 #include "src/service.h"
 
 namespace {
@@ -52,6 +53,10 @@ struct Flags {
   std::uint64_t max_sweep_points = 0;
   double max_sim_time = 0.0;
   double drain_seconds = 10.0;
+  // Access (src/auth.h): TLS when both files are given, a bearer token when the file is.
+  std::string tls_cert;
+  std::string tls_key;
+  std::string token_file;
 };
 
 // CLI11's PositiveNumber reports its range as "0 to 1.8e308"; this says what is meant.
@@ -121,13 +126,24 @@ int Serve(const Flags& flags, const sigset_t& signals) {
   config.queue_capacity = flags.queue;
   config.cache_salt = flags.cache_salt;
   config.cache = cache.get();
+  std::shared_ptr<grpc::ServerCredentials> credentials;
+  gearrattle::server::AccessOptions access{flags.tls_cert, flags.tls_key, ""};
+  try {
+    if (!flags.token_file.empty()) {
+      access.token = gearrattle::server::ReadTokenFile(flags.token_file);
+    }
+    credentials = gearrattle::server::MakeServerCredentials(access);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "gearrattle-server: " << e.what() << "\n";
+    return kExitUsage;
+  }
   GearRattleService service(config);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(flags.listen, grpc::InsecureServerCredentials(), &port);
+  builder.AddListeningPort(flags.listen, credentials, &port);
   AddKeepalive(&builder);
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
@@ -140,8 +156,8 @@ int Serve(const Flags& flags, const sigset_t& signals) {
   server->GetHealthCheckService()->SetServingStatus(
       gearrattle::v1::GearRattle::service_full_name(), true);
   const std::string address = BoundAddress(flags.listen, port);
-  spdlog::info("cache {}, {} workers, queue {}", cache->Describe(), config.workers,
-               config.queue_capacity);
+  spdlog::info("cache {}, {} workers, queue {}, {}", cache->Describe(), config.workers,
+               config.queue_capacity, gearrattle::server::DescribeAccess(access));
   // Scripts wait for this exact line on stdout.
   std::cout << "gearrattle-server listening on " << address << std::endl;
 
@@ -215,6 +231,13 @@ int main(int argc, char** argv) {
       ->envname("GEARRATTLE_DRAIN_SECONDS")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--tls-cert", flags.tls_cert, "PEM certificate chain: serve TLS (with --tls-key)")
+      ->envname("GEARRATTLE_TLS_CERT");
+  app.add_option("--tls-key", flags.tls_key, "PEM private key of --tls-cert")
+      ->envname("GEARRATTLE_TLS_KEY");
+  app.add_option("--token-file", flags.token_file,
+                 "file whose first line is the bearer token every call but health must send")
+      ->envname("GEARRATTLE_TOKEN_FILE");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -36,3 +36,6 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fault/CMakeLists.txt)
+  add_subdirectory(fault)  # after e2e: it reuses GEARRATTLE_TEST_PYTHON
+endif()

@@ -50,7 +50,8 @@ int RunCommandLine(CLI::App& app, const std::vector<Command>& commands, int argc
 int Main(int argc, char** argv) {
   CLI::App app{"gearrattle: client of the GearRattle gear-rattle simulation service"};
   app.footer(std::string("\n") + kExitCodeHelp +
-             "\nEnvironment: GEARRATTLE_SERVER is the default --server.\n"
+             "\nEnvironment: GEARRATTLE_SERVER is the default --server, GEARRATTLE_TOKEN the "
+             "default bearer token.\n"
              "Run `gearrattle COMMAND --help` for a command's flags; docs/cli.md has the rest.");
   app.set_version_flag("--version", std::string("gearrattle ") + GEARRATTLE_VERSION);
   // At most one command; with none, the help says which exist (CLI11's own "A subcommand
@@ -75,6 +76,7 @@ int Main(int argc, char** argv) {
          },
          "RPC deadline in seconds (default: none for simulate and sweep, 60 for the others)")
       ->type_name("SECONDS");
+  AddAccessFlags(&app, &global);
 
   const std::vector<Command> commands = {
       AddSimulateCommand(&app, &global), AddSteadyCommand(&app, &global),
