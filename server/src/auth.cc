@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 namespace gearrattle::server {
 namespace {
@@ -43,7 +44,9 @@ std::string_view View(grpc::string_ref text) { return {text.data(), text.size()}
 // Plaintext listening port with an auth-metadata processor. gRPC's own
 // InsecureServerCredentials() aborts in SetAuthMetadataProcessor; its core credentials do
 // take a processor, so this does what it would: create them, attach the check, add the
-// port. The processor lives as long as the core credentials (their destroy hook).
+// port. The processor lives as long as the core credentials (their destroy hook). That
+// the insecure transport then runs the processor is gRPC core behaviour, not C++ API:
+// tests/fault/test_access.py checks it on every build (gRPC 1.51 here).
 class PlaintextWithCheckCredentials final : public grpc::ServerCredentials {
  public:
   explicit PlaintextWithCheckCredentials(std::shared_ptr<grpc::AuthMetadataProcessor> check)
@@ -85,8 +88,21 @@ class PlaintextWithCheckCredentials final : public grpc::ServerCredentials {
     grpc::AuthMetadataProcessor::OutputMetadata consumed;
     grpc::AuthMetadataProcessor::OutputMetadata response;
     const grpc::Status status = check->Process(input, nullptr, &consumed, &response);
-    done(user_data, nullptr, 0, nullptr, 0, static_cast<grpc_status_code>(status.error_code()),
+    // What the check consumed (the token) is taken out of the call's metadata.
+    std::vector<grpc_metadata> removed;
+    for (const auto& [key, value] : consumed) {
+      grpc_metadata entry{};
+      entry.key = grpc_slice_from_copied_buffer(key.data(), key.size());
+      entry.value = grpc_slice_from_copied_buffer(value.data(), value.size());
+      removed.push_back(entry);
+    }
+    done(user_data, removed.data(), removed.size(), nullptr, 0,
+         static_cast<grpc_status_code>(status.error_code()),
          status.ok() ? nullptr : status.error_message().c_str());
+    for (grpc_metadata& entry : removed) {
+      grpc_slice_unref(entry.key);
+      grpc_slice_unref(entry.value);
+    }
   }
 
   std::shared_ptr<grpc::AuthMetadataProcessor> check_;

@@ -31,3 +31,6 @@ gearrattle_fault_test(fault_cancel_release fault 120 test_cancel_release.py)
 gearrattle_fault_test(fault_sigterm_drain fault 120 test_sigterm_drain.py)
 gearrattle_fault_test(access "fault;access" 120 test_access.py)
 gearrattle_fault_test(load_short load 120 ../load/test_load_short.py)
+# A 50 ms bound on a 2-core machine: not beside another test's load (the load test
+# keeps both cores busy for 20 s).
+set_tests_properties(fault_cancel_release PROPERTIES RUN_SERIAL TRUE)

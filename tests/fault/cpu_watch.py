@@ -23,30 +23,44 @@ def thread_state(pid, tid):
         return stat.read().rsplit(")", 1)[1].split()[0]
 
 
-def busy_threads(pid, window_s=0.3, min_share=0.2):
-    """Threads that were on a CPU at least `min_share` of a `window_s` window: the
-    workers of a running computation (gRPC's threads are nearly idle meanwhile)."""
+def busy_threads(pid, window_s=0.3, min_share=0.05, relative=0.25):
+    """The threads computing for a running call: those with at least `relative` of the
+    busiest thread's CPU time over a `window_s` window, provided the busiest one was on
+    a CPU at least `min_share` of it. (gRPC's own threads use around 1% meanwhile; on
+    a loaded machine the workers may get well under a full CPU each, hence the
+    relative rule.)"""
     before = thread_cpu_ns(pid)
     start = time.monotonic()
     time.sleep(window_s)
     after = thread_cpu_ns(pid)
     elapsed_ns = (time.monotonic() - start) * 1e9
-    return sorted(tid for tid in after
-                  if (after[tid] - before.get(tid, after[tid])) >= min_share * elapsed_ns)
+    used = {tid: after[tid] - before.get(tid, after[tid]) for tid in after}
+    busiest = max(used.values(), default=0)
+    if busiest < min_share * elapsed_ns:
+        return []
+    return sorted(tid for tid, ns in used.items() if ns >= relative * busiest)
 
 
-def time_until_idle(pid, tids, since, watch_s=0.5, poll_s=0.0005):
+def cpu_ns(pid, tids):
+    """Total CPU time of `tids` so far."""
+    times = thread_cpu_ns(pid)
+    return sum(times.get(tid, 0) for tid in tids)
+
+
+def time_until_idle(pid, tids, since, before_ns, watch_s=0.5, poll_s=0.0005):
     """Seconds from `since` (a time.monotonic() value) until `tids` last gained CPU
     time, watched for `watch_s` after `since`: the time their CPU was released.
+    `before_ns` is cpu_ns(pid, tids) read just before `since`, so that work done
+    between the event and the first sample counts too.
 
     A sample that shows more CPU time than the one before proves the threads ran
     between the two; the last such sample bounds the release from above (to within one
     poll interval). Also returns the threads' states at the end of the watch."""
-    previous = sum(thread_cpu_ns(pid).get(tid, 0) for tid in tids)
+    previous = before_ns
     last_gain = since
     while True:
         now = time.monotonic()
-        current = sum(thread_cpu_ns(pid).get(tid, 0) for tid in tids)
+        current = cpu_ns(pid, tids)
         if current > previous:
             last_gain = now
         previous = current

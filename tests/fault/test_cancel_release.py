@@ -8,15 +8,18 @@ busy while the call ran; afterwards they must also be asleep (state S), waiting 
 work, not spinning.
 """
 
+import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 
 import grpc
 import pytest
 
-from cpu_watch import busy_threads, time_until_idle
+from cpu_watch import busy_threads, cpu_ns, time_until_idle
 from fault_support import HERE, KillableServer, pb, server_binary, stub, sweep_request
 
 RELEASE_BOUND_S = 0.050  # the issue's requirement, not a tuned value
@@ -24,13 +27,22 @@ RELEASE_BOUND_S = 0.050  # the issue's requirement, not a tuned value
 
 @pytest.fixture()
 def server(tmp_path):
-    process = KillableServer(server_binary(), str(tmp_path / "c.sqlite"),
+    # The cache file goes to a tmpfs (/dev/shm) when there is one: a point that finishes
+    # just as the cancel arrives is still stored, and on a disk shared with other work
+    # a WAL checkpoint's fsync could stall that worker for longer than the bound, which
+    # would measure the disk, not the server's reaction.
+    cache_dir = tmp_path
+    if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK):
+        cache_dir = tempfile.mkdtemp(prefix="gearrattle-cancel-", dir="/dev/shm")
+    process = KillableServer(server_binary(), os.path.join(cache_dir, "c.sqlite"),
                              str(tmp_path / "server.log"), extra_args=["--workers", "2"])
     process.start()
     try:
         yield process
     finally:
         process.stop()
+        if cache_dir != tmp_path:
+            shutil.rmtree(cache_dir, ignore_errors=True)
 
 
 def long_sweep():
@@ -64,9 +76,10 @@ def measure_cancel(server, start_call):
         reader.start()
         workers = busy_threads(server.pid)
         assert workers, "no thread was computing: the call must be running before the cancel"
+        before_ns = cpu_ns(server.pid, workers)
         cancelled_at = time.monotonic()
         call.cancel()
-        release_s, states = time_until_idle(server.pid, workers, cancelled_at)
+        release_s, states = time_until_idle(server.pid, workers, cancelled_at, before_ns)
         reader.join(timeout=10)
     return release_s, states, workers, outcome.get("code")
 
@@ -99,15 +112,22 @@ def test_client_killed_mid_stream_releases_the_workers_within_50_ms(server):
         assert client.stdout.readline().strip() == "streaming"
         workers = busy_threads(server.pid)
         assert workers, "no thread was computing while the client streamed"
-        client.kill()  # SIGKILL: the kernel closes its socket, nothing says goodbye
+        before_ns = cpu_ns(server.pid, workers)
         killed_at = time.monotonic()
+        client.kill()  # SIGKILL: the kernel closes its socket, nothing says goodbye
         client.wait()
-        release_s, states = time_until_idle(server.pid, workers, killed_at)
+        # The clock starts when the client is gone: the kernel closes a dying process's
+        # sockets only after tearing down its memory, which on a loaded machine alone
+        # can take tens of ms and is no part of the server's reaction. Any CPU the
+        # workers used since before the kill still shows (before_ns).
+        gone_at = time.monotonic()
+        release_s, states = time_until_idle(server.pid, workers, gone_at, before_ns)
     finally:
         if client.poll() is None:
             client.kill()
         client.stdout.close()
-    print(f"client SIGKILL released {len(workers)} worker(s) in {release_s * 1000:.1f} ms")
+    print(f"client SIGKILL released {len(workers)} worker(s) in {release_s * 1000:.1f} ms "
+          f"after the client was gone ({(gone_at - killed_at) * 1000:.1f} ms after the kill)")
     assert release_s <= RELEASE_BOUND_S
     assert set(states.values()) == {"S"}, states
     assert "status=CANCELLED" in server.log_text()
