@@ -98,8 +98,8 @@ def model(load_ratio, damping=pb.DAMPING_LAW_NONLINEAR):
     return spec
 
 
-def steady_request(load_ratio, samples_per_period=256):
-    request = pb.SteadyStateRequest(model=model(load_ratio))
+def steady_request(load_ratio, samples_per_period=256, include_orbit=False):
+    request = pb.SteadyStateRequest(model=model(load_ratio), include_orbit=include_orbit)
     request.options.samples_per_period = samples_per_period
     return request
 

@@ -17,7 +17,8 @@ import sqlite3
 import time
 
 
-from fault_support import KillableServer, server_binary, stub, sweep_request, without_cache_flags
+from fault_support import (KillableServer, server_binary, steady_request, stub, sweep_request,
+                           without_cache_flags)
 
 KILLS = int(os.environ.get("GEARRATTLE_FAULT_KILLS", "100"))
 POINTS_PER_ROUND = 24
@@ -42,6 +43,15 @@ def sweep_points(address, values):
     with channel:
         points = list(gearrattle.Sweep(sweep_request(values), timeout=120))
     return {point.index: point for point in points}
+
+
+def steady_states(address, values):
+    """SteadyState with the orbit for each value: the whole cached value (sweep points
+    leave the orbit out)."""
+    channel, gearrattle = stub(address)
+    with channel:
+        return [gearrattle.SteadyState(steady_request(value, include_orbit=True), timeout=60)
+                for value in values]
 
 
 def test_sigkill_while_writing_the_cache_never_corrupts_or_serves_a_wrong_entry(tmp_path):
@@ -89,12 +99,17 @@ def test_sigkill_while_writing_the_cache_never_corrupts_or_serves_a_wrong_entry(
     server.start()
     try:
         served = sweep_points(server.address, values)
+        served_steady = steady_states(server.address, values)
     finally:
         server.stop()
     fresh_server = KillableServer(server_binary(), str(tmp_path / "fresh.sqlite"),
                                   str(tmp_path / "fresh.log"), extra_args=["--workers", "2"])
     with fresh_server:
         fresh = sweep_points(fresh_server.address, values)
+    fresh_steady_server = KillableServer(server_binary(), str(tmp_path / "fresh-steady.sqlite"),
+                                         str(tmp_path / "fresh-steady.log"))
+    with fresh_steady_server:
+        fresh_steady = steady_states(fresh_steady_server.address, values)
 
     assert len(served) == len(fresh) == len(values)
     hits = sum(point.cache_hit for point in served.values())
@@ -102,6 +117,12 @@ def test_sigkill_while_writing_the_cache_never_corrupts_or_serves_a_wrong_entry(
     mismatches = [index for index in fresh
                   if without_cache_flags(served[index]) != without_cache_flags(fresh[index])]
     assert mismatches == []
+    # The same entries with their orbits, through SteadyState (same keys as the points).
+    assert [a.cache_key for a in served_steady] == [served[i].cache_key for i in range(len(values))]
+    assert all(a.cache_hit for a in served_steady) and not any(a.cache_hit for a in fresh_steady)
+    assert all(len(a.orbit.t_s) > 0 for a in served_steady)
+    assert [without_cache_flags(a) for a in served_steady] == [
+        without_cache_flags(a) for a in fresh_steady]
     # Every row that survived is served (none was dropped as corrupt, none is missing).
     assert hits == rows, f"{rows} rows in the file but {hits} points served from it"
     assert "dropping entry" not in server.log_text()
