@@ -6,6 +6,7 @@ PYTHONPATH must hold <build>/python (CTest sets it); outside CTest the release b
 stubs are used.
 """
 
+import atexit
 import os
 import shutil
 import signal
@@ -41,6 +42,7 @@ def _tied_to_parent(binary):
         return binary  # no tie: the tests' finalizers still stop their servers
     if binary not in _wrappers:
         directory = tempfile.mkdtemp(prefix="gearrattle-fault-")
+        atexit.register(shutil.rmtree, directory, ignore_errors=True)
         path = os.path.join(directory, os.path.basename(binary))
         with open(path, "w", encoding="utf-8") as script:
             script.write(f'#!/bin/sh\nexec {setpriv} --pdeathsig TERM -- "{binary}" "$@"\n')
