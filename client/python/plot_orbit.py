@@ -17,7 +17,7 @@ matplotlib.use("Agg")  # files only: no display needed, none expected
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from gearrattle_client import Client  # noqa: E402
+from gearrattle import Client  # noqa: E402
 
 LAWS = (("nonlinear", "GSND (damping in contact only)", "tab:blue"),
         ("linear", "GSLD (damping always)", "tab:orange"))
@@ -32,6 +32,9 @@ def parse_arguments(argv):
     parser.add_argument("--samples-per-period", type=int, default=8192,
                         help="orbit samples per period (server limit 8192): the contact "
                         "oscillations last ~1/w_n, a few hundredths of T at 20 Hz")
+    parser.add_argument("--max-multiplicity", type=int, default=4,
+                        help="largest period-k orbit looked for (default 4: the server "
+                        "limits k * samples per period + 1 to 65536)")
     parser.add_argument("--output", default="orbit.png", help="PNG file to write")
     return parser.parse_args(argv)
 
@@ -43,18 +46,19 @@ def main(argv=None):
     figure, axes = plt.subplots(4, 1, sharex=True, figsize=(8, 9))
     with Client(args.server) as client:
         for law, label, colour in LAWS:
-            steady = client.steady_state(include_orbit=True, damping=law,
-                                         samples_per_period=args.samples_per_period, **params)
+            steady = client.steady(include_orbit=True, damping=law,
+                                         samples_per_period=args.samples_per_period,
+                                   max_multiplicity=args.max_multiplicity, **params)
             orbit = steady["orbit"]
-            period = steady["period_s"]
+            period = steady["resolved"]["period_s"]
             phase = orbit["t_s"] / period
             legend = f"{label}: {steady['status']}, k={steady['multiplicity']}"
             axes[0].plot(phase, orbit["x_m"] * 1e6, color=colour, label=legend)
             axes[1].plot(phase, orbit["a_m_s2"], color=colour)
             axes[2].plot(phase, orbit["damping_force_n"], color=colour)
             axes[3].plot(phase, orbit["stiffness_force_n"], color=colour)
-        b_um = steady["half_backlash_m"] * 1e6
-        alpha = steady["load_ratio"]
+        b_um = steady["resolved"]["half_backlash_m"] * 1e6
+        alpha = steady["resolved"]["load_ratio"]
     axes[0].axhspan(-b_um, b_um, color="0.9", zorder=0, label="free flight |x| < b")
     axes[0].set_ylabel("x (um)")
     axes[1].set_ylabel("a (m/s$^2$)")

@@ -1,0 +1,306 @@
+"""Client(address): the GearRattle service for numpy users.
+
+    from gearrattle import Client
+    with Client("127.0.0.1:50051") as client:
+        s = client.steady(load_ratio=0.996, damping="linear")   # steady --json keys
+        run = client.simulate(t_end=0.05, sample_dt=1e-5)         # numpy columns t_s, x_m, ...
+        points = list(client.sweep("load_ratio", from_=0.3, to=1.2, steps=91))
+
+Model inputs are keyword arguments named like the CLI's flags (gearrattle.model).
+"""
+
+import os
+
+import grpc
+
+from gearrattle import model as model_inputs
+from gearrattle import results
+from gearrattle._stubs import health_pb2, pb, pb_grpc
+from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
+
+DEFAULT_ADDRESS = "127.0.0.1:50051"
+_CONTINUATION = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWARD,
+                 "backward": pb.CONTINUATION_BACKWARD}
+# The CLI's unary deadline; streams (simulate, sweep) run without one unless asked.
+DEFAULT_TIMEOUT_S = 60.0
+
+
+def axis_values(values=None, from_=None, to=None, steps=None, name="values"):
+    """A list, or `steps` points from `from_` to `to` with both ends included (as the CLI's
+    --from/--to/--steps: the last point is `to` itself)."""
+    ranged = (from_, to, steps) != (None, None, None)
+    if values is not None and ranged:
+        raise TypeError(f"give {name} or from_/to/steps, not both")
+    if values is not None:
+        return [float(v) for v in values]
+    if None in (from_, to, steps):
+        raise TypeError(f"give {name}=[...] or all of from_, to and steps")
+    if steps < 1:
+        raise ValueError(f"steps = {steps} is outside the allowed range [1, server limit]")
+    count = int(steps)
+    return [to if i + 1 == count and count > 1 else from_ + (to - from_) * i / max(count - 1, 1)
+            for i in range(count)]
+
+
+class Client:
+    """One channel to a gearrattle-server.
+
+    address: HOST:PORT, default $GEARRATTLE_SERVER or 127.0.0.1:50051. timeout_s: the
+    deadline of unary calls (steady, describe, health); simulate and sweep take their own.
+    """
+
+    def __init__(self, address=None, timeout_s=DEFAULT_TIMEOUT_S):
+        self.address = address or os.environ.get("GEARRATTLE_SERVER") or DEFAULT_ADDRESS
+        self.timeout_s = timeout_s
+        self._channel = grpc.insecure_channel(self.address)
+        self._stub = pb_grpc.GearRattleStub(self._channel)
+        self._health_check = self._channel.unary_unary(
+            "/grpc.health.v1.Health/Check",
+            request_serializer=health_pb2.HealthCheckRequest.SerializeToString,
+            response_deserializer=health_pb2.HealthCheckResponse.FromString)
+        self._defaults = None
+
+    def close(self):
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        self.close()
+
+    # -- Describe and health -------------------------------------------------------
+
+    def describe(self):
+        """The server's versions, limits, defaults (as params), sweep parameters, ... as a
+        dict with the keys of `gearrattle describe --json`."""
+        response = raise_as_gearrattle_error(
+            lambda: self._stub.Describe(pb.DescribeRequest(), timeout=self.timeout_s))
+        self._defaults = response.defaults
+        limits = response.limits
+        steady = response.steady_defaults
+        return {
+            "server_version": response.server_version,
+            "model_version": response.model_version,
+            "solver_version": response.solver_version,
+            "sundials_version": response.sundials_version,
+            "grpc_version": response.grpc_version,
+            "build": response.build,
+            "cache_backend": response.cache_backend,
+            "limits": {field.name: getattr(limits, field.name)
+                       for field in limits.DESCRIPTOR.fields},
+            "workers": response.workers,
+            "queue_capacity": response.queue_capacity,
+            "steady_defaults": {"max_periods": steady.max_periods,
+                                "max_multiplicity": steady.max_multiplicity,
+                                "x_tolerance_m": steady.x_tolerance_m,
+                                "samples_per_period": steady.samples_per_period},
+            "sweep_parameters": list(response.sweep_parameters),
+            "defaults": model_inputs.params_from_spec(response.defaults),
+        }
+
+    def health(self, service=""):
+        """grpc.health.v1 Check: 'SERVING', 'NOT_SERVING', ... ('' asks about the server).
+        An unreachable server raises GearRattleError with code UNAVAILABLE."""
+        response = raise_as_gearrattle_error(lambda: self._health_check(
+            health_pb2.HealthCheckRequest(service=service), timeout=self.timeout_s))
+        return health_pb2.HealthCheckResponse.ServingStatus.Name(response.status)
+
+    def _server_defaults(self):
+        if self._defaults is None:
+            self.describe()
+        return self._defaults
+
+    def _params(self, spec, options):
+        merged = model_inputs.merged_over_defaults(self._server_defaults(), spec)
+        return model_inputs.params_from_spec(merged, options)
+
+    # -- SteadyState ---------------------------------------------------------------
+
+    def steady(self, include_orbit=False, samples_per_period=None, **inputs):
+        """One steady orbit: a dict with the keys of `gearrattle steady --json` (numbers in
+        SI, the impact velocities as numpy arrays), plus
+
+        - "x_envelope", "a_envelope": the orbit's local extrema in time order, as arrays
+          t_s, value, is_maximum (the paper's figs. 5 and 8);
+        - with include_orbit: "orbit", the samples of one steady orbit as numpy columns
+          keyed like the simulate CSV (times from the orbit start, samples_per_period per
+          forcing period, server default 2048), and "orbit_events".
+
+        max_periods and max_multiplicity are accepted as with the CLI.
+        """
+        model_kwargs, option_kwargs = model_inputs.split_inputs(inputs)
+        spec = model_inputs.model_spec(**model_kwargs)
+        options = model_inputs.steady_options(samples_per_period=samples_per_period,
+                                               **option_kwargs)
+        request = pb.SteadyStateRequest(model=spec, options=options,
+                                        include_orbit=include_orbit)
+        response = raise_as_gearrattle_error(
+            lambda: self._stub.SteadyState(request, timeout=self.timeout_s))
+        result = results.orbit_fields(response.outcome, response.periods_to_converge,
+                                      response.multiplicity, response.poincare_points,
+                                      response.metrics)
+        result.update({
+            "message": response.message,
+            "cache_key": response.cache_key,
+            "cache_hit": response.cache_hit,
+            "wall_time_s": response.wall_time_s,
+            "resolved": results.resolved_model(response.model),
+            "statistics": results.statistics(response.statistics),
+            "params": self._params(spec, options),
+            "x_envelope": results.envelope_arrays(response.metrics.x_envelope),
+            "a_envelope": results.envelope_arrays(response.metrics.a_envelope),
+        })
+        if include_orbit:
+            result["orbit"] = results.sample_columns(response.orbit)
+            result["orbit_events"] = results.events_list(response.orbit_events)
+        return result
+
+    # -- Simulate --------------------------------------------------------------------
+
+    def simulate(self, t_end, sample_dt=None, times=None, events=True, chunk_samples=None,
+                 timeout_s=None, **inputs):
+        """A time history over [0, t_end] s, assembled from the streamed chunks: a dict of
+        numpy arrays keyed like the CSV of `gearrattle simulate` (t_s, x_m, v_m_s, a_m_s2,
+        damping_force_n, stiffness_force_n, region), plus "events" (list of dicts t_s,
+        side, transition, v_m_s, as the --events CSV), "resolved", "cache_key" and
+        "summary" (outcome, message, t_reached_s, final_x_m, final_v_m_s, samples, events,
+        statistics, wall_time_s).
+
+        sample_dt: a sample every sample_dt s from t = 0; times: samples at these times
+        (ascending); give one of them, as with the CLI's --sample-dt / --times. A run that
+        does not complete (solver failure, cancelled) raises GearRattleError.
+        """
+        if (sample_dt is None) == (times is None):
+            raise TypeError("give sample_dt (samples every S seconds) or times=[t1, t2, ...]")
+        request = pb.SimulateRequest(model=model_inputs.model_spec(**inputs),
+                                     t_end_s=float(t_end), omit_events=not events)
+        if sample_dt is not None:
+            request.sample_dt_s = float(sample_dt)
+        if times is not None:
+            request.sample_times_s.extend(float(t) for t in times)
+        if chunk_samples is not None:
+            request.chunk_samples = int(chunk_samples)
+
+        def run():
+            chunks, event_list, header, summary = [], [], None, None
+            for message in self._stub.Simulate(request, timeout=timeout_s):
+                kind = message.WhichOneof("payload")
+                if kind == "header":
+                    header = message.header
+                elif kind == "chunk":
+                    chunks.append(results.sample_columns(message.chunk.samples))
+                    event_list += results.events_list(message.chunk.events)
+                elif kind == "summary":
+                    summary = message.summary
+            return chunks, event_list, header, summary
+
+        chunks, event_list, header, summary = raise_as_gearrattle_error(run)
+        if summary is None:
+            raise GearRattleError(grpc.StatusCode.INTERNAL,
+                                  "the Simulate stream ended without a summary")
+        outcome = results.enum_name(pb.RunOutcome, summary.outcome, "RUN_OUTCOME_")
+        if summary.outcome != pb.RUN_OUTCOME_COMPLETED:
+            raise GearRattleError(grpc.StatusCode.INTERNAL,
+                                  f"the run did not complete ({outcome}): {summary.message}")
+        result = results.concatenated_columns(chunks)
+        result["events"] = event_list
+        result["cache_key"] = header.cache_key if header is not None else ""
+        result["resolved"] = results.resolved_model(header.model) if header is not None else None
+        result["summary"] = {
+            "outcome": outcome,
+            "message": summary.message,
+            "t_reached_s": summary.t_reached_s,
+            "final_x_m": summary.final_state.x_m,
+            "final_v_m_s": summary.final_state.v_m_s,
+            "samples": summary.samples,
+            "events": summary.events,
+            "statistics": results.statistics(summary.statistics),
+            "wall_time_s": summary.wall_time_s,
+        }
+        return result
+
+    # -- Sweep -----------------------------------------------------------------------
+
+    def sweep(self, param, values=None, from_=None, to=None, steps=None, outer_param=None,
+              outer_values=None, outer_from=None, outer_to=None, outer_steps=None,
+              continuation="none", timeout_s=None, **inputs):
+        """Steady states over a 1-D or 2-D grid: yields one dict per point as the server
+        finishes it (any order; "index" = outer_index * len(inner) + inner_index), with
+        the keys of a `gearrattle sweep --json` line. collect_sweep() turns them into
+        arrays in index order.
+
+        param: the axis (server names as `describe()["sweep_parameters"]`, SI units; the
+        CLI's aliases alpha, mean_force, mesh_stiffness, ... work too); values=[...] or
+        from_/to/steps as the CLI's --values or --from/--to/--steps. A point whose inputs
+        the server rejects comes with "valid": False, its "error", NaN metrics and
+        status "invalid"; a rejected request raises GearRattleError.
+        """
+        model_kwargs, option_kwargs = model_inputs.split_inputs(inputs)
+        spec = model_inputs.model_spec(**model_kwargs)
+        options = model_inputs.steady_options(**option_kwargs)
+        if continuation not in _CONTINUATION:
+            raise ValueError(f"continuation = {continuation!r} is not one of: "
+                             f"{', '.join(_CONTINUATION)}")
+        inner_name = model_inputs.canonical_sweep_parameter(param)
+        request = pb.SweepRequest(model=spec, options=options,
+                                  continuation=_CONTINUATION[continuation])
+        request.inner.parameter = inner_name
+        request.inner.values.extend(axis_values(values, from_, to, steps))
+        outer_name = None
+        if outer_param is not None:
+            outer_name = model_inputs.canonical_sweep_parameter(outer_param)
+            request.outer.parameter = outer_name
+            request.outer.values.extend(axis_values(outer_values, outer_from, outer_to,
+                                                    outer_steps, "outer_values"))
+        elif (outer_values, outer_from, outer_to, outer_steps) != (None,) * 4:
+            raise TypeError("outer_values/outer_from/outer_to/outer_steps need outer_param")
+        defaults = self._server_defaults()
+
+        stream = raise_as_gearrattle_error(lambda: self._stub.Sweep(request, timeout=timeout_s))
+        try:
+            for point in stream:
+                yield self._sweep_point(point, request, inner_name, outer_name, defaults)
+        except grpc.RpcError as error:
+            raise error_from_rpc(error) from error
+        finally:
+            stream.cancel()  # a caller that stops iterating early stops the server's work
+
+    def _sweep_point(self, point, request, inner_name, outer_name, defaults):
+        result = {"index": point.index, "inner_index": point.inner_index,
+                  "outer_index": point.outer_index, "parameter": inner_name,
+                  inner_name: point.inner_value, "value": point.inner_value}
+        if outer_name is not None:
+            result.update({"outer_parameter": outer_name, outer_name: point.outer_value,
+                           "outer_value": point.outer_value})
+        result["valid"] = point.valid
+        if not point.valid:
+            result["error"] = point.error
+        fields = results.orbit_fields(point.outcome, point.periods_to_converge,
+                                      point.multiplicity, point.poincare_points,
+                                      point.metrics)
+        if not point.valid:
+            fields = {key: (None if isinstance(value, (int, float)) and
+                            not isinstance(value, bool) else value)
+                      for key, value in fields.items()}
+            fields["status"] = "invalid"
+        result.update(fields)
+        result["cache_key"] = point.cache_key
+        result["cache_hit"] = point.cache_hit
+        spec = model_inputs.with_sweep_value(request.model, inner_name, point.inner_value)
+        if outer_name is not None:
+            spec = model_inputs.with_sweep_value(spec, outer_name, point.outer_value)
+        if request.continuation != pb.CONTINUATION_NONE:
+            result["continuation"] = ("forward" if request.continuation ==
+                                      pb.CONTINUATION_FORWARD else "backward")
+        result["params"] = model_inputs.params_from_spec(
+            model_inputs.merged_over_defaults(defaults, spec), request.options)
+        return result
+
+    def sweep_arrays(self, *args, **kwargs):
+        """sweep(...) collected into one dict of numpy arrays in index order."""
+        return results.collect_sweep(self.sweep(*args, **kwargs))
+
+
+collect_sweep = results.collect_sweep
+__all__ = ["Client", "GearRattleError", "axis_values", "collect_sweep", "DEFAULT_ADDRESS"]
