@@ -16,6 +16,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # python client and figures
   python3 python3-grpcio python3-protobuf python3-numpy python3-matplotlib python3-pytest
+  # installing the Python package offline (pip install --no-build-isolation client/python)
+  python3-pip python3-setuptools python3-wheel
 )
 
 missing=()

@@ -53,31 +53,10 @@ if [ -n "${GEARRATTLE_CACHE:-}" ]; then
 fi
 
 server_log="$out_dir/server.log"
-"$bin_dir/gearrattle-server" "${server_args[@]}" >"$server_log" 2>&1 &
-server_pid=$!
-stop_server() {
-  if kill -0 "$server_pid" 2>/dev/null; then
-    kill -TERM "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
-  fi
-}
-trap stop_server EXIT
-
-address=""
-for _ in $(seq 1 300); do  # up to 30 s for the "listening on HOST:PORT" line
-  address=$(sed -n 's/.*listening on \([^ ]*:[0-9]*\).*/\1/p' "$server_log" | head -n 1)
-  [ -n "$address" ] && break
-  if ! kill -0 "$server_pid" 2>/dev/null; then
-    echo "run-main-job: gearrattle-server exited; its log:" >&2
-    cat "$server_log" >&2
-    exit 3
-  fi
-  sleep 0.1
-done
-if [ -z "$address" ]; then
-  echo "run-main-job: gearrattle-server did not report 'listening' within 30 s" >&2
-  exit 3
-fi
+# shellcheck source=lib/server.sh
+source "$repo/scripts/lib/server.sh"
+start_gearrattle_server run-main-job "$bin_dir/gearrattle-server" "$server_log" "${server_args[@]}"
+address=$server_address
 export GEARRATTLE_SERVER=$address
 echo "run-main-job: server on $address ($(sed -n 's/.*\] cache \(.*\)/\1/p' "$server_log" | head -n 1))"
 "$cli" health >/dev/null

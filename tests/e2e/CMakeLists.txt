@@ -47,10 +47,19 @@ set_tests_properties(e2e_cli PROPERTIES LABELS "e2e" TIMEOUT 300
   ENVIRONMENT "${e2e_environment}")
 
 if(TARGET python_stubs)
-  add_test(NAME e2e_python_client
-    COMMAND ${GEARRATTLE_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_with_server.py
-            $<TARGET_FILE:gearrattle-server> --
-            ${pytest_flags} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_client.py)
-  set_tests_properties(e2e_python_client PROPERTIES LABELS "e2e" TIMEOUT 300
-    ENVIRONMENT "${e2e_environment}")
+  # Python tests that need one server for the whole file: run_with_server.py starts it
+  # and exports its address as GEARRATTLE_SERVER.
+  function(add_e2e_test_with_server name test_file timeout)
+    add_test(NAME ${name}
+      COMMAND ${GEARRATTLE_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_with_server.py
+              $<TARGET_FILE:gearrattle-server> --
+              ${pytest_flags} ${CMAKE_CURRENT_SOURCE_DIR}/${test_file})
+    set_tests_properties(${name} PROPERTIES LABELS "e2e" TIMEOUT ${timeout}
+      ENVIRONMENT "${e2e_environment}")
+  endfunction()
+
+  add_e2e_test_with_server(e2e_python_client test_python_client.py 300)
+  # The paper's figures through the service (python -m gearrattle.reproduce), checked on
+  # the CSV data behind them. About 15-45 s, most of it the threshold bisections.
+  add_e2e_test_with_server(e2e_paper_reproduction test_paper_reproduction.py 600)
 endif()

@@ -108,3 +108,18 @@ def default_binary(name):
     here = os.path.dirname(os.path.abspath(__file__))
     fallback = os.path.join(here, "..", "..", "build", "release", "bin", name)
     return os.environ.get(variable) or os.path.normpath(fallback)
+
+
+def required_server_address(what):
+    """$GEARRATTLE_SERVER for a test module that needs a running server: the module skips
+    without it, unless GEARRATTLE_E2E_REQUIRE_SERVER=1 (run_with_server.py under CTest),
+    where a missing server is a failure, never a silent skip."""
+    import pytest
+
+    address = os.environ.get("GEARRATTLE_SERVER")
+    if not address:
+        if os.environ.get("GEARRATTLE_E2E_REQUIRE_SERVER") == "1":
+            raise RuntimeError("GEARRATTLE_SERVER is not set but a server is required")
+        pytest.skip(f"GEARRATTLE_SERVER is not set: no server to {what}",
+                    allow_module_level=True)
+    return address

@@ -17,19 +17,14 @@ import sys
 
 import pytest
 
-ADDRESS = os.environ.get("GEARRATTLE_SERVER")
-if not ADDRESS:
-    if os.environ.get("GEARRATTLE_E2E_REQUIRE_SERVER") == "1":
-        raise RuntimeError("GEARRATTLE_SERVER is not set but a server is required")
-    pytest.skip("GEARRATTLE_SERVER is not set: no server to test the Python client against",
-                allow_module_level=True)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from server_process import default_binary, required_server_address  # noqa: E402
+
+ADDRESS = required_server_address("test the Python client against")
 
 import numpy as np  # noqa: E402
 
 import gearrattle  # noqa: E402
-
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from server_process import default_binary  # noqa: E402
 
 REPOSITORY = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PLOT_SCRIPT = os.path.join(REPOSITORY, "client", "python", "plot_orbit.py")

@@ -59,6 +59,7 @@ def compute(client, directory, log):
     model = steadies_by_alpha[0.5]["nonlinear"]["resolved"]
     summary["half_backlash_m"] = model["half_backlash_m"]
     summary["mass_kg"] = model["mass_kg"]
+    summary["period_s"] = model["period_s"]
 
     for figure, (stem, parameter, values, _, _) in paper.SWEEPS.items():
         started = time.monotonic()
@@ -85,7 +86,8 @@ def compute(client, directory, log):
     return summary
 
 
-def draw(directory, half_backlash_m):
+def draw(directory, summary):
+    half_backlash_m = summary["half_backlash_m"]
     for alpha, orbit_fig, envelope_fig, forces_fig in paper.ORBIT_CASES:
         stems = _orbit_stems(alpha, orbit_fig, envelope_fig, forces_fig)
         figures.orbit_figure(directory / f"{stems['orbit']}.csv",
@@ -94,7 +96,7 @@ def draw(directory, half_backlash_m):
         if stems["envelope"]:
             figures.envelope_figure(directory / f"{stems['envelope']}.csv",
                                     directory / f"{stems['envelope']}.png", alpha, envelope_fig,
-                                    half_backlash_m)
+                                    half_backlash_m, summary["period_s"])
         if stems["forces"]:
             figures.forces_figure(directory / f"{stems['forces']}.csv",
                                   directory / f"{stems['forces']}.png", alpha, forces_fig)
@@ -147,7 +149,7 @@ def main(argv=None):
             summary = compute(client, directory, log)
         summary_path.write_text(json.dumps(summary, indent=1, default=_jsonable) + "\n",
                                 encoding="utf-8")
-    draw(directory, summary["half_backlash_m"])
+    draw(directory, summary)
     _print_summary(summary)
     log(f"figures and their CSV data in {directory}{os.sep}")
     return 0

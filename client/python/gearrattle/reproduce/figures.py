@@ -36,48 +36,66 @@ def _backlash_band(ax, half_backlash_um):
                label="backlash |x| < b")
 
 
-def orbit_figure(csv_path, png_path, alpha, figure_number, half_backlash_m):
-    """Figs. 4, 7, 10: one steady period of DTE and acceleration, GSND against GSLD."""
-    table = read_columns(csv_path)
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6.2), sharex=True)
-    _backlash_band(axes[0], half_backlash_m * UM)
-    for law, (label, colour, dash) in STYLE.items():
-        rows = _rows(table, damping=law)
-        t = rows["t_s"] * MS
-        axes[0].plot(t, rows["x_m"] * UM, color=colour, ls=dash, lw=0.9, label=label)
-        axes[1].plot(t, rows["a_m_s2"], color=colour, ls=dash, lw=0.7, label=label)
-    axes[0].set_ylabel("DTE x (um)")
-    axes[1].set_ylabel("acceleration x'' (m/s^2)")
-    axes[1].set_xlabel("time in the steady period (ms)")
-    axes[0].legend(loc="best", fontsize=8)
-    axes[1].legend(loc="best", fontsize=8)
-    fig.suptitle(f"Fig. {figure_number}: one steady period, alpha = {alpha:g}, F_m = 600 N, "
-                 f"20 Hz")
+def _rattle_window(table):
+    """(start, end) in s of GSND's last bounce train (free flight, gaps under 2 ms joined),
+    widened to show its approach and decay; None when the teeth never separate."""
+    gsnd = _rows(table, damping="nonlinear")
+    free_times = gsnd["t_s"][gsnd["region"] == 0]
+    if free_times.size == 0:
+        return None
+    breaks = np.nonzero(np.diff(free_times) > 2e-3)[0]
+    first = free_times[breaks[-1] + 1] if breaks.size else free_times[0]
+    return max(first - 1e-3, 0.0), min(free_times[-1] + 2.5e-3, gsnd["t_s"].max())
+
+
+def _time_figure(table, png_path, panels, title, half_backlash_m=None):
+    """Panels (column, scale, y label) against time for both laws over the steady period,
+    with a zoom column on the last bounce train when there is one."""
+    window = _rattle_window(table)
+    columns = 2 if window else 1
+    fig, axes = plt.subplots(len(panels), columns, figsize=(8 + 4.5 * (columns - 1), 6.2),
+                             sharex="col", squeeze=False,
+                             gridspec_kw={"width_ratios": [2, 1.1][:columns]})
+    for row, (column, scale, label) in enumerate(panels):
+        for col in range(columns):
+            ax = axes[row][col]
+            if column == "x_m" and half_backlash_m is not None:
+                _backlash_band(ax, half_backlash_m * UM)
+            for law, (name, colour, dash) in STYLE.items():
+                rows = _rows(table, damping=law)
+                ax.plot(rows["t_s"] * MS, rows[column] * scale, color=colour, ls=dash,
+                        lw=0.8 if col == 0 else 1.0, label=name)
+            if col == 1:
+                ax.set_xlim(window[0] * MS, window[1] * MS)
+                ax.set_title("zoom: the last bounce train" if row == 0 else "", fontsize=9)
+            else:
+                ax.set_ylabel(label)
+        axes[row][0].legend(loc="best", fontsize=7)
+    for col in range(columns):
+        axes[-1][col].set_xlabel("time in the steady period (ms)")
+    fig.suptitle(title)
     fig.tight_layout()
     _save(fig, png_path)
+
+
+def orbit_figure(csv_path, png_path, alpha, figure_number, half_backlash_m):
+    """Figs. 4, 7, 10: one steady period of DTE and acceleration, GSND against GSLD."""
+    _time_figure(read_columns(csv_path), png_path,
+                 (("x_m", UM, "DTE x (um)"), ("a_m_s2", 1.0, "acceleration x'' (m/s^2)")),
+                 f"Fig. {figure_number}: one steady period, alpha = {alpha:g}, F_m = 600 N, "
+                 f"20 Hz", half_backlash_m)
 
 
 def forces_figure(csv_path, png_path, alpha, figure_number):
     """Figs. 6, 9: damping force f_c x' and stiffness force k_m f_k(x) against time."""
-    table = read_columns(csv_path)
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6.2), sharex=True)
-    for law, (label, colour, dash) in STYLE.items():
-        rows = _rows(table, damping=law)
-        t = rows["t_s"] * MS
-        axes[0].plot(t, rows["damping_force_n"], color=colour, ls=dash, lw=0.7, label=label)
-        axes[1].plot(t, rows["stiffness_force_n"], color=colour, ls=dash, lw=0.9, label=label)
-    axes[0].set_ylabel("damping force f_c(x) x' (N)")
-    axes[1].set_ylabel("stiffness force k_m f_k(x) (N)")
-    axes[1].set_xlabel("time in the steady period (ms)")
-    for ax in axes:
-        ax.legend(loc="best", fontsize=8)
-    fig.suptitle(f"Fig. {figure_number}: mesh forces over one steady period, alpha = {alpha:g}, "
-                 f"F_m = 600 N")
-    fig.tight_layout()
-    _save(fig, png_path)
+    _time_figure(read_columns(csv_path), png_path,
+                 (("damping_force_n", 1.0, "damping force f_c(x) x' (N)"),
+                  ("stiffness_force_n", 1.0, "stiffness force k_m f_k(x) (N)")),
+                 f"Fig. {figure_number}: mesh forces over one steady period, "
+                 f"alpha = {alpha:g}, F_m = 600 N")
 
 
-def envelope_figure(csv_path, png_path, alpha, figure_number, half_backlash_m):
+def envelope_figure(csv_path, png_path, alpha, figure_number, half_backlash_m, period_s):
     """Figs. 5, 8: the upper and lower envelopes (local maxima, local minima) of DTE and
     acceleration over one steady period."""
     table = read_columns(csv_path)
@@ -96,6 +114,7 @@ def envelope_figure(csv_path, png_path, alpha, figure_number, half_backlash_m):
                         marker=marker, ms=4 if filled else 5, color=colour,
                         markerfacecolor=colour if filled else "none", markeredgewidth=0.8,
                         label=f"{label}: local {part}")
+    axes[1].set_xlim(0.0, period_s * MS)
     axes[0].set_ylabel("DTE envelope (um)")
     axes[1].set_ylabel("acceleration envelope (m/s^2)")
     axes[1].set_xlabel("time in the steady period (ms)")

@@ -9,6 +9,8 @@ choose here, each choice named (docs/validation.md lists them):
 - fig. 11's alpha grid is dense (step 1e-4) from 0.99 to 1.0 where the status changes.
 """
 
+import concurrent.futures
+
 import numpy as np
 
 from gearrattle.results import SAMPLE_COLUMNS
@@ -32,7 +34,9 @@ def load_ratio_grid():
     status changes), then 0.0025."""
     parts = [np.arange(0.30, 0.98, 0.005), np.arange(0.98, 0.99, 0.0005),
              np.linspace(0.99, 1.0, 101), np.arange(1.0025, 1.0500001, 0.0025)]
-    return [float(v) for v in np.round(np.concatenate(parts), 10)]
+    # Rounded, then deduplicated: np.arange may end a hair short of its stop and round onto
+    # the next part's first point.
+    return [float(v) for v in np.unique(np.round(np.concatenate(parts), 10))]
 
 
 SWEEPS = {
@@ -133,8 +137,12 @@ def thresholds(client, law, frequency_hz, tolerance=THRESHOLD_TOLERANCE):
     return row
 
 
-def threshold_table(client, frequencies=THRESHOLD_FREQUENCIES_HZ):
-    rows = [thresholds(client, law, f) for f in frequencies for law, _ in LAWS]
+def threshold_table(client, frequencies=THRESHOLD_FREQUENCIES_HZ, parallel_calls=4):
+    """thresholds() for both laws at every frequency. The bisections run side by side
+    (a few calls in flight keep the server's workers busy; each bisection is sequential)."""
+    jobs = [(law, f) for f in frequencies for law, _ in LAWS]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=parallel_calls) as pool:
+        rows = list(pool.map(lambda job: thresholds(client, *job), jobs))
     return {key: [row[key] for row in rows] for key in rows[0]}
 
 
