@@ -233,3 +233,9 @@ def test_pip_install_offline_gives_a_working_package(tmp_path):
     installed_file, status = completed.stdout.split()
     assert installed_file.startswith(str(target))
     assert status == "non_impact"
+    # The reproduction module and its console script come with it.
+    reproduce = subprocess.run([sys.executable, "-m", "gearrattle.reproduce", "--help"],
+                               capture_output=True, text=True, env=environment, cwd=tmp_path,
+                               timeout=120, check=True)
+    assert "--address" in reproduce.stdout
+    assert (target / "bin" / "gearrattle-reproduce-paper").exists()

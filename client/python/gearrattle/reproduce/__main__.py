@@ -61,7 +61,7 @@ def compute(client, directory, log):
     summary["mass_kg"] = model["mass_kg"]
     summary["period_s"] = model["period_s"]
 
-    for figure, (stem, parameter, values, _, _) in paper.SWEEPS.items():
+    for figure, (stem, parameter, values, _) in paper.SWEEPS.items():
         started = time.monotonic()
         table = paper.sweep_table(client, parameter, values)
         if parameter == "mesh_stiffness_n_per_m":
@@ -100,7 +100,7 @@ def draw(directory, summary):
         if stems["forces"]:
             figures.forces_figure(directory / f"{stems['forces']}.csv",
                                   directory / f"{stems['forces']}.png", alpha, forces_fig)
-    for figure, (stem, parameter, _, label, _) in paper.SWEEPS.items():
+    for figure, (stem, parameter, _, label) in paper.SWEEPS.items():
         if figure == 11:
             figures.load_ratio_figure(directory / f"{stem}.csv",
                                       directory / "fig11_thresholds.csv",

@@ -136,10 +136,11 @@ def _status_bands(ax, low, high, double_to_single, single_to_non_impact):
         ax.axvspan(start, end, color=colour, zorder=0, label=f"GSND: {label}")
 
 
-def _extremes(ax, rows, parameter, key_max, key_min, scale, x_scale=1.0):
-    for law, (label, colour, dash) in STYLE.items():
+def _extremes(ax, rows, parameter, key_max, key_min, scale):
+    """Max (solid) and min (dotted) of one quantity against the swept input, both laws."""
+    for law, (label, colour, _) in STYLE.items():
         part = _rows(rows, damping=law)
-        x = part[parameter] * x_scale
+        x = part[parameter]
         ax.plot(x, part[key_max] * scale, color=colour, ls="-", lw=1.1, label=f"{label} max")
         ax.plot(x, part[key_min] * scale, color=colour, ls=":", lw=1.3, label=f"{label} min")
 

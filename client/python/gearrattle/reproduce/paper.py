@@ -40,15 +40,14 @@ def load_ratio_grid():
 
 
 SWEEPS = {
-    # figure: (file stem, server parameter, values, axis label, scale to the axis unit)
-    11: ("fig11_load_ratio", "load_ratio", load_ratio_grid(), "load ratio alpha = F_m / F_p",
-         1.0),
+    # figure: (file stem, server parameter (SI, as the axis shows it), values, axis label)
+    11: ("fig11_load_ratio", "load_ratio", load_ratio_grid(), "load ratio alpha = F_m / F_p"),
     12: ("fig12_mean_force", "mean_force_n", [float(v) for v in np.linspace(100, 2000, 96)],
-         "mean load F_m (N)", 1.0),
+         "mean load F_m (N)"),
     13: ("fig13_mesh_stiffness", "mesh_stiffness_n_per_m",
-         [float(v) for v in np.linspace(2e7, 5e8, 97)], "mesh stiffness k_m (N/m)", 1.0),
+         [float(v) for v in np.linspace(2e7, 5e8, 97)], "mesh stiffness k_m (N/m)"),
     14: ("fig14_damping_ratio", "damping_ratio", [float(v) for v in np.linspace(0.01, 0.2, 96)],
-         "damping ratio zeta", 1.0),
+         "damping ratio zeta"),
 }
 SWEEP_BASE_LOAD_RATIO = 0.5
 SWEEP_COLUMNS = ("status", "x_max_m", "x_min_m", "a_max_m_s2", "a_min_m_s2", "entries_driving",
