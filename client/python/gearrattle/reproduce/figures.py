@@ -36,16 +36,21 @@ def _backlash_band(ax, half_backlash_um):
                label="backlash |x| < b")
 
 
-def _rattle_window(table):
-    """(start, end) in s of GSND's last bounce train (free flight, gaps under 2 ms joined),
-    widened to show its approach and decay; None when the teeth never separate."""
-    gsnd = _rows(table, damping="nonlinear")
-    free_times = gsnd["t_s"][gsnd["region"] == 0]
-    if free_times.size == 0:
+def _last_cluster_window(times, t_end):
+    """(start, end) in s around the last cluster of `times` (gaps under 2 ms joined),
+    widened to show its approach and decay; None when there are no times."""
+    if times.size == 0:
         return None
-    breaks = np.nonzero(np.diff(free_times) > 2e-3)[0]
-    first = free_times[breaks[-1] + 1] if breaks.size else free_times[0]
-    return max(first - 1e-3, 0.0), min(free_times[-1] + 2.5e-3, gsnd["t_s"].max())
+    breaks = np.nonzero(np.diff(times) > 2e-3)[0]
+    first = times[breaks[-1] + 1] if breaks.size else times[0]
+    return max(first - 1e-3, 0.0), min(times[-1] + 2.5e-3, t_end)
+
+
+def _rattle_window(table):
+    """The window of GSND's last bounce train (its free-flight samples); None when the
+    teeth never separate."""
+    gsnd = _rows(table, damping="nonlinear")
+    return _last_cluster_window(gsnd["t_s"][gsnd["region"] == 0], gsnd["t_s"].max())
 
 
 def _time_figure(table, png_path, panels, title, half_backlash_m=None):
@@ -97,29 +102,36 @@ def forces_figure(csv_path, png_path, alpha, figure_number):
 
 def envelope_figure(csv_path, png_path, alpha, figure_number, half_backlash_m, period_s):
     """Figs. 5, 8: the upper and lower envelopes (local maxima, local minima) of DTE and
-    acceleration over one steady period."""
+    acceleration over one steady period, with a zoom on the last bounce train."""
     table = read_columns(csv_path)
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6.2), sharex=True)
-    _backlash_band(axes[0], half_backlash_m * UM)
-    panels = (("x_m", UM, axes[0]), ("a_m_s2", 1.0, axes[1]))
-    for law, (label, colour, _) in STYLE.items():
-        filled = law == "nonlinear"
-        for quantity, scale, ax in panels:
-            rows = _rows(table, damping=law, quantity=quantity)
-            for is_maximum, part, marker in ((1.0, "maxima", "^"), (0.0, "minima", "v")):
-                mask = rows["is_maximum"] == is_maximum
-                # Markers, not lines: consecutive extrema can be half a period apart, and
-                # a line between them would draw a response that is not there.
-                ax.plot(rows["t_s"][mask] * MS, rows["value"][mask] * scale, ls="none",
-                        marker=marker, ms=4 if filled else 5, color=colour,
-                        markerfacecolor=colour if filled else "none", markeredgewidth=0.8,
-                        label=f"{label}: local {part}")
-    axes[1].set_xlim(0.0, period_s * MS)
-    axes[0].set_ylabel("DTE envelope (um)")
-    axes[1].set_ylabel("acceleration envelope (m/s^2)")
-    axes[1].set_xlabel("time in the steady period (ms)")
-    axes[0].legend(loc="best", fontsize=7)
-    axes[1].legend(loc="best", fontsize=7)
+    gsnd_x = _rows(table, damping="nonlinear", quantity="x_m")
+    window = _last_cluster_window(gsnd_x["t_s"], period_s)
+    fig, axes = plt.subplots(2, 2, figsize=(12.5, 6.2), sharex="col",
+                             gridspec_kw={"width_ratios": [2, 1.1]})
+    panels = (("x_m", UM, "DTE envelope (um)"), ("a_m_s2", 1.0, "acceleration envelope (m/s^2)"))
+    for row, (quantity, scale, label) in enumerate(panels):
+        for col in range(2):
+            ax = axes[row][col]
+            if quantity == "x_m":
+                _backlash_band(ax, half_backlash_m * UM)
+            for law, (name, colour, _) in STYLE.items():
+                filled = law == "nonlinear"
+                rows = _rows(table, damping=law, quantity=quantity)
+                for is_maximum, part, marker in ((1.0, "maxima", "^"), (0.0, "minima", "v")):
+                    mask = rows["is_maximum"] == is_maximum
+                    # Markers, not lines: consecutive extrema can be half a period apart,
+                    # and a line between them would draw a response that is not there.
+                    ax.plot(rows["t_s"][mask] * MS, rows["value"][mask] * scale, ls="none",
+                            marker=marker, ms=4 if filled else 5, color=colour,
+                            markerfacecolor=colour if filled else "none",
+                            markeredgewidth=0.8, label=f"{name}: local {part}")
+        axes[row][0].set_ylabel(label)
+        axes[row][0].set_xlim(0.0, period_s * MS)
+        axes[row][1].set_xlim(window[0] * MS, window[1] * MS)
+        axes[row][0].legend(loc="best", fontsize=7)
+    axes[0][1].set_title("zoom: the last bounce train", fontsize=9)
+    for col in range(2):
+        axes[1][col].set_xlabel("time in the steady period (ms)")
     fig.suptitle(f"Fig. {figure_number}: envelopes of DTE and acceleration, alpha = {alpha:g}, "
                  f"F_m = 600 N")
     fig.tight_layout()
