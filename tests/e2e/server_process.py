@@ -4,26 +4,31 @@ The server listens on 127.0.0.1 port 0 (the kernel picks a free port, so paralle
 runs never collide) and reports the port in its "listening on HOST:PORT" line, which is
 waited for. The child is tied to this process with PR_SET_PDEATHSIG, so even a test
 runner killed by a timeout leaves no server behind; stop() is still the normal way out.
+
+The tie is made by util-linux's setpriv, which sets it and execs the server (same pid),
+not by a Popen preexec_fn: once gRPC's threads exist in the test process, a forked child
+that runs Python before exec can block on a lock another thread held at the fork, and
+Popen then waits for ever (seen about once in six runs of the SIGKILL fault test).
 """
 
-import ctypes
 import os
 import queue
 import re
+import shutil
 import signal
 import subprocess
 import threading
 import time
 
 _LISTENING = re.compile(r"listening on (\S+:\d+)")
-_PR_SET_PDEATHSIG = 1
 
 
-def _die_with_parent():
-    try:
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
-    except OSError:
-        pass  # not Linux: stop() and the fixtures' finalizers still clean up
+def tied_to_parent(command):
+    """command prefixed so that the server gets SIGTERM when this process dies."""
+    setpriv = shutil.which("setpriv")
+    if setpriv is None:
+        return list(command)  # no tie: stop() and the fixtures' finalizers still clean up
+    return [setpriv, "--pdeathsig", "TERM", "--", *command]
 
 
 class ServerProcess:
@@ -42,9 +47,8 @@ class ServerProcess:
         log = open(self.log_path, "a", encoding="utf-8")
         log.write(f"$ {' '.join(command)}\n")
         log.flush()
-        self._process = subprocess.Popen(command, stdout=subprocess.PIPE,
-                                         stderr=subprocess.STDOUT, text=True,
-                                         preexec_fn=_die_with_parent)
+        self._process = subprocess.Popen(tied_to_parent(command), stdout=subprocess.PIPE,
+                                         stderr=subprocess.STDOUT, text=True)
         lines = queue.Queue()
 
         # Keeps reading after the listening line so that a chatty server never blocks on

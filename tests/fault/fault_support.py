@@ -6,13 +6,9 @@ PYTHONPATH must hold <build>/python (CTest sets it); outside CTest the release b
 stubs are used.
 """
 
-import atexit
 import os
-import shutil
 import signal
-import stat
 import sys
-import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -23,40 +19,12 @@ if not any(os.path.isdir(os.path.join(p, "gearrattle", "v1")) for p in sys.path 
 import grpc  # noqa: E402
 from gearrattle.v1 import gearrattle_pb2 as pb  # noqa: E402,F401
 from gearrattle.v1 import gearrattle_pb2_grpc as pb_grpc  # noqa: E402
-import server_process  # noqa: E402
 from server_process import ServerProcess, default_binary  # noqa: E402,F401
-
-# ServerProcess ties its child to the test with a preexec_fn. Once gRPC's threads exist
-# that is unsafe: the forked child runs Python before exec and can block on a lock some
-# other thread held at the fork, and Popen then waits for ever (it happened here in about
-# one run in six of the SIGKILL test, which starts a hundred servers among live
-# channels). The kernel gives the same tie through setpriv --pdeathsig, which survives
-# exec, so the servers here are started through it and without the preexec_fn.
-server_process._die_with_parent = None
-_wrappers = {}
-
-
-def _tied_to_parent(binary):
-    setpriv = shutil.which("setpriv")
-    if setpriv is None:
-        return binary  # no tie: the tests' finalizers still stop their servers
-    if binary not in _wrappers:
-        directory = tempfile.mkdtemp(prefix="gearrattle-fault-")
-        atexit.register(shutil.rmtree, directory, ignore_errors=True)
-        path = os.path.join(directory, os.path.basename(binary))
-        with open(path, "w", encoding="utf-8") as script:
-            script.write(f'#!/bin/sh\nexec {setpriv} --pdeathsig TERM -- "{binary}" "$@"\n')
-        os.chmod(path, stat.S_IRWXU)
-        _wrappers[binary] = path
-    return _wrappers[binary]
 
 
 class KillableServer(ServerProcess):
-    """A ServerProcess that can also die abruptly and be watched by pid (the wrapper
-    execs, so the pid is the server's)."""
-
-    def __init__(self, binary, cache_path, log_path, extra_args=()):
-        super().__init__(_tied_to_parent(binary), cache_path, log_path, extra_args)
+    """A ServerProcess that can also die abruptly and be watched by pid (setpriv execs
+    the server, so the pid is the server's)."""
 
     @property
     def pid(self):
