@@ -13,7 +13,7 @@ endif()
 set(fault_environment
   "GEARRATTLE_CLI_BIN=$<TARGET_FILE:gearrattle>"
   "GEARRATTLE_SERVER_BIN=$<TARGET_FILE:gearrattle-server>"
-  "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+  "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${PROJECT_SOURCE_DIR}/client/python"
   "PYTHONDONTWRITEBYTECODE=1")
 
 function(gearrattle_fault_test name label timeout file)

@@ -9,6 +9,8 @@ import subprocess
 import grpc
 import pytest
 
+import gearrattle as gearrattle_client
+
 from fault_support import (KillableServer, pb, pb_grpc, server_binary, steady_request,
                            stub, sweep_request)
 
@@ -220,6 +222,30 @@ def test_a_token_works_over_tls_too(tmp_path, certificates):
         ok = cli(server.address, "--tls-ca", str(certificates / "ca.pem"), "describe",
                  env_token=TOKEN)
         assert ok.returncode == 0, ok.stderr
+
+        # The Python client's access options, the same three ways in as the CLI's.
+        ca = str(certificates / "ca.pem")
+        with gearrattle_client.Client(server.address, tls_ca=ca, token=TOKEN) as client:
+            assert client.describe()["workers"] > 0
+            assert client.steady(load_ratio=0.5, samples_per_period=256)["status"] == \
+                "double_sided"
+            points = list(client.sweep("load_ratio", values=[0.5, 0.6],
+                                       samples_per_period=256))
+            assert len(points) == 2
+        with gearrattle_client.Client(server.address, tls_ca=ca,
+                               token_file=str(token_file(tmp_path, TOKEN))) as client:
+            assert client.describe()["workers"] > 0
+        os.environ["GEARRATTLE_TOKEN"] = TOKEN
+        try:
+            with gearrattle_client.Client(server.address, tls_ca=ca) as client:
+                assert client.describe()["workers"] > 0
+        finally:
+            del os.environ["GEARRATTLE_TOKEN"]
+        with gearrattle_client.Client(server.address, tls_ca=ca, token=WRONG) as client:
+            with pytest.raises(gearrattle_client.GearRattleError) as refused:
+                client.describe()
+            assert refused.value.code == grpc.StatusCode.UNAUTHENTICATED
+            assert client.health() == "SERVING"  # health stays open
     finally:
         server.stop()
     assert TOKEN not in server.log_text()

@@ -15,6 +15,7 @@ import grpc
 
 from gearrattle import model as model_inputs
 from gearrattle import results
+from gearrattle.channel import open_channel, read_token
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
 
@@ -45,14 +46,19 @@ def axis_values(values=None, from_=None, to=None, steps=None, name="values"):
 class Client:
     """One channel to a gearrattle-server.
 
-    address: HOST:PORT, default $GEARRATTLE_SERVER or 127.0.0.1:50051. timeout_s: the
-    deadline of unary calls (steady, describe, health); simulate and sweep take their own.
+    address: any gRPC target (HOST:PORT, `ipv4:A:P,B:Q`, `dns:///name:port`; several
+    addresses are used round robin), default $GEARRATTLE_SERVER or 127.0.0.1:50051.
+    timeout_s: the deadline of unary calls (steady, describe, health); simulate and sweep
+    take their own. tls, tls_ca, token, token_file: as the CLI's --tls, --tls-ca,
+    --token-file (token defaults to $GEARRATTLE_TOKEN); see gearrattle.channel.
     """
 
-    def __init__(self, address=None, timeout_s=DEFAULT_TIMEOUT_S):
+    def __init__(self, address=None, timeout_s=DEFAULT_TIMEOUT_S, tls=False, tls_ca=None,
+                 token=None, token_file=None):
         self.address = address or os.environ.get("GEARRATTLE_SERVER") or DEFAULT_ADDRESS
         self.timeout_s = timeout_s
-        self._channel = grpc.insecure_channel(self.address)
+        self._channel = open_channel(self.address, tls=tls, tls_ca=tls_ca,
+                                     token=read_token(token, token_file))
         self._stub = pb_grpc.GearRattleStub(self._channel)
         self._health_check = self._channel.unary_unary(
             "/grpc.health.v1.Health/Check",
