@@ -9,6 +9,7 @@ add_library(gearrattle_core
   src/model.cc
   src/orbit_observer.cc
   src/propagator.cc
+  src/sample_grid.cc
   src/simulate.cc
   src/solver_options.cc
   src/steady_state.cc

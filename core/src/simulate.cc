@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "gearrattle/input_error.h"
+#include "gearrattle/sample_grid.h"
 #include "propagator.h"
 
 namespace gearrattle::core {
@@ -19,7 +20,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 class SinkObserver final : public internal::PropagationObserver {
  public:
   SinkObserver(const SimulationOptions& options, TrajectorySink* sink)
-      : options_(options), sink_(sink) {
+      : options_(options), grid_(options.t_end_s, options.sample_dt_s), sink_(sink) {
     block_.reserve(options.block_size);
     Advance();
   }
@@ -52,16 +53,13 @@ class SinkObserver final : public internal::PropagationObserver {
  private:
   // Moves next_ to the smallest pending time of either source (equal times once).
   void Advance() {
-    const double fixed = options_.sample_dt_s > 0.0
-                             ? static_cast<double>(fixed_index_) * options_.sample_dt_s
-                             : kInfinity;
+    const double fixed = fixed_index_ < grid_.size() ? grid_.Time(fixed_index_) : kInfinity;
     const double listed = listed_index_ < options_.sample_times_s.size()
                               ? options_.sample_times_s[listed_index_]
                               : kInfinity;
-    const double fixed_valid = fixed <= options_.t_end_s ? fixed : kInfinity;
-    next_ = std::min(fixed_valid, listed);
+    next_ = std::min(fixed, listed);
     if (next_ == kInfinity) return;
-    if (fixed_valid == next_) ++fixed_index_;
+    if (fixed == next_) ++fixed_index_;
     while (listed_index_ < options_.sample_times_s.size() &&
            options_.sample_times_s[listed_index_] == next_) {
       ++listed_index_;
@@ -69,6 +67,7 @@ class SinkObserver final : public internal::PropagationObserver {
   }
 
   const SimulationOptions& options_;
+  const SampleGrid grid_;
   TrajectorySink* sink_;
   SampleBlock block_;
   double next_ = kInfinity;
@@ -119,6 +118,18 @@ void ValidateSimulation(const Model& model, const SimulationOptions& options) {
                        FormatDouble(kMaxPeriodsPerRun * model.Period()) + " s here)");
   }
   violations.ThrowIfAny();
+}
+
+std::uint64_t CountSamples(const SimulationOptions& options) {
+  const SampleGrid grid(options.t_end_s, options.sample_dt_s);
+  if (grid.size() >= SampleGrid::kSaturated) return SampleGrid::kSaturated;
+  std::uint64_t listed = 0;
+  const std::vector<double>& times = options.sample_times_s;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (i > 0 && times[i] == times[i - 1]) continue;  // repeats give one sample
+    if (!grid.Contains(times[i])) ++listed;
+  }
+  return grid.size() + listed;
 }
 
 std::string_view ToString(RunOutcome outcome) {

@@ -289,37 +289,6 @@ std::string CoreFieldOf(core::SweepParameter parameter) {
          std::string(core::ToString(parameter));
 }
 
-std::uint64_t ExpectedSampleCount(const core::SimulationOptions& o) {
-  constexpr std::uint64_t kHuge = std::uint64_t{1} << 62;  // "more than any limit"
-  std::uint64_t grid = 0;  // number of grid points k dt <= t_end
-  std::uint64_t last_k = 0;
-  if (o.sample_dt_s > 0.0) {
-    const double ratio = std::floor(o.t_end_s / o.sample_dt_s);
-    if (!(ratio < 1e15)) return kHuge;  // beyond that k dt is too coarse to count exactly
-    auto k = static_cast<std::uint64_t>(ratio);
-    // Core tests static_cast<double>(k) * dt <= t_end; the quotient can be off by one.
-    while (static_cast<double>(k + 1) * o.sample_dt_s <= o.t_end_s) ++k;
-    while (k > 0 && static_cast<double>(k) * o.sample_dt_s > o.t_end_s) --k;
-    last_k = k;
-    grid = k + 1;
-  }
-  auto on_grid = [&](double t) {
-    if (grid == 0) return false;
-    const double nearest = std::round(t / o.sample_dt_s);
-    for (double k = nearest - 1.0; k <= nearest + 1.0; k += 1.0) {
-      if (k >= 0.0 && k <= static_cast<double>(last_k) && k * o.sample_dt_s == t) return true;
-    }
-    return false;
-  };
-  std::uint64_t listed = 0;
-  for (std::size_t i = 0; i < o.sample_times_s.size(); ++i) {
-    const double t = o.sample_times_s[i];
-    if (i > 0 && t == o.sample_times_s[i - 1]) continue;  // repeats give one sample
-    if (!on_grid(t)) ++listed;
-  }
-  return grid + listed;
-}
-
 // ---------------------------------------------------------------------------------
 // core -> proto
 

@@ -82,11 +82,6 @@ core::ContinuationDirection ToContinuation(v1::Continuation continuation);
 // point's violations to the axis that produced the value.
 std::string CoreFieldOf(core::SweepParameter parameter);
 
-// Number of samples core::Simulate will deliver for these options: the grid k dt for
-// k dt <= t_end (in the same floating-point arithmetic as core), plus the listed times
-// that fall on no grid point and are not repeats.
-std::uint64_t ExpectedSampleCount(const core::SimulationOptions& options);
-
 // ---------------------------------------------------------------------------------
 // core -> proto
 

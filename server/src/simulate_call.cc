@@ -100,7 +100,7 @@ class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
     options_ = ToSimulationOptions(request, resolved_.inputs, service_->limits.default_chunk_samples);
     channels_ = ToChannelSelection(request.channels());
     core::ValidateSimulation(resolved_.resolved.model, options_);  // core's own rules
-    expected_samples_ = ExpectedSampleCount(options_);
+    expected_samples_ = core::CountSamples(options_);
     CheckSimulationLimits(resolved_.resolved.model, options_, expected_samples_, service_->limits);
     cache_key_ = SimulationCacheKey(resolved_.resolved.model, options_, service_->cache_salt);
     log_.set_cache_key(cache_key_);

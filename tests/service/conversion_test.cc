@@ -438,35 +438,6 @@ TEST(ViolationFieldPaths, RenamesAttributeASweptFieldToItsAxisValue) {
 }
 
 // ---------------------------------------------------------------------------------
-// Counting samples
-
-TEST(ExpectedSampleCount, MatchesWhatCoreDelivers) {
-  const core::Model model = ResolveModelSpec(v1::ModelSpec{}).resolved.model;
-  struct Case {
-    double t_end, dt;
-    std::vector<double> times;
-  };
-  const std::vector<Case> cases = {
-      {0.1, 1e-3, {}},                         // dt divides t_end up to rounding
-      {0.1, 3e-3, {}},                         // it does not
-      {0.05, 0.0, {0.0, 0.01, 0.01, 0.05}},    // listed only, with a repeat
-      {0.05, 1e-3, {0.0, 0.0105, 0.02, 0.05}},  // some on the grid, some off
-      {0.3, 0.1, {0.30000000000000004}},       // 3 * 0.1 > 0.3 in floating point
-  };
-  for (const Case& c : cases) {
-    core::SimulationOptions options;
-    options.t_end_s = c.t_end;
-    options.sample_dt_s = c.dt;
-    options.sample_times_s = c.times;
-    if (!c.times.empty() && c.times.back() > c.t_end) options.t_end_s = c.times.back();
-    core::CollectingSink sink;
-    const core::SimulationSummary summary = core::Simulate(model, options, &sink);
-    EXPECT_EQ(ExpectedSampleCount(options), static_cast<std::uint64_t>(summary.samples_written))
-        << "t_end " << options.t_end_s << " dt " << c.dt;
-  }
-}
-
-// ---------------------------------------------------------------------------------
 // core -> proto
 
 TEST(ResultConversion, TheResolvedModelCarriesEveryDerivedQuantity) {

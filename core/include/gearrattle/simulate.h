@@ -18,7 +18,7 @@ struct SimulationOptions {
   SolverOptions solver;
   State initial_state;          // at t = 0
   double t_end_s = 0.1;         // integrate over [0, t_end]
-  double sample_dt_s = 0.0;     // > 0: samples at k * dt for k = 0, 1, ... while <= t_end
+  double sample_dt_s = 0.0;     // > 0: samples at k * dt, 0 and t_end included (SampleGrid)
   std::vector<double> sample_times_s;  // extra sample times (sorted, in [0, t_end])
   bool report_events = true;    // send contact events to the sink
   std::size_t block_size = 4096;  // samples per SampleBlock handed to the sink
@@ -52,6 +52,11 @@ struct SimulationSummary {
 // run longer than 2^53 forcing periods (beyond that the period count loses integers).
 // Simulate() calls it first; services call it to reject a request before queueing it.
 void ValidateSimulation(const Model& model, const SimulationOptions& options);
+
+// Number of samples Simulate() delivers for valid options: the SampleGrid of t_end and
+// sample_dt plus the listed times that are on no grid point (repeats once); saturates at
+// SampleGrid::kSaturated. Services check it against their limits before running.
+std::uint64_t CountSamples(const SimulationOptions& options);
 
 // Throws InvalidInputError on invalid model or options. Outcomes (cancelled, solver
 // failure) are reported in the summary.
