@@ -25,6 +25,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cache/cache.h"
+#include "src/metrics_http.h"
 #include "src/service.h"
 
 namespace {
@@ -52,6 +53,7 @@ struct Flags {
   std::uint64_t max_sweep_points = 0;
   double max_sim_time = 0.0;
   double drain_seconds = 10.0;
+  std::string metrics_listen;  // empty: no /metrics endpoint
 };
 
 // CLI11's PositiveNumber reports its range as "0 to 1.8e308"; this says what is meant.
@@ -122,6 +124,19 @@ int Serve(const Flags& flags, const sigset_t& signals) {
   config.cache_salt = flags.cache_salt;
   config.cache = cache.get();
   GearRattleService service(config);
+
+  // Before the gRPC port, so that a scrape never misses the first requests, and printed
+  // before the "listening on" line that scripts wait for.
+  std::unique_ptr<gearrattle::server::MetricsHttpServer> metrics;
+  if (!flags.metrics_listen.empty()) {
+    std::string error;
+    metrics = gearrattle::server::MetricsHttpServer::Start(flags.metrics_listen, &error);
+    if (metrics == nullptr) {
+      spdlog::critical("--metrics-listen: {}", error);
+      return kExitStartFailure;
+    }
+    std::cout << "gearrattle-server metrics at " << metrics->url() << std::endl;
+  }
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -215,6 +230,10 @@ int main(int argc, char** argv) {
       ->envname("GEARRATTLE_DRAIN_SECONDS")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--metrics-listen", flags.metrics_listen,
+                 "serve Prometheus metrics at http://ADDR/metrics (HOST:PORT, or PORT for "
+                 "127.0.0.1:PORT; default: off)")
+      ->envname("GEARRATTLE_METRICS_LISTEN");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

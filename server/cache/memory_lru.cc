@@ -11,14 +11,18 @@ constexpr std::size_t kMaxInitialBuckets = 4096;
 }  // namespace
 
 MemoryLruCache::MemoryLruCache(std::size_t capacity, std::size_t max_bytes)
-    : capacity_(capacity), max_bytes_(max_bytes) {
+    : capacity_(capacity), max_bytes_(max_bytes), lookups_(Metrics().CacheTier("memory")) {
   index_.reserve(std::min(capacity, kMaxInitialBuckets));
 }
 
 std::optional<std::string> MemoryLruCache::Get(const std::string& key) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = index_.find(key);
-  if (found == index_.end()) return std::nullopt;
+  if (found == index_.end()) {
+    lookups_.misses.fetch_add(1, std::memory_order_relaxed);
+    return std::nullopt;
+  }
+  lookups_.hits.fetch_add(1, std::memory_order_relaxed);
   entries_.splice(entries_.begin(), entries_, found->second);
   return found->second->second;
 }

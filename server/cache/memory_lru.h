@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "cache/cache.h"
+#include "src/metrics.h"
 
 namespace gearrattle::server {
 
@@ -27,7 +28,7 @@ class MemoryLruCache final : public CacheBackend {
   MemoryLruCache(const MemoryLruCache&) = delete;
   MemoryLruCache& operator=(const MemoryLruCache&) = delete;
 
-  // A hit makes the entry the most recently used.
+  // A hit makes the entry the most recently used. Counted as tier "memory" (metrics.h).
   std::optional<std::string> Get(const std::string& key) override;
   // Inserts or replaces, making the entry the most recently used.
   void Put(const std::string& key, const std::string& value) override;
@@ -44,6 +45,7 @@ class MemoryLruCache final : public CacheBackend {
 
   const std::size_t capacity_;
   const std::size_t max_bytes_;
+  CacheTierCounters& lookups_;
   mutable std::mutex mutex_;
   std::size_t bytes_ = 0;  // sum of key and value sizes held
   // Most recently used first. The index points into it and its keys view the keys

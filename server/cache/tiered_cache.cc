@@ -1,5 +1,7 @@
 #include "cache/tiered_cache.h"
 
+#include <atomic>
+#include <cstdint>
 #include <stdexcept>
 #include <utility>
 
@@ -10,11 +12,15 @@ TieredCache::TieredCache(std::size_t lru_entries, std::unique_ptr<CacheBackend> 
   if (persistent_ == nullptr) {
     throw std::invalid_argument("TieredCache: the persistent backend is null");
   }
+  persistent_lookups_ = &Metrics().CacheTier(CacheTierName(persistent_->Describe()));
 }
 
 std::optional<std::string> TieredCache::Get(const std::string& key) {
   if (std::optional<std::string> value = front_.Get(key)) return value;
   std::optional<std::string> value = persistent_->Get(key);
+  std::atomic<std::uint64_t>& counter =
+      value.has_value() ? persistent_lookups_->hits : persistent_lookups_->misses;
+  counter.fetch_add(1, std::memory_order_relaxed);
   if (value.has_value()) front_.Put(key, *value);
   return value;
 }

@@ -8,12 +8,17 @@
 
 #include "cache/cache.h"
 #include "cache/memory_lru.h"
+#include "src/metrics.h"
 
 namespace gearrattle::server {
 
 // Read-through: a hit in the persistent backend is copied into the LRU, so that a hot
 // key is read from (and checksummed by) the backend once. Write-through: Put stores in
 // both. Thread-safe when the persistent backend is.
+//
+// Metrics: the LRU counts its own lookups (tier "memory"); lookups that reach the
+// persistent backend are counted here under the tier CacheTierName(Describe()) gives
+// it ("sqlite", "redis", ...), so a new backend is labelled without further code.
 class TieredCache final : public CacheBackend {
  public:
   // `persistent` must not be null.
@@ -26,6 +31,7 @@ class TieredCache final : public CacheBackend {
  private:
   MemoryLruCache front_;
   const std::unique_ptr<CacheBackend> persistent_;
+  CacheTierCounters* persistent_lookups_ = nullptr;
 };
 
 }  // namespace gearrattle::server

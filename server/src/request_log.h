@@ -1,5 +1,6 @@
 // One spdlog info line per request, written when the call finishes:
 //   rpc=SteadyState key=3fa4... cache=hit ms=0.8 status=OK
+// Write() also counts the request, its status and latency in Metrics() (metrics.h).
 #pragma once
 
 #include <chrono>

@@ -15,6 +15,7 @@
 #include "src/calls.h"
 #include "src/conversion.h"
 #include "src/limits.h"
+#include "src/metrics.h"
 #include "src/request_log.h"
 #include "src/status.h"
 #include "src/stream_writer.h"
@@ -57,11 +58,16 @@ class ChunkSink final : public core::TrajectorySink {
     if (stopped_ || (pending_samples_ == 0 && pending_.events_size() == 0)) return;
     pending_.set_first_sample_index(next_index_);
     next_index_ += pending_samples_;
+    const std::size_t samples = pending_samples_;
     v1::SimulateResponse response;
     *response.mutable_chunk() = std::move(pending_);
     pending_.Clear();
     pending_samples_ = 0;
-    if (!emit_(std::move(response))) stopped_ = true;
+    if (emit_(std::move(response))) {
+      Metrics().SamplesStreamed(samples);
+    } else {
+      stopped_ = true;
+    }
   }
 
  private:

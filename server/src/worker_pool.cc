@@ -5,6 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "src/metrics.h"
+
 namespace gearrattle::server {
 
 WorkerPool::WorkerPool(int threads, std::size_t queue_capacity)
@@ -30,6 +32,7 @@ bool WorkerPool::TrySubmit(std::function<void()> task) {
       return false;
     }
     queue_.push_back(std::move(task));
+    Metrics().JobQueued();
   }
   wake_.notify_one();
   return true;
@@ -40,6 +43,7 @@ bool WorkerPool::TrySubmitIfIdle(std::function<void()> task) {
     std::lock_guard lock(mutex_);
     if (stopping_ || static_cast<std::size_t>(idle_) <= queue_.size()) return false;
     queue_.push_back(std::move(task));
+    Metrics().JobQueued();
   }
   wake_.notify_one();
   return true;
@@ -61,6 +65,7 @@ void WorkerPool::Run() {
       if (queue_.empty()) return;  // stopping, and nothing left to run
       task = std::move(queue_.front());
       queue_.pop_front();
+      Metrics().JobStarted();
     }
     // Tasks report their own errors to their RPC; this only keeps the worker alive.
     try {
@@ -70,6 +75,7 @@ void WorkerPool::Run() {
     } catch (...) {
       spdlog::error("worker task threw a non-standard exception");
     }
+    Metrics().JobFinished();
   }
 }
 

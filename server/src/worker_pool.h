@@ -1,7 +1,8 @@
 // A bounded pool of threads of its own for solver work, so that no computation ever
 // runs on a gRPC thread. At most `threads` tasks run and at most `queue_capacity` wait;
 // beyond that TrySubmit refuses, and the caller answers RESOURCE_EXHAUSTED instead of
-// letting memory and latency grow without bound.
+// letting memory and latency grow without bound. Queued and running tasks are the
+// gauges gearrattle_jobs_queued and gearrattle_jobs_in_flight (metrics.h).
 #pragma once
 
 #include <condition_variable>
