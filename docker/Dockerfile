@@ -1,64 +1,65 @@
 # syntax=docker/dockerfile:1
 #
-# gearrattle-server (and the gearrattle CLI, for the health check) on Debian 12.
+# gearrattle-server, with the gearrattle CLI for its health check, on Debian 12.
 #
-# UNTESTED: this file was written on a development machine that has no Docker engine,
-# so it has never been built or run there. The package names below were checked with
-# apt-cache on Debian 12, and the runtime list against the shared libraries that the
-# release binaries built on that machine actually need (readelf -d / ldd / dpkg -S).
-# The runtime stage also checks for missing libraries at build time (see below).
-#
-# Build from the repository root. The context must be the root, so that the
-# /.dockerignore there keeps build/, out/ and .git out of the context:
+# Build from the repository root (the context must be the root, where .dockerignore
+# keeps build/, out/ and .git out of it):
 #
 #   docker build -f docker/Dockerfile -t gearrattle-server .
 #   docker run --rm -p 127.0.0.1:50051:50051 -v gearrattle-cache:/var/cache/gearrattle \
 #       --stop-timeout 20 gearrattle-server
 #
-# or `docker compose -f docker/compose.yaml up --build` (docker/compose.yaml).
-# docs/operations.md describes the flags, the cache, health checks and draining.
-
-ARG DEBIAN_IMAGE=debian:12
+# or through docker/compose.yaml (replicas, Redis, Envoy). docs/operations.md describes
+# flags, cache, health, metrics and draining.
+#
+# NOT BUILT HERE: the development machine has no Docker engine. What can be checked
+# without one is, by tests/deploy/check_deploy_files.py (ctest -L deploy): the paths this
+# file copies exist, the build stage runs exactly the scripts CI runs, the binaries it
+# copies are targets the release preset builds, and every shared library those binaries
+# need directly comes from a package installed below (or from the base image).
 
 # ---------------------------------------------------------------------------------
-# build: the whole toolchain and every -dev package (scripts/install-deps.sh), then
-# only the two executables the image ships.
-FROM ${DEBIAN_IMAGE} AS build
+# build: the project's own scripts, as CI runs them (.ci/run -> scripts/run-tests.sh,
+# which runs scripts/install-deps.sh, configures and builds the release preset, then
+# ctest). Only the unit tests run by default: the service and e2e suites start servers
+# and need a minute or more; `--build-arg TEST_LABELS=.` runs them all.
+FROM debian:bookworm AS build
 
 WORKDIR /src
 
 # The dependency script alone first, so that the (slow) apt layer stays cached while
-# the sources change.
+# the sources change; run-tests.sh runs it again, which then finds everything present.
 COPY scripts/install-deps.sh scripts/install-deps.sh
 RUN bash scripts/install-deps.sh
 
 COPY . .
 
-# The top-level CMakeLists.txt uses ccache when it is installed (install-deps.sh
-# installs it); the cache mount keeps its objects between image builds. Cache mounts
-# need BuildKit, the default builder of Docker Engine 23 and later and of Compose v2.
+# The top-level CMakeLists.txt uses ccache when installed (install-deps.sh installs it);
+# the cache mount keeps its objects between image builds (BuildKit, the default builder
+# of Docker Engine 23+ and Compose v2).
+ARG TEST_LABELS=unit
 RUN --mount=type=cache,target=/root/.cache/ccache \
-    cmake --preset release \
- && cmake --build --preset release --target gearrattle-server gearrattle
+    bash scripts/run-tests.sh -L "${TEST_LABELS}"
 
 # ---------------------------------------------------------------------------------
 # runtime: the two executables and the shared libraries they load, nothing else.
-FROM ${DEBIAN_IMAGE} AS runtime
+FROM debian:bookworm-slim AS runtime
 
-# Runtime packages (bookworm names and the sonames they provide):
-#   libgrpc++1.51         libgrpc++.so.1.51, libgrpc++_reflection.so.1.51
-#   libgrpc29             libgrpc.so.29, libgpr.so.29, libupb.so.29, libaddress_sorting.so.29
-#   libprotobuf32         libprotobuf.so.32 (Protobuf 3.21)
-#   libabsl20220623       libabsl_*.so.20220623 (Abseil, used by gRPC)
-#   libsundials-cvode6    libsundials_cvode.so.6 (SUNDIALS 6.4)
-#   libsundials-nvecserial6  libsundials_nvecserial.so.6: core links it, although with
-#                         Debian's linker defaults the current binary does not record it
-#                         as NEEDED; 0.5 MB of insurance against a change in linking
-#   libspdlog1.10, libfmt9  logging (spdlog 1.10 with the external fmt 9)
-#   libsqlite3-0          the SQLite cache
-#   libssl3               libcrypto.so.3 (SHA-256 of cache keys) and libssl.so.3 (gRPC)
-# apt pulls their own dependencies (libc-ares2, libre2-9, zlib1g, libprotoc32,
-# libgfortran5, ...); libstdc++6 and libgcc-s1 are in the base image.
+# Runtime packages (bookworm names and what they provide):
+#   libgrpc++1.51            libgrpc++.so.1.51, libgrpc++_reflection.so.1.51
+#   libgrpc29                libgrpc.so.29, libgpr.so.29, libupb.so.29, ...
+#   libprotobuf32            libprotobuf.so.32 (Protobuf 3.21)
+#   libabsl20220623          libabsl_*.so.20220623 (Abseil, used by gRPC)
+#   libsundials-cvode6       libsundials_cvode.so.6 (SUNDIALS 6.4)
+#   libsundials-nvecserial6  core links it; with Debian's linker defaults the binary does
+#                            not record it as NEEDED today, 0.5 MB against a change there
+#   libspdlog1.10, libfmt9   logging (spdlog 1.10 with the external fmt 9)
+#   libsqlite3-0             the SQLite cache
+#   libssl3                  libcrypto.so.3 (SHA-256 of cache keys) and libssl.so.3 (gRPC)
+#   libcpp-httplib0.11       the /metrics endpoint (--metrics-listen)
+#   libhiredis0.14           the Redis cache tier (--cache redis://HOST:PORT)
+# apt pulls their own dependencies (libc-ares2, libre2-9, zlib1g, libbrotli1, ...);
+# libc6, libstdc++6 and libgcc-s1 are in the base image.
 ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
@@ -66,6 +67,8 @@ RUN apt-get update \
       libsundials-cvode6 libsundials-nvecserial6 \
       libspdlog1.10 libfmt9 \
       libsqlite3-0 libssl3 \
+      libcpp-httplib0.11 \
+      libhiredis0.14 \
  && rm -rf /var/lib/apt/lists/*
 
 COPY --from=build /src/build/release/bin/gearrattle-server /src/build/release/bin/gearrattle \
@@ -101,7 +104,9 @@ VOLUME ["/var/cache/gearrattle"]
 USER 10001:10001
 WORKDIR /var/cache/gearrattle
 
-EXPOSE 50051
+# 50051: gRPC. 9090: /metrics, only when --metrics-listen 0.0.0.0:9090 is given (the
+# server's default is no metrics endpoint; a bare port would mean 127.0.0.1).
+EXPOSE 50051 9090
 
 # The server drains on SIGTERM (health NOT_SERVING, new calls UNAVAILABLE, calls in
 # flight get --drain-seconds, default 10 s, then are cancelled) and exits 0. Give it
@@ -118,7 +123,6 @@ HEALTHCHECK --interval=30s --timeout=5s --start-period=10s --retries=3 \
 
 # Flags given as a command replace all of CMD, so repeat --listen and --cache there,
 # or set any other option through its GEARRATTLE_* environment variable (a flag given
-# both on the command line and in the environment takes the command-line value; a flag
-# given twice on the command line is a usage error).
+# both on the command line and in the environment takes the command-line value).
 ENTRYPOINT ["gearrattle-server"]
 CMD ["--listen", "0.0.0.0:50051", "--cache", "sqlite:/var/cache/gearrattle/steady.sqlite"]

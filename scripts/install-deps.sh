@@ -18,6 +18,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # python client and figures
   python3 python3-grpcio python3-protobuf python3-numpy python3-matplotlib python3-pytest
+  # deployment file checks (tests/deploy)
+  python3-yaml
 )
 
 missing=()

@@ -122,8 +122,9 @@ std::string ServerMetrics::RenderPrometheusText() const {
            counters.hits.load(std::memory_order_relaxed));
   });
   Header(&out, "gearrattle_cache_misses_total", "counter",
-         "Steady-state cache lookups a tier could not answer, by tier (a miss in the "
-         "memory tier goes on to the next tier).");
+         "Steady-state cache lookups a tier could not answer, by tier (a memory miss "
+         "goes on to the next tier; a computed result looks twice, before and after "
+         "joining its single flight).");
   tiers_.ForEach([&](const std::string& tier, const CacheTierCounters& counters) {
     Sample(&out, "gearrattle_cache_misses_total", Label("tier", tier),
            counters.misses.load(std::memory_order_relaxed));
