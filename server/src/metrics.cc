@@ -130,6 +130,15 @@ std::string ServerMetrics::RenderPrometheusText() const {
            counters.misses.load(std::memory_order_relaxed));
   });
 
+  Header(&out, "gearrattle_steady_results_total", "counter",
+         "Steady states served (SteadyState calls and sweep points), by where the result "
+         "came from: cache, computed, or shared (a concurrent identical computation).");
+  constexpr std::array<const char*, 3> kSources = {"cache", "computed", "shared"};
+  for (std::size_t i = 0; i < kSources.size(); ++i) {
+    Sample(&out, "gearrattle_steady_results_total", Label("source", kSources[i]),
+           steady_served_[i].load(std::memory_order_relaxed));
+  }
+
   Header(&out, "gearrattle_jobs_queued", "gauge",
          "Jobs accepted by the worker pool and waiting for a thread.");
   Sample(&out, "gearrattle_jobs_queued", "", jobs_queued());

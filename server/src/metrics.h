@@ -106,6 +106,13 @@ class ServerMetrics {
   }
   void JobFinished() { jobs_running_.fetch_sub(1, std::memory_order_relaxed); }
 
+  // One steady state served (a SteadyState call or a sweep point), by where its result
+  // came from: the cache, a computation of its own, or a concurrent identical one.
+  enum class SteadySource { kCache, kComputed, kShared };
+  void SteadyServed(SteadySource source) {
+    steady_served_[static_cast<std::size_t>(source)].fetch_add(1, std::memory_order_relaxed);
+  }
+
   // Simulate samples handed to gRPC for sending.
   void SamplesStreamed(std::uint64_t samples) {
     samples_streamed_.fetch_add(samples, std::memory_order_relaxed);
@@ -127,6 +134,7 @@ class ServerMetrics {
   std::atomic<std::int64_t> jobs_queued_{0};
   std::atomic<std::int64_t> jobs_running_{0};
   std::atomic<std::uint64_t> samples_streamed_{0};
+  std::array<std::atomic<std::uint64_t>, 3> steady_served_{};
 };
 
 // The process's metrics, counted by every service and cache in it (a test process with

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "src/conversion.h"
+#include "src/metrics.h"
 
 namespace gearrattle::server {
 namespace {
@@ -34,12 +35,17 @@ v1::SteadyStateResponse CancelledResult() {
   return response;
 }
 
-}  // namespace
+void CountServed(const SteadyLookup& lookup) {
+  using Source = ServerMetrics::SteadySource;
+  Metrics().SteadyServed(lookup.cache_hit ? Source::kCache
+                         : lookup.shared  ? Source::kShared
+                                          : Source::kComputed);
+}
 
-SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string& key,
-                                    const core::Model& model,
-                                    const core::SteadyStateOptions& options,
-                                    const core::CancellationToken* cancel) {
+// SolveSteadyStateCached without the counting.
+SteadyLookup Lookup(SingleFlightCache* cache, const std::string& key, const core::Model& model,
+                    const core::SteadyStateOptions& options,
+                    const core::CancellationToken* cancel) {
   SteadyLookup lookup;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     const CachedValue value = cache->GetOrCompute(
@@ -71,6 +77,17 @@ SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string&
   lookup.result.ParseFromString(computed.value);
   lookup.cache_hit = false;
   lookup.shared = false;
+  return lookup;
+}
+
+}  // namespace
+
+SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string& key,
+                                    const core::Model& model,
+                                    const core::SteadyStateOptions& options,
+                                    const core::CancellationToken* cancel) {
+  SteadyLookup lookup = Lookup(cache, key, model, options, cancel);
+  CountServed(lookup);
   return lookup;
 }
 

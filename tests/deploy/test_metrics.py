@@ -107,6 +107,7 @@ def test_metrics_listen_on_loopback_in_the_prometheus_text_format(server_factory
                          ("gearrattle_request_duration_seconds", "histogram"),
                          ("gearrattle_cache_hits_total", "counter"),
                          ("gearrattle_cache_misses_total", "counter"),
+                         ("gearrattle_steady_results_total", "counter"),
                          ("gearrattle_jobs_queued", "gauge"),
                          ("gearrattle_jobs_in_flight", "gauge"),
                          ("gearrattle_samples_streamed_total", "counter")]:
@@ -132,6 +133,10 @@ def test_steady_state_calls_count_by_code_latency_and_cache_tier(server_factory,
     assert delta("gearrattle_cache_hits_total", tier="memory") == 1
     assert delta("gearrattle_cache_misses_total", tier="sqlite") == 2
     assert delta("gearrattle_cache_hits_total", tier="sqlite") == 0
+    # Per steady state served, each counted once.
+    assert delta("gearrattle_steady_results_total", source="computed") == 1
+    assert delta("gearrattle_steady_results_total", source="cache") == 1
+    assert delta("gearrattle_steady_results_total", source="shared") == 0
     histogram = "gearrattle_request_duration_seconds"
     assert delta(f"{histogram}_count", method="SteadyState") == 2
     assert delta(f"{histogram}_bucket", method="SteadyState", le="+Inf") == 2

@@ -80,6 +80,18 @@ TEST(ServerMetrics, EscapesQuotesAndBackslashesInLabelValues) {
                       R"(gearrattle_cache_hits_total{tier="a\"b\\c"} 1)"));
 }
 
+TEST(ServerMetrics, CountsSteadyStatesBySourceListingEverySource) {
+  ServerMetrics metrics;
+  metrics.SteadyServed(ServerMetrics::SteadySource::kCache);
+  metrics.SteadyServed(ServerMetrics::SteadySource::kCache);
+  metrics.SteadyServed(ServerMetrics::SteadySource::kComputed);
+  const std::string text = metrics.RenderPrometheusText();
+  EXPECT_TRUE(HasLine(text, R"(gearrattle_steady_results_total{source="cache"} 2)")) << text;
+  EXPECT_TRUE(HasLine(text, R"(gearrattle_steady_results_total{source="computed"} 1)"));
+  // Listed at zero too, so that a ratio over the sources is defined from the start.
+  EXPECT_TRUE(HasLine(text, R"(gearrattle_steady_results_total{source="shared"} 0)"));
+}
+
 TEST(NamedSlots, FoldsNamesBeyondItsCapacityIntoOther) {
   NamedSlots<CacheTierCounters, 3> slots;
   slots.Find("a").hits += 1;
