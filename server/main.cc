@@ -233,7 +233,8 @@ int main(int argc, char** argv) {
   app.add_option("--metrics-listen", flags.metrics_listen,
                  "serve Prometheus metrics at http://ADDR/metrics (HOST:PORT, or PORT for "
                  "127.0.0.1:PORT; default: off)")
-      ->envname("GEARRATTLE_METRICS_LISTEN");
+      ->envname("GEARRATTLE_METRICS_LISTEN")
+      ->check(CLI::Validator(gearrattle::server::MetricsHttpServer::CheckAddress, "ADDR"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,7 @@
 #include "src/metrics_http.h"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <charconv>
 #include <chrono>
@@ -66,6 +67,12 @@ std::string Url(const std::string& host, int port) {
 
 }  // namespace
 
+std::string MetricsHttpServer::CheckAddress(const std::string& address) {
+  HostPort where;
+  std::string error;
+  return ParseAddress(address, &where, &error) ? std::string() : error;
+}
+
 std::unique_ptr<MetricsHttpServer> MetricsHttpServer::Start(const std::string& address,
                                                             std::string* error) {
   HostPort where;
@@ -73,6 +80,13 @@ std::unique_ptr<MetricsHttpServer> MetricsHttpServer::Start(const std::string& a
 
   auto http = std::make_unique<httplib::Server>();
   http->new_task_queue = [] { return new httplib::ThreadPool(kHttpThreads); };
+  // SO_REUSEADDR only: a restart may bind while old connections sit in TIME_WAIT.
+  // httplib's default also sets SO_REUSEPORT, which would let a second server bind the
+  // same port and answer half of the scrapes in its stead.
+  http->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   http->set_read_timeout(kIoTimeoutS);
   http->set_write_timeout(kIoTimeoutS);
   http->Get("/metrics", [](const httplib::Request&, httplib::Response& response) {

@@ -19,6 +19,10 @@ class MetricsHttpServer {
   // picks a free one. nullptr, with *error saying why, when it cannot listen.
   static std::unique_ptr<MetricsHttpServer> Start(const std::string& address,
                                                    std::string* error);
+  // Empty when `address` has one of the forms Start accepts, else what is wrong with it
+  // (for validating the flag before anything starts).
+  static std::string CheckAddress(const std::string& address);
+
   ~MetricsHttpServer();  // stops listening and joins its threads
   MetricsHttpServer(const MetricsHttpServer&) = delete;
   MetricsHttpServer& operator=(const MetricsHttpServer&) = delete;

@@ -114,6 +114,20 @@ def test_metrics_listen_on_loopback_in_the_prometheus_text_format(server_factory
         assert f"# TYPE {family} {kind}\n" in text
 
 
+def test_a_malformed_address_is_a_usage_error_and_a_taken_port_a_start_failure(
+        server_factory, tmp_path):
+    command = [default_binary("gearrattle-server"), "--listen", "127.0.0.1:0", "--cache", "none"]
+    malformed = subprocess.run(command + ["--metrics-listen", "127.0.0.1:http"],
+                               capture_output=True, text=True, timeout=30)
+    assert malformed.returncode == 2, malformed.stderr
+    assert "--metrics-listen" in malformed.stderr and "[0, 65535]" in malformed.stderr
+    taken = urllib.parse.urlsplit(server_factory().metrics_url).netloc  # HOST:PORT in use
+    clash = subprocess.run(command + ["--metrics-listen", taken], capture_output=True,
+                           text=True, timeout=30)
+    assert clash.returncode == 1, clash.stderr
+    assert f"cannot listen on {taken}" in clash.stderr
+
+
 def test_steady_state_calls_count_by_code_latency_and_cache_tier(server_factory, cli):
     server = server_factory()
     before = scrape(server.metrics_url)[0]
