@@ -91,9 +91,9 @@ def scripts_named(text):
     return set(re.findall(r"scripts/[A-Za-z0-9_.-]+\.sh", text))
 
 
-def ci_scripts():
-    """Every scripts/*.sh that .ci/run runs, directly or through the scripts it runs."""
-    found, queue = set(), list(scripts_named(read(os.path.join(REPO, ".ci", "run"))))
+def scripts_run_by(scripts):
+    """`scripts` and every scripts/*.sh they run, directly or through each other."""
+    found, queue = set(), list(scripts)
     while queue:
         script = queue.pop()
         if script in found:
@@ -101,6 +101,10 @@ def ci_scripts():
         found.add(script)
         queue.extend(scripts_named(read(os.path.join(REPO, script))))
     return found
+
+
+def ci_scripts():
+    return scripts_run_by(scripts_named(read(os.path.join(REPO, ".ci", "run"))))
 
 
 def cmake_executables():
@@ -229,7 +233,8 @@ def test_dockerfile_build_stage_runs_exactly_the_scripts_ci_runs():
         assert "&&" not in words and ";" not in arguments, arguments
         assert os.path.isfile(os.path.join(REPO, words[1])), words[1]
         run_scripts.add(words[1])
-    assert run_scripts == ci_scripts()
+    assert "scripts/run-tests.sh" in run_scripts  # what .ci/run runs
+    assert scripts_run_by(run_scripts) == ci_scripts()
 
 
 def test_dockerfile_copies_binaries_that_the_release_preset_builds():
