@@ -12,6 +12,8 @@ packages=(
   # service
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libspdlog-dev libsqlite3-dev libssl-dev libcli11-dev nlohmann-json3-dev
+  # /metrics (Prometheus text exposition)
+  libcpp-httplib-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # fault and access tests: TLS certificates made in the test, tmpfs/netns helpers
@@ -20,6 +22,8 @@ packages=(
   python3 python3-grpcio python3-protobuf python3-numpy python3-matplotlib python3-pytest
   # installing the Python package offline (pip install --no-build-isolation client/python)
   python3-pip python3-setuptools python3-wheel
+  # deployment file checks (tests/deploy)
+  python3-yaml
 )
 
 missing=()

@@ -26,6 +26,7 @@
 
 #include "cache/cache.h"
 #include "src/auth.h"
+#include "src/metrics_http.h"
 #include "src/service.h"
 
 namespace {
@@ -57,6 +58,7 @@ struct Flags {
   std::string tls_cert;
   std::string tls_key;
   std::string token_file;
+  std::string metrics_listen;  // empty: no /metrics endpoint
 };
 
 // CLI11's PositiveNumber reports its range as "0 to 1.8e308"; this says what is meant.
@@ -138,6 +140,19 @@ int Serve(const Flags& flags, const sigset_t& signals) {
     return kExitUsage;
   }
   GearRattleService service(config);
+
+  // Before the gRPC port, so that a scrape never misses the first requests, and printed
+  // before the "listening on" line that scripts wait for.
+  std::unique_ptr<gearrattle::server::MetricsHttpServer> metrics;
+  if (!flags.metrics_listen.empty()) {
+    std::string error;
+    metrics = gearrattle::server::MetricsHttpServer::Start(flags.metrics_listen, &error);
+    if (metrics == nullptr) {
+      spdlog::critical("--metrics-listen: {}", error);
+      return kExitStartFailure;
+    }
+    std::cout << "gearrattle-server metrics at " << metrics->url() << std::endl;
+  }
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -238,6 +253,11 @@ int main(int argc, char** argv) {
   app.add_option("--token-file", flags.token_file,
                  "file whose first line is the bearer token every call but health must send")
       ->envname("GEARRATTLE_TOKEN_FILE");
+  app.add_option("--metrics-listen", flags.metrics_listen,
+                 "serve Prometheus metrics at http://ADDR/metrics (HOST:PORT, or PORT for "
+                 "127.0.0.1:PORT; default: off)")
+      ->envname("GEARRATTLE_METRICS_LISTEN")
+      ->check(CLI::Validator(gearrattle::server::MetricsHttpServer::CheckAddress, "ADDR"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -39,3 +39,6 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fault/CMakeLists.txt)
   add_subdirectory(fault)  # after e2e: it reuses GEARRATTLE_TEST_PYTHON
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/deploy/CMakeLists.txt)
+  add_subdirectory(deploy)
+endif()
