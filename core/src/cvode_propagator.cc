@@ -151,6 +151,12 @@ double AwayFromZero(double value) {
 }
 
 int RootFunctions(sunrealtype tau, N_Vector y, sunrealtype* g, void* user_data) {
+  // CVODE's root finder can lose its bracket on the quantized plateau described above
+  // and interpolate to tau = inf, then NaN, where it loops for ever (found by
+  // tests/fuzz/fuzz_solvers: an acceleration root in quasi-static contact with a loose
+  // rtol). A non-zero return ends the search with CV_RTFUNC_FAIL: a solver failure
+  // instead of a hang that no cancellation reaches (the token is polled between steps).
+  if (!std::isfinite(tau)) return -1;
   const CallbackData& data = DataOf(user_data);
   const sunrealtype* state = N_VGetArrayPointer(y);
   const double b = data.dynamics->model().half_backlash_m;

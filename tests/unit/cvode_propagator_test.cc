@@ -359,5 +359,39 @@ TEST(CvodeSolver, AccumulatesItsCountersOverRestarts) {
   EXPECT_GE(one.root_returns, events);
 }
 
+// Found by tests/fuzz/fuzz_solvers: on the quantized plateau of the acceleration root
+// (quasi-static driven contact, loose rtol) CVODE's root finder interpolated to t = inf
+// and then looped on NaN inside one CVode call, where no cancellation reaches. It must
+// return; a solver failure is an acceptable outcome for such settings, a hang is not
+// (without the fix this test never ends and ctest's timeout fails it).
+TEST(CvodeSolver, ReturnsWhenTheRootFinderLosesItsBracketOnAPlateau) {
+  Model model;
+  model.mass_kg = 0.32283332489558891;
+  model.half_backlash_m = 7.3827436729611008e-05;
+  model.stiffness_n_per_m = 2111643.1227197195;
+  model.damping_n_s_per_m = 69.653591361963521;
+  model.mean_force_n = -0.089574126510895774;
+  model.force_amplitude_n = 0.00023549383653890328;
+  model.omega_rad_s = 132.54178385867829;
+  model.phase_rad = -0.40399646267625755;
+  model.damping_law = DampingLaw::kLinear;
+  SteadyStateOptions options;
+  options.solver.kind = SolverKind::kCvode;
+  options.solver.cvode.relative_tolerance = 7.9476660093808372e-05;
+  options.solver.cvode.absolute_tolerance_m = 5.5682789834899129e-14;
+  options.initial_state = {-0.00022580300880268756, -0.42780725488566251};
+  options.max_periods = 22;
+  options.max_multiplicity = 4;
+  options.samples_per_period = 57;
+  options.x_tolerance_m = 1e-11;
+  const SteadyStateResult result = SolveSteadyState(model, options);
+  EXPECT_TRUE(result.outcome == SteadyOutcome::kConverged ||
+              result.outcome == SteadyOutcome::kSolverFailure)
+      << result.BriefReport();
+  for (const State& p : result.poincare_points) {
+    EXPECT_TRUE(std::isfinite(p.x_m) && std::isfinite(p.v_m_s));
+  }
+}
+
 }  // namespace
 }  // namespace gearrattle::core
