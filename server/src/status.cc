@@ -5,8 +5,11 @@
 
 namespace gearrattle::server {
 
-grpc::Status InvalidArgumentStatus(const std::vector<ProtoFieldViolation>& violations) {
-  const std::string message = DescribeViolations(violations);
+namespace {
+
+// A status whose details carry a google.rpc.BadRequest with one violation per field.
+grpc::Status BadRequestStatus(grpc::StatusCode code, const std::string& message,
+                              const std::vector<ProtoFieldViolation>& violations) {
   google::rpc::BadRequest bad_request;
   for (const ProtoFieldViolation& v : violations) {
     google::rpc::BadRequest::FieldViolation* out = bad_request.add_field_violations();
@@ -14,11 +17,18 @@ grpc::Status InvalidArgumentStatus(const std::vector<ProtoFieldViolation>& viola
     out->set_description(v.description);
   }
   google::rpc::Status status;
-  status.set_code(grpc::StatusCode::INVALID_ARGUMENT);
+  status.set_code(code);
   status.set_message(message);
   status.add_details()->PackFrom(bad_request);
   // The three-argument constructor sends the bytes as "grpc-status-details-bin".
-  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message, status.SerializeAsString());
+  return grpc::Status(code, message, status.SerializeAsString());
+}
+
+}  // namespace
+
+grpc::Status InvalidArgumentStatus(const std::vector<ProtoFieldViolation>& violations) {
+  return BadRequestStatus(grpc::StatusCode::INVALID_ARGUMENT, DescribeViolations(violations),
+                          violations);
 }
 
 grpc::Status ToGrpcStatus(const std::exception_ptr& error,
@@ -30,6 +40,11 @@ grpc::Status ToGrpcStatus(const std::exception_ptr& error,
   } catch (const ServiceError& e) {
     switch (e.kind()) {
       case ServiceError::Kind::kLimit:
+        if (!e.violation().field.empty()) {
+          return BadRequestStatus(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what(),
+                                  {e.violation()});
+        }
+        return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
       case ServiceError::Kind::kCapacity:
         return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
       case ServiceError::Kind::kDraining:

@@ -4,7 +4,8 @@
 //                                   details hold a packed google.rpc.BadRequest (one
 //                                   FieldViolation per bad field, proto paths), sent as
 //                                   the binary "grpc-status-details-bin" trailer
-//   ServiceError(kLimit)         -> RESOURCE_EXHAUSTED (a request over a server limit)
+//   ServiceError(kLimit)         -> RESOURCE_EXHAUSTED (a request over a server limit),
+//                                   with the same BadRequest details naming the field
 //   ServiceError(kCapacity)      -> RESOURCE_EXHAUSTED (the worker queue is full)
 //   ServiceError(kDraining)      -> UNAVAILABLE (the server is shutting down)
 //   anything else                -> INTERNAL
@@ -16,6 +17,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <grpcpp/support/status.h>
@@ -30,10 +32,16 @@ class ServiceError : public std::runtime_error {
   enum class Kind { kLimit, kCapacity, kDraining };
   ServiceError(Kind kind, const std::string& message)
       : std::runtime_error(message), kind_(kind) {}
+  // A request over a limit: `violation` names the proto field that asked for too much.
+  ServiceError(Kind kind, const std::string& message, ProtoFieldViolation violation)
+      : std::runtime_error(message), kind_(kind), violation_(std::move(violation)) {}
   Kind kind() const { return kind_; }
+  // Empty field when the error is not about one field (capacity, draining).
+  const ProtoFieldViolation& violation() const { return violation_; }
 
  private:
   Kind kind_;
+  ProtoFieldViolation violation_;
 };
 
 // The status for the exception in `error`. `renames` is passed to ToProtoViolations for

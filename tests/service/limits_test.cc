@@ -4,6 +4,8 @@
 #include <functional>
 
 #include "gearrattle/model.h"
+#include "google/rpc/error_details.pb.h"
+#include "google/rpc/status.pb.h"
 #include "src/limits.h"
 #include "src/status.h"
 
@@ -42,6 +44,29 @@ TEST(ServiceLimits, BoundTheSamplesOfASteadyOrbit) {
   EXPECT_FALSE(IsLimit([&] { CheckSteadyLimits(options, limits); }));
   options.max_multiplicity = 64;  // 524289 samples: ~25 MB in one message
   EXPECT_TRUE(IsLimit([&] { CheckSteadyLimits(options, limits); }));
+}
+
+// A client splitting its work needs to know which field to shrink, as for bad input.
+TEST(ServiceLimits, ReachTheClientAsResourceExhaustedWithABadRequestNamingTheField) {
+  const ServiceLimits limits;
+  core::SteadyStateOptions options;
+  options.max_periods = limits.max_periods + 1;
+  grpc::Status status;
+  try {
+    CheckSteadyLimits(options, limits);
+  } catch (const ServiceError&) {
+    status = ToGrpcStatus(std::current_exception());
+  }
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  google::rpc::Status details;
+  ASSERT_TRUE(details.ParseFromString(status.error_details()));
+  ASSERT_EQ(details.details_size(), 1);
+  google::rpc::BadRequest bad_request;
+  ASSERT_TRUE(details.details(0).UnpackTo(&bad_request));
+  ASSERT_EQ(bad_request.field_violations_size(), 1);
+  EXPECT_EQ(bad_request.field_violations(0).field(), "options.max_periods");
+  EXPECT_NE(bad_request.field_violations(0).description().find("at most 1000000"),
+            std::string::npos);
 }
 
 TEST(ServiceLimits, MeetTheIssuesFloors) {
