@@ -1,29 +1,30 @@
 #include "rpc_errors.h"
 
+#include "field_flags.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
 
 namespace gearrattle::cli {
 
 std::string DescribeRpcStatus(const grpc::Status& status) {
-  std::string text = StatusCodeName(status.error_code()) + ": " + status.error_message();
-  if (status.error_details().empty()) return text;
-
+  const std::string code = StatusCodeName(status.error_code()) + ": ";
   google::rpc::Status rich;
-  if (!rich.ParseFromString(status.error_details())) {
-    return text + "\n  (status details present but not a google.rpc.Status)";
+  if (status.error_details().empty() || !rich.ParseFromString(status.error_details())) {
+    return code + status.error_message();
   }
+  // The violations say all the message says, with the flag that set each field.
+  std::string violations;
   for (const google::protobuf::Any& detail : rich.details()) {
     google::rpc::BadRequest bad_request;
-    if (detail.Is<google::rpc::BadRequest>() && detail.UnpackTo(&bad_request)) {
-      for (const auto& violation : bad_request.field_violations()) {
-        text += "\n  " + violation.field() + ": " + violation.description();
-      }
-    } else {
-      text += "\n  (detail of type " + detail.type_url() + ")";
+    if (!detail.Is<google::rpc::BadRequest>() || !detail.UnpackTo(&bad_request)) continue;
+    for (const auto& violation : bad_request.field_violations()) {
+      if (!violations.empty()) violations += "; ";
+      const std::string flag = FlagForField(violation.field());
+      violations += flag.empty() ? violation.field() : flag + " (" + violation.field() + ")";
+      violations += " " + violation.description();
     }
   }
-  return text;
+  return code + (violations.empty() ? status.error_message() : violations);
 }
 
 }  // namespace gearrattle::cli

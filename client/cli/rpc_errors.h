@@ -14,7 +14,8 @@ namespace gearrattle::cli {
 // "INVALID_ARGUMENT", "UNAVAILABLE", ... (shared with the server's request log).
 using rpc::StatusCodeName;
 
-// Multi-line description: "<CODE>: <message>" then "  <field>: <description>" lines.
+// One line: "<CODE>: <message>", or with BadRequest details
+// "<CODE>: --flag (field) <description>; ..." (the flag when one sets the field).
 std::string DescribeRpcStatus(const grpc::Status& status);
 
 }  // namespace gearrattle::cli

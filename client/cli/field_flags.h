@@ -1,0 +1,14 @@
+// Which command-line flag sets a request field, so that an error from the server can
+// name what the user typed ("--damping-ratio") and not only the proto path.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace gearrattle::cli {
+
+// The flag (or "--a/--b" when two flags set the field) for a proto field path such as
+// "model.gear_pair.damping_ratio" or "sample_times_s[3]"; empty when no flag sets it.
+std::string FlagForField(std::string_view proto_field);
+
+}  // namespace gearrattle::cli
