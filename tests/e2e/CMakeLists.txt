@@ -47,6 +47,13 @@ set_tests_properties(e2e_cli PROPERTIES LABELS "e2e" TIMEOUT 300
   ENVIRONMENT "${e2e_environment}")
 
 if(TARGET python_stubs)
+  # >= 50 malformed requests against a real server, then the same classes through the CLI.
+  add_test(NAME e2e_bad_input_catalogue
+    COMMAND ${GEARRATTLE_TEST_PYTHON} -m pytest ${pytest_flags}
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input_catalogue.py)
+  set_tests_properties(e2e_bad_input_catalogue PROPERTIES LABELS "e2e" TIMEOUT 300
+    ENVIRONMENT "${e2e_environment}")
+
   add_test(NAME e2e_python_client
     COMMAND ${GEARRATTLE_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_with_server.py
             $<TARGET_FILE:gearrattle-server> --
