@@ -36,3 +36,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)
 endif()
+
+if(GEARRATTLE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
