@@ -125,6 +125,12 @@ class SweepCall final : public StreamWriter<v1::SweepPoint> {
     if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
 
     options_ = ToSteadyStateOptions(request.options(), base_);
+    // The options, initial state and solver are the same for every point: core's rules
+    // for them apply here, before any point is keyed (the cache key encoder would
+    // otherwise reject a non-finite value under its own field name).
+    core::ViolationCollector option_violations;
+    options_.CheckInto(&option_violations);
+    option_violations.ThrowIfAny();
     // The points' answers carry no orbit, but it is computed and cached all the same
     // (see the top of this file); keep_orbit_samples is not part of the key.
     CheckSteadyLimits(options_, service_->limits);

@@ -124,6 +124,9 @@ void CheckSweep(const v1::SweepRequest& request, const server::ServiceLimits& li
   }
   server::ToContinuation(request.continuation());
   const core::SteadyStateOptions options = server::ToSteadyStateOptions(request.options(), base);
+  core::ViolationCollector option_violations;
+  options.CheckInto(&option_violations);
+  option_violations.ThrowIfAny();
   server::CheckSteadyLimits(options, limits);
   const std::size_t outer_count = outer ? outer->values.size() : 1;
   server::CheckSweepLimits(std::uint64_t{inner.values.size()} * outer_count, limits);
