@@ -149,6 +149,7 @@ int Serve(const Flags& flags, const sigset_t& signals) {
   // arrive: no work ever runs in a signal handler.
   int signal_number = 0;
   sigwait(&signals, &signal_number);
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): only this thread calls strsignal.
   spdlog::info("received {}; draining for up to {} s", strsignal(signal_number),
                flags.drain_seconds);
 
@@ -170,6 +171,9 @@ int Serve(const Flags& flags, const sigset_t& signals) {
 
 }  // namespace
 
+// What can escape main (CLI11 or spdlog set-up errors, bad_alloc) is a programming
+// error at start-up, and terminate reports it.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   Flags flags;
   CLI::App app{"gearrattle-server: the GearRattle gRPC service (gearrattle.v1.GearRattle)",

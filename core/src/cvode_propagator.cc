@@ -352,7 +352,7 @@ bool CvodePropagator::CheckNotNull(const void* pointer, const char* call) {
 }
 
 bool CvodePropagator::Setup() {
-  const SUNContext context = context_;
+  SUNContext context = context_;
   if (!CheckNotNull(context, "SUNContext_Create")) return false;
   state_.reset(N_VNew_Serial(kStateSize, context));
   interpolated_.reset(N_VNew_Serial(kStateSize, context));

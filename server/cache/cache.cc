@@ -47,6 +47,7 @@ class FallbackCache final : public CacheBackend {
 
 // The XDG base directory spec ignores relative values.
 std::filesystem::path AbsoluteDirectoryFromEnvironment(const char* name) {
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): read at start-up; nothing here calls setenv.
   const char* value = std::getenv(name);
   if (value == nullptr || *value == '\0') return {};
   std::filesystem::path path(value);

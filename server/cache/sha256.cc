@@ -30,7 +30,7 @@ std::string Sha256Hex(std::string_view bytes) {
   }
   constexpr char kHexDigits[] = "0123456789abcdef";
   std::string hex;
-  hex.reserve(2 * digest_size);
+  hex.reserve(std::size_t{2} * digest_size);
   for (unsigned int i = 0; i < digest_size; ++i) {
     hex.push_back(kHexDigits[digest[i] >> 4]);
     hex.push_back(kHexDigits[digest[i] & 0x0f]);
