@@ -14,6 +14,8 @@ packages=(
   libspdlog-dev libsqlite3-dev libssl-dev libcli11-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # fuzzing (clang with libFuzzer's runtime) and static checks
+  clang-14 libclang-rt-14-dev clang-tidy-14
   # python client and figures
   python3 python3-grpcio python3-protobuf python3-numpy python3-matplotlib python3-pytest
 )
