@@ -9,7 +9,8 @@
 //  - the only exceptions are core::InvalidInputError and ServiceError(kLimit), the
 //    latter naming the field and mapped to RESOURCE_EXHAUSTED with a BadRequest;
 //  - an InvalidInputError has at least one violation, each with a field and a
-//    requirement, and becomes INVALID_ARGUMENT with a BadRequest naming each field;
+//    requirement, and becomes INVALID_ARGUMENT with a BadRequest naming each field by
+//    its proto path in the request;
 //  - an accepted request resolves to a model with finite, positive parameters, and its
 //    expected sample count is within the limit that accepted it.
 // Anything else aborts, which libFuzzer reports with the input that caused it.
@@ -20,7 +21,9 @@
 #include <cstdlib>
 #include <exception>
 #include <optional>
+#include <set>
 #include <string>
+#include <string_view>
 
 #include <google/protobuf/stubs/logging.h>
 
@@ -54,6 +57,17 @@ void Require(bool condition, const std::string& what) {
   if (!condition) Fail(what);
 }
 
+// A proto path into one of the three requests: its first name is a top-level field
+// (a core name such as "x_tolerance_m" that escaped the renaming would leave the
+// client looking for a field that does not exist).
+bool IsRequestFieldPath(const std::string& field) {
+  static const std::set<std::string, std::less<>> kTopLevel = {
+      "model",   "t_end_s",       "sample_dt_s", "sample_times_s", "channels", "omit_events",
+      "chunk_samples", "options", "include_orbit", "inner", "outer", "continuation"};
+  const std::size_t end = field.find_first_of(".[");
+  return kTopLevel.count(std::string_view(field).substr(0, end)) == 1;
+}
+
 // The status the client would see must be INVALID_ARGUMENT with a BadRequest whose
 // violations each name a field: a bare message would leave the caller guessing.
 void CheckRejection(const core::InvalidInputError& error) {
@@ -74,7 +88,8 @@ void CheckRejection(const core::InvalidInputError& error) {
               static_cast<int>(error.violations().size()),
           "BadRequest lost violations");
   for (const auto& v : bad_request.field_violations()) {
-    Require(!v.field().empty(), "BadRequest violation without a field");
+    Require(IsRequestFieldPath(v.field()), "BadRequest field is not a request field: '" +
+                                               v.field() + "'");
   }
 }
 
@@ -165,8 +180,8 @@ void Run(const std::uint8_t* data, std::size_t size, const server::ServiceLimits
   } catch (const server::ServiceError& error) {
     Require(error.kind() == server::ServiceError::Kind::kLimit,
             std::string("unexpected ServiceError: ") + error.what());
-    Require(!error.violation().field.empty(), std::string("limit without a field: ") +
-                                                   error.what());
+    Require(IsRequestFieldPath(error.violation().field),
+            std::string("limit without a request field: ") + error.what());
     const grpc::Status status = server::ToGrpcStatus(std::current_exception());
     Require(status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED,
             "a limit mapped to code " + std::to_string(status.error_code()));
