@@ -18,6 +18,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # fault and access tests: TLS certificates made in the test, tmpfs/netns helpers
   openssl util-linux mount iproute2
+  # fuzzing (clang with libFuzzer's runtime) and static checks
+  clang-14 libclang-rt-14-dev clang-tidy-14
   # python client and figures
   python3 python3-grpcio python3-protobuf python3-numpy python3-matplotlib python3-pytest
   # installing the Python package offline (pip install --no-build-isolation client/python)

@@ -62,4 +62,11 @@ if(TARGET python_stubs)
   # The paper's figures through the service (python -m gearrattle.reproduce), checked on
   # the CSV data behind them. About 15-45 s, most of it the threshold bisections.
   add_e2e_test_with_server(e2e_paper_reproduction test_paper_reproduction.py 600)
+
+  # >= 50 malformed requests against a real server, then the same classes through the CLI.
+  add_test(NAME e2e_bad_input_catalogue
+    COMMAND ${GEARRATTLE_TEST_PYTHON} -m pytest ${pytest_flags}
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input_catalogue.py)
+  set_tests_properties(e2e_bad_input_catalogue PROPERTIES LABELS "e2e" TIMEOUT 300
+    ENVIRONMENT "${e2e_environment}")
 endif()
