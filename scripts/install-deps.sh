@@ -12,6 +12,8 @@ packages=(
   # service
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libspdlog-dev libsqlite3-dev libssl-dev libcli11-dev nlohmann-json3-dev
+  # shared cache for several replicas (and the scale-out tests' Redis)
+  libhiredis-dev redis-server
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # python client and figures

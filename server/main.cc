@@ -44,6 +44,7 @@ struct Flags {
   std::string listen = "127.0.0.1:50051";
   std::string cache;  // empty: sqlite at DefaultCachePath()
   std::size_t cache_entries = 1024;
+  std::int64_t cache_ttl_s = 0;  // redis:// only; 0: entries do not expire
   int workers = 0;
   std::size_t queue = 64;
   std::string log_level = "info";
@@ -106,7 +107,8 @@ void AddKeepalive(grpc::ServerBuilder* builder) {
 int Serve(const Flags& flags, const sigset_t& signals) {
   std::unique_ptr<gearrattle::server::CacheBackend> cache;
   try {
-    cache = gearrattle::server::MakeCacheBackend(flags.cache, flags.cache_entries);
+    cache = gearrattle::server::MakeCacheBackend(flags.cache, flags.cache_entries,
+                                                 std::chrono::seconds(flags.cache_ttl_s));
   } catch (const std::invalid_argument& e) {
     std::cerr << "gearrattle-server: --cache: " << e.what() << "\n";
     return kExitUsage;
@@ -178,9 +180,14 @@ int main(int argc, char** argv) {
       ->envname("GEARRATTLE_LISTEN")
       ->capture_default_str();
   app.add_option("--cache", flags.cache,
-                 "steady-state cache: sqlite:PATH | memory | none (default: sqlite at " +
+                 "steady-state cache: sqlite:PATH | redis://HOST:PORT | memory | none "
+                 "(default: sqlite at " +
                      gearrattle::server::DefaultCachePath() + ")")
       ->envname("GEARRATTLE_CACHE");
+  app.add_option("--cache-ttl", flags.cache_ttl_s,
+                 "seconds a Redis entry lives (redis:// only; 0: until Redis evicts it)")
+      ->envname("GEARRATTLE_CACHE_TTL")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{10} * 365 * 24 * 3600));
   app.add_option("--cache-entries", flags.cache_entries, "entries of the in-memory LRU tier")
       ->envname("GEARRATTLE_CACHE_ENTRIES")
       ->capture_default_str();

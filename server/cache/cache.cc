@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
+#include <optional>
 #include <filesystem>
 #include <stdexcept>
 #include <string_view>
@@ -11,6 +12,7 @@
 #include <utility>
 
 #include "cache/memory_lru.h"
+#include "cache/redis_cache.h"
 #include "cache/sqlite_cache.h"
 #include "cache/tiered_cache.h"
 
@@ -18,6 +20,7 @@ namespace gearrattle::server {
 namespace {
 
 constexpr std::string_view kSqlitePrefix = "sqlite:";
+constexpr std::string_view kRedisPrefix = "redis://";
 
 // --cache none: every lookup misses and nothing is kept.
 class NullCache final : public CacheBackend {
@@ -74,7 +77,23 @@ std::string DefaultCachePath() {
   return (base / "gearrattle" / "steady.sqlite").string();
 }
 
-std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::size_t lru_entries) {
+std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::size_t lru_entries,
+                                               std::chrono::seconds redis_ttl) {
+  if (redis_ttl.count() < 0) {
+    throw std::invalid_argument("a cache TTL must be >= 0 s (0: no expiry), got " +
+                                std::to_string(redis_ttl.count()) + " s");
+  }
+  if (spec.starts_with(kRedisPrefix)) {
+    std::string error;
+    std::optional<RedisCacheOptions> options = ParseRedisSpec(spec, &error);
+    if (!options) throw std::invalid_argument(error);
+    options->ttl = redis_ttl;
+    return std::make_unique<TieredCache>(lru_entries, std::make_unique<RedisCache>(*options));
+  }
+  if (redis_ttl.count() != 0) {
+    throw std::invalid_argument("a cache TTL (" + std::to_string(redis_ttl.count()) +
+                                " s) applies to a redis:// cache only, not to \"" + spec + "\"");
+  }
   if (spec == "none") return std::make_unique<NullCache>();
   if (spec == "memory") return std::make_unique<MemoryLruCache>(lru_entries);
 
@@ -90,7 +109,8 @@ std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::siz
     }
   } else {
     throw std::invalid_argument("cache spec \"" + spec +
-                                "\": must be sqlite:PATH, memory, none, or empty for sqlite:" +
+                                "\": must be sqlite:PATH, redis://HOST:PORT, memory, none, "
+                                "or empty for sqlite:" +
                                 DefaultCachePath());
   }
 

@@ -3,6 +3,7 @@
 // logged warning), never to an error for the client.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <memory>
 #include <optional>
@@ -22,14 +23,19 @@ class CacheBackend {
   virtual std::string Describe() const = 0;
 };
 
-// Parses a --cache specification: "sqlite:PATH", "memory" or "none". An empty spec
+// Parses a --cache specification: "sqlite:PATH", "redis://HOST:PORT", "memory" or
+// "none". An empty spec
 // selects sqlite at DefaultCachePath(). SQLite comes with a memory LRU of lru_entries
 // in front; "memory" is that LRU alone; "none" stores nothing. A SQLite file that
 // cannot be opened for writing logs a warning and falls back to the memory LRU (the
 // server keeps serving); Describe() then says "memory(lru N) instead of sqlite:PATH:
-// <reason>". Any other spec throws std::invalid_argument naming it and the accepted
-// forms, so that the server can validate its flag with this function.
-std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::size_t lru_entries);
+// <reason>". Redis comes with the same LRU in front; it is not contacted here, and while
+// it is unreachable lookups miss (see RedisCache). `redis_ttl` > 0 makes Redis entries
+// expire; it is only accepted with a redis:// spec. Any other spec throws
+// std::invalid_argument naming it and the accepted forms, so that the server can
+// validate its flag with this function.
+std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::size_t lru_entries,
+                                               std::chrono::seconds redis_ttl = {});
 
 // $XDG_CACHE_HOME/gearrattle/steady.sqlite, else ~/.cache/gearrattle/steady.sqlite
 // (relative values of either variable are ignored, as the XDG spec says), else

@@ -10,7 +10,6 @@
 #include <string_view>
 
 #include "cache/cache_key.h"
-#include "gearrattle/version.h"
 
 namespace gearrattle::server {
 namespace {
@@ -130,10 +129,6 @@ struct SqliteCache::Connection {
   Statement prune;
 };
 
-std::string CacheEntryModelVersion() {
-  return std::string(core::kModelVersion) + "/" + std::string(core::kSolverVersion);
-}
-
 std::unique_ptr<SqliteCache> SqliteCache::Open(const std::string& path, std::string* error,
                                                std::int64_t max_entries) {
   std::string ignored;
@@ -214,17 +209,8 @@ std::optional<std::string> SqliteCache::Get(const std::string& key) {
       const std::string model_version = ColumnBytes(use.get(), 1);
       const std::string checksum = ColumnBytes(use.get(), 2);
       std::string value = ColumnBytes(use.get(), 3);
-      if (schema != kCacheEntrySchemaVersion) {
-        problem = "schema " + std::to_string(schema) + ", expected " +
-                  std::to_string(kCacheEntrySchemaVersion);
-      } else if (model_version != CacheEntryModelVersion()) {
-        problem = "model version \"" + model_version + "\", expected \"" +
-                  CacheEntryModelVersion() + "\"";
-      } else if (checksum != Sha256Hex(value)) {
-        problem = "checksum mismatch (corrupt value)";
-      } else {
-        return value;
-      }
+      problem = CacheEntryProblem(schema, model_version, checksum, value);
+      if (problem.empty()) return value;
     }
     spdlog::warn("cache sqlite:{}: dropping entry {}: {}", path_, key, problem);
     DeleteLocked(key);

@@ -9,17 +9,9 @@
 #include <string>
 
 #include "cache/cache.h"
+#include "cache/cache_entry.h"
 
 namespace gearrattle::server {
-
-// Version of a stored entry: the table layout and the meaning of its columns. Entries
-// written under another version are dropped on read.
-inline constexpr int kCacheEntrySchemaVersion = 1;
-
-// The code versions an entry was computed with ("<model version>/<solver version>"),
-// stored beside it and checked on read. The key already covers them; the check is
-// there so that no mix-up of files or keys can ever serve a stale result.
-std::string CacheEntryModelVersion();
 
 // Table `entries` (key TEXT PRIMARY KEY, schema INTEGER, model_version TEXT,
 // checksum TEXT, value BLOB, created_at INTEGER), where checksum is Sha256Hex(value)

@@ -668,10 +668,10 @@ TEST(DefaultCachePath, FallsBackToTmpWithoutAHomeAndWithAMissingTmpdir) {
 
 TEST(MakeCacheBackend, RejectsAnUnknownSpecNamingIt) {
   try {
-    MakeCacheBackend("redis://localhost", 16);
+    MakeCacheBackend("memcached://localhost", 16);
     FAIL() << "an unknown spec was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("redis://localhost"));
+    EXPECT_THAT(e.what(), HasSubstr("memcached://localhost"));
     EXPECT_THAT(e.what(), HasSubstr("sqlite:PATH"));
   }
 }
