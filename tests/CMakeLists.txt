@@ -35,4 +35,5 @@ endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)
+  add_subdirectory(scaleout)  # after e2e: it reuses GEARRATTLE_TEST_PYTHON
 endif()

@@ -4,6 +4,8 @@
 #include <grpcpp/channel.h>
 #include <grpcpp/client_context.h>
 
+#include <chrono>
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,7 +14,9 @@ namespace gearrattle::cli {
 
 // Flags that every command shares (given before or after the command name).
 struct GlobalOptions {
-  std::string server = "127.0.0.1:50051";  // or $GEARRATTLE_SERVER
+  // Any gRPC target: HOST:PORT, dns:///NAME:PORT (every address the name resolves to),
+  // ipv4:A:P,B:Q, ipv6:[A]:P,[B]:Q, unix:PATH; or $GEARRATTLE_SERVER.
+  std::string server = "127.0.0.1:50051";
   std::optional<double> timeout_s;         // unset: the command's default deadline
 };
 
@@ -20,7 +24,27 @@ struct GlobalOptions {
 // streams (simulate, sweep) may legitimately run for hours and get no default deadline.
 inline constexpr double kDefaultUnaryTimeoutS = 60.0;
 
+// The gRPC target for --server: as given, except that a comma-separated list of IP
+// literals without a scheme ("127.0.0.1:5001,127.0.0.1:5002") gets gRPC's ipv4: (or
+// ipv6:) scheme, which is how gRPC spells several static addresses.
+std::string GrpcTarget(const std::string& server);
+
+// A channel to GrpcTarget(options.server) with the round_robin policy: every call goes to
+// the next replica that is up, among all the addresses the target names or resolves to.
 std::shared_ptr<grpc::Channel> OpenChannel(const GlobalOptions& options);
+
+// Before calls that should spread over the replicas: round_robin only picks replicas it
+// is connected to, so calls made at once on a new channel would all go to the first one
+// that connects. Sends health checks (each to the next connected replica) until
+// `expected` distinct replicas have answered, or, when `expected` is 0 (a DNS name: the
+// count is unknown), until no new one has answered for kReplicaSettle; at most `timeout`
+// in all. Returns the number of distinct replicas seen.
+inline constexpr std::chrono::milliseconds kReplicaSettle{300};
+std::size_t WaitForReplicas(const std::shared_ptr<grpc::Channel>& channel, std::size_t expected,
+                            std::chrono::milliseconds timeout);
+
+// The number of addresses of an ipv4:/ipv6: list target (GrpcTarget), else 0 (unknown).
+std::size_t StaticAddressCount(const std::string& target);
 
 // Sets the deadline from --timeout, else from `default_timeout_s` (unset: none).
 void ApplyDeadline(const GlobalOptions& options, std::optional<double> default_timeout_s,

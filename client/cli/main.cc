@@ -60,10 +60,12 @@ int Main(int argc, char** argv) {
   app.fallthrough();
 
   GlobalOptions global;
-  app.add_option("--server", global.server, "server address HOST:PORT")
+  app.add_option("--server", global.server,
+                 "gRPC target: HOST:PORT, A:P,B:Q (several replicas), dns:///NAME:PORT; "
+                 "calls are balanced round_robin")
       ->envname("GEARRATTLE_SERVER")
       ->capture_default_str()
-      ->type_name("ADDR");
+      ->type_name("TARGET");
   app.add_option_function<std::string>(
          "--timeout",
          [&global](const std::string& text) {

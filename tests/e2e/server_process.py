@@ -36,9 +36,13 @@ class ServerProcess:
         self._process = None
         self._drain = None
 
+    def command(self):
+        """The server's command line (the scale-out tests give it another cache)."""
+        return [self.binary, "--listen", "127.0.0.1:0", "--cache", f"sqlite:{self.cache_path}",
+                *self.extra_args]
+
     def start(self, timeout_s=30.0):
-        command = [self.binary, "--listen", "127.0.0.1:0", "--cache",
-                   f"sqlite:{self.cache_path}", *self.extra_args]
+        command = self.command()
         log = open(self.log_path, "a", encoding="utf-8")
         log.write(f"$ {' '.join(command)}\n")
         log.flush()

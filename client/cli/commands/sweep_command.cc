@@ -1,6 +1,8 @@
 // `gearrattle sweep`: steady states over a 1-D or 2-D grid. The server streams points as
 // they finish, in any order; they are printed in index order (a point that arrives early
 // waits in a buffer for its turn), as a table or as JSON Lines.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -17,12 +19,17 @@
 #include "../output_stream.h"
 #include "../progress_bar.h"
 #include "../server_calls.h"
+#include "../sharded_sweep.h"
 #include "../text_table.h"
 #include "command.h"
 
 namespace gearrattle::cli {
 namespace v1 = gearrattle::v1;
 namespace {
+
+// How long `sweep --shards` waits for the replicas to connect before it starts the
+// shards anyway (those that find no replica fail, are retried and say why).
+constexpr std::chrono::milliseconds kReplicaConnectTimeout{3'000};
 
 // One axis as given on the command line: a list, or a linear range of `steps` points.
 struct AxisFlags {
@@ -39,6 +46,7 @@ struct SweepCommandOptions {
   AxisFlags outer;
   std::string continuation = "none";
   bool json = false;
+  int shards = 1;
 };
 
 // The server's names are the proto's; the model flags' spellings are accepted too
@@ -296,32 +304,47 @@ int RunSweep(const SweepCommandOptions& options, const GlobalOptions& global) {
                                                              ? 1
                                                              : request.outer().values_size());
 
-  auto stub = v1::GearRattle::NewStub(OpenChannel(global));
+  const std::shared_ptr<grpc::Channel> channel = OpenChannel(global);
+  if (options.shards > 1) {
+    // Unreachable now is not final: the shards' calls fail, are retried, and say why.
+    const std::size_t addresses = StaticAddressCount(GrpcTarget(global.server));
+    WaitForReplicas(channel, std::min<std::size_t>(addresses, options.shards),
+                    kReplicaConnectTimeout);
+  }
+  auto stub = v1::GearRattle::NewStub(channel);
   std::optional<v1::ModelSpec> defaults;
   if (options.json) defaults = FetchServerDefaults(*stub, global);
   OrderedSweepPrinter printer(request, options.json, std::move(defaults));
   ProgressBar progress;
 
-  grpc::ClientContext context;
-  ApplyDeadline(global, std::nullopt, &context);
-  auto reader = stub->Sweep(&context, request);
-  v1::SweepPoint point;
   std::uint64_t received = 0;
-  while (reader->Read(&point)) {
+  const auto print = [&](const v1::SweepPoint& point) {
     ++received;
     progress.Finish();  // keep the bar off the lines printed to a terminal's stdout
-    try {
-      printer.Add(point);
-    } catch (const OutputError&) {
-      // Nobody will see the remaining points: stop the server computing them.
-      context.TryCancel();
-      static_cast<void>(reader->Finish());
-      throw;
+    printer.Add(point);
+    progress.Update(received, total);
+  };
+  grpc::Status status;
+  if (options.shards > 1) {
+    status = RunShardedSweep(*stub, global, request, options.shards, print);
+  } else {
+    grpc::ClientContext context;
+    ApplyDeadline(global, std::nullopt, &context);
+    auto reader = stub->Sweep(&context, request);
+    v1::SweepPoint point;
+    while (reader->Read(&point)) {
+      try {
+        print(point);
+      } catch (const OutputError&) {
+        // Nobody will see the remaining points: stop the server computing them.
+        context.TryCancel();
+        static_cast<void>(reader->Finish());
+        throw;
+      }
     }
-    progress.Update(received, point.total() > 0 ? point.total() : total);
+    status = reader->Finish();
   }
   progress.Finish();
-  const grpc::Status status = reader->Finish();
   if (!status.ok()) throw RpcFailure("Sweep on " + global.server, status);
   if (printer.still_pending() > 0 || printer.printed() != total) {
     std::cerr << "error: the sweep ended with " << printer.printed() << " of " << total
@@ -409,6 +432,12 @@ Command AddSweepCommand(CLI::App* app, const GlobalOptions* global) {
                    "none (default) | forward | backward: start each point from its "
                    "neighbour's steady state, to show hysteresis")
       ->type_name("MODE");
+  command
+      ->add_option("--shards", options->shards,
+                   "split the sweep into N concurrent calls, spread over the replicas behind "
+                   "--server by round_robin; a failed shard is retried elsewhere")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1024));
   command->add_flag("--json", options->json,
                     "one JSON object per point and line (steady keys plus index and value)");
   return {command, [options, global] { return RunSweep(*options, *global); }};

@@ -1,0 +1,124 @@
+"""Scale-out end to end: redis-server and three gearrattle-server replicas sharing it, on
+127.0.0.1, driven by the real CLI with `sweep --shards 3` over one round_robin target.
+
+The replicas run with --cache-entries 0 (no memory LRU), so that every cache hit they
+report was read from Redis, and --workers 1, so that each shard takes long enough for a
+replica to be killed in the middle of it.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import types
+
+import pytest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "e2e"))
+from cluster import RedisProcess, Replica, ipv4_target  # noqa: E402
+from conftest import cli  # noqa: E402,F401  (the e2e fixture running the real CLI)
+
+POINTS = 600
+SWEEP = ["sweep", "--param", "load_ratio", "--from", "0.3", "--to", "1.05",
+         "--steps", str(POINTS), "--json"]
+REPLICA_FLAGS = ["--cache-entries", "0", "--workers", "1"]
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("scaleout")
+    started = []
+    try:
+        redis = RedisProcess(str(directory / "redis.log"))
+        started.append(redis)
+        redis.start()
+        replicas = []
+        for number in range(3):
+            replica = Replica(redis.spec, str(directory / f"replica{number}.log"), REPLICA_FLAGS)
+            started.append(replica)
+            replica.start()
+            replicas.append(replica)
+        # The reference: one server on its own, no cache at all.
+        single = Replica("none", str(directory / "single.log"))
+        started.append(single)
+        single.start()
+        yield types.SimpleNamespace(redis=redis, replicas=replicas, single=single,
+                                    target=ipv4_target(replicas))
+    finally:
+        for process in reversed(started):
+            process.stop()
+
+
+def sweep_points(stdout):
+    """The points of `sweep --json`, in the order printed, without the cache flag."""
+    points = [json.loads(line) for line in stdout.splitlines()]
+    for point in points:
+        point.pop("cache_hit")
+    return points
+
+
+def cache_hits(stdout):
+    return [json.loads(line)["cache_hit"] for line in stdout.splitlines()]
+
+
+@pytest.fixture(scope="module")
+def reference(cluster, cli):  # noqa: F811
+    result = cli(*SWEEP, server=cluster.single.address)
+    assert result.returncode == 0, result.stderr
+    points = sweep_points(result.stdout)
+    assert [point["index"] for point in points] == list(range(POINTS))
+    return points
+
+
+def test_a_sharded_sweep_over_three_replicas_equals_the_sweep_of_one_server(
+        cluster, cli, reference):  # noqa: F811
+    result = cli("--server", cluster.target, *SWEEP, "--shards", "3")
+    assert result.returncode == 0, result.stderr
+    assert sweep_points(result.stdout) == reference  # same values, same (index) order
+    assert not any(cache_hits(result.stdout)), "Redis was empty: every point is computed"
+    # round_robin spread the three calls: every replica served one shard.
+    for replica in cluster.replicas:
+        assert replica.log_text().count("rpc=Sweep") == 1, replica.log_path
+    assert cluster.redis.key_count() == POINTS
+
+
+def test_the_same_sweep_again_is_served_entirely_from_redis(cluster, cli, reference):  # noqa: F811
+    result = cli("--server", cluster.target, *SWEEP, "--shards", "3")
+    assert result.returncode == 0, result.stderr
+    assert sweep_points(result.stdout) == reference
+    assert all(cache_hits(result.stdout))  # no LRU on the replicas: these came from Redis
+    hits = sum(replica.log_text().count(f"cache={POINTS // 3}/{POINTS // 3}")
+               for replica in cluster.replicas)
+    assert hits == 3, "each replica logs its shard as all hits"
+
+
+def test_a_replica_killed_mid_sweep_leaves_the_results_identical(cluster, cli, reference):  # noqa: F811
+    cluster.redis.flush()  # computed again, so that the shards take a while
+    command = [cli.binary, "--server", cluster.target, *SWEEP, "--shards", "3"]
+    environment = dict(os.environ)
+    environment.pop("GEARRATTLE_SERVER", None)
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True, env=environment)
+    try:
+        # Points print in index order, so 20 lines mean shard 0 is 20 points in, and the
+        # other shards, started at the same moment, about as far into theirs.
+        lines = [process.stdout.readline() for _ in range(20)]
+        cluster.replicas[1].kill()
+        rest, errors = process.communicate(timeout=120)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+    assert process.returncode == 0, errors
+    stdout = "".join(lines) + rest
+    assert sweep_points(stdout) == reference
+    assert "a sweep shard failed (UNAVAILABLE" in errors, "the kill must hit a running shard"
+    assert not all(cache_hits(stdout)), "Redis was flushed: points were computed again"
+
+
+def test_a_dns_name_is_a_target_too(cluster, cli):  # noqa: F811
+    port = cluster.replicas[0].address.rsplit(":", 1)[1]
+    result = cli("describe", server=f"dns:///localhost:{port}")
+    assert result.returncode == 0, result.stderr
+    assert "redis://" in result.stdout
