@@ -115,6 +115,9 @@ class Replica(ServerProcess):
             process.send_signal(signal.SIGKILL)
             process.wait()
 
+    def running(self):
+        return self._process is not None and self._process.poll() is None
+
     def log_text(self):
         with open(self.log_path, encoding="utf-8") as log:
             return log.read()

@@ -10,6 +10,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 import types
 
 import pytest
@@ -122,3 +123,40 @@ def test_a_dns_name_is_a_target_too(cluster, cli):  # noqa: F811
     result = cli("describe", server=f"dns:///localhost:{port}")
     assert result.returncode == 0, result.stderr
     assert "redis://" in result.stdout
+
+
+@pytest.mark.parametrize("axes", [
+    # 2-D with continuation: only the outer axis may be split (each line stays whole).
+    ["--outer-param", "mean_force_n", "--outer-values", "400,600,800", "--continuation",
+     "forward"],
+    # 1-D with continuation: one line, so one shard whatever --shards says.
+    ["--continuation", "backward"],
+    # 2-D without continuation: the longer (inner) axis is split.
+    ["--outer-param", "mean_force_n", "--outer-values", "400,800"],
+])
+def test_sharding_keeps_continuation_lines_whole_and_results_identical(cluster, cli, axes):  # noqa: F811
+    grid = ["sweep", "--param", "load_ratio", "--from", "0.9", "--to", "1.02", "--steps", "24",
+            "--json", *axes]
+    single = cli(*grid, server=cluster.single.address)
+    assert single.returncode == 0, single.stderr
+    live = [replica for replica in cluster.replicas if replica.running()]
+    sharded = cli("--server", ipv4_target(live), *grid, "--shards", "3")
+    assert sharded.returncode == 0, sharded.stderr
+    assert sweep_points(sharded.stdout) == sweep_points(single.stdout)
+
+
+def test_losing_redis_degrades_to_computing_and_the_replicas_reconnect(cluster, cli):  # noqa: F811
+    replica = next(replica for replica in cluster.replicas if replica.running())
+    steady = ["steady", "--json", "--load-ratio", "0.77"]
+    cluster.redis.stop()
+    down = cli(*steady, server=replica.address)
+    assert down.returncode == 0, down.stderr  # computed; no error for the client
+    assert json.loads(down.stdout)["cache_hit"] is False
+    cluster.redis.start()  # same port, empty
+    # The replica retries Redis after its backoff (at most 2 s); until then it computes.
+    deadline = time.monotonic() + 20
+    while cluster.redis.key_count() == 0 and time.monotonic() < deadline:
+        assert cli(*steady, server=replica.address).returncode == 0
+        time.sleep(0.2)
+    assert cluster.redis.key_count() == 1, "the replica stored its result in Redis again"
+    assert "reachable again" in replica.log_text()
