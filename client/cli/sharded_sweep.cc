@@ -7,6 +7,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <utility>
 #include <unordered_set>
 #include <vector>
 
@@ -41,6 +42,7 @@ class ShardedSweep {
       threads.emplace_back([this, shard = std::move(shard)] { RunShard(shard); });
     }
     for (std::thread& thread : threads) thread.join();
+    RunRejectedShards();
     if (sink_error_) std::rethrow_exception(sink_error_);
     return status_;
   }
@@ -55,6 +57,10 @@ class ShardedSweep {
       todo.pop_front();
       const grpc::Status status = RunCall(shard);
       if (status.ok() || Stopped()) continue;
+      if (status.error_code() == grpc::StatusCode::INVALID_ARGUMENT) {
+        Defer(shard, status);
+        continue;
+      }
       if (!IsTransient(status.error_code()) || retries >= kShardRetries) {
         Fail(status);
         return;
@@ -76,6 +82,38 @@ class ShardedSweep {
       std::this_thread::sleep_for(delay);
       for (SweepShard& piece : rest) todo.push_back(std::move(piece));
     }
+  }
+
+  // A shard with no point that resolves is rejected whole (INVALID_ARGUMENT), while the
+  // unsharded sweep would report those points one by one, as invalid. Such a shard waits
+  // until the others are done; then, if any point of the sweep was valid, it runs again
+  // with that point added, and its invalid points come out as in the unsharded sweep.
+  // Without a valid point anywhere, the sweep fails as the unsharded one does.
+  void Defer(const SweepShard& shard, const grpc::Status& status) {
+    std::lock_guard lock(mutex_);
+    if (rejected_status_.ok()) rejected_status_ = status;
+    rejected_.push_back(shard);
+  }
+
+  // After every shard thread has ended: nothing else touches the members any more.
+  void RunRejectedShards() {
+    if (rejected_.empty() || Stopped()) return;
+    if (!valid_point_) {
+      Fail(rejected_status_);
+      return;
+    }
+    std::vector<SweepShard> rejected = std::move(rejected_);
+    rejected_.clear();
+    for (const SweepShard& shard : rejected) {
+      std::optional<SweepShard> widened =
+          WithValidPoint(request_, shard, valid_point_->first, valid_point_->second);
+      if (!widened) {
+        Fail(rejected_status_);
+        return;
+      }
+      RunShard(*widened);  // with its retries; rejected again, it lands in rejected_
+    }
+    if (!rejected_.empty()) Fail(rejected_status_);
   }
 
   grpc::Status RunCall(const SweepShard& shard) {
@@ -103,6 +141,9 @@ class ShardedSweep {
   void Deliver(const v1::SweepPoint& point) {
     std::lock_guard lock(mutex_);
     if (stopped_ || !delivered_.insert(point.index()).second) return;
+    if (!valid_point_ && point.valid()) {
+      valid_point_ = {point.inner_index(), point.outer_index()};
+    }
     try {
       sink_(point);
     } catch (...) {
@@ -139,6 +180,9 @@ class ShardedSweep {
   bool stopped_ = false;
   grpc::Status status_;
   std::exception_ptr sink_error_;
+  std::optional<std::pair<std::size_t, std::size_t>> valid_point_;  // (inner, outer) indices
+  std::vector<SweepShard> rejected_;  // see Defer
+  grpc::Status rejected_status_;
 };
 
 }  // namespace

@@ -106,6 +106,22 @@ std::vector<SweepShard> RemainingShards(const v1::SweepRequest& request, const S
   return result;
 }
 
+std::optional<SweepShard> WithValidPoint(const v1::SweepRequest& request, const SweepShard& shard,
+                                         std::size_t inner, std::size_t outer) {
+  const bool whole_lines =
+      shard.inner.size() == static_cast<std::size_t>(request.inner().values_size());
+  const bool continuation = request.continuation() != v1::CONTINUATION_NONE;
+  if (whole_lines && IsTwoDimensional(request)) {
+    std::vector<std::size_t> outers = shard.outer;
+    outers.push_back(outer);
+    return MakeShard(request, shard.inner, std::move(outers));
+  }
+  if (continuation) return std::nullopt;  // the point would join, and change, a line
+  std::vector<std::size_t> inners = shard.inner;
+  inners.push_back(inner);
+  return MakeShard(request, std::move(inners), shard.outer);
+}
+
 void ToOriginalPoint(const v1::SweepRequest& request, const SweepShard& shard,
                      v1::SweepPoint* point) {
   const std::uint64_t inner_count = static_cast<std::uint64_t>(request.inner().values_size());

@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <unordered_set>
 #include <vector>
 
@@ -38,6 +39,17 @@ std::vector<SweepShard> SplitSweep(const gearrattle::v1::SweepRequest& request, 
 std::vector<SweepShard> RemainingShards(const gearrattle::v1::SweepRequest& request,
                                         const SweepShard& shard,
                                         const std::unordered_set<std::uint64_t>& delivered);
+
+// `shard` plus one point known to resolve (at original indices inner, outer), so that
+// the server, which rejects a call none of whose points resolve, reports each of the
+// shard's invalid points instead, as it does in the unsharded sweep. The extra point
+// comes with the inner value of `inner` across the shard's outer values, or with the
+// outer line of `outer` when the shard holds whole inner lines; those points belong to
+// the sweep anyway (the caller drops the copies). nullopt when no such shard exists (a
+// 1-D sweep with continuation: one line, nothing may be added to it).
+std::optional<SweepShard> WithValidPoint(const gearrattle::v1::SweepRequest& request,
+                                         const SweepShard& shard, std::size_t inner,
+                                         std::size_t outer);
 
 // Rewrites a point of `shard` as the original sweep reports it: index, inner_index,
 // outer_index and total, and the axis positions named in its error ("inner.values[3]").

@@ -27,11 +27,6 @@ timeval ToTimeval(std::chrono::milliseconds duration) {
   return tv;
 }
 
-struct ReplyDeleter {
-  void operator()(redisReply* reply) const { freeReplyObject(reply); }
-};
-using Reply = std::unique_ptr<redisReply, ReplyDeleter>;
-
 std::string HostForUrl(const std::string& host) {
   return host.find(':') == std::string::npos ? host : "[" + host + "]";
 }
@@ -40,6 +35,14 @@ std::string ContextError(const redisContext* context) {
   if (context == nullptr) return "out of memory";
   return context->errstr[0] != '\0' ? std::string(context->errstr)
                                     : "error " + std::to_string(context->err);
+}
+
+// The connection was closed or reset by Redis (a restart, an idle timeout), as opposed
+// to a timeout: worth one more try on a new connection.
+bool ClosedByPeer(const redisContext* context) {
+  return context->err == REDIS_ERR_EOF ||
+         (context->err == REDIS_ERR_IO &&
+          std::string_view(context->errstr).find("reset") != std::string_view::npos);
 }
 
 }  // namespace
@@ -95,6 +98,8 @@ std::optional<RedisCacheOptions> ParseRedisSpec(const std::string& spec, std::st
 
 void RedisCache::ContextDeleter::operator()(redisContext* context) const { redisFree(context); }
 
+void RedisCache::ReplyDeleter::operator()(redisReply* reply) const { freeReplyObject(reply); }
+
 RedisCache::RedisCache(RedisCacheOptions options)
     : options_(std::move(options)),
       key_prefix_("gearrattle:steady:"),
@@ -134,12 +139,14 @@ RedisCache::Context RedisCache::Connect(std::string* error) const {
   return context;
 }
 
-RedisCache::Context RedisCache::Acquire() {
+RedisCache::Context RedisCache::Acquire(bool* pooled) {
+  *pooled = false;
   {
     std::lock_guard lock(mutex_);
     if (!idle_.empty()) {
       Context context = std::move(idle_.back());
       idle_.pop_back();
+      *pooled = true;
       return context;
     }
     if (!reachable_) {
@@ -184,46 +191,50 @@ void RedisCache::Failed(const std::string& what, const std::string& why) {
   idle_.clear();
 }
 
-std::optional<std::string> RedisCache::Get(const std::string& key) {
-  const std::string redis_key = key_prefix_ + key;
-  std::string problem;
-  try {
-    Context context = Acquire();
-    if (context == nullptr) return std::nullopt;
+RedisCache::Reply RedisCache::Command(const std::vector<std::string_view>& arguments) {
+  std::vector<const char*> argv;
+  std::vector<std::size_t> sizes;
+  for (std::string_view argument : arguments) {
+    argv.push_back(argument.data());
+    sizes.push_back(argument.size());
+  }
+  for (bool first_try = true;; first_try = false) {
+    bool pooled = false;
+    Context context = Acquire(&pooled);
+    if (context == nullptr) return nullptr;
     Reply reply(static_cast<redisReply*>(
-        redisCommand(context.get(), "GET %b", redis_key.data(), redis_key.size())));
-    if (reply == nullptr) {
-      Failed("GET", ContextError(context.get()));
-      return std::nullopt;
-    }
-    if (reply->type == REDIS_REPLY_NIL) {
+        redisCommandArgv(context.get(), static_cast<int>(argv.size()), argv.data(), sizes.data())));
+    if (reply != nullptr) {
+      // An error reply (e.g. LOADING while Redis reads its dump, OOM under maxmemory
+      // with noeviction) leaves the connection usable; the caller reports it.
       Release(std::move(context));
-      return std::nullopt;
+      return reply;
     }
+    if (!(pooled && first_try && ClosedByPeer(context.get()))) {
+      Failed(std::string(arguments.front()), ContextError(context.get()));
+      return nullptr;
+    }
+  }
+}
+
+std::optional<std::string> RedisCache::Get(const std::string& key) {
+  try {
+    const std::string redis_key = key_prefix_ + key;
+    const Reply reply = Command({"GET", redis_key});
+    if (reply == nullptr || reply->type == REDIS_REPLY_NIL) return std::nullopt;
     if (reply->type != REDIS_REPLY_STRING) {
-      // An error reply (e.g. LOADING while Redis reads its dump) leaves the connection
-      // usable; the lookup is a miss.
-      const std::string text = reply->type == REDIS_REPLY_ERROR
-                                   ? std::string(reply->str, reply->len)
-                                   : "reply of type " + std::to_string(reply->type);
-      Release(std::move(context));
-      spdlog::warn("cache {}: read of {} failed: {}", Describe(), key, text);
+      spdlog::warn("cache {}: read of {} failed: {}", Describe(), key,
+                   reply->type == REDIS_REPLY_ERROR
+                       ? std::string(reply->str, reply->len)
+                       : "reply of type " + std::to_string(reply->type));
       return std::nullopt;
     }
+    std::string problem;
     std::optional<std::string> value =
         OpenCacheEntry(std::string_view(reply->str, reply->len), &problem);
-    if (value.has_value()) {
-      Release(std::move(context));
-      return value;
-    }
+    if (value.has_value()) return value;
     spdlog::warn("cache {}: dropping entry {}: {}", Describe(), key, problem);
-    Reply deleted(static_cast<redisReply*>(
-        redisCommand(context.get(), "DEL %b", redis_key.data(), redis_key.size())));
-    if (deleted == nullptr) {
-      Failed("DEL", ContextError(context.get()));
-    } else {
-      Release(std::move(context));
-    }
+    Command({"DEL", redis_key});
   } catch (const std::exception& e) {
     spdlog::warn("cache {}: read of {} failed: {}", Describe(), key, e.what());
   }
@@ -234,30 +245,14 @@ void RedisCache::Put(const std::string& key, const std::string& value) {
   try {
     const std::string redis_key = key_prefix_ + key;
     const std::string sealed = SealCacheEntry(value);
-    Context context = Acquire();
-    if (context == nullptr) return;
-    Reply reply;
-    if (options_.ttl.count() > 0) {
-      const std::string seconds = std::to_string(options_.ttl.count());
-      reply.reset(static_cast<redisReply*>(
-          redisCommand(context.get(), "SET %b %b EX %s", redis_key.data(), redis_key.size(),
-                       sealed.data(), sealed.size(), seconds.c_str())));
-    } else {
-      reply.reset(
-          static_cast<redisReply*>(redisCommand(context.get(), "SET %b %b", redis_key.data(),
-                                                redis_key.size(), sealed.data(), sealed.size())));
-    }
-    if (reply == nullptr) {
-      Failed("SET", ContextError(context.get()));
-      return;
-    }
-    const bool refused = reply->type == REDIS_REPLY_ERROR;
-    const std::string text = refused ? std::string(reply->str, reply->len) : std::string();
-    Release(std::move(context));
-    // e.g. OOM under maxmemory with the noeviction policy: the result is simply not shared.
-    if (refused) {
+    const std::string seconds = std::to_string(options_.ttl.count());
+    const Reply reply = options_.ttl.count() > 0
+                            ? Command({"SET", redis_key, sealed, "EX", seconds})
+                            : Command({"SET", redis_key, sealed});
+    // A refused write (e.g. OOM under noeviction): the result is simply not shared.
+    if (reply != nullptr && reply->type == REDIS_REPLY_ERROR) {
       spdlog::warn("cache {}: write of {} ({} bytes) refused: {}", Describe(), key, sealed.size(),
-                   text);
+                   std::string(reply->str, reply->len));
     }
   } catch (const std::exception& e) {
     spdlog::warn("cache {}: write of {} failed: {}", Describe(), key, e.what());

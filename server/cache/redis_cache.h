@@ -8,11 +8,13 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cache/cache.h"
 
 struct redisContext;  // hiredis stays out of this header
+struct redisReply;
 
 namespace gearrattle::server {
 
@@ -70,9 +72,20 @@ class RedisCache final : public CacheBackend {
     void operator()(redisContext* context) const;
   };
   using Context = std::unique_ptr<redisContext, ContextDeleter>;
-  // One command's worth of exclusive access to a context; null when Redis is to be
-  // skipped (backoff, or another call is reconnecting) or cannot be reached.
-  Context Acquire();
+  struct ReplyDeleter {
+    void operator()(redisReply* reply) const;
+  };
+  using Reply = std::unique_ptr<redisReply, ReplyDeleter>;
+
+  // Sends one command (its arguments as binary-safe strings) and returns the reply;
+  // null when Redis is skipped or the command failed (logged by Failed). A pooled
+  // connection that Redis has closed (a restart) is replaced by a new one once before
+  // that counts as a failure; a timeout counts at once.
+  Reply Command(const std::vector<std::string_view>& arguments);
+  // One command's worth of exclusive access to a context, *pooled saying whether it
+  // was reused; null when Redis is to be skipped (backoff, or another call is
+  // reconnecting) or cannot be reached.
+  Context Acquire(bool* pooled);
   void Release(Context context);  // after a successful command
   void Failed(const std::string& what, const std::string& why);
   Context Connect(std::string* error) const;

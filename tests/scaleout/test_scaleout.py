@@ -160,3 +160,19 @@ def test_losing_redis_degrades_to_computing_and_the_replicas_reconnect(cluster, 
         time.sleep(0.2)
     assert cluster.redis.key_count() == 1, "the replica stored its result in Redis again"
     assert "reachable again" in replica.log_text()
+
+
+def test_a_shard_whose_points_are_all_invalid_reports_them_as_the_unsharded_sweep_does(
+        cluster, cli):  # noqa: F811
+    # The first half of the grid is invalid (a damping ratio must be > 0): its shard alone
+    # would be rejected whole, while the unsharded sweep reports each point as invalid.
+    grid = ["sweep", "--param", "damping_ratio", "--values", "-0.3,-0.2,-0.1,0.05,0.1,0.2",
+            "--json"]
+    single = cli(*grid, server=cluster.single.address)
+    assert single.returncode == 3, single.stderr  # exit 3: some points were rejected
+    expected = sweep_points(single.stdout)
+    assert [point["valid"] for point in expected] == [False] * 3 + [True] * 3
+    live = [replica for replica in cluster.replicas if replica.running()]
+    sharded = cli("--server", ipv4_target(live), *grid, "--shards", "2")
+    assert sharded.returncode == 3, sharded.stderr
+    assert sweep_points(sharded.stdout) == expected  # the error texts name the same indices

@@ -350,6 +350,18 @@ TEST(RedisCache, DegradesToMissesWhileRedisIsDownAndReconnectsWhenItReturns) {
   EXPECT_EQ(RedisCommand(redis.port(), {"EXISTS", RedisKeyOf("other")}), ":0\r\n");
 }
 
+TEST(RedisCache, ARedisRestartBetweenCallsCostsNoMiss) {
+  RedisProcess redis(FreePort());
+  RedisCache cache(FastOptions(redis.port()));
+  cache.Put(kKey, "before");
+  ASSERT_EQ(cache.Get(kKey), "before");  // its connection is now pooled, and then closed:
+  redis.Stop(SIGTERM);
+  redis.Start();
+  cache.Put(kKey, "after");  // the closed connection is replaced at once
+  EXPECT_EQ(cache.Get(kKey), "after");
+  EXPECT_TRUE(cache.reachable());
+}
+
 TEST(RedisCache, ServesManyThreadsAtOnce) {
   RedisProcess redis(FreePort());
   RedisCache cache(FastOptions(redis.port()));
