@@ -7,8 +7,8 @@
 #include <mutex>
 #include <optional>
 #include <thread>
-#include <utility>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "rpc_errors.h"
@@ -69,16 +69,16 @@ class ShardedSweep {
       ++retries;
       std::vector<SweepShard> rest;
       {
-        std::lock_guard lock(mutex_);
+        std::lock_guard lock(mutex_);  // also keeps the shards' warnings apart on stderr
         rest = RemainingShards(request_, shard, delivered_);
+        std::size_t points = 0;
+        for (const SweepShard& piece : rest) points += piece.inner.size() * piece.outer.size();
+        if (points == 0) continue;  // it failed after its last point: nothing to redo
+        std::cerr << "warning: a sweep shard failed (" << StatusCodeName(status.error_code())
+                  << ": " << status.error_message() << "); retrying its " << points
+                  << " remaining point(s) in " << delay.count() << " ms (retry " << retries
+                  << " of " << kShardRetries << ")\n";
       }
-      std::size_t points = 0;
-      for (const SweepShard& piece : rest) points += piece.inner.size() * piece.outer.size();
-      if (points == 0) continue;  // it failed after its last point: nothing to redo
-      std::cerr << "warning: a sweep shard failed (" << StatusCodeName(status.error_code())
-                << ": " << status.error_message() << "); retrying its " << points
-                << " remaining point(s) in " << delay.count() << " ms (retry " << retries << " of "
-                << kShardRetries << ")\n";
       std::this_thread::sleep_for(delay);
       for (SweepShard& piece : rest) todo.push_back(std::move(piece));
     }
