@@ -101,15 +101,54 @@ void RedisCache::ContextDeleter::operator()(redisContext* context) const { redis
 void RedisCache::ReplyDeleter::operator()(redisReply* reply) const { freeReplyObject(reply); }
 
 RedisCache::RedisCache(RedisCacheOptions options)
-    : options_(std::move(options)),
-      key_prefix_("gearrattle:steady:"),
-      backoff_(options_.initial_backoff) {
+    : options_(std::move(options)), key_prefix_("gearrattle:steady:") {
   // hiredis writes with plain write(2): a write to a Redis that has just gone away would
   // otherwise raise SIGPIPE and kill the whole server instead of failing with EPIPE.
   std::signal(SIGPIPE, SIG_IGN);
+  reconnector_ = std::thread([this] { ReconnectWhileUnreachable(); });
 }
 
-RedisCache::~RedisCache() = default;
+RedisCache::~RedisCache() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  reconnector_.join();
+}
+
+void RedisCache::ReconnectWhileUnreachable() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    changed_.wait(lock, [this] { return stopping_ || !reachable_; });
+    std::chrono::milliseconds backoff = options_.initial_backoff;
+    while (!stopping_ && !reachable_) {
+      if (changed_.wait_for(lock, backoff, [this] { return stopping_ || reachable_; })) break;
+      lock.unlock();
+      std::string error;
+      Context context = Connect(&error);
+      bool answered = false;
+      if (context != nullptr) {
+        const Reply pong(static_cast<redisReply*>(redisCommand(context.get(), "PING")));
+        answered = pong != nullptr && pong->type == REDIS_REPLY_STATUS;
+        if (!answered) {
+          error = pong == nullptr ? ContextError(context.get())
+                                  : "PING answered " + std::string(pong->str, pong->len);
+        }
+      }
+      lock.lock();
+      if (answered) {
+        spdlog::info("cache {}: reachable again", Describe());
+        reachable_ = true;
+        if (idle_.size() < options_.max_idle_connections) idle_.push_back(std::move(context));
+      } else {
+        backoff = std::min(backoff * 2, options_.max_backoff);
+        spdlog::debug("cache {}: reconnection failed: {}; next attempt in {} ms", Describe(),
+                      error, backoff.count());
+      }
+    }
+  }
+}
 
 std::string RedisCache::Describe() const {
   std::string text =
@@ -149,10 +188,7 @@ RedisCache::Context RedisCache::Acquire(bool* pooled) {
       *pooled = true;
       return context;
     }
-    if (!reachable_) {
-      if (reconnecting_ || std::chrono::steady_clock::now() < retry_after_) return nullptr;
-      reconnecting_ = true;  // this call probes; the others skip Redis meanwhile
-    }
+    if (!reachable_) return nullptr;
   }
   std::string error;
   Context context = Connect(&error);
@@ -162,33 +198,27 @@ RedisCache::Context RedisCache::Acquire(bool* pooled) {
 
 void RedisCache::Release(Context context) {
   std::lock_guard lock(mutex_);
-  if (!reachable_) {
+  if (!reachable_) {  // a command that began before the failure has just succeeded
     spdlog::info("cache {}: reachable again", Describe());
     reachable_ = true;
-    backoff_ = options_.initial_backoff;
   }
-  reconnecting_ = false;
   if (idle_.size() < options_.max_idle_connections) idle_.push_back(std::move(context));
 }
 
 void RedisCache::Failed(const std::string& what, const std::string& why) {
-  std::lock_guard lock(mutex_);
-  if (reachable_) {
-    backoff_ = options_.initial_backoff;
-    spdlog::warn(
-        "cache {}: {} failed: {}; serving without it (computing), reconnecting with "
-        "backoff from {} ms to {} ms",
-        Describe(), what, why, options_.initial_backoff.count(), options_.max_backoff.count());
-  } else {
-    backoff_ = std::min(backoff_ * 2, options_.max_backoff);
-    spdlog::debug("cache {}: {} failed: {}; next attempt in {} ms", Describe(), what, why,
-                  backoff_.count());
+  {
+    std::lock_guard lock(mutex_);
+    if (reachable_) {
+      spdlog::warn(
+          "cache {}: {} failed: {}; serving without it (computing), reconnecting with "
+          "backoff from {} ms to {} ms",
+          Describe(), what, why, options_.initial_backoff.count(), options_.max_backoff.count());
+    }
+    reachable_ = false;
+    // The pooled connections went to the same server and are most likely dead too.
+    idle_.clear();
   }
-  reachable_ = false;
-  reconnecting_ = false;
-  retry_after_ = std::chrono::steady_clock::now() + backoff_;
-  // The pooled connections went to the same server and are most likely dead too.
-  idle_.clear();
+  changed_.notify_all();
 }
 
 RedisCache::Reply RedisCache::Command(const std::vector<std::string_view>& arguments) {

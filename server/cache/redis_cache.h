@@ -3,12 +3,14 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstddef>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "cache/cache.h"
@@ -47,8 +49,9 @@ std::optional<RedisCacheOptions> ParseRedisSpec(const std::string& spec, std::st
 //
 // Every Redis failure (refused, timed out, an error reply) is a miss for Get and a dropped
 // value for Put, with a warning when Redis goes away and a note when it is back. While it
-// is away no request waits for it: within a backoff window calls skip Redis at once, and
-// after it only one call at a time tries to reconnect.
+// is away no request waits for it: calls skip Redis at once, and a thread of the cache's
+// own reconnects (connect and PING) with a backoff from initial_backoff doubling to
+// max_backoff. Only the call that meets the failure pays for it (one timeout at most).
 //
 // hiredis contexts are not thread-safe: each call borrows a context of its own from a
 // small pool (guarded by a mutex, which is never held while talking to Redis).
@@ -64,7 +67,7 @@ class RedisCache final : public CacheBackend {
   void Put(const std::string& key, const std::string& value) override;
   std::string Describe() const override;  // "redis://HOST:PORT" and " ttl N s" when set
 
-  // False from a failure until the next successful command.
+  // False from a failure until the reconnection (or a command) succeeds.
   bool reachable() const;
 
  private:
@@ -83,22 +86,25 @@ class RedisCache final : public CacheBackend {
   // that counts as a failure; a timeout counts at once.
   Reply Command(const std::vector<std::string_view>& arguments);
   // One command's worth of exclusive access to a context, *pooled saying whether it
-  // was reused; null when Redis is to be skipped (backoff, or another call is
-  // reconnecting) or cannot be reached.
+  // was reused; null when Redis is unreachable (the reconnector is at work) or cannot
+  // be reached now.
   Context Acquire(bool* pooled);
   void Release(Context context);  // after a successful command
   void Failed(const std::string& what, const std::string& why);
   Context Connect(std::string* error) const;
+  // The reconnector's loop: sleeps until Redis is marked unreachable, then tries to
+  // connect and PING after each backoff until it succeeds or the cache is destroyed.
+  void ReconnectWhileUnreachable();
 
   const RedisCacheOptions options_;
   const std::string key_prefix_;
 
   mutable std::mutex mutex_;  // guards everything below
   std::vector<Context> idle_;
-  bool reachable_ = true;      // as far as we know; logged on each change
-  bool reconnecting_ = false;  // a call is connecting after a failure
-  std::chrono::steady_clock::time_point retry_after_{};
-  std::chrono::milliseconds backoff_;
+  bool reachable_ = true;  // as far as we know; logged on each change
+  bool stopping_ = false;
+  std::condition_variable changed_;  // reachable_ or stopping_
+  std::thread reconnector_;          // last: started once everything above exists
 };
 
 }  // namespace gearrattle::server

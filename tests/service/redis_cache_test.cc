@@ -86,9 +86,12 @@ int ConnectLoopback(int port) {
 // Just enough of the Redis protocol (RESP) to look at and damage what the cache stored,
 // without going through the code under test. One command per connection.
 std::string RedisCommand(int port, const std::vector<std::string>& arguments) {
-  std::string request = "*" + std::to_string(arguments.size()) + "\r\n";
+  // Appended piece by piece: `"*" + std::to_string(n)` trips a false -Wrestrict in GCC 12.
+  std::string request("*");
+  request.append(std::to_string(arguments.size())).append("\r\n");
   for (const std::string& argument : arguments) {
-    request += "$" + std::to_string(argument.size()) + "\r\n" + argument + "\r\n";
+    request.append("$").append(std::to_string(argument.size())).append("\r\n");
+    request.append(argument).append("\r\n");
   }
   const int fd = ConnectLoopback(port);
   if (fd < 0) throw std::runtime_error("cannot connect to redis on port " + std::to_string(port));
@@ -372,7 +375,8 @@ TEST(RedisCache, ServesManyThreadsAtOnce) {
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&cache, &found, t] {
       for (int k = 0; k < kKeysPerThread; ++k) {
-        const std::string key = "t" + std::to_string(t) + "k" + std::to_string(k);
+        std::string key("t");  // appended piece by piece: see RedisCommand
+        key.append(std::to_string(t)).append("k").append(std::to_string(k));
         cache.Put(key, key + "-value");
         if (cache.Get(key) == key + "-value") ++found[t];
       }
