@@ -14,6 +14,8 @@ packages=(
   libspdlog-dev libsqlite3-dev libssl-dev libcli11-dev nlohmann-json3-dev
   # /metrics (Prometheus text exposition)
   libcpp-httplib-dev
+  # shared cache for several replicas (and the scale-out tests' Redis)
+  libhiredis-dev redis-server
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # fault and access tests: TLS certificates made in the test, tmpfs/netns helpers

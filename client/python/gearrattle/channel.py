@@ -63,7 +63,8 @@ class _CallDetails(
 def open_channel(target, tls=False, tls_ca=None, token=None):
     """A grpc.Channel to target with round_robin, TLS when tls or tls_ca, and the bearer
     token on every call when token is not None."""
-    options = [("grpc.service_config", _ROUND_ROBIN)]
+    # No cap on answers: a steady state with its orbit can pass 4 MiB (as the CLI).
+    options = [("grpc.service_config", _ROUND_ROBIN), ("grpc.max_receive_message_length", -1)]
     if tls or tls_ca is not None:
         roots = None
         if tls_ca is not None:
