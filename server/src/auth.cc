@@ -39,7 +39,7 @@ std::string ReadWholeFile(const std::string& path, const char* what) {
   return content.str();
 }
 
-std::string_view View(grpc::string_ref text) { return {text.data(), text.size()}; }
+std::string_view View(const grpc::string_ref& text) { return {text.data(), text.size()}; }
 
 // Plaintext listening port with an auth-metadata processor. gRPC's own
 // InsecureServerCredentials() aborts in SetAuthMetadataProcessor; its core credentials do
@@ -112,7 +112,7 @@ class PlaintextWithCheckCredentials final : public grpc::ServerCredentials {
 
 std::string ReadTokenFile(const std::string& path) {
   const std::string content = ReadWholeFile(path, "token file");
-  const std::string token(Trimmed(std::string_view(content).substr(0, content.find('\n'))));
+  std::string token(Trimmed(std::string_view(content).substr(0, content.find('\n'))));
   if (token.empty()) throw std::runtime_error("token file " + path + " holds no token");
   return token;
 }
