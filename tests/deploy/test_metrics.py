@@ -6,21 +6,17 @@ exactly the expected series moved by exactly the expected amounts.
 """
 
 import os
-import re
 import subprocess
 import sys
 import time
 import urllib.parse
-import urllib.request
 
 import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "e2e"))
+from metrics_scrape import METRICS_LINE, scrape, value  # noqa: E402,F401
 from server_process import ServerProcess, default_binary  # noqa: E402
 
-_METRICS_LINE = re.compile(r"metrics at (http://\S+/metrics)")
-_SAMPLE = re.compile(r"^([a-zA-Z_:][a-zA-Z0-9_:]*)(?:\{(.*)\})?\s+(\S+)$")
-_LABEL = re.compile(r'([a-zA-Z_][a-zA-Z0-9_]*)="((?:[^"\\]|\\.)*)"')
 # Generous: a CI machine shared with builds can stall a process for seconds; these
 # bound a wait for a state that, when the code is right, arrives in milliseconds.
 _WAIT_S = 30.0
@@ -40,32 +36,10 @@ class MetricsServer(ServerProcess):
         # The metrics line comes before the gRPC "listening" line, which start() waited
         # for, so it is in the log already. The last one is this run's.
         with open(self.log_path, encoding="utf-8") as log:
-            urls = _METRICS_LINE.findall(log.read())
+            urls = METRICS_LINE.findall(log.read())
         assert urls, f"no 'metrics at' line in {self.log_path}"
         self.metrics_url = urls[-1]
         return address
-
-
-def scrape(url):
-    """{(name, frozenset of (label, value)): float} of one scrape, and its Content-Type."""
-    with urllib.request.urlopen(url, timeout=10) as response:
-        content_type = response.headers.get("Content-Type")
-        text = response.read().decode("utf-8")
-    samples = {}
-    for line in text.splitlines():
-        if not line or line.startswith("#"):
-            continue
-        match = _SAMPLE.match(line)
-        assert match, f"not a sample line of the text format: {line!r}"
-        name, labels, value = match.groups()
-        key = (name, frozenset(_LABEL.findall(labels or "")))
-        assert key not in samples, f"series listed twice: {line!r}"
-        samples[key] = float(value)
-    return samples, content_type, text
-
-
-def value(samples, name, **labels):
-    return samples.get((name, frozenset(labels.items())), 0.0)
 
 
 def requests(samples, method, code):

@@ -19,11 +19,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "e2e"))
 from cluster import RedisProcess, Replica, ipv4_target  # noqa: E402
 from conftest import cli  # noqa: E402,F401  (the e2e fixture running the real CLI)
+from metrics_scrape import METRICS_LINE, scrape, value  # noqa: E402
 
 POINTS = 600
 SWEEP = ["sweep", "--param", "load_ratio", "--from", "0.3", "--to", "1.05",
          "--steps", str(POINTS), "--json"]
-REPLICA_FLAGS = ["--cache-entries", "0", "--workers", "1"]
+REPLICA_FLAGS = ["--cache-entries", "0", "--workers", "1", "--metrics-listen", "127.0.0.1:0"]
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +85,19 @@ def test_a_sharded_sweep_over_three_replicas_equals_the_sweep_of_one_server(
     assert cluster.redis.key_count() == POINTS
 
 
+def redis_tier_counts(replicas):
+    """(hits, misses) of the redis tier summed over the replicas' /metrics."""
+    hits = misses = 0.0
+    for replica in replicas:
+        url = METRICS_LINE.findall(replica.log_text())[-1]
+        samples = scrape(url)[0]
+        hits += value(samples, "gearrattle_cache_hits_total", tier="redis")
+        misses += value(samples, "gearrattle_cache_misses_total", tier="redis")
+    return hits, misses
+
+
 def test_the_same_sweep_again_is_served_entirely_from_redis(cluster, cli, reference):  # noqa: F811
+    hits_before, misses_before = redis_tier_counts(cluster.replicas)
     result = cli("--server", cluster.target, *SWEEP, "--shards", "3")
     assert result.returncode == 0, result.stderr
     assert sweep_points(result.stdout) == reference
@@ -92,6 +105,9 @@ def test_the_same_sweep_again_is_served_entirely_from_redis(cluster, cli, refere
     hits = sum(replica.log_text().count(f"cache={POINTS // 3}/{POINTS // 3}")
                for replica in cluster.replicas)
     assert hits == 3, "each replica logs its shard as all hits"
+    # The replicas' /metrics agree: one redis-tier hit per point, no miss.
+    hits_after, misses_after = redis_tier_counts(cluster.replicas)
+    assert (hits_after - hits_before, misses_after - misses_before) == (POINTS, 0)
 
 
 def test_a_replica_killed_mid_sweep_leaves_the_results_identical(cluster, cli, reference):  # noqa: F811
