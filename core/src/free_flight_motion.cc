@@ -13,6 +13,8 @@ FreeFlightMotion::FreeFlightMotion(const Model& model, double theta0, double x0,
       omega_(model.omega_rad_s),
       mean_force_(model.mean_force_n),
       force_amplitude_(model.force_amplitude_n),
+      damped_(damping_ != 0.0),
+      scale_(std::complex<double>(0.0, omega_) / std::complex<double>(-decay_rate_, omega_)),
       phase0_(std::cos(theta0), std::sin(theta0)),
       force0_(model.mean_force_n + model.force_amplitude_n * std::sin(theta0)),
       x0_(x0),
@@ -22,25 +24,26 @@ Kinematics FreeFlightMotion::At(double s) const {
   using Complex = std::complex<double>;
   const double as = decay_rate_ * s;
   const Complex b(0.0, omega_);
-  const Phi123<double> real_phi = EvaluatePhi(as);
-  const Phi123<Complex> imag_phi = EvaluatePhi(Complex(0.0, omega_ * s));
+  // Undamped (non-linear damping in the gap): phi_n(0) = 1 / n!, e^0 = 1.
+  const PhiAndExponential<double> real_phi =
+      damped_ ? EvaluatePhiAndExponential(as) : PhiAndExponential<double>{1.0, 0.5, 1.0 / 6.0, 1.0};
+  const PhiAndExponential<Complex> imag_phi = EvaluatePhiAndExponentialImaginary(omega_ * s);
 
   // K_1 and K_2 (see the header); b - a != 0 because w > 0.
-  const Complex scale = b / (b - decay_rate_);
-  const Complex k1 = s * s * scale * (b * imag_phi.phi2 - decay_rate_ * real_phi.phi2);
-  const Complex k2 = s * s * s * scale * (b * imag_phi.phi3 - decay_rate_ * real_phi.phi3);
+  const Complex k1 = s * s * scale_ * (b * imag_phi.phi2 - decay_rate_ * real_phi.phi2);
+  const Complex k2 = s * s * s * scale_ * (b * imag_phi.phi3 - decay_rate_ * real_phi.phi3);
 
-  const double decay = std::exp(as);
   const double f0_over_m = force0_ * inverse_mass_;
   const double fp_over_m = force_amplitude_ * inverse_mass_;
 
   Kinematics k;
-  k.v = v0_ * decay + f0_over_m * s * real_phi.phi1 + fp_over_m * std::imag(phase0_ * k1);
+  k.v = v0_ * real_phi.exponential + f0_over_m * s * real_phi.phi1 +
+        fp_over_m * std::imag(phase0_ * k1);
   k.x = x0_ + v0_ * s * real_phi.phi1 + f0_over_m * s * s * real_phi.phi2 +
         fp_over_m * std::imag(phase0_ * k2);
 
   // Forcing at s from the rotated phasor: e^(i theta) = e^(i theta0) e^(i w s).
-  const Complex phasor = phase0_ * Complex(std::cos(omega_ * s), std::sin(omega_ * s));
+  const Complex phasor = phase0_ * imag_phi.exponential;
   const double force = mean_force_ + force_amplitude_ * phasor.imag();
   const double force_rate = force_amplitude_ * omega_ * phasor.real();
   k.a = (force - damping_ * k.v) * inverse_mass_;

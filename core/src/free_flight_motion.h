@@ -42,6 +42,8 @@ class FreeFlightMotion {
   double omega_;
   double mean_force_;
   double force_amplitude_;
+  bool damped_;                  // c_f != 0: the real phi functions are not constants
+  std::complex<double> scale_;   // b / (b - a), per segment constant
   std::complex<double> phase0_;  // e^(i theta0)
   double force0_;                // F(t0)
   double x0_, v0_;

@@ -49,22 +49,48 @@ TEST(PhiFunctions, RealArgumentsMatchLongDoubleReference) {
   }
 }
 
+// phi_1..3 of i theta against the reference, to accuracy on the scale of the terms the
+// recurrence combines (~1/n!): where phi_n itself nearly vanishes (phi_1 at z = 2 pi i) no
+// relative accuracy is possible from double arguments, and the solver only uses phi_2,
+// phi_3 there.
+void ExpectImaginaryPhiMatchesReference(double theta, const std::complex<double> (&values)[3]) {
+  for (int n = 1; n <= 3; ++n) {
+    const std::complex<long double> e = ReferencePhi({0.0L, theta}, n);
+    const std::complex<double> expected(static_cast<double>(e.real()),
+                                        static_cast<double>(e.imag()));
+    const double scale = std::max(std::abs(expected), n == 1 ? 1.0 : n == 2 ? 0.5 : 1.0 / 6);
+    EXPECT_LT(std::abs(values[n - 1] - expected), 1e-14 * scale)
+        << "theta = " << theta << ", n = " << n;
+  }
+}
+
 TEST(PhiFunctions, ImaginaryArgumentsMatchLongDoubleReference) {
   for (double theta : {1e-9, 0.01, 1.5, 1.999, 2.0, 2.5, 3.14159, 6.28318}) {
-    const std::complex<double> z(0.0, theta);
-    const Phi123<std::complex<double>> phi = EvaluatePhi(z);
-    const std::complex<double> values[3] = {phi.phi1, phi.phi2, phi.phi3};
+    const Phi123<std::complex<double>> phi = EvaluatePhi(std::complex<double>(0.0, theta));
+    ExpectImaginaryPhiMatchesReference(theta, {phi.phi1, phi.phi2, phi.phi3});
+  }
+}
+
+TEST(PhiFunctions, OneSumRealEvaluationAgreesWithTheThreeSeries) {
+  for (double z : {0.0, 1e-12, -1e-6, -0.3, 1.0, -1.999, -2.0, -2.001, -7.5}) {
+    const PhiAndExponential<double> fast = EvaluatePhiAndExponential(z);
+    const double values[3] = {fast.phi1, fast.phi2, fast.phi3};
     for (int n = 1; n <= 3; ++n) {
-      const std::complex<long double> e = ReferencePhi({0.0L, theta}, n);
-      const std::complex<double> expected(static_cast<double>(e.real()),
-                                          static_cast<double>(e.imag()));
-      // Accuracy on the scale of the terms the recurrence combines (~1/n!): where
-      // phi_n itself nearly vanishes (phi_1 at z = 2 pi i) no relative accuracy is
-      // possible from double arguments, and the solver only uses phi_2, phi_3 there.
-      const double scale = std::max(std::abs(expected), n == 1 ? 1.0 : n == 2 ? 0.5 : 1.0 / 6);
-      EXPECT_LT(std::abs(values[n - 1] - expected), 1e-14 * scale)
-          << "theta = " << theta << ", n = " << n;
+      const double expected = static_cast<double>(ReferencePhi(z, n).real());
+      // The recurrences from phi_3 add one rounding per step (|z phi_(n+1)| < 1/n! for
+      // |z| < 2 keeps each step free of cancellation): 1e-14 relative, as above.
+      EXPECT_NEAR(values[n - 1], expected, 1e-14 * std::abs(expected))
+          << "z = " << z << ", n = " << n;
     }
+  }
+}
+
+TEST(PhiFunctions, RealArithmeticImaginaryEvaluationAgreesWithTheReference) {
+  for (double theta : {1e-9, 0.01, 1.5, 1.999, 2.0, 2.5, -0.7}) {
+    const PhiAndExponential<std::complex<double>> fast = EvaluatePhiAndExponentialImaginary(theta);
+    ExpectImaginaryPhiMatchesReference(theta, {fast.phi1, fast.phi2, fast.phi3});
+    // e^(i theta) from 1 + i theta phi_1: absolute error a few ulps of 1, as sin/cos.
+    EXPECT_LT(std::abs(fast.exponential - std::polar(1.0, theta)), 1e-15) << "theta = " << theta;
   }
 }
 
