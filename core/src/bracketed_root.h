@@ -7,6 +7,12 @@
 
 namespace gearrattle::core::internal {
 
+// Whether a value has reached the sign f takes at the far end of a bracket.
+struct ReachedSignOfHi {
+  bool positive_first;  // f(lo) > 0
+  bool operator()(double value) const { return positive_first ? value <= 0.0 : value >= 0.0; }
+};
+
 // Finds where f changes sign in [lo, hi], given f(lo) > 0 >= f(hi) or f(lo) < 0 <= f(hi)
 // (f_lo and f_hi are those values). Returns the end of the final bracket on hi's side:
 // the earliest point found at which f has reached the sign of f(hi). The bracket is
@@ -16,8 +22,7 @@ namespace gearrattle::core::internal {
 template <typename F>
 double FindSignChange(F&& f, double lo, double hi, double f_lo, double f_hi,
                       double tolerance) {
-  const bool positive_first = f_lo > 0.0;
-  auto crossed = [&](double value) { return positive_first ? value <= 0.0 : value >= 0.0; };
+  const ReachedSignOfHi crossed{f_lo > 0.0};
   if (crossed(f_lo)) return lo;
   int slow_steps = 0;
   for (int iteration = 0; iteration < 200 && hi - lo > tolerance; ++iteration) {
@@ -43,6 +48,52 @@ double FindSignChange(F&& f, double lo, double hi, double f_lo, double f_hi,
       f_lo = value;
     }
     slow_steps = (hi - lo > 0.5 * width) ? slow_steps + 1 : 0;
+  }
+  return hi;
+}
+
+// The same contract as FindSignChange (f_hi is not needed: the sign of f_lo tells the
+// direction), for an f whose slope comes with its value:
+// fd(t) returns {f(t), f'(t)} (the closed forms give x, v, a and jerk, so every function
+// searched has its derivative at no extra cost). Steps are Newton's from the latest point,
+// pushed tolerance / 2 past the predicted root so that, once the prediction is good, the
+// point lands on the far side and closes the bracket instead of creeping up on the root
+// from one side. Any step that leaves the bracket, or fails to halve the step before the
+// last, is replaced by bisection; the bracket always holds a sign change, so what is found is what
+// FindSignChange would find, in about half the evaluations.
+template <typename FD>
+double FindSignChangeWithSlope(FD&& fd, double lo, double hi, double f_lo, double slope_lo,
+                               double tolerance) {
+  const ReachedSignOfHi crossed{f_lo > 0.0};
+  if (crossed(f_lo)) return lo;
+  double point = lo, value = f_lo, slope = slope_lo;
+  // As in rtsafe: a Newton step is taken only while steps at least halve, step after step
+  // (Newton converging from one side never halves the bracket, so that is not the test).
+  double step_before = hi - lo, last_step = hi - lo;
+  for (int iteration = 0; iteration < 200 && hi - lo > tolerance; ++iteration) {
+    double candidate = lo + 0.5 * (hi - lo);
+    double step = candidate - point;
+    if (slope != 0.0) {
+      const double newton_step = -value / slope;
+      const double newton = point + newton_step + std::copysign(0.5 * tolerance, newton_step);
+      if (newton > lo && newton < hi && std::abs(newton_step) <= 0.5 * std::abs(step_before)) {
+        candidate = newton;
+        step = newton_step;
+      }
+    }
+    step_before = last_step;
+    last_step = step;
+    if (!(candidate > lo && candidate < hi)) break;  // bracket at adjacent doubles
+    const auto [f, df] = fd(candidate);
+    if (f == 0.0) return candidate;
+    if (crossed(f)) {
+      hi = candidate;
+    } else {
+      lo = candidate;
+    }
+    point = candidate;
+    value = f;
+    slope = df;
   }
   return hi;
 }

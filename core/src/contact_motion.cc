@@ -106,6 +106,8 @@ Kinematics ContactMotion::At(double s) const {
   k.a = -w * w * p.imag() + envelope * (h.cosine * cs + h.sine * sn);
   h = Differentiate(h, c_->sigma, c_->damped_frequency);
   k.jerk = -w * w * w * p.real() + envelope * (h.cosine * cs + h.sine * sn);
+  h = Differentiate(h, c_->sigma, c_->damped_frequency);
+  k.snap = w * w * w * w * p.imag() + envelope * (h.cosine * cs + h.sine * sn);
   if (s == 0.0) {
     // The start state itself, not its reconstruction from the two parts (which can
     // differ in the last bit): arcs then join without a seam.

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "bracketed_root.h"
 #include "contact_motion.h"
@@ -146,7 +147,8 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
   // the piece it ends, unless that is the end of the arc, which is reported anyway.
   auto report_critical = [&](double l, const Kinematics& kl, double r, const Kinematics& kr,
                              bool r_is_interior) {
-    auto scan = [&](CriticalKind kind, double Kinematics::*component) {
+    auto scan = [&](CriticalKind kind, double Kinematics::*component,
+                    double Kinematics::*slope) {
       const double fl = kl.*component;
       const double fr = kr.*component;
       if (fr == 0.0 && fl != 0.0 && r_is_interior) {
@@ -154,15 +156,26 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
         return;
       }
       if (!(fl * fr < 0.0)) return;
-      const double s = FindSignChange(
-          [&](double t) { return motion.At(t).*component; }, l, r, fl, fr, tolerance(r));
+      const double s = FindSignChangeWithSlope(
+          [&](double t) {
+            const Kinematics k = motion.At(t);
+            return std::pair(k.*component, k.*slope);
+          },
+          l, r, fl, kl.*slope, tolerance(r));
       report(kind, s, motion.At(s), /*is_maximum=*/fl > 0.0);
     };
-    scan(CriticalKind::kXExtremum, &Kinematics::v);
-    scan(CriticalKind::kVExtremum, &Kinematics::a);
-    scan(CriticalKind::kAExtremum, &Kinematics::jerk);
+    scan(CriticalKind::kXExtremum, &Kinematics::v, &Kinematics::a);
+    scan(CriticalKind::kVExtremum, &Kinematics::a, &Kinematics::jerk);
+    scan(CriticalKind::kAExtremum, &Kinematics::jerk, &Kinematics::snap);
   };
 
+  // x + offset and its slope v, for the crossings of x = -offset.
+  auto offset_by = [&](double offset) {
+    return [&motion, offset](double t) {
+      const Kinematics k = motion.At(t);
+      return std::pair(k.x + offset, k.v);
+    };
+  };
   // Looks for a switch on [l, r], on which x is monotone.
   auto find_switch = [&](double l, const Kinematics& kl, double r, const Kinematics& kr,
                          ArcEnd* end) -> bool {
@@ -174,12 +187,10 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
       // tooth).
       const bool rising = kl.v + kr.v > 0.0;
       if (rising && kl.x <= b && kr.x >= b) {
-        end->s = FindSignChange([&](double t) { return motion.At(t).x - b; }, l, r,
-                                kl.x - b, kr.x - b, tolerance(r));
+        end->s = FindSignChangeWithSlope(offset_by(-b), l, r, kl.x - b, kl.v, tolerance(r));
         end->next_region = Region::kDrivingContact;
       } else if (!rising && kl.x >= -b && kr.x <= -b) {
-        end->s = FindSignChange([&](double t) { return motion.At(t).x + b; }, l, r,
-                                kl.x + b, kr.x + b, tolerance(r));
+        end->s = FindSignChangeWithSlope(offset_by(b), l, r, kl.x + b, kl.v, tolerance(r));
         end->next_region = Region::kDrivenContact;
       } else {
         return false;
@@ -191,11 +202,13 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
       if (!(gl >= 0.0 && gr < 0.0)) return false;
       // Shifted so that the finder's "reached the sign of f(hi)" means g < 0.
       auto g = [&](double t) {
-        const double value = side * motion.At(t).x - b;
-        return value < 0.0 ? value : std::max(value, std::numeric_limits<double>::min());
+        const Kinematics k = motion.At(t);
+        const double value = side * k.x - b;
+        return std::pair(value < 0.0 ? value : std::max(value, std::numeric_limits<double>::min()),
+                         side * k.v);
       };
-      end->s = FindSignChange(g, l, r, std::max(gl, std::numeric_limits<double>::min()), gr,
-                              tolerance(r));
+      end->s = FindSignChangeWithSlope(g, l, r, std::max(gl, std::numeric_limits<double>::min()),
+                                       side * kl.v, tolerance(r));
       end->next_region = Region::kFreeFlight;
     }
     end->switched = true;
@@ -248,8 +261,12 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
     double split = right;
     Kinematics k_split = k_right;
     if (k_left.v * k_right.v < 0.0) {
-      split = FindSignChange([&](double t) { return motion.At(t).v; }, left, right, k_left.v,
-                             k_right.v, tolerance(right));
+      split = FindSignChangeWithSlope(
+          [&](double t) {
+            const Kinematics k = motion.At(t);
+            return std::pair(k.v, k.a);
+          },
+          left, right, k_left.v, k_left.a, tolerance(right));
       k_split = motion.At(split);
     }
     if (find_switch(left, k_left, split, k_split, &end) ||

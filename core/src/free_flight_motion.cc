@@ -48,6 +48,8 @@ Kinematics FreeFlightMotion::At(double s) const {
   const double force_rate = force_amplitude_ * omega_ * phasor.real();
   k.a = (force - damping_ * k.v) * inverse_mass_;
   k.jerk = (force_rate - damping_ * k.a) * inverse_mass_;
+  const double force_curvature = -force_amplitude_ * omega_ * omega_ * phasor.imag();
+  k.snap = (force_curvature - damping_ * k.jerk) * inverse_mass_;
   return k;
 }
 

@@ -1,4 +1,5 @@
-// Internal: the state of the motion and its first two derivatives at one instant.
+// Internal: the state of the motion and its derivatives up to the fourth at one instant
+// (each searched function's slope is the next one).
 #pragma once
 
 namespace gearrattle::core::internal {
@@ -8,6 +9,7 @@ struct Kinematics {
   double v = 0.0;     // m/s
   double a = 0.0;     // m/s^2
   double jerk = 0.0;  // m/s^3
+  double snap = 0.0;  // m/s^4
 };
 
 }  // namespace gearrattle::core::internal
