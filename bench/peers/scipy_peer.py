@@ -3,16 +3,17 @@
 
 Same model (docs/model.md), different numerics: instead of GearRattle's piecewise closed
 forms, each region's ODE is integrated numerically with DOP853, and region switches are
-terminal events at x = +-b.  Meant for side-by-side comparison (bench/peer/compare.sh),
+terminal events at x = +-b.  Meant for side-by-side comparison (bench/peers/run_peers.py),
 not for production use.
 
 Run with Debian's interpreter, which has scipy and numpy:
-    /usr/bin/python3 bench/peer/scipy_peer.py [--case nonlinear:0.5] [--json]
+    /usr/bin/python3 bench/peers/scipy_peer.py [--case nonlinear:0.5] [--json]
 """
 
 import argparse
 import json
 import math
+import statistics
 import sys
 import time
 
@@ -22,11 +23,12 @@ from scipy.optimize import brentq, minimize_scalar
 
 DRIVEN, FREE, DRIVING = -1, 0, 1  # regions: x <= -b, |x| < b, x >= b
 
-RTOL = 1e-10
+RTOL = 1e-12
 X_ATOL = 1e-15            # m; the v tolerance is X_ATOL * w_n
 STROBE_TOL = 1e-13        # m; the v tolerance is STROBE_TOL * w_n
 MAX_PERIODS = 200
 SAMPLES_PER_SEGMENT = 48  # dense-output samples per segment in the metrics period
+GRID_SAMPLES = 2048       # x on t_j = j T / GRID_SAMPLES over the metrics period (JSON)
 MAX_SEGMENTS_PER_PERIOD = 200000
 
 # Crossings missed by the step sign test and recovered at the next turning point
@@ -95,6 +97,7 @@ class Metrics:
         self.a_min = math.inf
         self.entries = {DRIVING: 0, DRIVEN: 0}
         self.time_in = {DRIVING: 0.0, FREE: 0.0, DRIVEN: 0.0}
+        self.grid_x = []  # x at t_j = j T / GRID_SAMPLES, in order
 
     def point_x(self, x):
         self.x_max = max(self.x_max, x)
@@ -122,6 +125,11 @@ def segment_metrics(p, sol, t0, t1, region, metrics):
     metrics.time_in[region] += t1 - t0
     if t1 <= t0:
         return
+    # Grid points in [t0, t1) (the last segment ends at T, which is t_0 of the next period).
+    j0 = math.ceil(t0 / p.T * GRID_SAMPLES)
+    j1 = math.ceil(t1 / p.T * GRID_SAMPLES)
+    for j in range(max(j0, len(metrics.grid_x)), min(j1, GRID_SAMPLES)):
+        metrics.grid_x.append(float(sol(j * p.T / GRID_SAMPLES)[0]))
     ts = np.linspace(t0, t1, SAMPLES_PER_SEGMENT + 1)
     ys = sol(ts)
     xs, vs = ys[0], ys[1]
@@ -317,6 +325,7 @@ def steady_state(p, x0=0.0, v0=0.0):
         "segments": total_segments,
         "late_crossings": STATS["late_crossings"],
         "seconds": time.perf_counter() - t_start,
+        "grid_x_m": metrics.grid_x,
     }
 
 
@@ -357,7 +366,11 @@ def main(argv):
     ap.add_argument("--x-atol", type=float, default=X_ATOL, metavar="M",
                     help="absolute tolerance on x in m (default %(default)g; v gets "
                          "x_atol * w_n)")
+    ap.add_argument("--repetitions", type=int, default=1, metavar="R",
+                    help="solve each case R times; 'seconds' is the median (default 1)")
     args = ap.parse_args(argv)
+    if args.repetitions < 1:
+        ap.error("--repetitions must be at least 1")
     X_ATOL = args.x_atol
     cases = args.case or [(law, a) for law in ("nonlinear", "linear")
                           for a in (0.5, 0.996, 2.0)]
@@ -365,7 +378,10 @@ def main(argv):
     if not args.json:
         print(HEADER, flush=True)
     for law, alpha in cases:
-        r = steady_state(Params(alpha, law))
+        runs = [steady_state(Params(alpha, law)) for _ in range(args.repetitions)]
+        r = runs[0]
+        r["seconds_each"] = [run["seconds"] for run in runs]
+        r["seconds"] = statistics.median(r["seconds_each"])
         results.append(r)
         if not args.json:
             print(table_row(r), flush=True)
