@@ -67,13 +67,17 @@ ContactMotion::ContactMotion(const Model& model, const ContactConstants& constan
   };
   negligible_after_ = negligible_after(*std::max_element(weight, weight + 5));
   state_negligible_after_ = negligible_after(*std::max_element(weight, weight + 3));
+  // e^(-sigma s) at the earlier of the two: a bound of the envelope wherever either
+  // leaves the transient out (the exp only rounds; the horizons keep half their margin).
+  negligible_envelope_ =
+      constants.sigma > 0.0
+          ? std::exp(-constants.sigma * std::min(negligible_after_, state_negligible_after_))
+          : 1.0;
 }
 
-double ContactMotion::ContactHorizon(double s) const {
-  const std::complex<double> p =
-      phasor0_ * std::complex<double>(std::cos(c_->omega * s), std::sin(c_->omega * s));
-  const double forced_penetration = side_ * (c_->static_deflection + p.imag());
-  const double transient_bound = std::exp(-c_->sigma * s) * transient_norm_[0];
+double ContactMotion::ContactHorizon(const Kinematics& k) const {
+  const double forced_penetration = side_ * (c_->static_deflection + k.forced_im);
+  const double transient_bound = k.envelope * transient_norm_[0];
   const double margin = forced_penetration - transient_bound;
   if (!(margin > 0.0)) return 0.0;
   const double rate = forced_amplitude_[1];
@@ -81,20 +85,18 @@ double ContactMotion::ContactHorizon(double s) const {
   return rate > 0.0 ? 0.5 * margin / rate : std::numeric_limits<double>::infinity();
 }
 
-double ContactMotion::DerivativeBound(int n, double s) const {
-  return forced_amplitude_[n] + std::exp(-c_->sigma * s) * transient_norm_[n];
+double ContactMotion::DerivativeBound(int n, const Kinematics& k) const {
+  return forced_amplitude_[n] + k.envelope * transient_norm_[n];
 }
 
-double ContactMotion::QuietHorizon(double s) const {
-  double horizon = ContactHorizon(s);
+double ContactMotion::QuietHorizon(const Kinematics& k) const {
+  double horizon = ContactHorizon(k);
   if (!(horizon > 0.0)) return 0.0;
   const double w = c_->omega;
-  const std::complex<double> p =
-      phasor0_ * std::complex<double>(std::cos(w * s), std::sin(w * s));
-  const double envelope = std::exp(-c_->sigma * s);
+  const double envelope = k.envelope;
   // Forced parts of v, a and jerk: w Re p, -w^2 Im p, -w^3 Re p; each changes at most at
   // the rate of the next derivative's amplitude, w^(n+1) |p|.
-  const double forced[3] = {w * p.real(), -w * w * p.imag(), -w * w * w * p.real()};
+  const double forced[3] = {w * k.forced_re, -w * w * k.forced_im, -w * w * w * k.forced_re};
   for (int n = 1; n <= 3; ++n) {
     const double margin = std::abs(forced[n - 1]) - envelope * transient_norm_[n];
     if (!(margin > 0.0)) return 0.0;
@@ -121,8 +123,12 @@ Kinematics ContactMotion::Evaluate(double s, double negligible_after) const {
   k.a = -w * w * p.imag();
   k.jerk = -w * w * w * p.real();
   k.snap = w * w * w * w * p.imag();
+  k.forced_re = p.real();
+  k.forced_im = p.imag();
+  k.envelope = negligible_envelope_;
   if (s < negligible_after) {
     const double envelope = std::exp(-c_->sigma * s);
+    k.envelope = envelope;
     const double cs = envelope * std::cos(c_->damped_frequency * s);
     const double sn = envelope * std::sin(c_->damped_frequency * s);
     auto transient = [&](int n) { return transient_[n].cosine * cs + transient_[n].sine * sn; };

@@ -45,20 +45,21 @@ class ContactMotion {
   // more, and whose transient therefore drops out sooner (contact_motion.cc).
   Kinematics StateAt(double s) const;
 
+  // The bounds below take At(s) (its forced phasor and envelope), not s.
   // A time H such that the teeth provably stay in contact on [s, s + H]: the forced part
   // moves at most w |Z| H, the homogeneous part is bounded by its decaying envelope.
   // Zero when no such guarantee holds. Lets the switch search stride over the long
   // quasi-static stretches of contact when no turning points are wanted.
-  double ContactHorizon(double s) const;
+  double ContactHorizon(const Kinematics& at_s) const;
   // Like ContactHorizon, and moreover v, a and the jerk provably keep their signs on
   // [s, s + H]: no turning point of x, v or a lies there either, so the search for them
   // (the orbit metrics) may stride too. Each part q = q_p + q_h is bounded the same way:
   // q_p moves at most w^(n+1) |Z| H, |q_h| is at most its decaying envelope.
-  double QuietHorizon(double s) const;
+  double QuietHorizon(const Kinematics& at_s) const;
   // A bound on |d^n x / dt^n| over [s, infinity) (1 <= n <= 4): the forced part's amplitude
   // w^n |Z| plus the transient's envelope. n = 2, 3, 4 bound the curvature of x, v and a
   // between two samples.
-  double DerivativeBound(int n, double s) const;
+  double DerivativeBound(int n, const Kinematics& at_s) const;
 
  private:
   const ContactConstants* c_;
@@ -73,6 +74,7 @@ class ContactMotion {
   // in all five derivatives / in x, v and a.
   double negligible_after_;
   double state_negligible_after_;
+  double negligible_envelope_;  // e^(-sigma s) bound where the transient is left out
   Kinematics Evaluate(double s, double negligible_after) const;
   // |(C, D)| of the n-th derivative of y_h and w^n |Z|, n = 0..4: the bounds above are
   // evaluated in the search's inner loop, and only their decay factor varies there.

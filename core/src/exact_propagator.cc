@@ -225,7 +225,7 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
       // Stride over stretches where provably nothing happens: no switch, and when
       // turning points are wanted, none of those either.
       const double horizon =
-          want_critical ? motion.QuietHorizon(left) : motion.ContactHorizon(left);
+          want_critical ? motion.QuietHorizon(k_left) : motion.ContactHorizon(k_left);
       if (horizon > 0.0 && left + horizon > next_cut(left)) {
         left = std::min(left + horizon, s_max);
         k_left = motion.At(left);
@@ -248,9 +248,9 @@ ArcEnd ExactPropagator::ScanArc(const Motion& motion, Region region, double tau0
       for (int depth = 0; depth < kMaxContactSubdivisions; ++depth) {
         const double h = right - left;
         if (cannot_vanish(side * k_left.x - b, side * k_right.x - b, h,
-                          motion.DerivativeBound(2, left)) ||
-            cannot_vanish(k_left.v, k_right.v, h, motion.DerivativeBound(3, left)) ||
-            cannot_vanish(k_left.a, k_right.a, h, motion.DerivativeBound(4, left))) {
+                          motion.DerivativeBound(2, k_left)) ||
+            cannot_vanish(k_left.v, k_right.v, h, motion.DerivativeBound(3, k_left)) ||
+            cannot_vanish(k_left.a, k_right.a, h, motion.DerivativeBound(4, k_left))) {
           break;
         }
         right = left + 0.5 * h;

@@ -31,10 +31,10 @@ class FreeFlightMotion {
   Kinematics At(double s) const;
   Kinematics StateAt(double s) const { return At(s); }  // see ContactMotion::StateAt
   // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
-  double ContactHorizon(double /*s*/) const { return 0.0; }
-  double QuietHorizon(double /*s*/) const { return 0.0; }
+  double ContactHorizon(const Kinematics& /*at_s*/) const { return 0.0; }
+  double QuietHorizon(const Kinematics& /*at_s*/) const { return 0.0; }
   // Not needed: the free-flight cuts are rigorous on their own.
-  double DerivativeBound(int /*n*/, double /*s*/) const { return 0.0; }
+  double DerivativeBound(int /*n*/, const Kinematics& /*at_s*/) const { return 0.0; }
 
  private:
   double inverse_mass_;

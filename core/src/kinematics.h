@@ -10,6 +10,10 @@ struct Kinematics {
   double a = 0.0;     // m/s^2
   double jerk = 0.0;  // m/s^3
   double snap = 0.0;  // m/s^4
+  // Contact only, for the horizons and bounds of ContactMotion without transcendental
+  // calls of their own: the forced phasor Z e^(i theta) and e^(-sigma s) (an upper bound
+  // of it where the transient was left out).
+  double forced_re = 0.0, forced_im = 0.0, envelope = 0.0;
 };
 
 }  // namespace gearrattle::core::internal
