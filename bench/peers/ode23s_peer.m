@@ -5,7 +5,7 @@
 %   octave-cli --no-gui -q bench/peers/ode23s_peer.m OUT.json [RELTOL] [CASES]
 %
 % CASES is e.g. "nonlinear:0.5,linear:2" (default: the six paper cases). Writes, per case,
-% the status, entry counts, periods, median wall seconds and x on t_j = j T / 2048 over the
+% the status, entry counts, periods, wall seconds of one solve and x on t_j = j T / 2048 over the
 % period after convergence. Octave 7 locates events by linear interpolation between two
 % steps (ode_event_handler.m), so the switch times are only as good as the step size; that
 % is part of what this peer measures.
@@ -135,7 +135,8 @@ rtol = 1e-6;
 if numel(args) >= 2
   rtol = str2double(args{2});
 end
-cases = {'nonlinear:0.5', 'nonlinear:0.996', 'nonlinear:2', 'linear:0.5', 'linear:0.996', 'linear:2'};
+cases = {'nonlinear:0.5', 'nonlinear:0.996', 'nonlinear:2', ...
+         'linear:0.5', 'linear:0.996', 'linear:2'};
 if numel(args) >= 3
   cases = strsplit(args{3}, ',');
 end
@@ -144,8 +145,9 @@ results = {};
 for i = 1:numel(cases)
   parts = strsplit(cases{i}, ':');
   r = steady_state(make_params(parts{1}, str2double(parts{2})), rtol);
-  printf('%-9s %6s converged %d periods %d entries %d/%d segments %d %.2f s\n', r.damping, ...
-         parts{2}, r.converged, r.periods, r.entries_driving, r.entries_driven, r.segments, r.seconds);
+  printf('%-9s %6s converged %d periods %d entries %d/%d segments %d %.2f s\n', ...
+         r.damping, parts{2}, r.converged, r.periods, r.entries_driving, r.entries_driven, ...
+         r.segments, r.seconds);
   fflush(stdout);
   results{end + 1} = r;
 end
