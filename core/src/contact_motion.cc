@@ -7,13 +7,6 @@
 namespace gearrattle::core::internal {
 namespace {
 
-// Past this share of the forced amplitude (in every derivative) the transient is left out
-// of an evaluation: 2^-60 of w^n |Z|, far below an ulp of x, v, a, jerk or snap at any
-// time but a zero crossing, where it is still 1e-18 of the amplitude, an absolute error
-// no comparison can see. Quiet contact (most of a non-impact period, the end of every
-// long contact arc) then costs one sincos instead of two and an exp.
-constexpr double kNegligibleShare = 0x1p-60;
-
 // d/ds of e^(-sigma s) (C cos(w_d s) + D sin(w_d s)), as new (C, D).
 using Coefficients = TransientCoefficients;
 Coefficients Differentiate(Coefficients c, double sigma, double wd) {
@@ -50,29 +43,13 @@ ContactMotion::ContactMotion(const Model& model, const ContactConstants& constan
   h1_ = (v0 - vp0 + constants.sigma * h0_) / constants.damped_frequency;
   Coefficients h{h0_, h1_};
   double forced = std::abs(phasor0_);
-  double weight[5];  // transient / forced amplitude, derivative by derivative
   for (int n = 0; n < 5; ++n) {
     transient_[n] = {h.cosine, h.sine};
     transient_norm_[n] = std::hypot(h.cosine, h.sine);
     forced_amplitude_[n] = forced;
-    weight[n] = transient_norm_[n] / forced;
     h = Differentiate(h, constants.sigma, constants.damped_frequency);
     forced *= constants.omega;
   }
-  // e^(-sigma s) w < kNegligibleShare from s = ln(w / kNegligibleShare) / sigma on.
-  auto negligible_after = [&](double w) {
-    if (w <= kNegligibleShare) return 0.0;
-    return constants.sigma > 0.0 ? std::log(w / kNegligibleShare) / constants.sigma
-                                 : std::numeric_limits<double>::infinity();
-  };
-  negligible_after_ = negligible_after(*std::max_element(weight, weight + 5));
-  state_negligible_after_ = negligible_after(*std::max_element(weight, weight + 3));
-  // e^(-sigma s) at the earlier of the two: a bound of the envelope wherever either
-  // leaves the transient out (the exp only rounds; the horizons keep half their margin).
-  negligible_envelope_ =
-      constants.sigma > 0.0
-          ? std::exp(-constants.sigma * std::min(negligible_after_, state_negligible_after_))
-          : 1.0;
 }
 
 double ContactMotion::ContactHorizon(const Kinematics& k) const {
@@ -107,37 +84,25 @@ double ContactMotion::QuietHorizon(const Kinematics& k) const {
   return horizon;
 }
 
-Kinematics ContactMotion::At(double s) const { return Evaluate(s, negligible_after_); }
-
-Kinematics ContactMotion::StateAt(double s) const {
-  return Evaluate(s, state_negligible_after_);
-}
-
-Kinematics ContactMotion::Evaluate(double s, double negligible_after) const {
+Kinematics ContactMotion::At(double s) const {
   const double w = c_->omega;
   const std::complex<double> p =
       phasor0_ * std::complex<double>(std::cos(w * s), std::sin(w * s));
+  const double envelope = std::exp(-c_->sigma * s);
+  const double cs = std::cos(c_->damped_frequency * s);
+  const double sn = std::sin(c_->damped_frequency * s);
+  auto transient = [&](int n) {
+    return envelope * (transient_[n].cosine * cs + transient_[n].sine * sn);
+  };
   Kinematics k;
-  k.x = offset_ + c_->static_deflection + p.imag();
-  k.v = w * p.real();
-  k.a = -w * w * p.imag();
-  k.jerk = -w * w * w * p.real();
-  k.snap = w * w * w * w * p.imag();
+  k.x = offset_ + c_->static_deflection + p.imag() + transient(0);
+  k.v = w * p.real() + transient(1);
+  k.a = -w * w * p.imag() + transient(2);
+  k.jerk = -w * w * w * p.real() + transient(3);
+  k.snap = w * w * w * w * p.imag() + transient(4);
   k.forced_re = p.real();
   k.forced_im = p.imag();
-  k.envelope = negligible_envelope_;
-  if (s < negligible_after) {
-    const double envelope = std::exp(-c_->sigma * s);
-    k.envelope = envelope;
-    const double cs = envelope * std::cos(c_->damped_frequency * s);
-    const double sn = envelope * std::sin(c_->damped_frequency * s);
-    auto transient = [&](int n) { return transient_[n].cosine * cs + transient_[n].sine * sn; };
-    k.x += transient(0);
-    k.v += transient(1);
-    k.a += transient(2);
-    k.jerk += transient(3);
-    k.snap += transient(4);
-  }
+  k.envelope = envelope;
   if (s == 0.0) {
     // The start state itself, not its reconstruction from the two parts (which can
     // differ in the last bit): arcs then join without a seam.

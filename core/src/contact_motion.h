@@ -41,9 +41,6 @@ class ContactMotion {
                 double theta0, double x0, double v0);
 
   Kinematics At(double s) const;
-  // x, v and a only (jerk and snap may lack the transient): for samples, which need no
-  // more, and whose transient therefore drops out sooner (contact_motion.cc).
-  Kinematics StateAt(double s) const;
 
   // The bounds below take At(s) (its forced phasor and envelope), not s.
   // A time H such that the teeth provably stay in contact on [s, s + H]: the forced part
@@ -70,12 +67,6 @@ class ContactMotion {
   double h0_, h1_;               // C, D of y_h
   // (C, D) of the n-th derivative of y_h, n = 0..4.
   TransientCoefficients transient_[5];
-  // From these s on the transient is below 2^-60 of the forced part (contact_motion.cc),
-  // in all five derivatives / in x, v and a.
-  double negligible_after_;
-  double state_negligible_after_;
-  double negligible_envelope_;  // e^(-sigma s) bound where the transient is left out
-  Kinematics Evaluate(double s, double negligible_after) const;
   // |(C, D)| of the n-th derivative of y_h and w^n |Z|, n = 0..4: the bounds above are
   // evaluated in the search's inner loop, and only their decay factor varies there.
   double transient_norm_[5];

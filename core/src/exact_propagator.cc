@@ -125,7 +125,7 @@ void EmitSamples(const Model& model, const Motion& motion, Region region, double
     const double t = observer->NextSampleTime();
     const double s = (t - time_origin) - tau0;
     if (!(s < s_end)) return;  // also ends on +inf
-    observer->OnSample(KinematicSample(model, t, region, motion.StateAt(s)));
+    observer->OnSample(KinematicSample(model, t, region, motion.At(s)));
   }
 }
 

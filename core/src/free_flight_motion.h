@@ -29,7 +29,6 @@ class FreeFlightMotion {
   FreeFlightMotion(const Model& model, double theta0, double x0, double v0);
 
   Kinematics At(double s) const;
-  Kinematics StateAt(double s) const { return At(s); }  // see ContactMotion::StateAt
   // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
   double ContactHorizon(const Kinematics& /*at_s*/) const { return 0.0; }
   double QuietHorizon(const Kinematics& /*at_s*/) const { return 0.0; }

@@ -11,8 +11,7 @@ struct Kinematics {
   double jerk = 0.0;  // m/s^3
   double snap = 0.0;  // m/s^4
   // Contact only, for the horizons and bounds of ContactMotion without transcendental
-  // calls of their own: the forced phasor Z e^(i theta) and e^(-sigma s) (an upper bound
-  // of it where the transient was left out).
+  // calls of their own: the forced phasor Z e^(i theta) and e^(-sigma s).
   double forced_re = 0.0, forced_im = 0.0, envelope = 0.0;
 };
 
