@@ -8,9 +8,7 @@ namespace gearrattle::core::internal {
 namespace {
 
 // d/ds of e^(-sigma s) (C cos(w_d s) + D sin(w_d s)), as new (C, D).
-struct Coefficients {
-  double cosine, sine;
-};
+using Coefficients = TransientCoefficients;
 Coefficients Differentiate(Coefficients c, double sigma, double wd) {
   return {-sigma * c.cosine + wd * c.sine, -sigma * c.sine - wd * c.cosine};
 }
@@ -46,6 +44,7 @@ ContactMotion::ContactMotion(const Model& model, const ContactConstants& constan
   Coefficients h{h0_, h1_};
   double forced = std::abs(phasor0_);
   for (int n = 0; n < 5; ++n) {
+    transient_[n] = {h.cosine, h.sine};
     transient_norm_[n] = std::hypot(h.cosine, h.sine);
     forced_amplitude_[n] = forced;
     h = Differentiate(h, constants.sigma, constants.damped_frequency);
@@ -53,11 +52,9 @@ ContactMotion::ContactMotion(const Model& model, const ContactConstants& constan
   }
 }
 
-double ContactMotion::ContactHorizon(double s) const {
-  const std::complex<double> p =
-      phasor0_ * std::complex<double>(std::cos(c_->omega * s), std::sin(c_->omega * s));
-  const double forced_penetration = side_ * (c_->static_deflection + p.imag());
-  const double transient_bound = std::exp(-c_->sigma * s) * transient_norm_[0];
+double ContactMotion::ContactHorizon(const Kinematics& k) const {
+  const double forced_penetration = side_ * (c_->static_deflection + k.forced_im);
+  const double transient_bound = k.envelope * transient_norm_[0];
   const double margin = forced_penetration - transient_bound;
   if (!(margin > 0.0)) return 0.0;
   const double rate = forced_amplitude_[1];
@@ -65,20 +62,18 @@ double ContactMotion::ContactHorizon(double s) const {
   return rate > 0.0 ? 0.5 * margin / rate : std::numeric_limits<double>::infinity();
 }
 
-double ContactMotion::DerivativeBound(int n, double s) const {
-  return forced_amplitude_[n] + std::exp(-c_->sigma * s) * transient_norm_[n];
+double ContactMotion::DerivativeBound(int n, const Kinematics& k) const {
+  return forced_amplitude_[n] + k.envelope * transient_norm_[n];
 }
 
-double ContactMotion::QuietHorizon(double s) const {
-  double horizon = ContactHorizon(s);
+double ContactMotion::QuietHorizon(const Kinematics& k) const {
+  double horizon = ContactHorizon(k);
   if (!(horizon > 0.0)) return 0.0;
   const double w = c_->omega;
-  const std::complex<double> p =
-      phasor0_ * std::complex<double>(std::cos(w * s), std::sin(w * s));
-  const double envelope = std::exp(-c_->sigma * s);
+  const double envelope = k.envelope;
   // Forced parts of v, a and jerk: w Re p, -w^2 Im p, -w^3 Re p; each changes at most at
   // the rate of the next derivative's amplitude, w^(n+1) |p|.
-  const double forced[3] = {w * p.real(), -w * w * p.imag(), -w * w * w * p.real()};
+  const double forced[3] = {w * k.forced_re, -w * w * k.forced_im, -w * w * w * k.forced_re};
   for (int n = 1; n <= 3; ++n) {
     const double margin = std::abs(forced[n - 1]) - envelope * transient_norm_[n];
     if (!(margin > 0.0)) return 0.0;
@@ -96,16 +91,18 @@ Kinematics ContactMotion::At(double s) const {
   const double envelope = std::exp(-c_->sigma * s);
   const double cs = std::cos(c_->damped_frequency * s);
   const double sn = std::sin(c_->damped_frequency * s);
-
-  Coefficients h{h0_, h1_};
+  auto transient = [&](int n) {
+    return envelope * (transient_[n].cosine * cs + transient_[n].sine * sn);
+  };
   Kinematics k;
-  k.x = offset_ + c_->static_deflection + p.imag() + envelope * (h.cosine * cs + h.sine * sn);
-  h = Differentiate(h, c_->sigma, c_->damped_frequency);
-  k.v = w * p.real() + envelope * (h.cosine * cs + h.sine * sn);
-  h = Differentiate(h, c_->sigma, c_->damped_frequency);
-  k.a = -w * w * p.imag() + envelope * (h.cosine * cs + h.sine * sn);
-  h = Differentiate(h, c_->sigma, c_->damped_frequency);
-  k.jerk = -w * w * w * p.real() + envelope * (h.cosine * cs + h.sine * sn);
+  k.x = offset_ + c_->static_deflection + p.imag() + transient(0);
+  k.v = w * p.real() + transient(1);
+  k.a = -w * w * p.imag() + transient(2);
+  k.jerk = -w * w * w * p.real() + transient(3);
+  k.snap = w * w * w * w * p.imag() + transient(4);
+  k.forced_re = p.real();
+  k.forced_im = p.imag();
+  k.envelope = envelope;
   if (s == 0.0) {
     // The start state itself, not its reconstruction from the two parts (which can
     // differ in the last bit): arcs then join without a seam.

@@ -30,10 +30,10 @@ class FreeFlightMotion {
 
   Kinematics At(double s) const;
   // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
-  double ContactHorizon(double /*s*/) const { return 0.0; }
-  double QuietHorizon(double /*s*/) const { return 0.0; }
+  double ContactHorizon(const Kinematics& /*at_s*/) const { return 0.0; }
+  double QuietHorizon(const Kinematics& /*at_s*/) const { return 0.0; }
   // Not needed: the free-flight cuts are rigorous on their own.
-  double DerivativeBound(int /*n*/, double /*s*/) const { return 0.0; }
+  double DerivativeBound(int /*n*/, const Kinematics& /*at_s*/) const { return 0.0; }
 
  private:
   double inverse_mass_;
@@ -42,6 +42,8 @@ class FreeFlightMotion {
   double omega_;
   double mean_force_;
   double force_amplitude_;
+  bool damped_;                  // c_f != 0: the real phi functions are not constants
+  std::complex<double> scale_;   // b / (b - a), per segment constant
   std::complex<double> phase0_;  // e^(i theta0)
   double force0_;                // F(t0)
   double x0_, v0_;

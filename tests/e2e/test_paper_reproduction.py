@@ -158,7 +158,16 @@ def test_claim4_thresholds_move_down_with_frequency_and_follow_h_of_r(figures):
     for law, _ in paper.LAWS:
         rows = by_law(limits, law)
         order = np.argsort(rows["frequency_hz"])
-        assert strictly_decreasing(rows["alpha_double_to_single"][order])
+        frequency = rows["frequency_hz"][order]
+        double_to_single = rows["alpha_double_to_single"][order]
+        # A threshold is only claimed where every probe of its bisection was periodic; up to
+        # 500 Hz they all are, and a missing one must say which probe did not settle.
+        claimed = np.isfinite(double_to_single)
+        assert np.all(claimed[frequency <= 500.0]), law
+        notes = rows["note"][order] if "note" in rows else np.asarray([""] * len(frequency))
+        for note in notes[~claimed]:
+            assert "no periodic steady state" in str(note), law
+        assert strictly_decreasing(double_to_single[claimed])
         assert strictly_increasing(rows["alpha_single_to_non_impact"][order])
         # Bisection bracket 1e-9 wide around H(r) at every frequency.
         assert np.all(np.abs(rows["alpha_single_to_non_impact"] -

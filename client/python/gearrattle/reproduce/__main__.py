@@ -129,7 +129,7 @@ def _print_summary(summary):
         print(f"{limits['damping'][i]:<10} {limits['frequency_hz'][i]:<7g} "
               f"{limits['alpha_double_to_single'][i]:<21.9f} "
               f"{limits['alpha_single_to_non_impact'][i]:<25.9f} "
-              f"{limits['linear_amplification'][i]:.9f}")
+              f"{limits['linear_amplification'][i]:.9f} {limits['note'][i]}")
 
 
 def main(argv=None):

@@ -243,6 +243,15 @@ def thresholds_figure(csv_path, png_path):
     ax.plot(rows["frequency_hz"], rows["linear_amplification"], color="k", ls=":", lw=1.2,
             label="H(r) = 1 / sqrt((1 - r^2)^2 + (2 zeta r)^2)")
     ax.set_xscale("log")
+    # A frequency whose bisection met a response that never settled has no threshold
+    # (NaN, a gap in its line): say so on the figure rather than leave a silent hole.
+    unclaimed = sorted({f for f, t in zip(table["frequency_hz"], table["alpha_double_to_single"])
+                        if not np.isfinite(t)})
+    if unclaimed:
+        ax.text(0.02, 0.04, "no double-sided threshold at " +
+                ", ".join(f"{f:g}" for f in unclaimed) +
+                " Hz: non-periodic responses among the probes", transform=ax.transAxes,
+                fontsize=7)
     ax.set_xlabel("excitation frequency (Hz)")
     ax.set_ylabel("threshold load ratio alpha")
     ax.grid(True, which="both", lw=0.3)

@@ -115,24 +115,53 @@ def _bisect(predicate, low, high, tolerance):
     return low, high
 
 
+class _NotPeriodic(Exception):
+    """A probe whose steady state did not converge: its status says nothing."""
+
+    def __init__(self, alpha):
+        super().__init__(f"no periodic steady state at alpha = {alpha:.6g}")
+        self.alpha = alpha
+
+
 def thresholds(client, law, frequency_hz, tolerance=THRESHOLD_TOLERANCE):
     """The two status thresholds in alpha at one frequency, by bisection on SteadyState:
-    double-sided -> single-sided, and single-sided -> non-impact; with H(r)."""
+    double-sided -> single-sided, and single-sided -> non-impact; with H(r).
 
-    def status(alpha):
+    A threshold is claimed only when every probe of its bisection converged to a periodic
+    orbit: the status of a response that did not settle (chaotic or of a period beyond
+    max_multiplicity, as at 1000 Hz below alpha 0.86) depends on where the run stopped,
+    and a bisection through such points would return an arbitrary one of many status
+    changes. Such a threshold is NaN, with the probe that met it in the note column."""
+
+    def steady(alpha):
         return client.steady(damping=law, load_ratio=alpha, mean_force=MEAN_FORCE_N,
                              frequency_hz=frequency_hz)
 
-    low_point, high_point = status(0.3), status(4.0)
+    def status(alpha):
+        point = steady(alpha)
+        if not point["converged"]:
+            raise _NotPeriodic(alpha)
+        return point["status"]
+
+    low_point, high_point = steady(0.3), steady(4.0)
     amplification = high_point["resolved"]["linear_amplification"]
     row = {"damping": law, "frequency_hz": frequency_hz, "linear_amplification": amplification,
-           "alpha_double_to_single": float("nan"), "alpha_single_to_non_impact": float("nan")}
+           "alpha_double_to_single": float("nan"), "alpha_single_to_non_impact": float("nan"),
+           "note": ""}
     if low_point["status"] != "double_sided" or high_point["status"] != "non_impact":
-        return row  # the bracket does not hold: no threshold claimed at this frequency
-    low, high = _bisect(lambda a: status(a)["status"] != "double_sided", 0.3, 4.0, tolerance)
-    row["alpha_double_to_single"] = 0.5 * (low + high)
-    low, high = _bisect(lambda a: status(a)["status"] == "non_impact", high, 4.0, tolerance)
-    row["alpha_single_to_non_impact"] = 0.5 * (low + high)
+        row["note"] = "the bracket [0.3, 4] does not hold"
+        return row
+    try:
+        low, high = _bisect(lambda a: status(a) != "double_sided", 0.3, 4.0, tolerance)
+        row["alpha_double_to_single"] = 0.5 * (low + high)
+    except _NotPeriodic as missing:
+        row["note"] = f"double_to_single: {missing}"
+        high = 0.3  # the non-impact bisection then starts from the bracket's low end
+    try:
+        low, high = _bisect(lambda a: status(a) == "non_impact", high, 4.0, tolerance)
+        row["alpha_single_to_non_impact"] = 0.5 * (low + high)
+    except _NotPeriodic as missing:
+        row["note"] = (row["note"] + "; " if row["note"] else "") + f"single_to_non_impact: {missing}"
     return row
 
 
