@@ -263,9 +263,10 @@ void Stream(benchmark::State& state, bool bare) {
   state.counters["samples"] = static_cast<double>(per_stream.samples);
 }
 
-// The server-side work of BM_Stream/service without gRPC, on the calling thread: the
-// solver alone (its samples dropped), then the solver with the chunks built and
-// serialized as the service does before gRPC frames them.
+// The server-side work of BM_Stream/service that BM_Stream/bare does not do, on the
+// calling thread without gRPC: the solver alone (its samples dropped), then the solver
+// with the chunk messages built as the service builds them (serializing them is gRPC's
+// work, done in both rows of BM_Stream).
 class ChunkingSink final : public core::TrajectorySink {
  public:
   explicit ChunkingSink(bool build_chunks) : build_chunks_(build_chunks) {}
@@ -275,12 +276,12 @@ class ChunkingSink final : public core::TrajectorySink {
     v1::SimulateResponse message;
     AppendSamples(block, 0, block.size(), ChannelSelection{},
                   message.mutable_chunk()->mutable_samples());
-    bytes += message.SerializeAsString().size();
+    chunked += message.chunk().samples().t_s_size();
   }
   void OnContactEvent(const core::ContactEvent& /*event*/) override {}
 
   std::uint64_t samples = 0;
-  std::uint64_t bytes = 0;
+  std::uint64_t chunked = 0;  // samples that went into chunks
 
  private:
   const bool build_chunks_;
@@ -296,7 +297,7 @@ void StreamParts(benchmark::State& state, bool build_chunks) {
     ChunkingSink sink(build_chunks);
     core::Simulate(resolved.resolved.model, options, &sink);
     samples = sink.samples;
-    benchmark::DoNotOptimize(sink.bytes);
+    benchmark::DoNotOptimize(sink.chunked);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * samples));
   state.counters["samples_per_s"] = benchmark::Counter(
@@ -331,6 +332,7 @@ void CachedSteadyState(benchmark::State& state, bool bare) {
 
   std::vector<std::vector<double>> latencies_us(clients);
   bool all_hits = true;
+  const double cpu_start = ProcessCpuSeconds();
   for (auto _ : state) {
     std::latch ready(clients + 1);
     std::vector<char> hits(clients, 1);
@@ -359,8 +361,11 @@ void CachedSteadyState(benchmark::State& state, bool bare) {
     state.SkipWithError("a request failed or was not a cache hit");
     return;
   }
+  const double cpu_seconds = ProcessCpuSeconds() - cpu_start;
   std::vector<double> all;
   for (const auto& one : latencies_us) all.insert(all.end(), one.begin(), one.end());
+  // Client and server together: 2 cores allow 2e6 / process_cpu_us requests a second.
+  state.counters["process_cpu_us"] = 1e6 * cpu_seconds / static_cast<double>(all.size());
   std::sort(all.begin(), all.end());
   state.SetItemsProcessed(static_cast<std::int64_t>(all.size()));
   state.counters["p50_us"] = Percentile(all, 0.50);
