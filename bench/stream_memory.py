@@ -31,7 +31,6 @@ are 1000 s, 20,000 forcing periods, exactly the server's default limit
 """
 
 import argparse
-import ctypes
 import os
 import re
 import shutil
@@ -44,6 +43,9 @@ import grpc
 
 from gearrattle.v1 import gearrattle_pb2 as pb
 from gearrattle.v1 import gearrattle_pb2_grpc as pb_grpc
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "e2e"))
+from server_process import tied_to_parent  # noqa: E402
 
 SAMPLE_DT_S = 1e-5
 DEFAULT_MAX_SAMPLES = 100_000_000  # ServiceLimits::max_samples_per_simulation
@@ -93,17 +95,13 @@ class SentBytes:
         return sum(int(value) for value in re.findall(r"bytes_sent:(\d+)", output))
 
 
-def _terminate_with_parent():
-    # A script killed by a test timeout must not leave the server running.
-    ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-
-
 def start_server(binary, extra_args):
     """gearrattle-server on 127.0.0.1, a free port; returns (process, address)."""
     command = [binary, "--listen", "127.0.0.1:0", "--cache", "none", "--workers", "2",
                "--log-level", "warn", *extra_args]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, text=True,
-                               preexec_fn=_terminate_with_parent)
+    # Tied to this script (setpriv --pdeathsig, as the e2e tests do): a run killed by a
+    # test timeout leaves no server behind.
+    process = subprocess.Popen(tied_to_parent(command), stdout=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 30.0
     for line in process.stdout:
         match = re.search(r"listening on (\S+:\d+)", line)
