@@ -156,7 +156,11 @@ def thresholds(client, law, frequency_hz, tolerance=THRESHOLD_TOLERANCE):
         row["alpha_double_to_single"] = 0.5 * (low + high)
     except _NotPeriodic as missing:
         row["note"] = f"double_to_single: {missing}"
-        high = 0.3  # the non-impact bisection then starts from the bracket's low end
+        # The non-impact bisection then needs another start below its threshold: alpha = 1
+        # (the force just reaches zero once a period) when that orbit is periodic and
+        # impacting, else the bracket's low end.
+        at_one = steady(1.0)
+        high = 1.0 if at_one["converged"] and at_one["status"] != "non_impact" else 0.3
     try:
         low, high = _bisect(lambda a: status(a) == "non_impact", high, 4.0, tolerance)
         row["alpha_single_to_non_impact"] = 0.5 * (low + high)
