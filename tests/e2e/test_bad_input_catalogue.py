@@ -23,7 +23,7 @@ import pytest
 
 from gearrattle.v1 import gearrattle_pb2 as pb
 from gearrattle.v1 import gearrattle_pb2_grpc as pb_grpc
-from google.rpc import error_details_pb2, status_pb2
+from gearrattle._rpc.google.rpc import error_details_pb2, status_pb2
 
 NAN, INF = math.nan, math.inf
 INVALID = grpc.StatusCode.INVALID_ARGUMENT
