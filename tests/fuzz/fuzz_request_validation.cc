@@ -32,6 +32,7 @@
 #include "google/rpc/status.pb.h"
 #include "gearrattle/input_error.h"
 #include "gearrattle/model.h"
+#include "gearrattle/simulate.h"
 #include "gearrattle/sweep.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 #include "src/conversion.h"
@@ -113,7 +114,7 @@ void CheckSimulate(const v1::SimulateRequest& request, const server::ServiceLimi
       server::ToSimulationOptions(request, resolved.inputs, limits.default_chunk_samples);
   server::ToChannelSelection(request.channels());
   core::ValidateSimulation(resolved.resolved.model, options);
-  const std::uint64_t expected = server::ExpectedSampleCount(options);
+  const std::uint64_t expected = core::CountSamples(options);
   server::CheckSimulationLimits(resolved.resolved.model, options, expected, limits);
   CheckResolvedModel(resolved.resolved.model);
   Require(expected <= limits.max_samples_per_simulation, "limit passed an oversized run");
