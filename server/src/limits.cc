@@ -35,7 +35,7 @@ void CheckSimulationLimits(const core::Model& model, const core::SimulationOptio
   }
   if (expected_samples > limits.max_samples_per_simulation) {
     Exceeded(options.sample_dt_s > 0.0 ? "sample_dt_s" : "sample_times_s",
-             "samples (floor(t_end_s / sample_dt_s) + 1 + len(sample_times_s))",
+             "samples (the sample_dt_s grid over [0, t_end_s], both ends, plus sample_times_s)",
              std::to_string(expected_samples),
              std::to_string(limits.max_samples_per_simulation) + " samples per simulation");
   }
