@@ -10,6 +10,8 @@
 //                       N concurrent clients, each on a connection of its own, sending
 //                       SteadyState requests that the cache answers (service) or that a
 //                       trivial handler answers with the same response (bare)
+//   BM_CachedSweep/service  a 1000-point Sweep whose points the cache answers: what a
+//                       repeated parameter study costs once it has been computed
 //
 // Client, server and solver share the process and its cores. Medians and the command
 // are in docs/performance.md ("Service").
@@ -374,6 +376,53 @@ void CachedSteadyState(benchmark::State& state, bool bare) {
   state.counters["response_bytes"] = static_cast<double>(GetFixtures().recorded_steady.ByteSizeLong());
 }
 
+// A 1000-point load-ratio sweep of the default model; every point converges, so the
+// first pass (the warm-up) stores them all and the timed passes are all cache hits.
+v1::SweepRequest CachedSweepRequest() {
+  v1::SweepRequest request;
+  request.mutable_inner()->set_parameter("load_ratio");
+  for (int i = 0; i < 1000; ++i) request.mutable_inner()->add_values(0.3 + 0.9 * i / 999.0);
+  return request;
+}
+
+// Reads one Sweep stream; the number of points, or -1 when a point was not a cache hit.
+std::int64_t ReadSweep(v1::GearRattle::Stub& stub, const v1::SweepRequest& request,
+                       bool require_hits) {
+  grpc::ClientContext context;
+  auto reader = stub.Sweep(&context, request);
+  v1::SweepPoint point;
+  std::int64_t points = 0;
+  bool all_hits = true;
+  while (reader->Read(&point)) {
+    ++points;
+    all_hits = all_hits && point.cache_hit();
+  }
+  if (!reader->Finish().ok()) throw std::runtime_error("Sweep failed");
+  return (require_hits && !all_hits) ? -1 : points;
+}
+
+void CachedSweep(benchmark::State& state) {
+  auto stub = ServerFor(/*bare=*/false).NewStub();
+  const v1::SweepRequest request = CachedSweepRequest();
+  std::int64_t points = 0;
+  try {
+    ReadSweep(*stub, request, /*require_hits=*/false);  // fills the cache
+    for (auto _ : state) {
+      points = ReadSweep(*stub, request, /*require_hits=*/true);
+      if (points < 0) {
+        state.SkipWithError("a point was not a cache hit");
+        return;
+      }
+    }
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  state.SetItemsProcessed(state.iterations() * points);
+  state.counters["points_per_s"] = benchmark::Counter(
+      static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void RegisterAll() {
   for (const bool bare : {false, true}) {
     const std::string variant = bare ? "bare" : "service";
@@ -395,6 +444,9 @@ void RegisterAll() {
         ->Unit(benchmark::kMillisecond)
         ->UseManualTime();
   }
+  benchmark::RegisterBenchmark("BM_CachedSweep/service", CachedSweep)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
 }
 
 }  // namespace
