@@ -380,7 +380,7 @@ void CachedSteadyState(benchmark::State& state, bool bare) {
 // first pass (the warm-up) stores them all and the timed passes are all cache hits.
 v1::SweepRequest CachedSweepRequest() {
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   for (int i = 0; i < 1000; ++i) request.mutable_inner()->add_values(0.3 + 0.9 * i / 999.0);
   return request;
 }

@@ -32,12 +32,14 @@ if(GEARRATTLE_GRPC_PYTHON_PLUGIN)
     google/rpc/error_details.proto
     grpc/health/v1/health.proto)
   set(python_outputs
+    ${GEARRATTLE_PYTHON_OUT}/gearrattle/v1/options_pb2.py
     ${GEARRATTLE_PYTHON_OUT}/gearrattle/v1/gearrattle_pb2.py
     ${GEARRATTLE_PYTHON_OUT}/gearrattle/v1/gearrattle_pb2_grpc.py
     ${GEARRATTLE_PYTHON_RPC_OUT}/google/rpc/status_pb2.py
     ${GEARRATTLE_PYTHON_RPC_OUT}/google/rpc/error_details_pb2.py
     ${GEARRATTLE_PYTHON_RPC_OUT}/grpc/health/v1/health_pb2.py)
-  set(python_proto_sources ${PROJECT_SOURCE_DIR}/proto/gearrattle/v1/gearrattle.proto)
+  set(python_proto_sources ${PROJECT_SOURCE_DIR}/proto/gearrattle/v1/gearrattle.proto
+    ${PROJECT_SOURCE_DIR}/proto/gearrattle/v1/options.proto)
   foreach(proto ${python_support_protos})
     list(APPEND python_proto_sources ${PROJECT_SOURCE_DIR}/proto/${proto})
   endforeach()
@@ -49,7 +51,7 @@ if(GEARRATTLE_GRPC_PYTHON_PLUGIN)
       --python_out=${GEARRATTLE_PYTHON_OUT}
       --grpc_python_out=${GEARRATTLE_PYTHON_OUT}
       --plugin=protoc-gen-grpc_python=${GEARRATTLE_GRPC_PYTHON_PLUGIN}
-      gearrattle/v1/gearrattle.proto
+      gearrattle/v1/options.proto gearrattle/v1/gearrattle.proto
     COMMAND protobuf::protoc
       --proto_path=${PROJECT_SOURCE_DIR}/proto
       --python_out=${GEARRATTLE_PYTHON_RPC_OUT}

@@ -1,6 +1,7 @@
 # libgearrattle_core: the numerics. Pure C++ (Eigen, SUNDIALS): no gRPC, no protobuf,
 # no logging.
 add_library(gearrattle_core
+  src/cvode_integrator.cc
   src/cvode_propagator.cc
   src/contact_motion.cc
   src/exact_propagator.cc
@@ -14,6 +15,8 @@ add_library(gearrattle_core
   src/solver_options.cc
   src/steady_state.cc
   src/sweep.cc
+  src/sweep_parameter.cc
+  src/sweep_plan.cc
   src/trajectory.cc
   src/types.cc
   src/version.cc

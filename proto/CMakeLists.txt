@@ -1,6 +1,7 @@
 # gearrattle_proto: messages and gRPC stubs generated from proto/ (the import root), kept
 # in a target of its own because generated code compiles slowly.
 set(GEARRATTLE_PROTOS
+  ${CMAKE_CURRENT_SOURCE_DIR}/gearrattle/v1/options.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/gearrattle/v1/gearrattle.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/google/rpc/status.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/google/rpc/error_details.proto

@@ -17,10 +17,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-asan_tests=(sweep_test steady_state_test exact_solver_test cvode_propagator_test
+asan_tests=(sweep_test sweep_plan_test steady_state_test exact_solver_test cvode_propagator_test
             input_validation_test conversion_test limits_test cache_test cache_bounds_test
             service_test)
-tsan_tests=(sweep_test steady_state_test cache_test cache_bounds_test)
+tsan_tests=(sweep_test sweep_plan_test steady_state_test cache_test cache_bounds_test)
 
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

@@ -112,10 +112,13 @@ void AddKeepalive(grpc::ServerBuilder* builder) {
 }
 
 int Serve(const Flags& flags, const sigset_t& signals) {
+  // Everything the process counts, for /metrics: the service and the cache tiers.
+  gearrattle::server::ServerMetrics process_metrics;
   std::unique_ptr<gearrattle::server::CacheBackend> cache;
   try {
     cache = gearrattle::server::MakeCacheBackend(flags.cache, flags.cache_entries,
-                                                 std::chrono::seconds(flags.cache_ttl_s));
+                                                 std::chrono::seconds(flags.cache_ttl_s),
+                                                 &process_metrics);
   } catch (const std::invalid_argument& e) {
     std::cerr << "gearrattle-server: --cache: " << e.what() << "\n";
     return kExitUsage;
@@ -130,6 +133,7 @@ int Serve(const Flags& flags, const sigset_t& signals) {
   config.queue_capacity = flags.queue;
   config.cache_salt = flags.cache_salt;
   config.cache = cache.get();
+  config.metrics = &process_metrics;
   std::shared_ptr<grpc::ServerCredentials> credentials;
   gearrattle::server::AccessOptions access{flags.tls_cert, flags.tls_key, ""};
   try {
@@ -148,7 +152,8 @@ int Serve(const Flags& flags, const sigset_t& signals) {
   std::unique_ptr<gearrattle::server::MetricsHttpServer> metrics;
   if (!flags.metrics_listen.empty()) {
     std::string error;
-    metrics = gearrattle::server::MetricsHttpServer::Start(flags.metrics_listen, &error);
+    metrics = gearrattle::server::MetricsHttpServer::Start(flags.metrics_listen, &process_metrics,
+                                                           &error);
     if (metrics == nullptr) {
       spdlog::critical("--metrics-listen: {}", error);
       return kExitStartFailure;

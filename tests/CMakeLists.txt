@@ -46,3 +46,13 @@ endif()
 if(GEARRATTLE_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# Small files with one job: no source file of core/ or server/ over 600 lines (functions
+# are held to 100 lines by clang-tidy, scripts/run-static-checks.sh).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME source_file_sizes
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/style/check_source_sizes.py
+            ${PROJECT_SOURCE_DIR}/core ${PROJECT_SOURCE_DIR}/server)
+  set_tests_properties(source_file_sizes PROPERTIES LABELS "unit;style")
+endif()

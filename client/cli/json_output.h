@@ -1,5 +1,7 @@
-// Proto results as JSON objects with flat, snake_case keys that carry their units
-// (x_max_m, a_max_m_s2, ...), the form `steady --json`, `sweep --json` and `check` share.
+// The JSON objects the commands print: a steady state (`steady --json`), a sweep point
+// (`sweep --json`) and Describe (`describe --json`). Results are flattened by the rules
+// of result_json.h; what describes the run rather than its result (cache key, resolved
+// model, params) is added around them under fixed keys.
 #pragma once
 
 #include <string>
@@ -15,19 +17,16 @@ std::string SteadyOutcomeName(gearrattle::v1::SteadyOutcome outcome);
 std::string RunOutcomeName(gearrattle::v1::RunOutcome outcome);
 std::string ContactSideName(gearrattle::v1::ContactSide side);
 
-// The keys of one steady orbit, shared by SteadyState and Sweep results: status,
-// converged, outcome, periods_to_converge, multiplicity, the metrics, strobe_x_m and
-// strobe_v_m_s (the last Poincare point; null when there is none) and the k-point cycle.
-void AddOrbitFields(gearrattle::v1::SteadyOutcome outcome, int periods_to_converge,
-                    int multiplicity,
-                    const google::protobuf::RepeatedPtrField<gearrattle::v1::StrobePoint>& points,
-                    const gearrattle::v1::OrbitMetrics& metrics, Json* out);
-
-Json ResolvedModelToJson(const gearrattle::v1::ResolvedModel& model);
-Json StatisticsToJson(const gearrattle::v1::SolverStatistics& statistics);
-
-// The whole `steady --json` object; `params` (the inputs, see model_params_json.h) last.
+// The whole `steady --json` object: the result's keys, then message, cache_key,
+// cache_hit, "resolved" and `params` (the inputs, see params_json.h) last.
 Json SteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& response, Json params);
+
+// One `sweep --json` line: index, inner_index, outer_index, parameter, its value under
+// the parameter's name and as "value" (and the outer ones), valid, then the result's keys
+// or, for a point whose inputs were rejected, "violations" (field, description, derived);
+// cache_key and cache_hit; `params` (the point's inputs) last.
+Json SweepPointToJson(const gearrattle::v1::SweepPoint& point, const std::string& inner_name,
+                      const std::string& outer_name, Json params);
 
 Json DescribeResponseToJson(const gearrattle::v1::DescribeResponse& response, Json defaults);
 

@@ -1,128 +1,92 @@
 #include "model_flags.h"
 
 #include <string>
+#include <vector>
 
-#include "number_parsing.h"
+#include "gearrattle/v1/options.pb.h"
 
 namespace gearrattle::cli {
 namespace {
 
-constexpr const char* kModelGroup = "Model (unset flags take the server's defaults)";
-constexpr const char* kSolverGroup = "Solver";
+constexpr const char* kModelGroup =
+    "Model (unset flags take the server's defaults: `gearrattle describe` lists them)";
+constexpr const char* kSteadyGroup = "Steady state";
 
-// A double flag stored as value / divisor, e.g. micrometres -> metres with divisor 1e6
-// (dividing two exact numbers rounds once; multiplying by 1e-6 would round twice).
-CLI::Option* AddDoubleFlag(CLI::App* command, const std::string& flag,
-                           std::optional<double>* target, const std::string& help,
-                           double divisor = 1.0) {
-  return command
-      ->add_option_function<std::string>(
-          flag,
-          [flag, target, divisor](const std::string& text) {
-            *target = ParseFiniteDouble(flag, text) / divisor;
-          },
-          help)
-      ->type_name("X");
+std::string Dashed(std::string name) {
+  for (char& c : name) {
+    if (c == '_') c = '-';
+  }
+  return "--" + name;
 }
 
-CLI::Option* AddIntFlag(CLI::App* command, const std::string& flag, std::optional<int>* target,
-                        const std::string& help) {
-  return command
-      ->add_option_function<std::string>(
-          flag, [flag, target](const std::string& text) { *target = ParseInt(flag, text); }, help)
-      ->type_name("N");
+std::string HelpOf(const InputField& field) {
+  std::string help = field.help;
+  if (!field.unit.empty()) help += " (" + field.unit + ")";
+  const std::vector<std::string> choices = field.Choices();
+  if (!choices.empty()) {
+    help += ": ";
+    for (std::size_t i = 0; i < choices.size(); ++i) help += (i > 0 ? " | " : "") + choices[i];
+  }
+  if (!field.element_form.empty()) help += "; " + field.element_form + ", repeatable";
+  return help;
 }
 
-CLI::Option* AddChoiceFlag(CLI::App* command, const std::string& flag,
-                           std::optional<std::string>* target, const std::string& help) {
-  return command
-      ->add_option_function<std::string>(
-          flag, [target](const std::string& text) { *target = text; }, help)
-      ->type_name("NAME");
+std::string TypeName(const InputField& field) {
+  if (!field.element_form.empty()) return field.element_form;
+  switch (field.field()->cpp_type()) {
+    case google::protobuf::FieldDescriptor::CPPTYPE_ENUM: return "NAME";
+    case google::protobuf::FieldDescriptor::CPPTYPE_INT32: return "N";
+    default: return "X";
+  }
+}
+
+// One option for the field's flag and its aliases, and one for its micrometre twin.
+void AddInputFlags(CLI::App* command, const InputField& field, ModelInputs* inputs,
+                   const char* group) {
+  std::string names = Dashed(field.flag);
+  const auto& aliases = field.field()->options().GetExtension(gearrattle::v1::input).aliases();
+  for (const std::string& alias : aliases) names += "," + Dashed(alias);
+  const std::string flag = Dashed(field.flag);
+  auto set = [&field, inputs](const std::string& given_as, bool micrometres) {
+    return [&field, inputs, given_as, micrometres](const std::vector<std::string>& texts) {
+      for (const std::string& text : texts) inputs->SetFromText(field, text, micrometres, given_as);
+    };
+  };
+  CLI::Option* option =
+      command->add_option_function<std::vector<std::string>>(names, set(flag, false), HelpOf(field))
+          ->type_name(TypeName(field))
+          ->group(group);
+  // Only a list of elements may be given again; anything else once.
+  if (field.element_form.empty()) {
+    option->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+  } else {
+    option->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  }
+  if (!field.micrometre_flag.empty()) {
+    const std::string micro = Dashed(field.micrometre_flag);
+    command->add_option_function<std::vector<std::string>>(micro, set(micro, true),
+                                                           "the same in micrometres (um)")
+        ->type_name("X")
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::Throw)
+        ->group(group);
+  }
+}
+
+void AddFlags(CLI::App* command, ModelInputs* inputs, InputRoot root, const char* group) {
+  for (const InputField& field : InputSchema::Get().fields()) {
+    if (field.root == root) AddInputFlags(command, field, inputs, group);
+  }
 }
 
 }  // namespace
 
 void AddModelFlags(CLI::App* command, ModelInputs* inputs) {
-  AddChoiceFlag(command, "--damping", &inputs->damping,
-                "nonlinear (GSND, damping only in contact) | linear (GSLD); default nonlinear")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--load-ratio", &inputs->load_ratio,
-                "alpha = F_m / F_p, non-zero (default 0.5)")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--force-amplitude", &inputs->force_amplitude_n,
-                "F_p (N) > 0, instead of --load-ratio")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--mean-force", &inputs->mean_force_n,
-                "F_m (N), default 600; negative loads the coast side")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--driving-mean-torque", &inputs->driving_mean_torque_nm,
-                "T_em (N m) on the pinion; the torques replace the forces")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--driving-torque-amplitude", &inputs->driving_torque_amplitude_nm,
-                "T_ep (N m)")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--load-mean-torque", &inputs->load_mean_torque_nm, "T_dm (N m)")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--load-torque-amplitude", &inputs->load_torque_amplitude_nm, "T_dp (N m)")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--frequency-hz", &inputs->frequency_hz,
-                "excitation frequency (Hz) > 0, default 20")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--phase-rad", &inputs->phase_rad, "phi_0 (rad), default 0")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--module-mm", &inputs->module_mm, "module (mm), default 2")
-      ->group(kModelGroup);
-  AddIntFlag(command, "--pinion-teeth", &inputs->pinion_teeth, "default 25")->group(kModelGroup);
-  AddIntFlag(command, "--gear-teeth", &inputs->gear_teeth, "default 46")->group(kModelGroup);
-  AddDoubleFlag(command, "--pinion-inertia", &inputs->pinion_inertia_kg_m2,
-                "(kg m^2), default 1.39e-4")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--gear-inertia", &inputs->gear_inertia_kg_m2, "(kg m^2), default 1.63e-4")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--pressure-angle-deg", &inputs->pressure_angle_deg,
-                "(degrees), default 20")
-      ->group(kModelGroup);
-  CLI::Option* backlash_um = AddDoubleFlag(command, "--half-backlash-um", &inputs->half_backlash_m,
-                                           "b (micrometres), default 50; total backlash 2b", 1e6)
-                                 ->group(kModelGroup);
-  AddDoubleFlag(command, "--half-backlash-m", &inputs->half_backlash_m,
-                "b (m), instead of --half-backlash-um")
-      ->group(kModelGroup)
-      ->excludes(backlash_um);
-  AddDoubleFlag(command, "--mesh-stiffness", &inputs->mesh_stiffness_n_per_m,
-                "k_m (N/m), default 1e8")
-      ->group(kModelGroup);
-  AddDoubleFlag(command, "--damping-ratio", &inputs->damping_ratio, "zeta in [0, 1), default 0.05")
-      ->group(kModelGroup);
-  CLI::Option* x0_um =
-      AddDoubleFlag(command, "--x0-um", &inputs->x0_m, "x(0) (micrometres), default 0", 1e6)
-          ->group(kModelGroup);
-  AddDoubleFlag(command, "--x0-m", &inputs->x0_m, "x(0) (m), instead of --x0-um")
-      ->group(kModelGroup)
-      ->excludes(x0_um);
-  AddDoubleFlag(command, "--v0", &inputs->v0_m_s, "x'(0) (m/s), default 0")->group(kModelGroup);
-
-  AddChoiceFlag(command, "--solver", &inputs->solver, "exact (default) | cvode")
-      ->group(kSolverGroup);
-  AddChoiceFlag(command, "--cvode-method", &inputs->cvode_method,
-                "adams (default) | bdf; with --solver cvode")
-      ->group(kSolverGroup);
-  AddDoubleFlag(command, "--rtol", &inputs->relative_tolerance,
-                "CVODE relative tolerance > 0, default 1e-10")
-      ->group(kSolverGroup);
-  AddDoubleFlag(command, "--atol-m", &inputs->absolute_tolerance_m,
-                "CVODE absolute tolerance on x (m) > 0, default 1e-15")
-      ->group(kSolverGroup);
+  AddFlags(command, inputs, InputRoot::kModel, kModelGroup);
 }
 
 void AddSteadyFlags(CLI::App* command, ModelInputs* inputs) {
-  AddIntFlag(command, "--max-periods", &inputs->max_periods,
-             "give up (not_converged) after this many periods, default 2000")
-      ->group("Steady state");
-  AddIntFlag(command, "--max-multiplicity", &inputs->max_multiplicity,
-             "largest period-k orbit looked for, default 16")
-      ->group("Steady state");
+  AddFlags(command, inputs, InputRoot::kSteady, kSteadyGroup);
 }
 
 }  // namespace gearrattle::cli

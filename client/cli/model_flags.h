@@ -1,7 +1,7 @@
-// The model flags shared by simulate, steady and sweep (--damping, --load-ratio, ...),
-// parsed strictly into ModelInputs. Flags in micrometres (--half-backlash-um, --x0-um) are
-// converted to metres here; their metre twins (--half-backlash-m, --x0-m) exist so that a
-// value read from JSON output can be passed back without a decimal round trip.
+// The model flags shared by the model commands (--damping, --load-ratio, ...) and the
+// steady-state flags (--max-periods, ...): one flag per input of the proto's schema
+// (input_schema.h), its names, help and unit from the field's (input) option. Values
+// land in a ModelInputs while CLI11 parses; ToModelSpec checks the combinations.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,11 +10,10 @@
 
 namespace gearrattle::cli {
 
-// Registers the model flags on `command`; values land in `*inputs` while CLI11 parses.
-// Call ValidateModelInputs (or ToModelSpec) after parsing for the cross-field checks.
+// Registers a flag for every model input on `command`.
 void AddModelFlags(CLI::App* command, ModelInputs* inputs);
 
-// --max-periods and --max-multiplicity (steady, sweep).
+// Registers a flag for every steady-state option (steady, sweep, check, ...).
 void AddSteadyFlags(CLI::App* command, ModelInputs* inputs);
 
 }  // namespace gearrattle::cli

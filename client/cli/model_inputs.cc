@@ -1,170 +1,222 @@
 #include "model_inputs.h"
 
-#include <algorithm>
-#include <cctype>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
 
 #include "errors.h"
 #include "number_parsing.h"
 
 namespace gearrattle::cli {
+namespace gp = google::protobuf;
 namespace v1 = gearrattle::v1;
 namespace {
 
-std::string Lowercase(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
+using FieldType = gp::FieldDescriptor::CppType;
+
+bool IsElementList(const InputField& field) {
+  return field.field()->is_repeated() && field.field()->cpp_type() == FieldType::CPPTYPE_MESSAGE;
 }
 
-// "damping_ratio (--damping-ratio)": the JSON key and the flag, since inputs come from both.
-std::string Label(const std::string& key) {
-  std::string flag = key;
-  std::replace(flag.begin(), flag.end(), '_', '-');
-  return key + " (--" + flag + ")";
+std::string ChoiceList(const InputField& field) {
+  std::string list;
+  for (const std::string& choice : field.Choices()) list += (list.empty() ? "" : ", ") + choice;
+  return list;
 }
 
-[[noreturn]] void ThrowOutOfRange(const std::string& key, double value,
-                                  const std::string& allowed) {
-  throw UsageError(Label(key) + " = " + FormatDouble(value) + " is outside the allowed range " +
-                   allowed);
+Choice ParseChoice(const InputField& field, std::string_view text, const std::string& given_as) {
+  const gp::EnumValueDescriptor* value = FindChoice(field.field()->enum_type(), text);
+  if (value == nullptr) {
+    throw UsageError(given_as + " = '" + std::string(text) + "' is not one of: " +
+                     ChoiceList(field));
+  }
+  return {value->number()};
+}
+
+std::int64_t CheckedInt32(double value, const std::string& given_as, const std::string& shown) {
+  if (!(value == std::floor(value) && std::abs(value) <= std::numeric_limits<int>::max())) {
+    throw UsageError(given_as + " = " + shown + " is not a whole number");
+  }
+  return static_cast<std::int64_t>(value);
+}
+
+// "2:50:0.5" -> {2, 50, 0.5}, with as many parts as the element has fields.
+InputElement ParseElement(const InputField& field, std::string_view text,
+                          const std::string& given_as) {
+  const gp::Descriptor* element = field.field()->message_type();
+  InputElement parts;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t colon = text.find(':', begin);
+    parts.push_back(ParseFiniteDouble(given_as, text.substr(begin, colon - begin)));
+    if (colon == std::string_view::npos) break;
+    begin = colon + 1;
+  }
+  if (static_cast<int>(parts.size()) != element->field_count()) {
+    throw UsageError(given_as + " = '" + std::string(text) + "' must have the form " +
+                     field.element_form);
+  }
+  return parts;
+}
+
+void SetLeaf(gp::Message* message, const gp::FieldDescriptor* f, const InputValue& value) {
+  const gp::Reflection* r = message->GetReflection();
+  switch (f->cpp_type()) {
+    case FieldType::CPPTYPE_DOUBLE: r->SetDouble(message, f, std::get<double>(value)); break;
+    case FieldType::CPPTYPE_INT32:
+      r->SetInt32(message, f, static_cast<std::int32_t>(std::get<std::int64_t>(value)));
+      break;
+    case FieldType::CPPTYPE_ENUM: r->SetEnumValue(message, f, std::get<Choice>(value).number); break;
+    case FieldType::CPPTYPE_MESSAGE:
+      for (const InputElement& parts : std::get<std::vector<InputElement>>(value)) {
+        gp::Message* element = r->AddMessage(message, f);
+        const gp::Descriptor* type = element->GetDescriptor();
+        for (int i = 0; i < type->field_count(); ++i) {
+          const gp::FieldDescriptor* part = type->field(i);
+          if (part->cpp_type() == FieldType::CPPTYPE_DOUBLE) {
+            element->GetReflection()->SetDouble(element, part, parts[i]);
+          } else {
+            element->GetReflection()->SetInt32(element, part, static_cast<std::int32_t>(parts[i]));
+          }
+        }
+      }
+      break;
+    default: break;  // the proto has no other kind of input
+  }
+}
+
+void Apply(const InputField& field, const InputValue& value, gp::Message* root) {
+  gp::Message* message = root;
+  for (std::size_t i = 0; i + 1 < field.path.size(); ++i) {
+    message = message->GetReflection()->MutableMessage(message, field.path[i]);
+  }
+  SetLeaf(message, field.field(), value);
 }
 
 }  // namespace
 
-v1::DampingLaw ParseDampingLaw(const std::string& name) {
-  const std::string lower = Lowercase(name);
-  if (lower == "nonlinear" || lower == "gsnd") return v1::DAMPING_LAW_NONLINEAR;
-  if (lower == "linear" || lower == "gsld") return v1::DAMPING_LAW_LINEAR;
-  throw UsageError(Label("damping") + " = '" + name + "' is not one of: nonlinear, linear");
-}
-
-v1::SolverKind ParseSolverKind(const std::string& name) {
-  const std::string lower = Lowercase(name);
-  if (lower == "exact") return v1::SOLVER_KIND_EXACT;
-  if (lower == "cvode") return v1::SOLVER_KIND_CVODE;
-  throw UsageError(Label("solver") + " = '" + name + "' is not one of: exact, cvode");
-}
-
-v1::CvodeMethod ParseCvodeMethod(const std::string& name) {
-  const std::string lower = Lowercase(name);
-  if (lower == "adams") return v1::CVODE_METHOD_ADAMS;
-  if (lower == "bdf") return v1::CVODE_METHOD_BDF;
-  throw UsageError(Label("cvode_method") + " = '" + name + "' is not one of: adams, bdf");
-}
-
-// The proto's UNSPECIFIED values mean the documented defaults, so they print as those.
-std::string DampingLawName(v1::DampingLaw law) {
-  return law == v1::DAMPING_LAW_LINEAR ? "linear" : "nonlinear";
-}
-std::string SolverKindName(v1::SolverKind kind) {
-  return kind == v1::SOLVER_KIND_CVODE ? "cvode" : "exact";
-}
-std::string CvodeMethodName(v1::CvodeMethod method) {
-  return method == v1::CVODE_METHOD_BDF ? "bdf" : "adams";
-}
-
-void ValidateModelInputs(const ModelInputs& inputs) {
-  if (inputs.damping) ParseDampingLaw(*inputs.damping);
-  if (inputs.solver) ParseSolverKind(*inputs.solver);
-  if (inputs.cvode_method) ParseCvodeMethod(*inputs.cvode_method);
-
-  // The loading alternatives of the proto's oneof: say which two were given.
-  if (inputs.load_ratio && inputs.force_amplitude_n) {
-    throw UsageError("conflicting loading: " + Label("load_ratio") + " = " +
-                     FormatDouble(*inputs.load_ratio) + " and " + Label("force_amplitude") + " = " +
-                     FormatDouble(*inputs.force_amplitude_n) +
-                     "; give the amplitude either as a load ratio or as a force");
-  }
-  if (inputs.HasTorques() &&
-      (inputs.mean_force_n || inputs.load_ratio || inputs.force_amplitude_n)) {
-    throw UsageError(
-        "conflicting loading: the torques (--driving-mean-torque, --driving-torque-amplitude, "
-        "--load-mean-torque, --load-torque-amplitude) replace --mean-force, --load-ratio and "
-        "--force-amplitude; give one or the other");
-  }
-
-  if (inputs.damping_ratio && !(*inputs.damping_ratio >= 0.0 && *inputs.damping_ratio < 1.0)) {
-    ThrowOutOfRange("damping_ratio", *inputs.damping_ratio, "[0, 1)");
-  }
-  if (inputs.load_ratio && *inputs.load_ratio == 0.0) {
-    ThrowOutOfRange("load_ratio", *inputs.load_ratio,
-                    "(any non-zero value; for F_m = 0 give --force-amplitude)");
-  }
-  if (inputs.force_amplitude_n && !(*inputs.force_amplitude_n > 0.0)) {
-    ThrowOutOfRange("force_amplitude", *inputs.force_amplitude_n, "(0, inf) N");
-  }
-  if (inputs.frequency_hz && !(*inputs.frequency_hz > 0.0)) {
-    ThrowOutOfRange("frequency_hz", *inputs.frequency_hz, "(0, inf) Hz");
-  }
-
-  const bool cvode = inputs.solver && ParseSolverKind(*inputs.solver) == v1::SOLVER_KIND_CVODE;
-  if (!cvode && (inputs.cvode_method || inputs.relative_tolerance || inputs.absolute_tolerance_m)) {
-    throw UsageError(
-        "--cvode-method, --rtol and --atol-m apply only with --solver cvode (solver is " +
-        inputs.solver.value_or("exact") + ")");
-  }
-  if (inputs.relative_tolerance && !(*inputs.relative_tolerance > 0.0)) {
-    ThrowOutOfRange("rtol", *inputs.relative_tolerance, "(0, inf)");
-  }
-  if (inputs.absolute_tolerance_m && !(*inputs.absolute_tolerance_m > 0.0)) {
-    ThrowOutOfRange("atol_m", *inputs.absolute_tolerance_m, "(0, inf) m");
+void SetInputNumber(const InputField& field, double value, gp::Message* root) {
+  if (field.field()->cpp_type() == FieldType::CPPTYPE_INT32) {
+    Apply(field, static_cast<std::int64_t>(std::llround(value)), root);
+  } else {
+    Apply(field, value, root);
   }
 }
 
-v1::ModelSpec ToModelSpec(const ModelInputs& inputs) {
-  ValidateModelInputs(inputs);
+void ModelInputs::SetFromText(const InputField& field, std::string_view text, bool micrometres,
+                              const std::string& given_as) {
+  switch (field.field()->cpp_type()) {
+    case FieldType::CPPTYPE_DOUBLE: {
+      // Micrometres are divided by 1e6: one rounding (times 1e-6 would round twice).
+      const double number = ParseFiniteDouble(given_as, text);
+      Set(field, micrometres ? number / 1e6 : number, given_as);
+      return;
+    }
+    case FieldType::CPPTYPE_INT32:
+      Set(field, static_cast<std::int64_t>(ParseInt(given_as, text)), given_as);
+      return;
+    case FieldType::CPPTYPE_ENUM: Set(field, ParseChoice(field, text, given_as), given_as); return;
+    case FieldType::CPPTYPE_MESSAGE:
+      Set(field, std::vector<InputElement>{ParseElement(field, text, given_as)}, given_as);
+      return;
+    default: throw UsageError(given_as + ": an input of a kind this client cannot set");
+  }
+}
+
+void ModelInputs::SetFromJson(const InputField& field, const Json& value, bool micrometres,
+                              const std::string& given_as) {
+  switch (field.field()->cpp_type()) {
+    case FieldType::CPPTYPE_DOUBLE:
+      if (!value.is_number()) throw UsageError(given_as + " must be a number, got " + value.dump());
+      Set(field, value.get<double>() / (micrometres ? 1e6 : 1.0), given_as);
+      return;
+    case FieldType::CPPTYPE_INT32:
+      if (!value.is_number()) {
+        throw UsageError(given_as + " must be a whole number, got " + value.dump());
+      }
+      Set(field, CheckedInt32(value.get<double>(), given_as, value.dump()), given_as);
+      return;
+    case FieldType::CPPTYPE_ENUM:
+      if (!value.is_string()) throw UsageError(given_as + " must be a string, got " + value.dump());
+      Set(field, ParseChoice(field, value.get<std::string>(), given_as), given_as);
+      return;
+    case FieldType::CPPTYPE_MESSAGE: {
+      // A list of elements, each an object keyed by the element's field names or a list
+      // of its values in field order.
+      if (!value.is_array()) throw UsageError(given_as + " must be a list, got " + value.dump());
+      const gp::Descriptor* type = field.field()->message_type();
+      std::vector<InputElement> elements;
+      for (const Json& item : value) {
+        InputElement parts;
+        for (int i = 0; i < type->field_count(); ++i) {
+          const Json* part = item.is_object() && item.contains(type->field(i)->name())
+                                 ? &item[type->field(i)->name()]
+                             : item.is_array() && static_cast<int>(item.size()) > i ? &item[i]
+                                                                                    : nullptr;
+          if (part == nullptr || !part->is_number()) {
+            throw UsageError(given_as + ": each element needs " + field.element_form +
+                             ", got " + item.dump());
+          }
+          parts.push_back(part->get<double>());
+        }
+        elements.push_back(std::move(parts));
+      }
+      Set(field, std::move(elements), given_as);
+      return;
+    }
+    default: throw UsageError(given_as + ": an input of a kind this client cannot set");
+  }
+}
+
+void ModelInputs::Set(const InputField& field, InputValue value, const std::string& given_as) {
+  entries_.push_back({&field, std::move(value), given_as});
+}
+
+void ModelInputs::CheckConflicts() const {
+  // For each oneof on the way to a field (keyed by where it sits), the first entry that
+  // chose one of its members; and for each field, the first entry that set it.
+  std::map<std::string, const Entry*> oneof_choice;
+  std::map<const InputField*, const Entry*> first_setter;
+  for (const Entry& entry : entries_) {
+    const auto [setter, inserted] = first_setter.emplace(entry.field, &entry);
+    if (!inserted && !IsElementList(*entry.field) && setter->second->given_as != entry.given_as) {
+      throw UsageError(entry.given_as + " and " + setter->second->given_as +
+                       " set the same input (" + entry.field->RequestPath() + "); give one");
+    }
+    std::string where = entry.field->root == InputRoot::kModel ? "model" : "options";
+    for (const gp::FieldDescriptor* f : entry.field->path) {
+      if (const gp::OneofDescriptor* oneof = f->containing_oneof()) {
+        const auto [chosen, first] = oneof_choice.emplace(where + "/" + oneof->name(), &entry);
+        const gp::FieldDescriptor* other =
+            chosen->second->field->path[std::count(where.begin(), where.end(), '.')];
+        if (!first && other != f) {
+          throw UsageError("conflicting inputs: " + entry.given_as + " and " +
+                           chosen->second->given_as + " are alternatives (" + where + "." +
+                           oneof->name() + ": " + other->name() + " or " + f->name() +
+                           "); give one or the other");
+        }
+      }
+      where += "." + f->name();
+    }
+  }
+}
+
+v1::ModelSpec ModelInputs::ToModelSpec() const {
+  CheckConflicts();
   v1::ModelSpec spec;
-  if (inputs.damping) spec.set_damping(ParseDampingLaw(*inputs.damping));
-
-  v1::GearPair& pair = *spec.mutable_gear_pair();
-  if (inputs.pinion_teeth) pair.set_pinion_teeth(*inputs.pinion_teeth);
-  if (inputs.gear_teeth) pair.set_gear_teeth(*inputs.gear_teeth);
-  if (inputs.module_mm) pair.set_module_mm(*inputs.module_mm);
-  if (inputs.pressure_angle_deg) pair.set_pressure_angle_deg(*inputs.pressure_angle_deg);
-  if (inputs.pinion_inertia_kg_m2) pair.set_pinion_inertia_kg_m2(*inputs.pinion_inertia_kg_m2);
-  if (inputs.gear_inertia_kg_m2) pair.set_gear_inertia_kg_m2(*inputs.gear_inertia_kg_m2);
-  if (inputs.half_backlash_m) pair.set_half_backlash_m(*inputs.half_backlash_m);
-  if (inputs.mesh_stiffness_n_per_m)
-    pair.set_mesh_stiffness_n_per_m(*inputs.mesh_stiffness_n_per_m);
-  if (inputs.damping_ratio) pair.set_damping_ratio(*inputs.damping_ratio);
-
-  v1::Loading& loading = *spec.mutable_loading();
-  if (inputs.mean_force_n) loading.set_mean_force_n(*inputs.mean_force_n);
-  if (inputs.load_ratio) loading.set_load_ratio(*inputs.load_ratio);
-  if (inputs.force_amplitude_n) loading.set_force_amplitude_n(*inputs.force_amplitude_n);
-  if (inputs.HasTorques()) {
-    // The torques travel together; an unset one is zero, as in the paper's eq. 2.
-    v1::Torques& torques = *loading.mutable_torques();
-    torques.set_driving_mean_nm(inputs.driving_mean_torque_nm.value_or(0.0));
-    torques.set_driving_amplitude_nm(inputs.driving_torque_amplitude_nm.value_or(0.0));
-    torques.set_load_mean_nm(inputs.load_mean_torque_nm.value_or(0.0));
-    torques.set_load_amplitude_nm(inputs.load_torque_amplitude_nm.value_or(0.0));
-  }
-  if (inputs.frequency_hz) loading.set_frequency_hz(*inputs.frequency_hz);
-  if (inputs.phase_rad) loading.set_phase_rad(*inputs.phase_rad);
-
-  if (inputs.x0_m || inputs.v0_m_s) {
-    spec.mutable_initial_state()->set_x_m(inputs.x0_m.value_or(0.0));
-    spec.mutable_initial_state()->set_v_m_s(inputs.v0_m_s.value_or(0.0));
-  }
-
-  if (inputs.solver) spec.mutable_solver()->set_kind(ParseSolverKind(*inputs.solver));
-  if (inputs.cvode_method) {
-    spec.mutable_solver()->set_cvode_method(ParseCvodeMethod(*inputs.cvode_method));
-  }
-  if (inputs.relative_tolerance) {
-    spec.mutable_solver()->set_relative_tolerance(*inputs.relative_tolerance);
-  }
-  if (inputs.absolute_tolerance_m) {
-    spec.mutable_solver()->set_absolute_tolerance_m(*inputs.absolute_tolerance_m);
+  for (const Entry& entry : entries_) {
+    if (entry.field->root == InputRoot::kModel) Apply(*entry.field, entry.value, &spec);
   }
   return spec;
 }
 
-v1::SteadyOptions ToSteadyOptions(const ModelInputs& inputs) {
+v1::SteadyOptions ModelInputs::ToSteadyOptions() const {
+  CheckConflicts();
   v1::SteadyOptions options;
-  if (inputs.max_periods) options.set_max_periods(*inputs.max_periods);
-  if (inputs.max_multiplicity) options.set_max_multiplicity(*inputs.max_multiplicity);
+  for (const Entry& entry : entries_) {
+    if (entry.field->root == InputRoot::kSteady) Apply(*entry.field, entry.value, &options);
+  }
   return options;
 }
 

@@ -1,79 +1,72 @@
-// ModelInputs: what the user asked for, as plain data in SI units, before it becomes a
-// proto ModelSpec. Every field is optional; an unset field stays unset in the request so
-// that the server applies its documented default. Filled from command-line flags
-// (model_flags.h) or from a JSON "params" object (model_params_json.h), validated and
-// converted in one place (here), so the two sources cannot drift apart.
+// ModelInputs: what the user asked for, before it becomes a proto ModelSpec and
+// SteadyOptions: one entry per input given, from a flag or a JSON "params" key, each
+// checked against its field's type as it arrives. Unset inputs stay unset in the request
+// so that the server applies its documented default. Every rule about ranges is the
+// server's (it answers INVALID_ARGUMENT naming the field, and the CLI names the flag).
 #pragma once
 
-#include <optional>
+#include <cstdint>
 #include <string>
+#include <variant>
+#include <vector>
 
+#include "cli_json.h"
 #include "gearrattle/v1/gearrattle.pb.h"
+#include "input_schema.h"
 
 namespace gearrattle::cli {
 
-struct ModelInputs {
-  // "nonlinear" (GSND: damping only in contact) or "linear" (GSLD: damping always).
-  std::optional<std::string> damping;
+// One element of a repeated message input, its fields in order (see element_form).
+using InputElement = std::vector<double>;
+// An enum input: the number of the value chosen.
+struct Choice {
+  int number = 0;
+};
+// A value of the field's type: a number, a whole number, a choice or the elements of a
+// repeated message.
+using InputValue = std::variant<double, std::int64_t, Choice, std::vector<InputElement>>;
 
-  // Loading: F_m with alpha or F_p, or else the four torques.
-  std::optional<double> mean_force_n;
-  std::optional<double> load_ratio;         // alpha = F_m / F_p, non-zero
-  std::optional<double> force_amplitude_n;  // F_p > 0
-  std::optional<double> driving_mean_torque_nm;
-  std::optional<double> driving_torque_amplitude_nm;
-  std::optional<double> load_mean_torque_nm;
-  std::optional<double> load_torque_amplitude_nm;
-  std::optional<double> frequency_hz;
-  std::optional<double> phase_rad;
+class ModelInputs {
+ public:
+  // Parses `text` for `field` (from the flag `given_as`; micrometres when the flag was
+  // the field's micrometre twin). Throws UsageError naming the flag, the text and what
+  // is allowed. A repeated field's flag may be given again: its elements add up.
+  void SetFromText(const InputField& field, std::string_view text, bool micrometres,
+                   const std::string& given_as);
+  // The same for a JSON value (a number, a choice's name, a list of objects or lists).
+  void SetFromJson(const InputField& field, const Json& value, bool micrometres,
+                   const std::string& given_as);
+  void Set(const InputField& field, InputValue value, const std::string& given_as);
 
-  // Gear pair.
-  std::optional<double> module_mm;
-  std::optional<int> pinion_teeth;
-  std::optional<int> gear_teeth;
-  std::optional<double> pinion_inertia_kg_m2;
-  std::optional<double> gear_inertia_kg_m2;
-  std::optional<double> pressure_angle_deg;
-  std::optional<double> half_backlash_m;
-  std::optional<double> mesh_stiffness_n_per_m;
-  std::optional<double> damping_ratio;  // zeta in [0, 1)
+  bool empty() const { return entries_.empty(); }
 
-  // Initial state at t = 0.
-  std::optional<double> x0_m;
-  std::optional<double> v0_m_s;
+  // The request parts. Throws UsageError when two inputs are alternatives of one oneof
+  // (a load ratio and a force amplitude, the forces and the torques) or one input is
+  // given twice under different names.
+  gearrattle::v1::ModelSpec ToModelSpec() const;
+  gearrattle::v1::SteadyOptions ToSteadyOptions() const;
 
-  // Solver: "exact" or "cvode"; the CVODE settings only with "cvode".
-  std::optional<std::string> solver;
-  std::optional<std::string> cvode_method;  // "adams" or "bdf"
-  std::optional<double> relative_tolerance;
-  std::optional<double> absolute_tolerance_m;
+ private:
+  struct Entry {
+    const InputField* field;
+    InputValue value;
+    std::string given_as;  // "--mean-force", "case 'f50': params.mean_force"
+  };
+  void CheckConflicts() const;
 
-  // Steady-state search (steady, sweep, check).
-  std::optional<int> max_periods;
-  std::optional<int> max_multiplicity;
-
-  bool HasTorques() const {
-    return driving_mean_torque_nm || driving_torque_amplitude_nm || load_mean_torque_nm ||
-           load_torque_amplitude_nm;
-  }
+  std::vector<Entry> entries_;
 };
 
-// Checks what the client can judge without the server: enum spellings, conflicting
-// alternatives and ranges that follow from the model's definition (zeta in [0, 1),
-// alpha != 0, F_p > 0, f > 0). Physical plausibility (positive stiffness, teeth, ...) is
-// the server's to judge: it answers INVALID_ARGUMENT with one violation per field.
-// Throws UsageError naming the field, its value and the allowed range.
-void ValidateModelInputs(const ModelInputs& inputs);
+// Sets a number input (a whole number is rounded) in `root`, a ModelSpec or a
+// SteadyOptions as the field's root says: how a sweep point's own inputs are written.
+void SetInputNumber(const InputField& field, double value, google::protobuf::Message* root);
 
-gearrattle::v1::ModelSpec ToModelSpec(const ModelInputs& inputs);
-gearrattle::v1::SteadyOptions ToSteadyOptions(const ModelInputs& inputs);
-
-// Enum spellings shared by flags, JSON params and output ("nonlinear", "cvode", ...).
-gearrattle::v1::DampingLaw ParseDampingLaw(const std::string& name);
-gearrattle::v1::SolverKind ParseSolverKind(const std::string& name);
-gearrattle::v1::CvodeMethod ParseCvodeMethod(const std::string& name);
-std::string DampingLawName(gearrattle::v1::DampingLaw law);
-std::string SolverKindName(gearrattle::v1::SolverKind kind);
-std::string CvodeMethodName(gearrattle::v1::CvodeMethod method);
+// Shorthands used by the commands.
+inline gearrattle::v1::ModelSpec ToModelSpec(const ModelInputs& inputs) {
+  return inputs.ToModelSpec();
+}
+inline gearrattle::v1::SteadyOptions ToSteadyOptions(const ModelInputs& inputs) {
+  return inputs.ToSteadyOptions();
+}
 
 }  // namespace gearrattle::cli

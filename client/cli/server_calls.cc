@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "errors.h"
-#include "model_params_json.h"
+#include "params_json.h"
 #include "rpc_errors.h"
 
 namespace gearrattle::cli {

@@ -4,7 +4,8 @@ The stubs are not in the source tree (they are build output). While building, pr
 grpc_python_plugin (Debian: protobuf-compiler, protobuf-compiler-grpc) turn the protos in
 $GEARRATTLE_PROTO_DIR (default: ../../proto from this file) into
 
-    gearrattle/v1/gearrattle_pb2.py, gearrattle/v1/gearrattle_pb2_grpc.py
+    gearrattle/v1/options_pb2.py, gearrattle/v1/gearrattle_pb2.py,
+    gearrattle/v1/gearrattle_pb2_grpc.py
     gearrattle/_rpc/google/rpc/{status,error_details}_pb2.py
     gearrattle/_rpc/grpc/health/v1/health_pb2.py
 
@@ -20,6 +21,7 @@ from setuptools import setup
 from setuptools.command.build_py import build_py
 
 API_PROTO = "gearrattle/v1/gearrattle.proto"
+API_PROTOS = ["gearrattle/v1/options.proto", API_PROTO]
 SUPPORT_PROTOS = ["google/rpc/status.proto", "google/rpc/error_details.proto",
                   "grpc/health/v1/health.proto"]
 
@@ -39,7 +41,7 @@ def generate_stubs(proto_dir, out_dir):
     rpc_out.mkdir(parents=True, exist_ok=True)
     base = [protoc, f"--proto_path={proto_dir}"]
     subprocess.run(base + [f"--python_out={out_dir}", f"--grpc_python_out={out_dir}",
-                           f"--plugin=protoc-gen-grpc_python={plugin}", API_PROTO],
+                           f"--plugin=protoc-gen-grpc_python={plugin}", *API_PROTOS],
                    check=True, cwd=proto_dir)
     subprocess.run(base + [f"--python_out={rpc_out}", *SUPPORT_PROTOS], check=True,
                    cwd=proto_dir)

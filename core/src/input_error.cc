@@ -27,14 +27,30 @@ std::string FormatDouble(double value) {
 }
 
 std::string FieldViolation::Describe() const {
+  if (!derived.empty()) return field + ": " + Description();
   return field + " = " + value + ": must be " + requirement;
+}
+
+std::string FieldViolation::Description() const {
+  if (!derived.empty()) return derived + " = " + value + ": must be " + requirement;
+  return "is " + value + "; must be " + requirement;
 }
 
 InvalidInputError::InvalidInputError(std::vector<FieldViolation> violations)
     : std::invalid_argument(JoinViolations(violations)), violations_(std::move(violations)) {}
 
 void ViolationCollector::Add(std::string field, std::string value, std::string requirement) {
-  violations_.push_back({std::move(field), std::move(value), std::move(requirement)});
+  violations_.push_back({std::move(field), std::move(value), std::move(requirement), {}});
+}
+
+void ViolationCollector::AddDerived(std::string field, std::string derived, std::string value,
+                                    std::string requirement) {
+  violations_.push_back(
+      {std::move(field), std::move(value), std::move(requirement), std::move(derived)});
+}
+
+void ViolationCollector::Append(const std::vector<FieldViolation>& violations) {
+  violations_.insert(violations_.end(), violations.begin(), violations.end());
 }
 
 bool ViolationCollector::RequireFinite(const std::string& field, double value) {

@@ -23,19 +23,19 @@ double BaseRadius(double module_mm, int teeth, double pressure_angle_deg) {
 }
 
 void CheckGearPair(const GearPairSpec& g, ViolationCollector* v) {
-  v->RequireIntInRange("gear_pair.pinion_teeth", g.pinion_teeth, 1, 100000);
-  v->RequireIntInRange("gear_pair.gear_teeth", g.gear_teeth, 1, 100000);
-  v->RequireInRange("gear_pair.module_mm", g.module_mm, 1e-3, 1e3, true);
+  v->RequireIntInRange("model.gear_pair.pinion_teeth", g.pinion_teeth, 1, 100000);
+  v->RequireIntInRange("model.gear_pair.gear_teeth", g.gear_teeth, 1, 100000);
+  v->RequireInRange("model.gear_pair.module_mm", g.module_mm, 1e-3, 1e3, true);
   // A pressure angle of 90 degrees would make the base circles vanish.
   if (!(std::isfinite(g.pressure_angle_deg) && g.pressure_angle_deg >= 0.0 &&
         g.pressure_angle_deg < 80.0)) {
-    v->Add("gear_pair.pressure_angle_deg", FormatDouble(g.pressure_angle_deg), "in [0, 80)");
+    v->Add("model.gear_pair.pressure_angle_deg", FormatDouble(g.pressure_angle_deg), "in [0, 80)");
   }
-  v->RequirePositive("gear_pair.pinion_inertia_kg_m2", g.pinion_inertia_kg_m2);
-  v->RequirePositive("gear_pair.gear_inertia_kg_m2", g.gear_inertia_kg_m2);
-  v->RequirePositive("gear_pair.half_backlash_m", g.half_backlash_m);
-  v->RequirePositive("gear_pair.mesh_stiffness_n_per_m", g.mesh_stiffness_n_per_m);
-  v->RequireInRange("gear_pair.damping_ratio", g.damping_ratio, 0.0, 1.0, false);
+  v->RequirePositive("model.gear_pair.pinion_inertia_kg_m2", g.pinion_inertia_kg_m2);
+  v->RequirePositive("model.gear_pair.gear_inertia_kg_m2", g.gear_inertia_kg_m2);
+  v->RequirePositive("model.gear_pair.half_backlash_m", g.half_backlash_m);
+  v->RequirePositive("model.gear_pair.mesh_stiffness_n_per_m", g.mesh_stiffness_n_per_m);
+  v->RequireInRange("model.gear_pair.damping_ratio", g.damping_ratio, 0.0, 1.0, false);
 }
 
 // Resolves F_m and F_p (and possibly a phase shift of pi for a negative torque
@@ -44,18 +44,18 @@ void ResolveForces(const LoadingSpec& l, double pinion_inertia, double gear_iner
                    double rp, double rg, ViolationCollector* v, Model* model) {
   if (l.torques.has_value()) {
     if (l.load_ratio.has_value()) {
-      v->Add("loading.load_ratio", FormatDouble(*l.load_ratio),
+      v->Add("model.loading.forces.load_ratio", FormatDouble(*l.load_ratio),
              "unset when torques are given (they fix F_m and F_p)");
     }
     if (l.force_amplitude_n.has_value()) {
-      v->Add("loading.force_amplitude_n", FormatDouble(*l.force_amplitude_n),
+      v->Add("model.loading.forces.force_amplitude_n", FormatDouble(*l.force_amplitude_n),
              "unset when torques are given (they fix F_m and F_p)");
     }
     const TorqueLoading& t = *l.torques;
-    bool ok = v->RequireFinite("loading.torques.driving_mean_nm", t.driving_mean_nm);
-    ok &= v->RequireFinite("loading.torques.driving_amplitude_nm", t.driving_amplitude_nm);
-    ok &= v->RequireFinite("loading.torques.load_mean_nm", t.load_mean_nm);
-    ok &= v->RequireFinite("loading.torques.load_amplitude_nm", t.load_amplitude_nm);
+    bool ok = v->RequireFinite("model.loading.torques.driving_mean_nm", t.driving_mean_nm);
+    ok &= v->RequireFinite("model.loading.torques.driving_amplitude_nm", t.driving_amplitude_nm);
+    ok &= v->RequireFinite("model.loading.torques.load_mean_nm", t.load_mean_nm);
+    ok &= v->RequireFinite("model.loading.torques.load_amplitude_nm", t.load_amplitude_nm);
     if (!ok) return;
     // Paper eq. 5 and 6 (eq. 5 prints T_am for T_dm).
     const double denominator = gear_inertia * rp * rp + pinion_inertia * rg * rg;
@@ -70,41 +70,41 @@ void ResolveForces(const LoadingSpec& l, double pinion_inertia, double gear_iner
       model->phase_rad += kPi;
     }
     if (!(amplitude > 0.0)) {
-      v->Add("loading.torques", "F_p = " + FormatDouble(amplitude),
-             "amplitudes whose resulting force amplitude F_p (eq. 6) is non-zero");
+      v->AddDerived("model.loading.torques", "F_p (eq. 6)", FormatDouble(amplitude),
+                    "non-zero: amplitudes whose force amplitude does not vanish");
     }
     model->force_amplitude_n = amplitude;
     return;
   }
 
-  if (!v->RequireFinite("loading.mean_force_n", l.mean_force_n)) return;
+  if (!v->RequireFinite("model.loading.forces.mean_force_n", l.mean_force_n)) return;
   model->mean_force_n = l.mean_force_n;
   if (l.load_ratio.has_value() && l.force_amplitude_n.has_value()) {
-    v->Add("loading.force_amplitude_n", FormatDouble(*l.force_amplitude_n),
+    v->Add("model.loading.forces.force_amplitude_n", FormatDouble(*l.force_amplitude_n),
            "unset when load_ratio is given (give one of the two)");
     return;
   }
   if (l.force_amplitude_n.has_value()) {
-    if (v->RequirePositive("loading.force_amplitude_n", *l.force_amplitude_n)) {
+    if (v->RequirePositive("model.loading.forces.force_amplitude_n", *l.force_amplitude_n)) {
       model->force_amplitude_n = *l.force_amplitude_n;
     }
     return;
   }
   const double alpha = l.load_ratio.value_or(kDefaultLoadRatio);
   if (!std::isfinite(alpha) || alpha == 0.0) {
-    v->Add("loading.load_ratio", FormatDouble(alpha),
+    v->Add("model.loading.forces.load_ratio", FormatDouble(alpha),
            "finite and non-zero (for F_m = 0 give force_amplitude_n instead)");
     return;
   }
   if (l.mean_force_n == 0.0) {
-    v->Add("loading.mean_force_n", "0",
+    v->Add("model.loading.forces.mean_force_n", "0",
            "non-zero when load_ratio is given (F_p = |F_m / alpha|); give force_amplitude_n "
            "for a zero mean load");
     return;
   }
   if ((alpha > 0.0) != (l.mean_force_n > 0.0)) {
-    v->Add("loading.load_ratio", FormatDouble(alpha),
-           "of the same sign as loading.mean_force_n (alpha = F_m / F_p, F_p > 0)");
+    v->Add("model.loading.forces.load_ratio", FormatDouble(alpha),
+           "of the same sign as model.loading.forces.mean_force_n (alpha = F_m / F_p, F_p > 0)");
     return;
   }
   model->force_amplitude_n = std::abs(l.mean_force_n / alpha);
@@ -133,21 +133,21 @@ double Model::DampingIn(Region region) const {
 }
 void ValidateModel(const Model& m) {
   ViolationCollector v;
-  v.RequirePositive("model.mass_kg", m.mass_kg);
-  v.RequirePositive("model.half_backlash_m", m.half_backlash_m);
-  v.RequirePositive("model.stiffness_n_per_m", m.stiffness_n_per_m);
-  v.RequireNonNegative("model.damping_n_s_per_m", m.damping_n_s_per_m);
-  v.RequireFinite("model.mean_force_n", m.mean_force_n);
-  v.RequirePositive("model.force_amplitude_n", m.force_amplitude_n);
-  v.RequirePositive("model.omega_rad_s", m.omega_rad_s);
-  v.RequireFinite("model.phase_rad", m.phase_rad);
+  v.RequirePositive("resolved.mass_kg", m.mass_kg);
+  v.RequirePositive("resolved.half_backlash_m", m.half_backlash_m);
+  v.RequirePositive("resolved.stiffness_n_per_m", m.stiffness_n_per_m);
+  v.RequireNonNegative("resolved.damping_n_s_per_m", m.damping_n_s_per_m);
+  v.RequireFinite("resolved.mean_force_n", m.mean_force_n);
+  v.RequirePositive("resolved.force_amplitude_n", m.force_amplitude_n);
+  v.RequirePositive("resolved.omega_rad_s", m.omega_rad_s);
+  v.RequireFinite("resolved.phase_rad", m.phase_rad);
   if (!v.empty()) v.ThrowIfAny();
 
   // Strictly underdamped, with a margin for the rounding of c = 2 zeta sqrt(k m): at
   // critical damping the contact solution changes form (w_d = 0).
   const double zeta = m.DampingRatio();
   if (!(zeta < 1.0 - kCriticalDampingMargin)) {
-    v.Add("model.damping_n_s_per_m", FormatDouble(m.damping_n_s_per_m),
+    v.Add("resolved.damping_n_s_per_m", FormatDouble(m.damping_n_s_per_m),
           "below critical damping 2 sqrt(k m) = " +
               FormatDouble(2.0 * std::sqrt(m.stiffness_n_per_m * m.mass_kg)) +
               " (damping ratio below 1 - 1e-12)");
@@ -155,14 +155,14 @@ void ValidateModel(const Model& m) {
   const double r = m.FrequencyRatio();
   if (!(r >= kMinFrequencyRatio && r <= kMaxFrequencyRatio)) {
     const double wn = m.NaturalFrequency();
-    v.Add("model.omega_rad_s", FormatDouble(m.omega_rad_s),
+    v.Add("resolved.omega_rad_s", FormatDouble(m.omega_rad_s),
           "in [" + FormatDouble(kMinFrequencyRatio * wn) + ", " +
               FormatDouble(kMaxFrequencyRatio * wn) + "] rad/s (1e-6 to 1e3 times w_n)");
   }
   // Undamped and exactly at resonance the contact response has no periodic particular
   // solution; the closed forms (and the physics) need some damping there.
   if (zeta == 0.0 && std::abs(r - 1.0) < 1e-9) {
-    v.Add("model.omega_rad_s", FormatDouble(m.omega_rad_s),
+    v.Add("resolved.omega_rad_s", FormatDouble(m.omega_rad_s),
           "away from the natural frequency when the damping ratio is 0");
   }
   v.ThrowIfAny();
@@ -172,8 +172,8 @@ ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loa
                            DampingLaw damping_law) {
   ViolationCollector v;
   CheckGearPair(gear_pair, &v);
-  v.RequirePositive("loading.frequency_hz", loading.frequency_hz);
-  v.RequireFinite("loading.phase_rad", loading.phase_rad);
+  v.RequirePositive("model.loading.frequency_hz", loading.frequency_hz);
+  v.RequireFinite("model.loading.phase_rad", loading.phase_rad);
   if (!v.empty()) v.ThrowIfAny();
 
   ResolvedModel resolved;
@@ -199,21 +199,25 @@ ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loa
   ResolveForces(loading, ip, ig, rp, rg, &v, &m);
   v.ThrowIfAny();
 
-  // Range checks that need the derived values; reported against the user's fields.
+  // Range checks that need the derived values, reported against the inputs they come
+  // from, with the derived quantity named beside.
   try {
     ValidateModel(m);
   } catch (const InvalidInputError& error) {
-    std::vector<FieldViolation> renamed = error.violations();
-    for (FieldViolation& f : renamed) {
-      if (f.field == "model.omega_rad_s") {
-        f.field = "loading.frequency_hz";
-        f.value = FormatDouble(loading.frequency_hz);
-        f.requirement += " (w = 2 pi frequency_hz)";
+    std::vector<FieldViolation> attributed = error.violations();
+    for (FieldViolation& f : attributed) {
+      f.derived = f.field;
+      if (f.field == "resolved.omega_rad_s") {
+        f.field = "model.loading.frequency_hz";
+        f.derived = "w = 2 pi frequency_hz";
+      } else if (f.field == "resolved.damping_n_s_per_m") {
+        f.field = "model.gear_pair.damping_ratio";
+        f.derived = "c_m = 2 zeta sqrt(k_m m_e)";
       } else {
-        f.field = "gear_pair (derived " + f.field + ")";
+        f.field = "model.gear_pair";
       }
     }
-    throw InvalidInputError(std::move(renamed));
+    throw InvalidInputError(std::move(attributed));
   }
   return resolved;
 }

@@ -56,7 +56,7 @@ std::unique_ptr<Propagator> MakePropagator(const Model& model, const SolverOptio
     case SolverKind::kExact: return MakeExactPropagator(normalized);
     case SolverKind::kCvode: return MakeCvodePropagator(normalized, options.cvode);
   }
-  throw InvalidInputError({{"solver.kind", "?", "exact or cvode"}});
+  throw InvalidInputError({{"model.solver.kind", "?", "exact or cvode", {}}});
 }
 
 }  // namespace gearrattle::core::internal

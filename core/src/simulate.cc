@@ -82,12 +82,12 @@ class SinkObserver final : public internal::PropagationObserver {
 void SimulationOptions::CheckInto(ViolationCollector* v) const {
   const SimulationOptions& o = *this;
   o.solver.CheckInto(v);
-  v->RequireFinite("initial_state.x_m", o.initial_state.x_m);
-  v->RequireFinite("initial_state.v_m_s", o.initial_state.v_m_s);
+  v->RequireFinite("model.initial_state.x_m", o.initial_state.x_m);
+  v->RequireFinite("model.initial_state.v_m_s", o.initial_state.v_m_s);
   v->RequirePositive("t_end_s", o.t_end_s);
   v->RequireNonNegative("sample_dt_s", o.sample_dt_s);
   if (o.block_size < 1 || o.block_size > (1u << 24)) {
-    v->Add("block_size", std::to_string(o.block_size), "in [1, 16777216]");
+    v->Add("chunk_samples", std::to_string(o.block_size), "in [1, 16777216]");
   }
   for (std::size_t i = 0; i < o.sample_times_s.size(); ++i) {
     const double t = o.sample_times_s[i];
@@ -160,7 +160,7 @@ std::string SimulationSummary::BriefReport() const {
 SimulationSummary Simulate(const Model& model, const SimulationOptions& options,
                            TrajectorySink* sink, const CancellationToken* cancel) {
   ValidateSimulation(model, options);
-  if (sink == nullptr) throw InvalidInputError({{"sink", "null", "a TrajectorySink"}});
+  if (sink == nullptr) throw InvalidInputError({{"sink", "null", "a TrajectorySink", {}}});
 
   const auto started = std::chrono::steady_clock::now();
   auto propagator = internal::MakePropagator(model, options.solver);

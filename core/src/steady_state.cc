@@ -22,14 +22,14 @@ constexpr double kCvodeTolerance = 1e-13;
 void SteadyStateOptions::CheckInto(ViolationCollector* v) const {
   const SteadyStateOptions& o = *this;
   o.solver.CheckInto(v);
-  v->RequireFinite("initial_state.x_m", o.initial_state.x_m);
-  v->RequireFinite("initial_state.v_m_s", o.initial_state.v_m_s);
-  v->RequireIntInRange("steady.max_periods", o.max_periods, 2, 10000000);
-  v->RequireIntInRange("steady.max_multiplicity", o.max_multiplicity, 1, 64);
+  v->RequireFinite("model.initial_state.x_m", o.initial_state.x_m);
+  v->RequireFinite("model.initial_state.v_m_s", o.initial_state.v_m_s);
+  v->RequireIntInRange("options.max_periods", o.max_periods, 2, 10000000);
+  v->RequireIntInRange("options.max_multiplicity", o.max_multiplicity, 1, 64);
   if (o.x_tolerance_m != 0.0) {
-    v->RequireInRange("steady.x_tolerance_m", o.x_tolerance_m, 1e-20, 1e-6, true);
+    v->RequireInRange("options.x_tolerance_m", o.x_tolerance_m, 1e-20, 1e-6, true);
   }
-  v->RequireIntInRange("steady.samples_per_period", o.samples_per_period, 1, 10000000);
+  v->RequireIntInRange("options.samples_per_period", o.samples_per_period, 1, 10000000);
 }
 
 void ValidateSteadyState(const Model& model, const SteadyStateOptions& options) {

@@ -34,8 +34,9 @@ class NullCache final : public CacheBackend {
 // says so in Describe() so that the health report and the startup log show it.
 class FallbackCache final : public CacheBackend {
  public:
-  FallbackCache(std::size_t lru_entries, std::string unavailable)
-      : lru_(lru_entries), unavailable_(std::move(unavailable)) {}
+  FallbackCache(std::size_t lru_entries, std::string unavailable, CacheCounters* counters)
+      : lru_(lru_entries, MemoryLruCache::kDefaultMaxBytes, counters),
+        unavailable_(std::move(unavailable)) {}
 
   std::optional<std::string> Get(const std::string& key) override { return lru_.Get(key); }
   void Put(const std::string& key, const std::string& value) override { lru_.Put(key, value); }
@@ -79,7 +80,8 @@ std::string DefaultCachePath() {
 }
 
 std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::size_t lru_entries,
-                                               std::chrono::seconds redis_ttl) {
+                                               std::chrono::seconds redis_ttl,
+                                               CacheCounters* counters) {
   if (redis_ttl.count() < 0) {
     throw std::invalid_argument("a cache TTL must be >= 0 s (0: no expiry), got " +
                                 std::to_string(redis_ttl.count()) + " s");
@@ -89,14 +91,17 @@ std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::siz
     std::optional<RedisCacheOptions> options = ParseRedisSpec(spec, &error);
     if (!options) throw std::invalid_argument(error);
     options->ttl = redis_ttl;
-    return std::make_unique<TieredCache>(lru_entries, std::make_unique<RedisCache>(*options));
+    return std::make_unique<TieredCache>(lru_entries, std::make_unique<RedisCache>(*options),
+                                         counters);
   }
   if (redis_ttl.count() != 0) {
     throw std::invalid_argument("a cache TTL (" + std::to_string(redis_ttl.count()) +
                                 " s) applies to a redis:// cache only, not to \"" + spec + "\"");
   }
   if (spec == "none") return std::make_unique<NullCache>();
-  if (spec == "memory") return std::make_unique<MemoryLruCache>(lru_entries);
+  if (spec == "memory") {
+    return std::make_unique<MemoryLruCache>(lru_entries, MemoryLruCache::kDefaultMaxBytes, counters);
+  }
 
   std::string path;
   if (spec.empty()) {
@@ -121,9 +126,9 @@ std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::siz
     spdlog::warn("cache {}; falling back to the memory LRU ({} entries), results will not "
                  "persist across restarts",
                  error, lru_entries);
-    return std::make_unique<FallbackCache>(lru_entries, error);
+    return std::make_unique<FallbackCache>(lru_entries, error, counters);
   }
-  return std::make_unique<TieredCache>(lru_entries, std::move(sqlite));
+  return std::make_unique<TieredCache>(lru_entries, std::move(sqlite), counters);
 }
 
 }  // namespace gearrattle::server

@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 
+#include "cache/cache_counters.h"
+
 namespace gearrattle::server {
 
 class CacheBackend {
@@ -34,8 +36,10 @@ class CacheBackend {
 // expire; it is only accepted with a redis:// spec. Any other spec throws
 // std::invalid_argument naming it and the accepted forms, so that the server can
 // validate its flag with this function.
+// `counters` (may be null) receives each tier's hits and misses.
 std::unique_ptr<CacheBackend> MakeCacheBackend(const std::string& spec, std::size_t lru_entries,
-                                               std::chrono::seconds redis_ttl = {});
+                                               std::chrono::seconds redis_ttl = {},
+                                               CacheCounters* counters = nullptr);
 
 // $XDG_CACHE_HOME/gearrattle/steady.sqlite, else ~/.cache/gearrattle/steady.sqlite
 // (relative values of either variable are ignored, as the XDG spec says), else

@@ -10,8 +10,11 @@ constexpr std::size_t kMaxInitialBuckets = 4096;
 
 }  // namespace
 
-MemoryLruCache::MemoryLruCache(std::size_t capacity, std::size_t max_bytes)
-    : capacity_(capacity), max_bytes_(max_bytes), lookups_(Metrics().CacheTier("memory")) {
+MemoryLruCache::MemoryLruCache(std::size_t capacity, std::size_t max_bytes,
+                               CacheCounters* counters)
+    : capacity_(capacity),
+      max_bytes_(max_bytes),
+      lookups_((counters != nullptr ? *counters : own_counters_).Tier("memory")) {
   index_.reserve(std::min(capacity, kMaxInitialBuckets));
 }
 

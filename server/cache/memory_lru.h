@@ -12,7 +12,7 @@
 #include <utility>
 
 #include "cache/cache.h"
-#include "src/metrics.h"
+#include "cache/cache_counters.h"
 
 namespace gearrattle::server {
 
@@ -24,11 +24,13 @@ namespace gearrattle::server {
 class MemoryLruCache final : public CacheBackend {
  public:
   static constexpr std::size_t kDefaultMaxBytes = std::size_t{256} << 20;  // 256 MiB
-  explicit MemoryLruCache(std::size_t capacity, std::size_t max_bytes = kDefaultMaxBytes);
+  // Lookups are counted as tier "memory" in `counters` (its own when null).
+  explicit MemoryLruCache(std::size_t capacity, std::size_t max_bytes = kDefaultMaxBytes,
+                          CacheCounters* counters = nullptr);
   MemoryLruCache(const MemoryLruCache&) = delete;
   MemoryLruCache& operator=(const MemoryLruCache&) = delete;
 
-  // A hit makes the entry the most recently used. Counted as tier "memory" (metrics.h).
+  // A hit makes the entry the most recently used.
   std::optional<std::string> Get(const std::string& key) override;
   // Inserts or replaces, making the entry the most recently used.
   void Put(const std::string& key, const std::string& value) override;
@@ -45,6 +47,7 @@ class MemoryLruCache final : public CacheBackend {
 
   const std::size_t capacity_;
   const std::size_t max_bytes_;
+  LocalCacheCounters own_counters_;  // when built without counters
   CacheTierCounters& lookups_;
   mutable std::mutex mutex_;
   std::size_t bytes_ = 0;  // sum of key and value sizes held

@@ -7,12 +7,16 @@
 
 namespace gearrattle::server {
 
-TieredCache::TieredCache(std::size_t lru_entries, std::unique_ptr<CacheBackend> persistent)
-    : front_(lru_entries), persistent_(std::move(persistent)) {
+TieredCache::TieredCache(std::size_t lru_entries, std::unique_ptr<CacheBackend> persistent,
+                         CacheCounters* counters)
+    : front_(lru_entries, MemoryLruCache::kDefaultMaxBytes,
+             counters != nullptr ? counters : &own_counters_),
+      persistent_(std::move(persistent)) {
   if (persistent_ == nullptr) {
     throw std::invalid_argument("TieredCache: the persistent backend is null");
   }
-  persistent_lookups_ = &Metrics().CacheTier(CacheTierName(persistent_->Describe()));
+  CacheCounters& registry = counters != nullptr ? *counters : own_counters_;
+  persistent_lookups_ = &registry.Tier(CacheTierName(persistent_->Describe()));
 }
 
 std::optional<std::string> TieredCache::Get(const std::string& key) {

@@ -8,7 +8,7 @@
 
 #include "cache/cache.h"
 #include "cache/memory_lru.h"
-#include "src/metrics.h"
+#include "cache/cache_counters.h"
 
 namespace gearrattle::server {
 
@@ -21,14 +21,17 @@ namespace gearrattle::server {
 // it ("sqlite", "redis", ...), so a new backend is labelled without further code.
 class TieredCache final : public CacheBackend {
  public:
-  // `persistent` must not be null.
-  TieredCache(std::size_t lru_entries, std::unique_ptr<CacheBackend> persistent);
+  // `persistent` must not be null; `counters` may be (the tiers then count for
+  // themselves).
+  TieredCache(std::size_t lru_entries, std::unique_ptr<CacheBackend> persistent,
+              CacheCounters* counters = nullptr);
 
   std::optional<std::string> Get(const std::string& key) override;
   void Put(const std::string& key, const std::string& value) override;
   std::string Describe() const override;  // "<persistent> (lru N)"
 
  private:
+  LocalCacheCounters own_counters_;  // when built without counters
   MemoryLruCache front_;
   const std::unique_ptr<CacheBackend> persistent_;
   CacheTierCounters* persistent_lookups_ = nullptr;

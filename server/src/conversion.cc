@@ -1,8 +1,7 @@
 #include "src/conversion.h"
 
-#include <array>
-#include <cmath>
-#include <limits>
+#include <algorithm>
+#include <cctype>
 #include <utility>
 
 namespace gearrattle::server {
@@ -14,16 +13,7 @@ using core::InvalidInputError;
 // Enum values a newer client may send that this server does not know: proto3 keeps
 // them as plain integers, so they must be rejected here rather than cast.
 FieldViolation UnknownEnum(std::string field, int value, std::string allowed) {
-  return {std::move(field), std::to_string(value), std::move(allowed)};
-}
-
-core::TorqueLoading FromProto(const v1::Torques& t) {
-  core::TorqueLoading out;
-  out.driving_mean_nm = t.driving_mean_nm();
-  out.driving_amplitude_nm = t.driving_amplitude_nm();
-  out.load_mean_nm = t.load_mean_nm();
-  out.load_amplitude_nm = t.load_amplitude_nm();
-  return out;
+  return {std::move(field), std::to_string(value), std::move(allowed), {}};
 }
 
 core::GearPairSpec FromProto(const v1::GearPair& g) {
@@ -40,20 +30,25 @@ core::GearPairSpec FromProto(const v1::GearPair& g) {
   return out;
 }
 
-core::LoadingSpec FromProto(const v1::Loading& l, std::vector<FieldViolation>* violations) {
+core::LoadingSpec FromProto(const v1::Loading& l) {
   core::LoadingSpec out;
-  if (l.has_mean_force_n()) out.mean_force_n = l.mean_force_n();
-  switch (l.amplitude_case()) {
-    case v1::Loading::kLoadRatio: out.load_ratio = l.load_ratio(); break;
-    case v1::Loading::kForceAmplitudeN: out.force_amplitude_n = l.force_amplitude_n(); break;
-    case v1::Loading::kTorques:
-      out.torques = FromProto(l.torques());
-      if (l.has_mean_force_n()) {
-        violations->push_back({"model.loading.mean_force_n", core::FormatDouble(l.mean_force_n()),
-                               "unset when torques are given (they fix F_m and F_p)"});
+  switch (l.form_case()) {
+    case v1::Loading::kForces: {
+      const v1::Forces& f = l.forces();
+      if (f.has_mean_force_n()) out.mean_force_n = f.mean_force_n();
+      if (f.amplitude_case() == v1::Forces::kLoadRatio) out.load_ratio = f.load_ratio();
+      if (f.amplitude_case() == v1::Forces::kForceAmplitudeN) {
+        out.force_amplitude_n = f.force_amplitude_n();
       }
+      break;  // no amplitude: core applies kDefaultLoadRatio
+    }
+    case v1::Loading::kTorques: {
+      const v1::Torques& t = l.torques();
+      out.torques = core::TorqueLoading{t.driving_mean_nm(), t.driving_amplitude_nm(),
+                                        t.load_mean_nm(), t.load_amplitude_nm()};
       break;
-    case v1::Loading::AMPLITUDE_NOT_SET: break;  // core applies kDefaultLoadRatio
+    }
+    case v1::Loading::FORM_NOT_SET: break;  // the default forces
   }
   if (l.has_frequency_hz()) out.frequency_hz = l.frequency_hz();
   if (l.has_phase_rad()) out.phase_rad = l.phase_rad();
@@ -84,67 +79,74 @@ core::SolverOptions FromProto(const v1::SolverOptions& s,
   return out;
 }
 
-bool IsForceParameter(core::SweepParameter p) {
-  return p == core::SweepParameter::kLoadRatio || p == core::SweepParameter::kMeanForce ||
-         p == core::SweepParameter::kForceAmplitude;
+constexpr std::string_view kSweepParameterPrefix = "SWEEP_PARAMETER_";
+
+// SWEEP_PARAMETER_MESH_STIFFNESS_N_PER_M <-> "mesh_stiffness_n_per_m": the proto's
+// value names are core's names, so no table of parameters is kept here.
+std::string LowerName(std::string_view upper) {
+  std::string name(upper);
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return name;
 }
 
-bool IsTeethParameter(core::SweepParameter p) {
-  return p == core::SweepParameter::kPinionTeeth || p == core::SweepParameter::kGearTeeth;
-}
-
-std::string SweepParameterList() {
-  std::string names;
-  for (int i = 0; i <= static_cast<int>(core::SweepParameter::kGearTeeth); ++i) {
-    if (i > 0) names += ", ";
-    names += core::ToString(static_cast<core::SweepParameter>(i));
+core::SweepParameter FromProto(v1::SweepParameter parameter, const std::string& path,
+                               std::vector<FieldViolation>* violations) {
+  const std::string& name = v1::SweepParameter_Name(parameter);
+  if (parameter != v1::SWEEP_PARAMETER_UNSPECIFIED && name.starts_with(kSweepParameterPrefix)) {
+    if (auto p = core::SweepParameterFromString(LowerName(name.substr(kSweepParameterPrefix.size())))) {
+      return *p;
+    }
   }
-  return names;
+  std::string names;
+  for (const std::string& known : SweepParameterNames()) names += (names.empty() ? "" : ", ") + known;
+  violations->push_back(UnknownEnum(path + ".parameter", parameter, "one of " + names));
+  return core::SweepParameter::kLoadRatio;
+}
+
+core::SweepAxis FromProto(const v1::SweepAxis& axis, const std::string& path,
+                          std::vector<FieldViolation>* violations) {
+  core::SweepAxis out;
+  out.parameter = FromProto(axis.parameter(), path, violations);
+  out.values.assign(axis.values().begin(), axis.values().end());
+  if (axis.has_range()) {
+    out.range = core::LinearGrid{axis.range().start(), axis.range().stop(), axis.range().steps()};
+  }
+  return out;
+}
+
+core::ContinuationDirection FromProto(v1::Continuation continuation,
+                                      std::vector<FieldViolation>* violations) {
+  switch (continuation) {
+    case v1::CONTINUATION_NONE: return core::ContinuationDirection::kNone;
+    case v1::CONTINUATION_FORWARD: return core::ContinuationDirection::kForward;
+    case v1::CONTINUATION_BACKWARD: return core::ContinuationDirection::kBackward;
+    default:
+      violations->push_back(UnknownEnum("continuation", continuation,
+                                        "CONTINUATION_NONE, _FORWARD or _BACKWARD"));
+      return core::ContinuationDirection::kNone;
+  }
+}
+
+// "is 0; must be finite and > 0": the value and the rule, without the field.
+std::string PlainDescription(const FieldViolation& v) {
+  return "is " + v.value + "; must be " + v.requirement;
 }
 
 void CopyColumns(const core::SampleBlock& block, v1::SampleColumns* out) {
   AppendSamples(block, 0, block.size(), ChannelSelection{}, out);
 }
 
-// Prefix renames from core's field names to proto paths, most specific first. With
-// keep_rest the remainder of the core name is appended ("gear_pair.x" ->
-// "model.gear_pair.x"); without, the proto path is the closest field the API has.
-struct PrefixRename {
-  std::string_view core_prefix;
-  std::string_view proto_prefix;
-  bool keep_rest = true;
-};
-constexpr std::array<PrefixRename, 16> kPrefixRenames{{
-    {"solver.cvode.method", "model.solver.cvode_method"},
-    {"solver.cvode.relative_tolerance", "model.solver.relative_tolerance"},
-    {"solver.cvode.absolute_tolerance_m", "model.solver.absolute_tolerance_m"},
-    // Other CVODE settings are not in the API; the solver message is the closest.
-    {"solver.cvode", "model.solver", false},
-    {"solver", "model.solver"},
-    {"gear_pair", "model.gear_pair"},
-    {"loading", "model.loading"},
-    {"initial_state", "model.initial_state"},
-    {"steady", "options"},
-    {"sweep.steady", "options"},
-    {"sweep.inner", "inner"},
-    {"sweep.outer", "outer"},
-    {"block_size", "chunk_samples"},
-    {"t_end_s", "t_end_s"},
-    {"sample_dt_s", "sample_dt_s"},
-    {"sample_times_s", "sample_times_s"},
-}};
-
-// True when `field` is `prefix` or continues it with '.' or '['.
-bool HasFieldPrefix(std::string_view field, std::string_view prefix) {
-  if (!field.starts_with(prefix)) return false;
-  return field.size() == prefix.size() || field[prefix.size()] == '.' ||
-         field[prefix.size()] == '[';
+void ToProto(const std::vector<core::Extremum>& in,
+             google::protobuf::RepeatedPtrField<v1::Extremum>* envelope) {
+  envelope->Reserve(static_cast<int>(in.size()));
+  for (const core::Extremum& e : in) {
+    v1::Extremum* x = envelope->Add();
+    x->set_t_s(e.t_s);
+    x->set_value(e.value);
+    x->set_is_maximum(e.is_maximum);
+  }
 }
-
-// core::ResolveModel reports range checks on derived quantities as
-// "gear_pair (derived model.damping_n_s_per_m)"; the proto path is the gear pair and
-// the derived name moves into the description.
-constexpr std::string_view kDerivedPrefix = "gear_pair (derived ";
 
 }  // namespace
 
@@ -155,7 +157,7 @@ ModelInputs FromProto(const v1::ModelSpec& spec) {
   std::vector<FieldViolation> violations;
   ModelInputs out;
   out.gear_pair = FromProto(spec.gear_pair());
-  out.loading = FromProto(spec.loading(), &violations);
+  out.loading = FromProto(spec.loading());
   switch (spec.damping()) {
     case v1::DAMPING_LAW_UNSPECIFIED:
     case v1::DAMPING_LAW_NONLINEAR: out.damping_law = core::DampingLaw::kNonlinear; break;
@@ -227,66 +229,27 @@ ChannelSelection ToChannelSelection(const google::protobuf::RepeatedField<int>& 
   return out;
 }
 
-bool HasAxis(const v1::SweepAxis& axis) {
-  return !axis.parameter().empty() || !axis.values().empty();
+bool HasOuterAxis(const v1::SweepRequest& request) {
+  const v1::SweepAxis& outer = request.outer();
+  return outer.parameter() != v1::SWEEP_PARAMETER_UNSPECIFIED || !outer.values().empty() ||
+         outer.has_range();
 }
 
-core::SweepAxis ToSweepAxis(const v1::SweepAxis& axis, std::string_view path,
-                            const ModelInputs& base) {
-  const std::string prefix(path);
+core::SweepSpec ToSweepSpec(const v1::SweepRequest& request, const ModelInputs& base) {
   std::vector<FieldViolation> violations;
-  core::SweepAxis out;
-  const auto parameter = core::SweepParameterFromString(axis.parameter());
-  if (!parameter) {
-    violations.push_back({prefix + ".parameter", "\"" + axis.parameter() + "\"",
-                          "one of " + SweepParameterList()});
-  } else {
-    out.parameter = *parameter;
-    if (IsForceParameter(*parameter) && base.loading.torques.has_value()) {
-      violations.push_back({prefix + ".parameter", axis.parameter(),
-                            "a parameter other than a force when the loading is given as "
-                            "torques"});
-    }
-  }
-  if (axis.values().empty()) {
-    violations.push_back({prefix + ".values", "[]", "at least one value"});
-  }
-  for (int i = 0; i < axis.values().size(); ++i) {
-    const double value = axis.values(i);
-    const std::string field = prefix + ".values[" + std::to_string(i) + "]";
-    if (!std::isfinite(value)) {
-      violations.push_back({field, core::FormatDouble(value), "a finite number"});
-      break;
-    }
-    if (parameter && IsTeethParameter(*parameter) && value != std::round(value)) {
-      violations.push_back({field, core::FormatDouble(value), "an integer (a number of teeth)"});
-      break;
-    }
+  core::SweepSpec spec;
+  spec.gear_pair = base.gear_pair;
+  spec.loading = base.loading;
+  spec.damping_law = base.damping_law;
+  spec.steady = ToSteadyStateOptions(request.options(), base);
+  spec.inner = FromProto(request.inner(), "inner", &violations);
+  if (HasOuterAxis(request)) spec.outer = FromProto(request.outer(), "outer", &violations);
+  spec.continuation = FromProto(request.continuation(), &violations);
+  for (const v1::IndexRange& range : request.points()) {
+    spec.points.push_back({range.begin(), range.end()});
   }
   if (!violations.empty()) throw InvalidInputError(std::move(violations));
-  out.values.assign(axis.values().begin(), axis.values().end());
-  return out;
-}
-
-core::ContinuationDirection ToContinuation(v1::Continuation continuation) {
-  switch (continuation) {
-    case v1::CONTINUATION_NONE: return core::ContinuationDirection::kNone;
-    case v1::CONTINUATION_FORWARD: return core::ContinuationDirection::kForward;
-    case v1::CONTINUATION_BACKWARD: return core::ContinuationDirection::kBackward;
-    default:
-      throw InvalidInputError({UnknownEnum("continuation", continuation,
-                                           "CONTINUATION_NONE, _FORWARD or _BACKWARD")});
-  }
-}
-
-std::string CoreFieldOf(core::SweepParameter parameter) {
-  const bool loading = parameter == core::SweepParameter::kLoadRatio ||
-                       parameter == core::SweepParameter::kMeanForce ||
-                       parameter == core::SweepParameter::kForceAmplitude ||
-                       parameter == core::SweepParameter::kFrequencyHz ||
-                       parameter == core::SweepParameter::kPhase;
-  return std::string(loading ? "loading." : "gear_pair.") +
-         std::string(core::ToString(parameter));
+  return spec;
 }
 
 // ---------------------------------------------------------------------------------
@@ -358,7 +321,7 @@ void ToProto(const ResolvedInputs& r, v1::ResolvedModel* out) {
 
 void ToProto(const core::OrbitMetrics& m, v1::OrbitMetrics* out) {
   out->set_status(ToProto(m.status));
-  out->set_duration_s(m.duration_s);
+  out->set_orbit_duration_s(m.duration_s);
   out->set_entries_driving(m.entries_driving);
   out->set_entries_driven(m.entries_driven);
   out->mutable_impact_velocities_driving_m_s()->Assign(m.impact_velocities_driving_m_s.begin(),
@@ -376,18 +339,6 @@ void ToProto(const core::OrbitMetrics& m, v1::OrbitMetrics* out) {
   out->set_a_rms_m_s2(m.a_rms_m_s2);
   out->set_peak_damping_force_n(m.peak_damping_force_n);
   out->set_peak_stiffness_force_n(m.peak_stiffness_force_n);
-  auto copy_envelope = [](const std::vector<core::Extremum>& in,
-                          google::protobuf::RepeatedPtrField<v1::Extremum>* envelope) {
-    envelope->Reserve(static_cast<int>(in.size()));
-    for (const core::Extremum& e : in) {
-      v1::Extremum* x = envelope->Add();
-      x->set_t_s(e.t_s);
-      x->set_value(e.value);
-      x->set_is_maximum(e.is_maximum);
-    }
-  };
-  copy_envelope(m.x_envelope, out->mutable_x_envelope());
-  copy_envelope(m.a_envelope, out->mutable_a_envelope());
 }
 
 void ToProto(const core::ContactEvent& event, v1::ContactEvent* out) {
@@ -402,11 +353,6 @@ void ToProto(const core::SolverStatistics& s, v1::SolverStatistics* out) {
   out->set_steps(s.steps);
   out->set_rhs_evaluations(s.rhs_evaluations);
   out->set_root_returns(s.root_returns);
-}
-
-void ToProto(const core::State& state, v1::StrobePoint* out) {
-  out->set_x_m(state.x_m);
-  out->set_v_m_s(state.v_m_s);
 }
 
 void ToProto(const core::SimulationSummary& s, v1::SimulateSummary* out) {
@@ -443,23 +389,45 @@ void AppendSamples(const core::SampleBlock& block, std::size_t begin, std::size_
   }
 }
 
-void ToProto(const core::SteadyStateResult& r, v1::SteadyStateResponse* out) {
+void ToProto(const core::SteadyStateResult& r, v1::SteadyResult* out) {
   out->set_outcome(ToProto(r.outcome));
+  out->set_converged(r.converged());
   out->set_message(r.message);
   out->set_periods_to_converge(r.periods_to_converge);
   out->set_multiplicity(r.multiplicity);
-  for (const core::State& p : r.poincare_points) ToProto(p, out->add_poincare_points());
+  if (!r.poincare_points.empty()) {
+    out->mutable_strobe()->set_x_m(r.poincare_points.back().x_m);
+    out->mutable_strobe()->set_v_m_s(r.poincare_points.back().v_m_s);
+  }
+  for (const core::State& p : r.poincare_points) {
+    out->add_strobe_cycle_x_m(p.x_m);
+    out->add_strobe_cycle_v_m_s(p.v_m_s);
+  }
   ToProto(r.metrics, out->mutable_metrics());
-  CopyColumns(r.orbit, out->mutable_orbit());
-  for (const core::ContactEvent& e : r.orbit_events) ToProto(e, out->add_orbit_events());
   ToProto(r.statistics, out->mutable_statistics());
   out->set_wall_time_s(r.wall_time_s);
 }
 
-v1::ModelSpec DefaultModelSpec() {
-  const core::GearPairSpec g;
-  const core::LoadingSpec l;
-  const core::SolverOptions s;
+void ToProto(const core::SteadyStateResult& r, bool with_samples, v1::OrbitDetail* out) {
+  ToProto(r.metrics.x_envelope, out->mutable_x_envelope());
+  ToProto(r.metrics.a_envelope, out->mutable_a_envelope());
+  for (const core::ContactEvent& e : r.orbit_events) ToProto(e, out->add_events());
+  if (with_samples) CopyColumns(r.orbit, out->mutable_samples());
+}
+
+void ToProto(const std::vector<core::FieldViolation>& violations, v1::InvalidPoint* out) {
+  for (const core::FieldViolation& v : violations) {
+    v1::FieldViolation* f = out->add_violations();
+    f->set_field(v.field);
+    f->set_description(PlainDescription(v));
+    f->set_derived(v.derived);
+  }
+}
+
+
+v1::ModelSpec ToProto(const ModelInputs& inputs) {
+  const core::GearPairSpec& g = inputs.gear_pair;
+  const core::LoadingSpec& l = inputs.loading;
   v1::ModelSpec spec;
   v1::GearPair* gear_pair = spec.mutable_gear_pair();
   gear_pair->set_pinion_teeth(g.pinion_teeth);
@@ -472,21 +440,37 @@ v1::ModelSpec DefaultModelSpec() {
   gear_pair->set_mesh_stiffness_n_per_m(g.mesh_stiffness_n_per_m);
   gear_pair->set_damping_ratio(g.damping_ratio);
   v1::Loading* loading = spec.mutable_loading();
-  loading->set_mean_force_n(l.mean_force_n);
-  loading->set_load_ratio(core::kDefaultLoadRatio);
+  if (l.torques) {
+    v1::Torques* t = loading->mutable_torques();
+    t->set_driving_mean_nm(l.torques->driving_mean_nm);
+    t->set_driving_amplitude_nm(l.torques->driving_amplitude_nm);
+    t->set_load_mean_nm(l.torques->load_mean_nm);
+    t->set_load_amplitude_nm(l.torques->load_amplitude_nm);
+  } else {
+    v1::Forces* f = loading->mutable_forces();
+    f->set_mean_force_n(l.mean_force_n);
+    if (l.force_amplitude_n) {
+      f->set_force_amplitude_n(*l.force_amplitude_n);
+    } else {
+      f->set_load_ratio(l.load_ratio.value_or(core::kDefaultLoadRatio));
+    }
+  }
   loading->set_frequency_hz(l.frequency_hz);
   loading->set_phase_rad(l.phase_rad);
-  spec.set_damping(ToProto(core::DampingLaw::kNonlinear));
-  spec.mutable_initial_state()->set_x_m(0.0);
-  spec.mutable_initial_state()->set_v_m_s(0.0);
+  spec.set_damping(ToProto(inputs.damping_law));
+  spec.mutable_initial_state()->set_x_m(inputs.initial_state.x_m);
+  spec.mutable_initial_state()->set_v_m_s(inputs.initial_state.v_m_s);
   v1::SolverOptions* solver = spec.mutable_solver();
-  solver->set_kind(ToProto(s.kind));
-  solver->set_cvode_method(s.cvode.method == core::CvodeMethod::kBdf ? v1::CVODE_METHOD_BDF
-                                                                     : v1::CVODE_METHOD_ADAMS);
-  solver->set_relative_tolerance(s.cvode.relative_tolerance);
-  solver->set_absolute_tolerance_m(s.cvode.absolute_tolerance_m);
+  solver->set_kind(ToProto(inputs.solver.kind));
+  solver->set_cvode_method(inputs.solver.cvode.method == core::CvodeMethod::kBdf
+                               ? v1::CVODE_METHOD_BDF
+                               : v1::CVODE_METHOD_ADAMS);
+  solver->set_relative_tolerance(inputs.solver.cvode.relative_tolerance);
+  solver->set_absolute_tolerance_m(inputs.solver.cvode.absolute_tolerance_m);
   return spec;
 }
+
+v1::ModelSpec DefaultModelSpec() { return ToProto(ModelInputs{}); }
 
 v1::SteadyOptions DefaultSteadyOptions() {
   const core::SteadyStateOptions o;
@@ -499,39 +483,27 @@ v1::SteadyOptions DefaultSteadyOptions() {
   return out;
 }
 
+std::vector<std::string> SweepParameterNames() {
+  std::vector<std::string> names;
+  const google::protobuf::EnumDescriptor* type = v1::SweepParameter_descriptor();
+  for (int i = 0; i < type->value_count(); ++i) {
+    const std::string& name = type->value(i)->name();
+    if (type->value(i)->number() == v1::SWEEP_PARAMETER_UNSPECIFIED) continue;
+    names.push_back(LowerName(std::string_view(name).substr(kSweepParameterPrefix.size())));
+  }
+  return names;
+}
+
 // ---------------------------------------------------------------------------------
 // Errors
 
-std::string ToProtoFieldPath(std::string_view field) {
-  if (field.starts_with(kDerivedPrefix)) return "model.gear_pair";
-  for (const PrefixRename& rename : kPrefixRenames) {
-    if (HasFieldPrefix(field, rename.core_prefix)) {
-      if (!rename.keep_rest) return std::string(rename.proto_prefix);
-      return std::string(rename.proto_prefix) +
-             std::string(field.substr(rename.core_prefix.size()));
-    }
-  }
-  return std::string(field);  // a proto path already (conversion's own violations)
-}
-
-std::vector<ProtoFieldViolation> ToProtoViolations(const core::InvalidInputError& error,
-                                                   const std::vector<FieldRename>& renames) {
+std::vector<ProtoFieldViolation> ToProtoViolations(const core::InvalidInputError& error) {
   std::vector<ProtoFieldViolation> out;
   out.reserve(error.violations().size());
   for (const FieldViolation& v : error.violations()) {
-    ProtoFieldViolation p;
-    p.description = "is " + v.value + "; must be " + v.requirement;
-    if (std::string_view(v.field).starts_with(kDerivedPrefix)) {
-      // "gear_pair (derived model.x)" -> "derived model.x is ...".
-      std::string_view derived = std::string_view(v.field).substr(kDerivedPrefix.size());
-      if (derived.ends_with(')')) derived.remove_suffix(1);
-      p.description = "derived " + std::string(derived) + " " + p.description;
-    }
-    p.field = ToProtoFieldPath(v.field);
-    for (const FieldRename& rename : renames) {
-      if (v.field == rename.core_field) p.field = rename.proto_path;
-    }
-    out.push_back(std::move(p));
+    // BadRequest has no member for the derived quantity: it leads the description.
+    out.push_back({v.field, v.derived.empty() ? PlainDescription(v)
+                                              : v.derived + " " + PlainDescription(v)});
   }
   return out;
 }

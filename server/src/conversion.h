@@ -2,24 +2,21 @@
 // the server speaks core types; nothing else includes both a .pb.h and a core header
 // for the purpose of copying fields.
 //
-// Error conventions: conversion throws core::InvalidInputError for input it rejects
-// itself (an unknown enum value, a sweep parameter that does not exist, a conflict the
-// core structs cannot express). Its field names are proto paths already; core's own
-// violations use core names ("gear_pair.module_mm") and ToProtoViolations() renames
-// both kinds alike, so callers never care where a violation came from.
+// Errors: conversion throws core::InvalidInputError for input it rejects itself (an
+// unknown enum value, a sweep parameter that does not exist). Field names are the
+// request's proto paths everywhere, core's included (core names its violations after
+// the API), so a violation is reported as it is: no renaming.
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "gearrattle/input_error.h"
 #include "gearrattle/model.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
-#include "gearrattle/sweep.h"
+#include "gearrattle/sweep_plan.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 
 namespace gearrattle::server {
@@ -43,9 +40,7 @@ struct ResolvedInputs {
 // proto -> core
 
 // Unset optional fields take the core defaults; UNSPECIFIED enums take the default
-// enumerator. Throws InvalidInputError for unknown enum values and for mean_force_n
-// given together with torques (the torques fix F_m; silently ignoring the user's F_m
-// would compute something other than what was asked).
+// enumerator. Throws InvalidInputError for unknown enum values.
 ModelInputs FromProto(const v1::ModelSpec& spec);
 
 // FromProto followed by core::ResolveModel (which validates every field).
@@ -61,7 +56,6 @@ core::SimulationOptions ToSimulationOptions(const v1::SimulateRequest& request,
                                             const ModelInputs& inputs,
                                             std::size_t default_chunk_samples);
 
-
 // Which columns a Simulate stream carries besides t_s. Empty `channels` selects all.
 struct ChannelSelection {
   bool x = true, v = true, a = true, damping_force = true, stiffness_force = true,
@@ -69,18 +63,12 @@ struct ChannelSelection {
 };
 ChannelSelection ToChannelSelection(const google::protobuf::RepeatedField<int>& channels);
 
-// A sweep axis; `path` is the proto field ("inner" or "outer") used in violations.
-// Checks what core::RunSweep would (non-empty, finite, integer teeth counts) so that
-// the whole request is rejected up front with proto field names.
-core::SweepAxis ToSweepAxis(const v1::SweepAxis& axis, std::string_view path,
-                            const ModelInputs& base);
-// An outer axis is present when it names a parameter or lists values.
-bool HasAxis(const v1::SweepAxis& axis);
-core::ContinuationDirection ToContinuation(v1::Continuation continuation);
-
-// The core field a sweep parameter overrides ("loading.load_ratio"), for renaming a
-// point's violations to the axis that produced the value.
-std::string CoreFieldOf(core::SweepParameter parameter);
+// A sweep request as core's spec, over the base model `base` (FromProto of its model).
+// The axes' parameters are mapped by name (SWEEP_PARAMETER_X <-> core's "x"); the
+// SweepPlan built from the result checks everything else.
+core::SweepSpec ToSweepSpec(const v1::SweepRequest& request, const ModelInputs& base);
+// Whether the request has an outer axis: a parameter, values or a range.
+bool HasOuterAxis(const v1::SweepRequest& request);
 
 // ---------------------------------------------------------------------------------
 // core -> proto
@@ -96,22 +84,25 @@ void ToProto(const ResolvedInputs& resolved, v1::ResolvedModel* out);
 void ToProto(const core::OrbitMetrics& metrics, v1::OrbitMetrics* out);
 void ToProto(const core::ContactEvent& event, v1::ContactEvent* out);
 void ToProto(const core::SolverStatistics& statistics, v1::SolverStatistics* out);
-void ToProto(const core::State& state, v1::StrobePoint* out);
 void ToProto(const core::SimulationSummary& summary, v1::SimulateSummary* out);
+// What a steady state found (the part SteadyStateResponse and SweepPoint share).
+void ToProto(const core::SteadyStateResult& result, v1::SteadyResult* out);
+// The orbit's envelopes and events; its samples only when `with_samples`.
+void ToProto(const core::SteadyStateResult& result, bool with_samples, v1::OrbitDetail* out);
+void ToProto(const std::vector<core::FieldViolation>& violations, v1::InvalidPoint* out);
 
 // Appends samples [begin, end) of `block` to `out`: t_s always, the rest as selected.
 void AppendSamples(const core::SampleBlock& block, std::size_t begin, std::size_t end,
                    const ChannelSelection& channels, v1::SampleColumns* out);
 
-// The result part of a SteadyStateResponse (outcome through wall_time_s, orbit
-// included); the model, cache key and cache_hit are the caller's: they depend on the
-// request, not on the computation a cache entry stands for.
-void ToProto(const core::SteadyStateResult& result, v1::SteadyStateResponse* out);
-
-// A ModelSpec and SteadyOptions with every optional field set to its core default
-// (the load given as the default load ratio), for Describe.
+// The inputs as a ModelSpec with every field set (the load given as its load ratio).
+v1::ModelSpec ToProto(const ModelInputs& inputs);
+// ModelSpec and SteadyOptions with every optional field set to its core default, for
+// Describe.
 v1::ModelSpec DefaultModelSpec();
 v1::SteadyOptions DefaultSteadyOptions();
+// The names of the SweepParameter values ("load_ratio", ...), in the proto's order.
+std::vector<std::string> SweepParameterNames();
 
 // ---------------------------------------------------------------------------------
 // Errors
@@ -121,19 +112,8 @@ struct ProtoFieldViolation {
   std::string description;  // the rejected value and the allowed range
 };
 
-// Core field name -> proto field path ("gear_pair.x" -> "model.gear_pair.x",
-// "steady.max_periods" -> "options.max_periods", "block_size" -> "chunk_samples", ...).
-// Names that are proto paths already pass through unchanged.
-std::string ToProtoFieldPath(std::string_view core_field);
-
-// One violation per core violation, renamed. `renames` (core field -> proto path) is
-// applied first: a sweep uses it to attribute a swept field to its axis value.
-struct FieldRename {
-  std::string core_field;
-  std::string proto_path;
-};
-std::vector<ProtoFieldViolation> ToProtoViolations(const core::InvalidInputError& error,
-                                                   const std::vector<FieldRename>& renames = {});
+// One violation per core violation; a derived quantity goes into the description.
+std::vector<ProtoFieldViolation> ToProtoViolations(const core::InvalidInputError& error);
 
 // "invalid input: field: description; ..." over proto paths.
 std::string DescribeViolations(const std::vector<ProtoFieldViolation>& violations);

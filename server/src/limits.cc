@@ -65,11 +65,16 @@ void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLim
   }
 }
 
-void CheckSweepLimits(std::uint64_t points, const ServiceLimits& limits) {
-  if (points > limits.max_sweep_points) {
-    Exceeded("inner.values", "sweep points (len(inner.values) * len(outer.values))",
-             std::to_string(points), std::to_string(limits.max_sweep_points) + " points per sweep");
-  }
+void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits) {
+  const std::uint64_t points = core::CountGridPoints(spec);
+  if (points <= limits.max_sweep_points) return;
+  // The axis that asks for more points: the outer one when it alone is over the limit.
+  const bool outer = spec.outer && spec.outer->size() > limits.max_sweep_points;
+  const core::SweepAxis& axis = outer ? *spec.outer : spec.inner;
+  const std::string path = std::string(outer ? "outer" : "inner") +
+                           (axis.range ? ".range.steps" : ".values");
+  Exceeded(path, "sweep grid points (inner points * outer points)", std::to_string(points),
+           std::to_string(limits.max_sweep_points) + " points per sweep (max_sweep_points)");
 }
 
 }  // namespace gearrattle::server

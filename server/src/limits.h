@@ -7,6 +7,7 @@
 
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
+#include "gearrattle/sweep_plan.h"
 
 namespace gearrattle::server {
 
@@ -44,6 +45,7 @@ struct ServiceLimits {
 void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
                            std::uint64_t expected_samples, const ServiceLimits& limits);
 void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits);
-void CheckSweepLimits(std::uint64_t points, const ServiceLimits& limits);
+// Counts the grid without building it, so an oversized one costs nothing.
+void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits);
 
 }  // namespace gearrattle::server

@@ -151,19 +151,6 @@ std::string ServerMetrics::RenderPrometheusText() const {
   return out;
 }
 
-ServerMetrics& Metrics() {
-  static ServerMetrics metrics;
-  return metrics;
-}
 
-std::string CacheTierName(std::string_view describe) {
-  std::size_t length = 0;
-  while (length < describe.size()) {
-    const char c = describe[length];
-    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) break;
-    ++length;
-  }
-  return length == 0 ? std::string("unknown") : std::string(describe.substr(0, length));
-}
 
 }  // namespace gearrattle::server

@@ -18,6 +18,8 @@
 
 #include <grpcpp/support/status.h>
 
+#include "cache/cache_counters.h"
+
 namespace gearrattle::server {
 
 // Upper bounds (seconds) of the request latency histogram: from a Describe or a cache
@@ -36,11 +38,6 @@ struct MethodCounters {
   // is (bound[last], +Inf). The exposition sums them up.
   std::array<std::atomic<std::uint64_t>, kLatencyBucketsS.size() + 1> latency_buckets{};
   std::atomic<std::uint64_t> latency_sum_ns{0};
-};
-
-struct CacheTierCounters {
-  std::atomic<std::uint64_t> hits{0};
-  std::atomic<std::uint64_t> misses{0};
 };
 
 // Slots named on first use. Names are never removed, so a pointer from Find() stays
@@ -89,7 +86,7 @@ class NamedSlots {
   std::atomic<std::size_t> size_{0};
 };
 
-class ServerMetrics {
+class ServerMetrics final : public CacheCounters {
  public:
   // One finished RPC: its method ("Simulate", ...), final status and wall time.
   void RecordRequest(std::string_view method, grpc::StatusCode code, double seconds);
@@ -97,6 +94,7 @@ class ServerMetrics {
   // The counters of one cache tier ("memory", "sqlite", "redis", ...): look them up once
   // (when the tier is built) and count on the returned object.
   CacheTierCounters& CacheTier(std::string_view tier) { return tiers_.Find(tier); }
+  CacheTierCounters& Tier(std::string_view tier) override { return CacheTier(tier); }
 
   // Worker pool jobs: accepted and waiting for a thread, and running on one.
   void JobQueued() { jobs_queued_.fetch_add(1, std::memory_order_relaxed); }
@@ -137,13 +135,6 @@ class ServerMetrics {
   std::array<std::atomic<std::uint64_t>, 3> steady_served_{};
 };
 
-// The process's metrics, counted by every service and cache in it (a test process with
-// several in-process servers sees their sum).
-ServerMetrics& Metrics();
 
-// The label value a cache backend's Describe() text stands for: its leading run of
-// [a-z0-9_] ("sqlite:/var/x (lru 8)" -> "sqlite", "redis://h:6379" -> "redis",
-// "memory(lru 8)" -> "memory"); "unknown" when there is none.
-std::string CacheTierName(std::string_view describe);
 
 }  // namespace gearrattle::server

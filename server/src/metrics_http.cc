@@ -74,6 +74,7 @@ std::string MetricsHttpServer::CheckAddress(const std::string& address) {
 }
 
 std::unique_ptr<MetricsHttpServer> MetricsHttpServer::Start(const std::string& address,
+                                                            const ServerMetrics* metrics,
                                                             std::string* error) {
   HostPort where;
   if (!ParseAddress(address, &where, error)) return nullptr;
@@ -89,8 +90,8 @@ std::unique_ptr<MetricsHttpServer> MetricsHttpServer::Start(const std::string& a
   });
   http->set_read_timeout(kIoTimeoutS);
   http->set_write_timeout(kIoTimeoutS);
-  http->Get("/metrics", [](const httplib::Request&, httplib::Response& response) {
-    response.set_content(Metrics().RenderPrometheusText(), kContentType);
+  http->Get("/metrics", [metrics](const httplib::Request&, httplib::Response& response) {
+    response.set_content(metrics->RenderPrometheusText(), kContentType);
   });
 
   int port = where.port;

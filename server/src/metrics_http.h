@@ -1,5 +1,5 @@
 // The /metrics endpoint: cpp-httplib (Debian's libcpp-httplib) serving
-// Metrics().RenderPrometheusText() on its own two threads, apart from gRPC.
+// ServerMetrics::RenderPrometheusText() on its own two threads, apart from gRPC.
 #pragma once
 
 #include <memory>
@@ -12,12 +12,16 @@ class Server;
 
 namespace gearrattle::server {
 
+class ServerMetrics;
+
 class MetricsHttpServer {
  public:
   // Listens on `address`: "HOST:PORT", "[IPV6]:PORT", or a bare "PORT", which means
   // 127.0.0.1 (the metrics are not meant for the world unless one says so). Port 0
   // picks a free one. nullptr, with *error saying why, when it cannot listen.
+  // `metrics` (not owned, not null) must outlive the server.
   static std::unique_ptr<MetricsHttpServer> Start(const std::string& address,
+                                                   const ServerMetrics* metrics,
                                                    std::string* error);
   // Empty when `address` has one of the forms Start accepts, else what is wrong with it
   // (for validating the flag before anything starts).

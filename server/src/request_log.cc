@@ -10,7 +10,7 @@ namespace gearrattle::server {
 void RequestLog::Write(const grpc::Status& status) const {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  Metrics().RecordRequest(method_, status.error_code(), seconds);
+  metrics_->RecordRequest(method_, status.error_code(), seconds);
   const double ms = seconds * 1e3;
   spdlog::info("rpc={} key={} cache={} ms={:.1f} status={}{}{}", method_, cache_key_, cache_, ms,
                rpc::StatusCodeName(status.error_code()), detail_.empty() ? "" : " ", detail_);

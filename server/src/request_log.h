@@ -1,6 +1,6 @@
 // One spdlog info line per request, written when the call finishes:
 //   rpc=SteadyState key=3fa4... cache=hit ms=0.8 status=OK
-// Write() also counts the request, its status and latency in Metrics() (metrics.h).
+// Write() also counts the request, its status and latency in the service's metrics.
 #pragma once
 
 #include <chrono>
@@ -12,10 +12,12 @@
 
 namespace gearrattle::server {
 
+class ServerMetrics;
+
 class RequestLog {
  public:
-  explicit RequestLog(std::string_view method)
-      : method_(method), started_(std::chrono::steady_clock::now()) {}
+  RequestLog(std::string_view method, ServerMetrics* metrics)
+      : method_(method), metrics_(metrics), started_(std::chrono::steady_clock::now()) {}
 
   void set_cache_key(std::string key) { cache_key_ = std::move(key); }
   // "hit", "miss", or for a sweep "H/N" (H hits among N points) ("-" when the call used no cache).
@@ -27,6 +29,7 @@ class RequestLog {
 
  private:
   std::string method_;
+  ServerMetrics* metrics_;
   std::chrono::steady_clock::time_point started_;
   std::string cache_key_ = "-";
   std::string cache_ = "-";

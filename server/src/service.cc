@@ -4,7 +4,6 @@
 
 #include <grpcpp/grpcpp.h>
 
-#include "gearrattle/sweep.h"
 #include "gearrattle/version.h"
 #include "src/calls.h"
 #include "src/conversion.h"
@@ -47,9 +46,14 @@ GearRattleService::GearRattleService(const ServiceConfig& config) : config_(conf
     no_cache_ = MakeCacheBackend("none", 0);
     backend = no_cache_.get();
   }
+  ServerMetrics* metrics = config.metrics;
+  if (metrics == nullptr) {
+    own_metrics_ = std::make_unique<ServerMetrics>();
+    metrics = own_metrics_.get();
+  }
   context_ = std::make_unique<ServiceContext>(
-      config.limits, config.cache_salt, backend,
-      EffectiveWorkers(config.workers), config.queue_capacity, config.max_sweep_threads);
+      config.limits, config.cache_salt, backend, metrics, EffectiveWorkers(config.workers),
+      config.queue_capacity, config.max_sweep_threads);
 }
 
 GearRattleService::~GearRattleService() = default;
@@ -74,7 +78,7 @@ grpc::ServerUnaryReactor* GearRattleService::Describe(grpc::CallbackServerContex
                                                       const v1::DescribeRequest* /*request*/,
                                                       v1::DescribeResponse* response) {
   // Cheap and bounded: answered on the gRPC thread, without the pool.
-  RequestLog log("Describe");
+  RequestLog log("Describe", context_->metrics);
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   if (context_->tracker.draining()) {
     const grpc::Status status = DrainingStatus();
@@ -91,9 +95,7 @@ grpc::ServerUnaryReactor* GearRattleService::Describe(grpc::CallbackServerContex
   FillLimits(config_.limits, response->mutable_limits());
   *response->mutable_defaults() = DefaultModelSpec();
   *response->mutable_steady_defaults() = DefaultSteadyOptions();
-  for (int i = 0; i <= static_cast<int>(core::SweepParameter::kGearTeeth); ++i) {
-    response->add_sweep_parameters(std::string(core::ToString(static_cast<core::SweepParameter>(i))));
-  }
+  for (const std::string& name : SweepParameterNames()) response->add_sweep_parameters(name);
   response->set_cache_backend(context_->backend->Describe());
   response->set_workers(context_->pool.threads());
   response->set_queue_capacity(context_->pool.queue_capacity());

@@ -30,6 +30,9 @@ struct ServiceConfig {
   std::string cache_salt;
   // Not owned; must outlive the service. nullptr runs without a cache.
   CacheBackend* cache = nullptr;
+  // Not owned; must outlive the service. nullptr: the service counts in metrics of its
+  // own (see metrics()).
+  ServerMetrics* metrics = nullptr;
 };
 
 class GearRattleService final : public gearrattle::v1::GearRattle::CallbackService {
@@ -57,10 +60,12 @@ class GearRattleService final : public gearrattle::v1::GearRattle::CallbackServi
   std::size_t active_calls() const;
 
   const ServiceConfig& config() const { return config_; }
+  ServerMetrics& metrics() { return *context_->metrics; }
 
  private:
   const ServiceConfig config_;
-  std::unique_ptr<CacheBackend> no_cache_;  // when config.cache is null
+  std::unique_ptr<CacheBackend> no_cache_;      // when config.cache is null
+  std::unique_ptr<ServerMetrics> own_metrics_;  // when config.metrics is null
   std::unique_ptr<ServiceContext> context_;
 };
 

@@ -31,8 +31,10 @@ class ChunkSink final : public core::TrajectorySink {
  public:
   using Emit = std::function<bool(v1::SimulateResponse)>;
 
-  ChunkSink(const ChannelSelection& channels, std::size_t chunk_samples, Emit emit)
-      : channels_(channels), chunk_samples_(chunk_samples), emit_(std::move(emit)) {}
+  ChunkSink(const ChannelSelection& channels, std::size_t chunk_samples, Emit emit,
+            ServerMetrics* metrics)
+      : channels_(channels), chunk_samples_(chunk_samples), emit_(std::move(emit)),
+        metrics_(metrics) {}
 
   void OnSamples(const core::SampleBlock& block) override {
     std::size_t begin = 0;
@@ -64,7 +66,7 @@ class ChunkSink final : public core::TrajectorySink {
     pending_.Clear();
     pending_samples_ = 0;
     if (emit_(std::move(response))) {
-      Metrics().SamplesStreamed(samples);
+      metrics_->SamplesStreamed(samples);
     } else {
       stopped_ = true;
     }
@@ -74,6 +76,7 @@ class ChunkSink final : public core::TrajectorySink {
   const ChannelSelection channels_;
   const std::size_t chunk_samples_;
   const Emit emit_;
+  ServerMetrics* const metrics_;
   v1::SimulateChunk pending_;
   std::size_t pending_samples_ = 0;
   std::uint64_t next_index_ = 0;
@@ -83,7 +86,7 @@ class ChunkSink final : public core::TrajectorySink {
 class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
  public:
   SimulateCall(ServiceContext* service, const v1::SimulateRequest& request)
-      : StreamWriter(&service->tracker, kQueuedMessages), service_(service), log_("Simulate") {
+      : StreamWriter(&service->tracker, kQueuedMessages), service_(service), log_("Simulate", service->metrics) {
     if (!admitted()) {
       Complete(DrainingStatus());
       return;
@@ -130,8 +133,9 @@ class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
     header.mutable_header()->set_expected_samples(expected_samples_);
     if (!Write(std::move(header))) return Cancelled();
 
-    ChunkSink sink(channels_, options_.block_size,
-                   [this](v1::SimulateResponse chunk) { return Write(std::move(chunk)); });
+    ChunkSink sink(
+        channels_, options_.block_size,
+        [this](v1::SimulateResponse chunk) { return Write(std::move(chunk)); }, service_->metrics);
     const core::SimulationSummary summary =
         core::Simulate(resolved_.resolved.model, options_, &sink, &cancel_token());
     sink.Flush();

@@ -31,12 +31,11 @@ grpc::Status InvalidArgumentStatus(const std::vector<ProtoFieldViolation>& viola
                           violations);
 }
 
-grpc::Status ToGrpcStatus(const std::exception_ptr& error,
-                          const std::vector<FieldRename>& renames) {
+grpc::Status ToGrpcStatus(const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);
   } catch (const core::InvalidInputError& e) {
-    return InvalidArgumentStatus(ToProtoViolations(e, renames));
+    return InvalidArgumentStatus(ToProtoViolations(e));
   } catch (const ServiceError& e) {
     switch (e.kind()) {
       case ServiceError::Kind::kLimit:

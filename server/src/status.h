@@ -2,7 +2,8 @@
 //
 //   core::InvalidInputError      -> INVALID_ARGUMENT, with a google.rpc.Status whose
 //                                   details hold a packed google.rpc.BadRequest (one
-//                                   FieldViolation per bad field, proto paths), sent as
+//                                   FieldViolation per bad field, proto paths; a derived
+//                                   quantity leads its description), sent as
 //                                   the binary "grpc-status-details-bin" trailer
 //   ServiceError(kLimit)         -> RESOURCE_EXHAUSTED (a request over a server limit),
 //                                   with the same BadRequest details naming the field
@@ -44,10 +45,8 @@ class ServiceError : public std::runtime_error {
   ProtoFieldViolation violation_;
 };
 
-// The status for the exception in `error`. `renames` is passed to ToProtoViolations for
-// an InvalidInputError (a sweep uses it to name axis values).
-grpc::Status ToGrpcStatus(const std::exception_ptr& error,
-                          const std::vector<FieldRename>& renames = {});
+// The status for the exception in `error`.
+grpc::Status ToGrpcStatus(const std::exception_ptr& error);
 
 // RESOURCE_EXHAUSTED for a call the worker pool has no room for.
 grpc::Status PoolFullStatus();

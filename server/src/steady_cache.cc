@@ -2,8 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include "src/conversion.h"
-#include "src/metrics.h"
+#include <utility>
 
 namespace gearrattle::server {
 namespace {
@@ -19,27 +18,25 @@ SingleFlightCache::Computed Compute(const core::Model& model,
                                     const core::SteadyStateOptions& options,
                                     const core::CancellationToken* cancel) {
   const core::SteadyStateResult result = core::SolveSteadyState(model, options, cancel);
-  v1::SteadyStateResponse response;
-  ToProto(result, &response);
-  return {response.SerializeAsString(), result.converged()};
+  return {SteadyValue::Encode(result), result.converged()};
 }
 
 // What core answers for a computation cancelled by its caller, for a caller whose
 // cancellation ended its wait for someone else's computation.
-v1::SteadyStateResponse CancelledResult() {
+std::string CancelledValue() {
   core::SteadyStateResult result;
   result.outcome = core::SteadyOutcome::kCancelled;
   result.message = "cancelled by the caller";
-  v1::SteadyStateResponse response;
-  ToProto(result, &response);
-  return response;
+  return SteadyValue::Encode(result);
 }
 
-void CountServed(const SteadyLookup& lookup) {
-  using Source = ServerMetrics::SteadySource;
-  Metrics().SteadyServed(lookup.cache_hit ? Source::kCache
-                         : lookup.shared  ? Source::kShared
-                                          : Source::kComputed);
+// The lookup of a value, or false when it does not decode (the backends checksum their
+// entries, so that is a bug rather than bit rot).
+bool Open(std::string bytes, SteadyLookup* lookup) {
+  std::optional<SteadyValue> value = SteadyValue::Decode(std::move(bytes));
+  if (!value || !value->ParseResult(&lookup->result)) return false;
+  lookup->value = std::move(*value);
+  return true;
 }
 
 // SolveSteadyStateCached without the counting.
@@ -48,19 +45,17 @@ SteadyLookup Lookup(SingleFlightCache* cache, const std::string& key, const core
                     const core::CancellationToken* cancel) {
   SteadyLookup lookup;
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    const CachedValue value = cache->GetOrCompute(
+    CachedValue value = cache->GetOrCompute(
         key, [&] { return Compute(model, options, cancel); }, cancel);
     if (value.cancelled) {
       // Our own cancellation, not the owner's: no retry, the request is over.
-      lookup.result = CancelledResult();
-      lookup.cache_hit = false;
+      Open(CancelledValue(), &lookup);
       lookup.shared = true;
       return lookup;
     }
-    if (!lookup.result.ParseFromString(value.value)) {
-      // The backends checksum their entries, so this is a bug rather than bit rot;
-      // computing keeps the client served either way (and replaces the entry).
-      spdlog::warn("cache entry {} does not parse; recomputing", key);
+    if (!Open(std::move(value.value), &lookup)) {
+      // Computing keeps the client served either way (and replaces the entry).
+      spdlog::warn("cache entry {} does not decode; recomputing", key);
       break;
     }
     lookup.cache_hit = value.cache_hit;
@@ -70,13 +65,11 @@ SteadyLookup Lookup(SingleFlightCache* cache, const std::string& key, const core
     if (!cancelled_elsewhere) return lookup;
   }
   // Outside single flight, but stored like any other result: a converged one is as
-  // good for later callers, and it replaces an entry that did not parse.
-  const SingleFlightCache::Computed computed = Compute(model, options, cancel);
+  // good for later callers, and it replaces an entry that did not decode.
+  SingleFlightCache::Computed computed = Compute(model, options, cancel);
   if (computed.cacheable) cache->Put(key, computed.value);
-  lookup.result.Clear();
-  lookup.result.ParseFromString(computed.value);
-  lookup.cache_hit = false;
-  lookup.shared = false;
+  lookup = SteadyLookup{};
+  Open(std::move(computed.value), &lookup);
   return lookup;
 }
 
@@ -85,9 +78,13 @@ SteadyLookup Lookup(SingleFlightCache* cache, const std::string& key, const core
 SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string& key,
                                     const core::Model& model,
                                     const core::SteadyStateOptions& options,
-                                    const core::CancellationToken* cancel) {
+                                    const core::CancellationToken* cancel,
+                                    ServerMetrics* metrics) {
   SteadyLookup lookup = Lookup(cache, key, model, options, cancel);
-  CountServed(lookup);
+  using Source = ServerMetrics::SteadySource;
+  metrics->SteadyServed(lookup.cache_hit ? Source::kCache
+                        : lookup.shared  ? Source::kShared
+                                         : Source::kComputed);
   return lookup;
 }
 

@@ -1,9 +1,9 @@
 // A steady state through the single-flight cache, shared by SteadyState and Sweep.
 //
-// The cached value is the result part of a SteadyStateResponse (ToProto of the core
-// result: outcome through wall_time_s, the orbit included), serialized. Only converged
-// results are stored. The resolved model, key and cache_hit are not in it: they belong
-// to the request (two requests with different gear geometry can share a key).
+// The cached value is a SteadyValue (steady_value.h): the result, the orbit's shape and
+// its samples, stored whole and read by parts. Only converged results are stored. The
+// resolved model, key and cache_hit are not in it: they belong to the request (two
+// requests with different gear geometry can share a key).
 #pragma once
 
 #include <string>
@@ -12,20 +12,24 @@
 #include "gearrattle/cancellation.h"
 #include "gearrattle/model.h"
 #include "gearrattle/steady_state.h"
-#include "gearrattle/v1/gearrattle.pb.h"
+#include "src/metrics.h"
+#include "src/steady_value.h"
 
 namespace gearrattle::server {
 
 struct SteadyLookup {
-  v1::SteadyStateResponse result;  // the result fields only
-  bool cache_hit = false;  // read from the cache backend
-  bool shared = false;     // joined a concurrent caller's computation of the key
+  SteadyValue value;
+  v1::SteadyResult result;  // parsed from `value`
+  bool cache_hit = false;   // read from the cache backend
+  bool shared = false;      // joined a concurrent caller's computation of the key
 };
 
-// Throws core::InvalidInputError when core rejects the options.
+// Throws core::InvalidInputError when core rejects the options. Counts the result's
+// source in `metrics`.
 SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string& key,
                                     const core::Model& model,
                                     const core::SteadyStateOptions& options,
-                                    const core::CancellationToken* cancel);
+                                    const core::CancellationToken* cancel,
+                                    ServerMetrics* metrics);
 
 }  // namespace gearrattle::server

@@ -1,9 +1,11 @@
 // SteadyState: a unary call whose computation runs on the pool, through the cache.
 //
 // The computation always keeps the orbit samples (they are part of the cached value,
-// so that every later request for the key can have them) and strips them from the
-// answer unless include_orbit; the orbit events, a few per period, always stay.
+// so that every later request for the key can have them); the answer parses them out of
+// the value only when include_orbit. The envelopes and events, a few per period, always
+// come.
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -24,7 +26,7 @@ class SteadyStateCall final : public grpc::ServerUnaryReactor {
  public:
   SteadyStateCall(ServiceContext* service, const v1::SteadyStateRequest& request,
                   v1::SteadyStateResponse* response)
-      : service_(service), response_(response), log_("SteadyState"),
+      : service_(service), response_(response), log_("SteadyState", service->metrics),
         tracked_(&service->tracker, [this] { cancel_.Cancel(); }) {
     if (!tracked_.admitted()) {
       Complete(DrainingStatus());
@@ -62,17 +64,20 @@ class SteadyStateCall final : public grpc::ServerUnaryReactor {
   void Run() {
     grpc::Status status;
     try {
-      SteadyLookup lookup = SolveSteadyStateCached(&service_->cache, key_,
-                                                   resolved_.resolved.model, options_, &cancel_);
-      *response_ = std::move(lookup.result);
+      SteadyLookup lookup =
+          SolveSteadyStateCached(&service_->cache, key_, resolved_.resolved.model, options_,
+                                 &cancel_, service_->metrics);
+      *response_->mutable_result() = std::move(lookup.result);
+      if (!lookup.value.ParseDetail(include_orbit_, response_->mutable_orbit())) {
+        throw std::runtime_error("the orbit of cache entry " + key_ + " does not parse");
+      }
       ToProto(resolved_, response_->mutable_model());
       response_->set_cache_key(key_);
       response_->set_cache_hit(lookup.cache_hit);
-      if (!include_orbit_) response_->clear_orbit();
       log_.set_cache(lookup.cache_hit ? "hit" : lookup.shared ? "shared" : "miss");
       log_.set_detail(std::string("outcome=") +
-                      v1::SteadyOutcome_Name(response_->outcome()));
-      if (response_->outcome() == v1::STEADY_OUTCOME_CANCELLED) {
+                      v1::SteadyOutcome_Name(response_->result().outcome()));
+      if (response_->result().outcome() == v1::STEADY_OUTCOME_CANCELLED) {
         status = grpc::Status(grpc::StatusCode::CANCELLED, "the steady state was cancelled");
       }
     } catch (...) {

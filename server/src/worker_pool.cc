@@ -9,8 +9,8 @@
 
 namespace gearrattle::server {
 
-WorkerPool::WorkerPool(int threads, std::size_t queue_capacity)
-    : queue_capacity_(queue_capacity) {
+WorkerPool::WorkerPool(int threads, std::size_t queue_capacity, ServerMetrics* metrics)
+    : queue_capacity_(queue_capacity), metrics_(metrics) {
   const int count = threads < 1 ? 1 : threads;
   threads_.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) threads_.emplace_back([this] { Run(); });
@@ -32,7 +32,7 @@ bool WorkerPool::TrySubmit(std::function<void()> task) {
       return false;
     }
     queue_.push_back(std::move(task));
-    Metrics().JobQueued();
+    metrics_->JobQueued();
   }
   wake_.notify_one();
   return true;
@@ -43,7 +43,7 @@ bool WorkerPool::TrySubmitIfIdle(std::function<void()> task) {
     std::lock_guard lock(mutex_);
     if (stopping_ || static_cast<std::size_t>(idle_) <= queue_.size()) return false;
     queue_.push_back(std::move(task));
-    Metrics().JobQueued();
+    metrics_->JobQueued();
   }
   wake_.notify_one();
   return true;
@@ -65,7 +65,7 @@ void WorkerPool::Run() {
       if (queue_.empty()) return;  // stopping, and nothing left to run
       task = std::move(queue_.front());
       queue_.pop_front();
-      Metrics().JobStarted();
+      metrics_->JobStarted();
     }
     // Tasks report their own errors to their RPC; this only keeps the worker alive.
     try {
@@ -75,7 +75,7 @@ void WorkerPool::Run() {
     } catch (...) {
       spdlog::error("worker task threw a non-standard exception");
     }
-    Metrics().JobFinished();
+    metrics_->JobFinished();
   }
 }
 

@@ -2,7 +2,7 @@
 // runs on a gRPC thread. At most `threads` tasks run and at most `queue_capacity` wait;
 // beyond that TrySubmit refuses, and the caller answers RESOURCE_EXHAUSTED instead of
 // letting memory and latency grow without bound. Queued and running tasks are the
-// gauges gearrattle_jobs_queued and gearrattle_jobs_in_flight (metrics.h).
+// gauges gearrattle_jobs_queued and gearrattle_jobs_in_flight of the service's metrics.
 #pragma once
 
 #include <condition_variable>
@@ -15,9 +15,12 @@
 
 namespace gearrattle::server {
 
+class ServerMetrics;
+
 class WorkerPool {
  public:
-  WorkerPool(int threads, std::size_t queue_capacity);
+  // `metrics` (not owned, not null) counts queued and running tasks.
+  WorkerPool(int threads, std::size_t queue_capacity, ServerMetrics* metrics);
   // Runs every task already accepted, then joins: a task may be the only thing that
   // will ever finish its RPC, so none is dropped.
   ~WorkerPool();
@@ -43,6 +46,7 @@ class WorkerPool {
   void Run();
 
   const std::size_t queue_capacity_;
+  ServerMetrics* const metrics_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<std::function<void()>> queue_;

@@ -46,7 +46,7 @@ def steady_request():
 
 def sweep_request():
     request = pb.SweepRequest()
-    request.inner.parameter = "load_ratio"
+    request.inner.parameter = pb.SWEEP_PARAMETER_LOAD_RATIO
     request.inner.values.extend([0.5, 0.6])
     return request
 
@@ -96,8 +96,9 @@ MODEL_DOUBLES = [
     "model.gear_pair.module_mm", "model.gear_pair.pressure_angle_deg",
     "model.gear_pair.pinion_inertia_kg_m2", "model.gear_pair.gear_inertia_kg_m2",
     "model.gear_pair.half_backlash_m", "model.gear_pair.mesh_stiffness_n_per_m",
-    "model.gear_pair.damping_ratio", "model.loading.mean_force_n", "model.loading.load_ratio",
-    "model.loading.force_amplitude_n", "model.loading.frequency_hz", "model.loading.phase_rad",
+    "model.gear_pair.damping_ratio", "model.loading.forces.mean_force_n",
+    "model.loading.forces.load_ratio", "model.loading.forces.force_amplitude_n",
+    "model.loading.frequency_hz", "model.loading.phase_rad",
     "model.loading.torques.driving_mean_nm", "model.loading.torques.driving_amplitude_nm",
     "model.loading.torques.load_mean_nm", "model.loading.torques.load_amplitude_nm",
     "model.initial_state.x_m", "model.initial_state.v_m_s",
@@ -107,6 +108,7 @@ REQUEST_DOUBLES = [
     ("Simulate", "t_end_s"), ("Simulate", "sample_dt_s"), ("Simulate", "sample_times_s[0]"),
     ("SteadyState", "options.x_tolerance_m"),
     ("Sweep", "inner.values[0]"), ("Sweep", "outer.values[0]"),
+    ("Sweep", "inner.range.start"), ("Sweep", "inner.range.stop"),
 ]
 
 
@@ -115,7 +117,12 @@ def with_cvode(message):
 
 
 def with_outer_frequency(message):
-    message.outer.parameter = "frequency_hz"
+    message.outer.parameter = pb.SWEEP_PARAMETER_FREQUENCY_HZ
+
+
+def with_inner_range(message):
+    message.inner.ClearField("values")
+    message.inner.range.steps = 3
 
 
 def non_finite_cases():
@@ -127,7 +134,8 @@ def non_finite_cases():
             cases.append(Case(f"{field}={label}", method, field, edits={field: value},
                               build=build))
         for method, field in REQUEST_DOUBLES:
-            build = with_outer_frequency if field.startswith("outer.") else None
+            build = (with_outer_frequency if field.startswith("outer.") else
+                     with_inner_range if field.startswith("inner.range.") else None)
             cases.append(Case(f"{method}.{field}={label}", method, field,
                               edits={field: value}, build=build))
     return cases
@@ -140,9 +148,8 @@ def torques(message, driving_mean=10.0, driving_amplitude=5.0, load_mean=10.0,
     t.load_mean_nm, t.load_amplitude_nm = load_mean, load_amplitude
 
 
-def mean_force_and_torques(message):
-    torques(message)
-    message.model.loading.mean_force_n = 600.0
+def sweep_torque_with_forces(message):
+    message.inner.parameter = pb.SWEEP_PARAMETER_DRIVING_MEAN_NM  # the default forces load
 
 
 def zero_torque_amplitudes(message):
@@ -155,8 +162,21 @@ def sweep_force_with_torques(message):
 
 def oversized_sweep(message):
     message.inner.values[:] = [0.5 + 1e-4 * i for i in range(400)]
-    message.outer.parameter = "frequency_hz"
+    message.outer.parameter = pb.SWEEP_PARAMETER_FREQUENCY_HZ
     message.outer.values.extend([10.0 + i for i in range(251)])  # 400 * 251 > 10^5 points
+
+
+def oversized_range(message):
+    # 10^9 points asked for in a few bytes: refused before anything is built.
+    message.inner.ClearField("values")
+    message.inner.range.start, message.inner.range.stop = 0.5, 1.0
+    message.inner.range.steps = 1_000_000_000
+
+
+def mixed_amplitude_axes(message):
+    # Both forms of F_p: the outer value would override the inner one (both are named).
+    message.outer.parameter = pb.SWEEP_PARAMETER_FORCE_AMPLITUDE_N
+    message.outer.values.extend([1000.0, 2000.0])
 
 
 def many_sample_times(message):
@@ -171,7 +191,7 @@ def unsorted_sample_times(message):
 
 
 def same_axis_twice(message):
-    message.outer.parameter = "load_ratio"
+    message.outer.parameter = pb.SWEEP_PARAMETER_LOAD_RATIO
     message.outer.values.append(0.7)
 
 
@@ -192,7 +212,7 @@ def empty_sweep(message):
 
 
 def fractional_teeth(message):
-    message.inner.parameter = "pinion_teeth"
+    message.inner.parameter = pb.SWEEP_PARAMETER_PINION_TEETH
     message.inner.values[:] = [25.5]
 
 
@@ -229,18 +249,18 @@ PHYSICAL_CASES = [
          edits={"model.gear_pair.damping_ratio": 1.5}),
     Case("damping ratio negative", "SteadyState", "model.gear_pair.damping_ratio",
          edits={"model.gear_pair.damping_ratio": -0.05}),
-    Case("alpha 0", "SteadyState", "model.loading.load_ratio",
-         edits={"model.loading.load_ratio": 0.0}),
-    Case("alpha of the other sign than F_m", "Simulate", "model.loading.load_ratio",
-         edits={"model.loading.mean_force_n": -600.0, "model.loading.load_ratio": 0.5}),
-    Case("F_m 0 with alpha", "SteadyState", "model.loading.mean_force_n",
-         edits={"model.loading.mean_force_n": 0.0, "model.loading.load_ratio": 0.5}),
-    Case("force amplitude 0", "SteadyState", "model.loading.force_amplitude_n",
-         edits={"model.loading.force_amplitude_n": 0.0}),
-    Case("force amplitude negative", "Simulate", "model.loading.force_amplitude_n",
-         edits={"model.loading.force_amplitude_n": -300.0}),
-    Case("mean force together with torques", "SteadyState", "model.loading.mean_force_n",
-         build=mean_force_and_torques),
+    Case("alpha 0", "SteadyState", "model.loading.forces.load_ratio",
+         edits={"model.loading.forces.load_ratio": 0.0}),
+    Case("alpha of the other sign than F_m", "Simulate", "model.loading.forces.load_ratio",
+         edits={"model.loading.forces.mean_force_n": -600.0, "model.loading.forces.load_ratio": 0.5}),
+    Case("F_m 0 with alpha", "SteadyState", "model.loading.forces.mean_force_n",
+         edits={"model.loading.forces.mean_force_n": 0.0, "model.loading.forces.load_ratio": 0.5}),
+    Case("force amplitude 0", "SteadyState", "model.loading.forces.force_amplitude_n",
+         edits={"model.loading.forces.force_amplitude_n": 0.0}),
+    Case("force amplitude negative", "Simulate", "model.loading.forces.force_amplitude_n",
+         edits={"model.loading.forces.force_amplitude_n": -300.0}),
+    Case("sweep over a torque while forces load", "Sweep", "inner.parameter",
+         build=sweep_torque_with_forces),
     Case("torques with no resulting amplitude", "Simulate", "model.loading.torques",
          build=zero_torque_amplitudes),
     Case("sweep over a force while torques load", "Sweep", "inner.parameter",
@@ -303,15 +323,20 @@ REQUEST_CASES = [
     Case("unknown channel", "Simulate", "channels[1]", build=unknown_channel),
     Case("unknown continuation", "Sweep", "continuation", edits={"continuation": UNKNOWN_ENUM}),
     Case("unknown sweep parameter", "Sweep", "inner.parameter",
-         edits={"inner.parameter": "gravity"}),
+         edits={"inner.parameter": UNKNOWN_ENUM}),
     Case("unknown outer sweep parameter", "Sweep", "outer.parameter",
          build=outer_values_without_parameter),
     Case("sweep axis without values", "Sweep", "inner.values",
-         edits={"inner.parameter": "frequency_hz"}, build=lambda m: m.inner.ClearField("values")),
+         edits={"inner.parameter": pb.SWEEP_PARAMETER_FREQUENCY_HZ},
+         build=lambda m: m.inner.ClearField("values")),
     Case("sweep over one parameter twice", "Sweep", "outer.parameter", build=same_axis_twice),
     Case("sweep over fractional teeth", "Sweep", "inner.values[0]", build=fractional_teeth),
     Case("sweep over the point limit", "Sweep", "inner.values", code=LIMIT,
          build=oversized_sweep),
+    Case("sweep range over the point limit", "Sweep", "inner.range.steps", code=LIMIT,
+         build=oversized_range),
+    Case("sweep over both forms of the amplitude", "Sweep", "outer.parameter",
+         build=mixed_amplitude_axes),
     Case("empty Simulate request", "Simulate", "t_end_s", build=empty_simulate),
     Case("empty Sweep request", "Sweep", "inner.parameter", build=empty_sweep),
 ]
@@ -413,7 +438,7 @@ def test_server_answers_health_checks_after_the_whole_catalogue(stub, channel, s
     assert health_status(channel) == b"\x08\x01"
     # And it still computes: the default steady state converges.
     response = stub.SteadyState(steady_request(), timeout=60)
-    assert response.outcome == pb.STEADY_OUTCOME_CONVERGED
+    assert response.result.outcome == pb.STEADY_OUTCOME_CONVERGED
 
 
 # ---------------------------------------------------------------------------------
@@ -433,9 +458,10 @@ CLI_CASES = [
     (["steady", "--pinion-teeth", "0"], 3, "--pinion-teeth"),
     (["steady", "--gear-teeth", "2.5"], 2, "--gear-teeth"),
     (["steady", "--module-mm", "0"], 3, "--module-mm"),
-    (["steady", "--frequency-hz", "0"], 2, "--frequency-hz"),
-    (["steady", "--damping-ratio", "1"], 2, "--damping-ratio"),
-    (["steady", "--load-ratio", "0"], 2, "--load-ratio"),
+    # Ranges are judged by the server alone (one rule, in core): exit 3, the flag named.
+    (["steady", "--frequency-hz", "0"], 3, "--frequency-hz"),
+    (["steady", "--damping-ratio", "1"], 3, "--damping-ratio"),
+    (["steady", "--load-ratio", "0"], 3, "--load-ratio"),
     (["steady", "--half-backlash-um", "0"], 3, "--half-backlash-um"),
     (["steady", "--mean-force", "600", "--driving-mean-torque", "10"], 2, "--mean-force"),
     (["steady", "--load-ratio", "0.5", "--force-amplitude", "300"], 2, "--force-amplitude"),
@@ -448,7 +474,10 @@ CLI_CASES = [
     (["simulate", "--t-end", "nan", "--sample-dt", "1e-3"], 2, "--t-end"),
     (["simulate", "--t-end", "1e9", "--sample-dt", "1"], 3, "--t-end"),
     (["simulate", "--t-end", "100", "--sample-dt", "1e-7"], 3, "--sample-dt"),
-    (["sweep", "--param", "gravity", "--values", "1,2"], 3, "--param"),
+    # The parameter names come from the proto, so the CLI knows them itself.
+    (["sweep", "--param", "gravity", "--values", "1,2"], 2, "--param"),
+    (["sweep", "--param", "load_ratio", "--values", "0.5", "--outer-param",
+      "force_amplitude", "--outer-values", "1000"], 3, "--outer-param"),
     (["sweep", "--param", "load_ratio", "--values", "0.5,nan"], 2, "--values"),
     (["sweep", "--param", "load_ratio", "--from", "0.1", "--to", "1", "--steps", "200000"],
      3, "--steps"),

@@ -206,7 +206,6 @@ def test_check_accepts_its_own_case_format(cli, server, tmp_path):
 
 
 @pytest.mark.parametrize("flags, mentions", [
-    (["steady", "--damping-ratio", "1.5"], "[0, 1)"),
     (["steady", "--mean-force", "abc"], "--mean-force"),
     (["steady", "--load-ratio", "0.5", "--force-amplitude", "900"], "conflicting"),
     (["steady", "--damping", "viscous"], "nonlinear, linear"),
@@ -237,11 +236,16 @@ def test_unreachable_server_exits_3(cli):
         assert "UNAVAILABLE" in result.stderr, command
 
 
-def test_server_side_invalid_argument_exits_3_with_the_field(cli, server):
-    result = cli("steady", "--mesh-stiffness", "-1", server=server.address)
+@pytest.mark.parametrize("flags, field, mentions", [
+    (["--mesh-stiffness", "-1"], "model.gear_pair.mesh_stiffness_n_per_m", "--mesh-stiffness"),
+    # Ranges are the server's to judge (one rule, in core); the CLI names the flag.
+    (["--damping-ratio", "1.5"], "model.gear_pair.damping_ratio", "[0, 1)"),
+])
+def test_server_side_invalid_argument_exits_3_with_the_field(cli, server, flags, field, mentions):
+    result = cli("steady", *flags, server=server.address)
     assert result.returncode == 3, result.stderr
     assert "INVALID_ARGUMENT" in result.stderr
-    assert "mesh_stiffness" in result.stderr
+    assert field in result.stderr and mentions in result.stderr
 
 
 def test_describe_json_lists_defaults_and_sweep_parameters(cli, server):
@@ -406,17 +410,17 @@ def fake_server():
 
     class FakeGearRattle(pb_grpc.GearRattleServicer):
         def SteadyState(self, request, context):
-            return pb.SteadyStateResponse(
-                outcome=outcome(request.model.loading.load_ratio), metrics=metrics(),
-                multiplicity=1, message="from the fake server", cache_key="0" * 64)
+            return pb.SteadyStateResponse(result=pb.SteadyResult(
+                outcome=outcome(request.model.loading.forces.load_ratio), metrics=metrics(),
+                multiplicity=1, message="from the fake server"), cache_key="0" * 64)
 
         def Sweep(self, request, context):
             values = list(request.inner.values)
             # Last point first: the CLI must still print them in index order.
             for index in reversed(range(len(values))):
                 yield pb.SweepPoint(index=index, inner_index=index, inner_value=values[index],
-                                    valid=True, outcome=outcome(values[index]),
-                                    metrics=metrics(), multiplicity=1,
+                                    result=pb.SteadyResult(outcome=outcome(values[index]),
+                                                           metrics=metrics(), multiplicity=1),
                                     completed=len(values) - index, total=len(values))
 
         def Describe(self, request, context):

@@ -149,6 +149,32 @@ def test_sweep_points_equal_the_cli_sweep_lines(client):
             assert ours[key] == line[key], key
 
 
+# Both clients build a point's dict from the proto by the same rules (result_json.h and
+# gearrattle.flat_json): the same keys and the same values, for a valid point and for one
+# whose inputs the server rejected.
+def test_a_sweep_with_an_invalid_point_gives_identical_points_from_both_clients(client):
+    points = sorted(client.sweep("load_ratio", values=[0.5, 0.0, 0.9], max_periods=400),
+                    key=lambda p: p["index"])
+    completed = subprocess.run(
+        [default_binary("gearrattle"), "--server", ADDRESS, "sweep", "--param", "load_ratio",
+         "--values", "0.5,0,0.9", "--max-periods", "400", "--json"],
+        capture_output=True, text=True, timeout=120)
+    assert completed.returncode == 3, completed.stderr  # an invalid point is exit 3
+    lines = [json.loads(line) for line in completed.stdout.splitlines()]
+    assert len(points) == len(lines) == 3
+    for ours, theirs in zip(points, lines):
+        assert set(ours) == set(theirs), ours["index"]
+        for key, value in theirs.items():
+            if key in ("wall_time_s", "cache_hit"):
+                continue  # properties of the call (the second is a cache hit)
+            assert ours[key] == value, (ours["index"], key)
+    invalid = points[1]
+    assert invalid["valid"] is False and "status" not in invalid
+    assert invalid["violations"] == [{"field": "model.loading.forces.load_ratio",
+                                      "description": invalid["violations"][0]["description"],
+                                      "derived": ""}]
+
+
 def test_collect_sweep_orders_points_into_arrays(client):
     arrays = client.sweep_arrays("load_ratio", values=[0.9, 0.5, 2.0])
     np.testing.assert_array_equal(arrays["load_ratio"], [0.9, 0.5, 2.0])
@@ -157,12 +183,11 @@ def test_collect_sweep_orders_points_into_arrays(client):
     assert np.all(arrays["valid"])
 
 
-def test_a_rejected_sweep_point_keeps_its_place_with_its_error(client):
+def test_a_rejected_sweep_point_keeps_its_place_in_the_arrays(client):
     arrays = client.sweep_arrays("load_ratio", values=[0.5, 0.0, 0.7])
     assert arrays["valid"].tolist() == [True, False, True]
-    assert arrays["status"][1] == "invalid"
+    assert arrays["status"].tolist() == ["double_sided", "", "double_sided"]
     assert np.isnan(arrays["x_max_m"][1]) and not np.isnan(arrays["x_max_m"][0])
-    assert "inner.values[1]" in arrays["error"][1]
 
 
 def test_invalid_inputs_raise_with_every_field_violation(client):
@@ -180,10 +205,13 @@ def test_simulate_and_sweep_errors_carry_their_violations(client):
         client.simulate(t_end=-1.0, sample_dt=1e-3)
     assert error.value.fields == ["t_end_s"]
     with pytest.raises(gearrattle.GearRattleError) as error:
-        list(client.sweep("no_such_axis", values=[1.0]))
+        list(client.sweep("load_ratio", values=[0.5], outer_param="force_amplitude",
+                          outer_values=[1000.0]))
     assert error.value.code.name == "INVALID_ARGUMENT"
-    assert error.value.fields == ["inner.parameter"]
-    assert "load_ratio" in error.value.violations[0][1]  # the allowed names are listed
+    assert error.value.fields == ["inner.parameter", "outer.parameter"]
+    # The parameter names come from the proto: an unknown one fails before any call.
+    with pytest.raises(ValueError, match="load_ratio"):
+        list(client.sweep("no_such_axis", values=[1.0]))
 
 
 def test_misspelt_inputs_fail_before_anything_is_sent(client):

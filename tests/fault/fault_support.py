@@ -63,7 +63,7 @@ def stub(address, credentials=None, options=()):
 
 def model(load_ratio, damping=pb.DAMPING_LAW_NONLINEAR):
     spec = pb.ModelSpec()
-    spec.loading.load_ratio = load_ratio
+    spec.loading.forces.load_ratio = load_ratio
     spec.damping = damping
     return spec
 
@@ -76,7 +76,7 @@ def steady_request(load_ratio, samples_per_period=256, include_orbit=False):
 
 def sweep_request(values, samples_per_period=256, parameter="load_ratio"):
     request = pb.SweepRequest(model=model(1.0))
-    request.inner.parameter = parameter
+    request.inner.parameter = pb.SweepParameter.Value("SWEEP_PARAMETER_" + parameter.upper())
     request.inner.values.extend(values)
     request.options.samples_per_period = samples_per_period
     return request
@@ -88,8 +88,8 @@ def without_cache_flags(message):
     copy = type(message)()
     copy.CopyFrom(message)
     copy.ClearField("cache_hit")
-    if hasattr(copy, "wall_time_s"):
-        copy.ClearField("wall_time_s")
+    if copy.HasField("result"):
+        copy.result.ClearField("wall_time_s")
     if hasattr(copy, "completed"):
         copy.ClearField("completed")  # the order points finish in depends on the threads
     return copy

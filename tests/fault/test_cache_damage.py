@@ -90,7 +90,7 @@ def test_damaged_entries_are_dropped_and_recomputed(tmp_path, fresh):
     assert [a.cache_hit for a in first] == [a.cache_key not in damaged for a in first]
     assert all(a.cache_hit for a in second), "recomputed entries are stored again"
     log = server.log_text()
-    assert "checksum mismatch" in log and "schema 99, expected" in log and "does not parse" in log
+    assert "checksum mismatch" in log and "schema 99, expected" in log and "does not decode" in log
 
 
 def test_a_file_damaged_inside_is_detected_and_its_entries_recomputed(tmp_path, fresh):

@@ -54,7 +54,7 @@ def long_simulation():
     # No samples, no events: the worker computes without ever waiting for the client.
     request = pb.SimulateRequest(model=pb.ModelSpec(), t_end_s=3000.0, sample_dt_s=0.0,
                                  omit_events=True)
-    request.model.loading.load_ratio = 0.5
+    request.model.loading.forces.load_ratio = 0.5
     return request
 
 

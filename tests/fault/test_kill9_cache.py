@@ -120,7 +120,7 @@ def test_sigkill_while_writing_the_cache_never_corrupts_or_serves_a_wrong_entry(
     # The same entries with their orbits, through SteadyState (same keys as the points).
     assert [a.cache_key for a in served_steady] == [served[i].cache_key for i in range(len(values))]
     assert all(a.cache_hit for a in served_steady) and not any(a.cache_hit for a in fresh_steady)
-    assert all(len(a.orbit.t_s) > 0 for a in served_steady)
+    assert all(len(a.orbit.samples.t_s) > 0 for a in served_steady)
     assert [without_cache_flags(a) for a in served_steady] == [
         without_cache_flags(a) for a in fresh_steady]
     # Every row that survived is served (none was dropped as corrupt, none is missing).

@@ -33,7 +33,7 @@
 #include "gearrattle/input_error.h"
 #include "gearrattle/model.h"
 #include "gearrattle/simulate.h"
-#include "gearrattle/sweep.h"
+#include "gearrattle/sweep_plan.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 #include "src/conversion.h"
 #include "src/limits.h"
@@ -64,7 +64,7 @@ void Require(bool condition, const std::string& what) {
 bool IsRequestFieldPath(const std::string& field) {
   static const std::set<std::string, std::less<>> kTopLevel = {
       "model",   "t_end_s",       "sample_dt_s", "sample_times_s", "channels", "omit_events",
-      "chunk_samples", "options", "include_orbit", "inner", "outer", "continuation"};
+      "chunk_samples", "options", "include_orbit", "inner", "outer", "continuation", "points"};
   const std::size_t end = field.find_first_of(".[");
   return kTopLevel.count(std::string_view(field).substr(0, end)) == 1;
 }
@@ -131,37 +131,28 @@ void CheckSteady(const v1::SteadyStateRequest& request, const server::ServiceLim
   server::SteadyStateCacheKey(resolved.resolved.model, options, "");
 }
 
+// The server's path (sweep_call.cc): the spec, the limit on the grid counted before it
+// is built, the plan, then every point's inputs.
 void CheckSweep(const v1::SweepRequest& request, const server::ServiceLimits& limits) {
   const server::ModelInputs base = server::FromProto(request.model());
-  const core::SweepAxis inner = server::ToSweepAxis(request.inner(), "inner", base);
-  std::optional<core::SweepAxis> outer;
-  if (server::HasAxis(request.outer())) {
-    outer = server::ToSweepAxis(request.outer(), "outer", base);
-  }
-  server::ToContinuation(request.continuation());
-  const core::SteadyStateOptions options = server::ToSteadyStateOptions(request.options(), base);
-  core::ViolationCollector option_violations;
-  options.CheckInto(&option_violations);
-  option_violations.ThrowIfAny();
-  server::CheckSteadyLimits(options, limits);
-  const std::size_t outer_count = outer ? outer->values.size() : 1;
-  server::CheckSweepLimits(std::uint64_t{inner.values.size()} * outer_count, limits);
+  const core::SweepSpec spec = server::ToSweepSpec(request, base);
+  server::CheckSweepLimits(spec, limits);
+  const core::SweepPlan plan(spec);
+  server::CheckSteadyLimits(plan.spec().steady, limits);
+  Require(plan.grid_size() <= limits.max_sweep_points, "limit passed an oversized grid");
 
   // Points resolve one by one; a bad value makes that point invalid, not the call.
   std::size_t checked = 0;
-  for (std::size_t o = 0; o < outer_count && checked < kMaxSweepPointsChecked; ++o) {
-    for (std::size_t i = 0; i < inner.values.size() && checked < kMaxSweepPointsChecked;
+  for (const core::SweepWorkItem& item : plan.work()) {
+    for (std::size_t i = item.inner_begin; i < item.inner_end && checked < kMaxSweepPointsChecked;
          ++i, ++checked) {
-      core::GearPairSpec gear_pair = base.gear_pair;
-      core::LoadingSpec loading = base.loading;
-      if (outer) core::ApplySweepValue(outer->parameter, outer->values[o], &gear_pair, &loading);
-      core::ApplySweepValue(inner.parameter, inner.values[i], &gear_pair, &loading);
+      const core::SweepPointInputs point = plan.Point(item.outer_index, i, item.start);
       try {
         const core::ResolvedModel resolved =
-            core::ResolveModel(gear_pair, loading, base.damping_law);
+            core::ResolveModel(point.gear_pair, point.loading, point.damping_law);
         CheckResolvedModel(resolved.model);
-        core::ValidateSteadyState(resolved.model, options);  // same for every point
-        server::SteadyStateCacheKey(resolved.model, options, "");
+        core::ValidateSteadyState(resolved.model, point.steady);
+        server::SteadyStateCacheKey(resolved.model, point.steady, "");
       } catch (const core::InvalidInputError& error) {
         CheckRejection(error);
       }

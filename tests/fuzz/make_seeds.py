@@ -41,8 +41,8 @@ def request_seeds():
     steady = pb.SteadyStateRequest(include_orbit=True)
     g = steady.model.gear_pair
     g.pinion_teeth, g.gear_teeth, g.module_mm, g.damping_ratio = 30, 40, 3.0, 0.1
-    steady.model.loading.mean_force_n = 400.0
-    steady.model.loading.force_amplitude_n = 300.0
+    steady.model.loading.forces.mean_force_n = 400.0
+    steady.model.loading.forces.force_amplitude_n = 300.0
     steady.model.loading.frequency_hz = 50.0
     steady.model.damping = pb.DAMPING_LAW_LINEAR
     steady.options.max_periods = 500
@@ -51,19 +51,24 @@ def request_seeds():
     seeds["steady_defaults"] = (1, pb.SteadyStateRequest())
     bad = pb.SteadyStateRequest()
     bad.model.gear_pair.damping_ratio = 1.0
-    bad.model.loading.load_ratio = 0.0
+    bad.model.loading.forces.load_ratio = 0.0
     seeds["steady_critical_damping"] = (1, bad)
 
     sweep = pb.SweepRequest(continuation=pb.CONTINUATION_FORWARD)
-    sweep.inner.parameter = "load_ratio"
+    sweep.inner.parameter = pb.SWEEP_PARAMETER_LOAD_RATIO
     sweep.inner.values.extend([0.3, 0.6, 0.9, 1.2])
-    sweep.outer.parameter = "mesh_stiffness_n_per_m"
+    sweep.outer.parameter = pb.SWEEP_PARAMETER_MESH_STIFFNESS_N_PER_M
     sweep.outer.values.extend([5e7, 1e8])
     seeds["sweep_valid_2d"] = (2, sweep)
     teeth = pb.SweepRequest()
-    teeth.inner.parameter = "pinion_teeth"
+    teeth.inner.parameter = pb.SWEEP_PARAMETER_PINION_TEETH
     teeth.inner.values.extend([20, 25.5, -3])
     seeds["sweep_teeth"] = (2, teeth)
+    ranged = pb.SweepRequest()
+    ranged.inner.parameter = pb.SWEEP_PARAMETER_X0_M
+    ranged.inner.range.start, ranged.inner.range.stop, ranged.inner.range.steps = 0.0, 4e-5, 5
+    ranged.points.add(begin=1, end=4)
+    seeds["sweep_range_selected"] = (2, ranged)
     for name, (kind, message) in seeds.items():
         write("fuzz_request_validation", name, bytes([kind]) + message.SerializeToString())
 

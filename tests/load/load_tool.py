@@ -50,7 +50,7 @@ def fresh_ratio(rng):
 
 def simulate_request(t_end_s, load_ratio):
     request = pb.SimulateRequest(model=pb.ModelSpec(), t_end_s=t_end_s, sample_dt_s=1e-4)
-    request.model.loading.load_ratio = load_ratio
+    request.model.loading.forces.load_ratio = load_ratio
     return request
 
 

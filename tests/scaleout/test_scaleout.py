@@ -56,7 +56,8 @@ def sweep_points(stdout):
     """The points of `sweep --json`, in the order printed, without the cache flag."""
     points = [json.loads(line) for line in stdout.splitlines()]
     for point in points:
-        point.pop("cache_hit")
+        point.pop("cache_hit", None)  # invalid points have none
+        point.pop("wall_time_s", None)  # of the computation: differs between servers
     return points
 
 
@@ -180,8 +181,8 @@ def test_losing_redis_degrades_to_computing_and_the_replicas_reconnect(cluster, 
 
 def test_a_shard_whose_points_are_all_invalid_reports_them_as_the_unsharded_sweep_does(
         cluster, cli):  # noqa: F811
-    # The first half of the grid is invalid (a damping ratio must be > 0): its shard alone
-    # would be rejected whole, while the unsharded sweep reports each point as invalid.
+    # The first half of the grid is invalid (a damping ratio must be >= 0): its shard is
+    # streamed point by point with the violations, as the unsharded sweep is.
     grid = ["sweep", "--param", "damping_ratio", "--values", "-0.3,-0.2,-0.1,0.05,0.1,0.2",
             "--json"]
     single = cli(*grid, server=cluster.single.address)
@@ -191,4 +192,4 @@ def test_a_shard_whose_points_are_all_invalid_reports_them_as_the_unsharded_swee
     live = [replica for replica in cluster.replicas if replica.running()]
     sharded = cli("--server", ipv4_target(live), *grid, "--shards", "2")
     assert sharded.returncode == 3, sharded.stderr
-    assert sweep_points(sharded.stdout) == expected  # the error texts name the same indices
+    assert sweep_points(sharded.stdout) == expected  # the violations of the same points

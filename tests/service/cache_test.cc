@@ -989,20 +989,23 @@ TEST(SolveSteadyStateCached, ReplacesAnEntryThatDoesNotParseWithTheComputedResul
   core::SteadyStateOptions options;
   options.samples_per_period = 64;
   const std::string key = SteadyKey(model, options);
-  const std::string garbage = "\xff\xff\xff\xff";  // a varint that never ends
-  ASSERT_FALSE(v1::SteadyStateResponse().ParseFromString(garbage));
+  const std::string garbage = "\xff\xff\xff\xff";  // not a SteadyValue
+  ASSERT_FALSE(SteadyValue::Decode(garbage).has_value());
   backend.Put(key, garbage);
+  ServerMetrics metrics;
 
-  const SteadyLookup first = SolveSteadyStateCached(&cache, key, model, options, nullptr);
+  const SteadyLookup first = SolveSteadyStateCached(&cache, key, model, options, nullptr, &metrics);
   EXPECT_EQ(first.result.outcome(), v1::STEADY_OUTCOME_CONVERGED);
   EXPECT_FALSE(first.cache_hit);
   const std::optional<std::string> stored = backend.Get(key);
   ASSERT_TRUE(stored.has_value());
-  v1::SteadyStateResponse parsed;
-  ASSERT_TRUE(parsed.ParseFromString(*stored));
+  const std::optional<SteadyValue> value = SteadyValue::Decode(*stored);
+  ASSERT_TRUE(value.has_value());
+  v1::SteadyResult parsed;
+  ASSERT_TRUE(value->ParseResult(&parsed));
   EXPECT_EQ(parsed.outcome(), v1::STEADY_OUTCOME_CONVERGED);
 
-  const SteadyLookup second = SolveSteadyStateCached(&cache, key, model, options, nullptr);
+  const SteadyLookup second = SolveSteadyStateCached(&cache, key, model, options, nullptr, &metrics);
   EXPECT_TRUE(second.cache_hit);
   EXPECT_EQ(second.result.periods_to_converge(), first.result.periods_to_converge());
 }
@@ -1026,15 +1029,16 @@ TEST(SolveSteadyStateCached, AJoinerWhoseTokenFiresIsCancelledAtOnceAndTheOwnerC
   options.samples_per_period = 64;
   options.initial_state = {10e-6, 0.0};
   const std::string key = SteadyKey(model, options);
+  ServerMetrics metrics;
 
   core::CancellationToken owner_token;
   auto owner = std::async(std::launch::async, [&] {
-    return SolveSteadyStateCached(&cache, key, model, options, &owner_token);
+    return SolveSteadyStateCached(&cache, key, model, options, &owner_token, &metrics);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the owner takes the key
   core::CancellationToken joiner_token;
   auto joiner = std::async(std::launch::async, [&] {
-    return SolveSteadyStateCached(&cache, key, model, options, &joiner_token);
+    return SolveSteadyStateCached(&cache, key, model, options, &joiner_token, &metrics);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   joiner_token.Cancel();

@@ -14,6 +14,7 @@
 #include "gearrattle/model.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
+#include "gearrattle/sweep_parameter.h"
 #include "gearrattle/trajectory.h"
 
 namespace gearrattle::server {
@@ -94,7 +95,7 @@ TEST(ModelSpecConversion, AnEmptySpecResolvesToTheCoreDefaultModel) {
 TEST(ModelSpecConversion, TheDescribedDefaultsResolveLikeAnEmptySpec) {
   const v1::ModelSpec defaults = DefaultModelSpec();
   EXPECT_TRUE(defaults.gear_pair().has_damping_ratio());
-  EXPECT_TRUE(defaults.loading().has_load_ratio());
+  EXPECT_TRUE(defaults.loading().forces().has_load_ratio());
   EXPECT_TRUE(defaults.solver().has_relative_tolerance());
   ExpectSameModel(ResolveModelSpec(defaults).resolved.model,
                   ResolveModelSpec(v1::ModelSpec{}).resolved.model);
@@ -142,8 +143,8 @@ TEST(ModelSpecConversion, ExplicitZerosAreKeptRatherThanDefaulted) {
   v1::ModelSpec spec;
   spec.mutable_gear_pair()->set_damping_ratio(0.0);
   spec.mutable_loading()->set_phase_rad(0.0);
-  spec.mutable_loading()->set_mean_force_n(0.0);
-  spec.mutable_loading()->set_force_amplitude_n(100.0);
+  spec.mutable_loading()->mutable_forces()->set_mean_force_n(0.0);
+  spec.mutable_loading()->mutable_forces()->set_force_amplitude_n(100.0);
   const ModelInputs inputs = FromProto(spec);
   EXPECT_EQ(inputs.gear_pair.damping_ratio, 0.0);
   EXPECT_EQ(inputs.loading.mean_force_n, 0.0);
@@ -254,14 +255,14 @@ TEST(EnumConversion, CoreEnumsMapToTheirProtoValues) {
 
 TEST(LoadingConversion, EachOneofFormReachesCore) {
   v1::ModelSpec spec;
-  spec.mutable_loading()->set_mean_force_n(300.0);
-  spec.mutable_loading()->set_load_ratio(0.25);
+  spec.mutable_loading()->mutable_forces()->set_mean_force_n(300.0);
+  spec.mutable_loading()->mutable_forces()->set_load_ratio(0.25);
   ModelInputs inputs = FromProto(spec);
   EXPECT_EQ(inputs.loading.mean_force_n, 300.0);
   EXPECT_EQ(inputs.loading.load_ratio, 0.25);
   EXPECT_EQ(ResolveModelSpec(spec).resolved.model.force_amplitude_n, 1200.0);
 
-  spec.mutable_loading()->set_force_amplitude_n(50.0);  // replaces load_ratio in the oneof
+  spec.mutable_loading()->mutable_forces()->set_force_amplitude_n(50.0);  // replaces load_ratio
   inputs = FromProto(spec);
   EXPECT_FALSE(inputs.loading.load_ratio.has_value());
   EXPECT_EQ(inputs.loading.force_amplitude_n, 50.0);
@@ -281,14 +282,15 @@ TEST(LoadingConversion, EachOneofFormReachesCore) {
   EXPECT_GT(ResolveModelSpec(torques).resolved.model.force_amplitude_n, 0.0);
 }
 
-TEST(LoadingConversion, AMeanForceBesideTorquesIsRejected) {
-  // load_ratio and torques cannot both reach the server (they share a oneof); the
-  // conflict that can is a mean force that the torques would silently override.
+TEST(LoadingConversion, TorquesReplaceTheForcesInTheOneofForm) {
+  // A mean force and torques cannot both reach the server: they are alternatives of
+  // Loading.form, so the later one set replaces the other (the clients refuse both).
   v1::ModelSpec spec;
-  spec.mutable_loading()->set_mean_force_n(600.0);
+  spec.mutable_loading()->mutable_forces()->set_mean_force_n(600.0);
   spec.mutable_loading()->mutable_torques()->set_driving_amplitude_nm(1.0);
-  EXPECT_THAT(ViolatedFields([&] { FromProto(spec); }),
-              ElementsAre("model.loading.mean_force_n"));
+  EXPECT_FALSE(spec.loading().has_forces());
+  const ModelInputs inputs = FromProto(spec);
+  EXPECT_TRUE(inputs.loading.torques.has_value());
 }
 
 TEST(ChannelConversion, EmptyChannelsSelectEveryColumnAndAListSelectsOnlyItsOwn) {
@@ -306,69 +308,93 @@ TEST(ChannelConversion, EmptyChannelsSelectEveryColumnAndAListSelectsOnlyItsOwn)
               ElementsAre("channels[2]"));
 }
 
-TEST(SweepConversion, AxesContinuationAndTheirErrorsUseProtoPaths) {
-  v1::SweepAxis axis;
-  axis.set_parameter("damping_ratio");
-  axis.add_values(0.01);
-  axis.add_values(0.1);
-  const core::SweepAxis out = ToSweepAxis(axis, "inner", ModelInputs{});
-  EXPECT_EQ(out.parameter, core::SweepParameter::kDampingRatio);
-  EXPECT_THAT(out.values, ElementsAre(0.01, 0.1));
-  EXPECT_EQ(ToContinuation(v1::CONTINUATION_BACKWARD), core::ContinuationDirection::kBackward);
-  EXPECT_EQ(CoreFieldOf(core::SweepParameter::kLoadRatio), "loading.load_ratio");
-  EXPECT_EQ(CoreFieldOf(core::SweepParameter::kGearTeeth), "gear_pair.gear_teeth");
-  EXPECT_FALSE(HasAxis(v1::SweepAxis{}));
+TEST(SweepConversion, AxesRangesSelectionAndContinuationReachCore) {
+  v1::SweepRequest request;
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_DAMPING_RATIO);
+  request.mutable_inner()->add_values(0.01);
+  request.mutable_inner()->add_values(0.1);
+  request.mutable_outer()->set_parameter(v1::SWEEP_PARAMETER_X0_M);
+  request.mutable_outer()->mutable_range()->set_start(0.0);
+  request.mutable_outer()->mutable_range()->set_stop(1e-5);
+  request.mutable_outer()->mutable_range()->set_steps(3);
+  request.set_continuation(v1::CONTINUATION_BACKWARD);
+  v1::IndexRange* range = request.add_points();
+  range->set_begin(2);
+  range->set_end(6);
+  const core::SweepSpec spec = ToSweepSpec(request, ModelInputs{});
+  EXPECT_EQ(spec.inner.parameter, core::SweepParameter::kDampingRatio);
+  EXPECT_THAT(spec.inner.values, ElementsAre(0.01, 0.1));
+  ASSERT_TRUE(spec.outer.has_value());
+  EXPECT_EQ(spec.outer->parameter, core::SweepParameter::kInitialX);
+  ASSERT_TRUE(spec.outer->range.has_value());
+  EXPECT_EQ(spec.outer->range->steps, 3u);
+  EXPECT_EQ(spec.continuation, core::ContinuationDirection::kBackward);
+  ASSERT_EQ(spec.points.size(), 1u);
+  EXPECT_EQ(spec.points[0].begin, 2u);
+  EXPECT_TRUE(HasOuterAxis(request));
+  EXPECT_FALSE(HasOuterAxis(v1::SweepRequest{}));
+}
 
-  v1::SweepAxis bad;
-  bad.set_parameter("stiffness");
-  EXPECT_THAT(ViolatedFields([&] { ToSweepAxis(bad, "outer", ModelInputs{}); }),
-              ElementsAre("outer.parameter", "outer.values"));
-  v1::SweepAxis teeth;
-  teeth.set_parameter("pinion_teeth");
-  teeth.add_values(20.0);
-  teeth.add_values(20.5);
-  EXPECT_THAT(ViolatedFields([&] { ToSweepAxis(teeth, "inner", ModelInputs{}); }),
-              ElementsAre("inner.values[1]"));
-  v1::SweepAxis nan_value;
-  nan_value.set_parameter("load_ratio");
-  nan_value.add_values(kNaN);
-  EXPECT_THAT(ViolatedFields([&] { ToSweepAxis(nan_value, "inner", ModelInputs{}); }),
-              ElementsAre("inner.values[0]"));
-  ModelInputs with_torques;
-  with_torques.loading.torques = core::TorqueLoading{1.0, 1.0, 1.0, 1.0};
-  axis.set_parameter("mean_force_n");
-  EXPECT_THAT(ViolatedFields([&] { ToSweepAxis(axis, "inner", with_torques); }),
-              ElementsAre("inner.parameter"));
-  EXPECT_THAT(
-      ViolatedFields([&] { ToContinuation(static_cast<v1::Continuation>(5)); }),
-      ElementsAre("continuation"));
+// The proto's parameter names are core's: every value maps, none is listed here.
+TEST(SweepConversion, EverySweepParameterOfTheProtoHasItsCoreTwin) {
+  const google::protobuf::EnumDescriptor* type = v1::SweepParameter_descriptor();
+  EXPECT_EQ(static_cast<std::size_t>(type->value_count() - 1), core::AllSweepParameters().size());
+  EXPECT_EQ(SweepParameterNames().size(), core::AllSweepParameters().size());
+  for (int i = 0; i < type->value_count(); ++i) {
+    if (type->value(i)->number() == 0) continue;
+    v1::SweepRequest request;
+    request.mutable_inner()->set_parameter(static_cast<v1::SweepParameter>(type->value(i)->number()));
+    const core::SweepSpec spec = ToSweepSpec(request, ModelInputs{});
+    EXPECT_EQ(core::ToString(spec.inner.parameter), SweepParameterNames()[static_cast<std::size_t>(i - 1)]);
+  }
+}
+
+TEST(SweepConversion, UnknownParametersAndContinuationsNameTheirFields) {
+  v1::SweepRequest request;  // inner parameter UNSPECIFIED
+  request.mutable_outer()->set_parameter(static_cast<v1::SweepParameter>(99));
+  request.set_continuation(static_cast<v1::Continuation>(5));
+  EXPECT_THAT(ViolatedFields([&] { ToSweepSpec(request, ModelInputs{}); }),
+              ElementsAre("inner.parameter", "outer.parameter", "continuation"));
 }
 
 // ---------------------------------------------------------------------------------
 // Error field paths
 
-TEST(ViolationFieldPaths, CoreFieldNamesBecomeProtoPaths) {
-  EXPECT_EQ(ToProtoFieldPath("gear_pair.module_mm"), "model.gear_pair.module_mm");
-  EXPECT_EQ(ToProtoFieldPath("loading.load_ratio"), "model.loading.load_ratio");
-  EXPECT_EQ(ToProtoFieldPath("loading.torques.load_mean_nm"),
-            "model.loading.torques.load_mean_nm");
-  EXPECT_EQ(ToProtoFieldPath("loading.torques"), "model.loading.torques");
-  EXPECT_EQ(ToProtoFieldPath("initial_state.v_m_s"), "model.initial_state.v_m_s");
-  EXPECT_EQ(ToProtoFieldPath("solver.kind"), "model.solver.kind");
-  EXPECT_EQ(ToProtoFieldPath("solver.cvode.method"), "model.solver.cvode_method");
-  EXPECT_EQ(ToProtoFieldPath("solver.cvode.relative_tolerance"),
-            "model.solver.relative_tolerance");
-  EXPECT_EQ(ToProtoFieldPath("solver.cvode.absolute_tolerance_m"),
-            "model.solver.absolute_tolerance_m");
-  EXPECT_EQ(ToProtoFieldPath("solver.cvode.max_steps_per_period"), "model.solver");
-  EXPECT_EQ(ToProtoFieldPath("steady.max_periods"), "options.max_periods");
-  EXPECT_EQ(ToProtoFieldPath("sweep.inner.values[3]"), "inner.values[3]");
-  EXPECT_EQ(ToProtoFieldPath("sweep.steady"), "options");
-  EXPECT_EQ(ToProtoFieldPath("t_end_s"), "t_end_s");
-  EXPECT_EQ(ToProtoFieldPath("sample_times_s[2]"), "sample_times_s[2]");
-  EXPECT_EQ(ToProtoFieldPath("block_size"), "chunk_samples");
-  EXPECT_EQ(ToProtoFieldPath("gear_pair (derived model.damping_n_s_per_m)"), "model.gear_pair");
-  EXPECT_EQ(ToProtoFieldPath("model.loading.mean_force_n"), "model.loading.mean_force_n");
+// Core names its violations after the API, and conversion passes them on unchanged; a
+// derived quantity moves into the description, after the input it comes from.
+TEST(ViolationFieldPaths, CoreViolationsPassThroughAndDerivedQuantitiesLeadTheDescription) {
+  core::ViolationCollector v;
+  v.Add("model.gear_pair.module_mm", "nan", "finite");
+  v.AddDerived("model.loading.frequency_hz", "w / w_n", "2000", "at most 1000");
+  try {
+    v.ThrowIfAny();
+    FAIL() << "nothing thrown";
+  } catch (const core::InvalidInputError& error) {
+    const auto violations = ToProtoViolations(error);
+    ASSERT_EQ(violations.size(), 2u);
+    EXPECT_EQ(violations[0].field, "model.gear_pair.module_mm");
+    EXPECT_EQ(violations[0].description, "is nan; must be finite");
+    EXPECT_EQ(violations[1].field, "model.loading.frequency_hz");
+    EXPECT_EQ(violations[1].description, "w / w_n is 2000; must be at most 1000");
+    v1::InvalidPoint point;
+    ToProto(error.violations(), &point);
+    ASSERT_EQ(point.violations_size(), 2);
+    EXPECT_EQ(point.violations(1).derived(), "w / w_n");
+    EXPECT_EQ(point.violations(1).description(), "is 2000; must be at most 1000");
+  }
+}
+
+TEST(ViolationFieldPaths, AFrequencyFarAboveResonanceNamesTheFrequencyAndTheRatio) {
+  v1::ModelSpec spec;
+  spec.mutable_loading()->set_frequency_hz(1e9);
+  try {
+    ResolveModelSpec(spec);
+    FAIL() << "nothing thrown";
+  } catch (const core::InvalidInputError& error) {
+    ASSERT_EQ(error.violations().size(), 1u);
+    EXPECT_EQ(error.violations()[0].field, "model.loading.frequency_hz");
+    EXPECT_FALSE(error.violations()[0].derived.empty());
+  }
 }
 
 TEST(ViolationFieldPaths, EachBadModelInputNamesItsProtoField) {
@@ -389,8 +415,10 @@ TEST(ViolationFieldPaths, EachBadModelInputNamesItsProtoField) {
   EXPECT_THAT(
       resolve_fields([](v1::ModelSpec* s) { s->mutable_loading()->set_frequency_hz(0.0); }),
       ElementsAre("model.loading.frequency_hz"));
-  EXPECT_THAT(resolve_fields([](v1::ModelSpec* s) { s->mutable_loading()->set_load_ratio(0.0); }),
-              ElementsAre("model.loading.load_ratio"));
+  EXPECT_THAT(resolve_fields([](v1::ModelSpec* s) {
+                s->mutable_loading()->mutable_forces()->set_load_ratio(0.0);
+              }),
+              ElementsAre("model.loading.forces.load_ratio"));
   EXPECT_THAT(resolve_fields([](v1::ModelSpec* s) {
                 s->mutable_loading()->mutable_torques()->set_load_mean_nm(kNaN);
               }),
@@ -419,22 +447,6 @@ TEST(ViolationFieldPaths, SimulationAndSteadyOptionsNameTheirProtoFields) {
                                        ToSteadyStateOptions(steady, resolved.inputs));
               }),
               ElementsAre("options.max_periods", "options.samples_per_period"));
-}
-
-TEST(ViolationFieldPaths, RenamesAttributeASweptFieldToItsAxisValue) {
-  try {
-    core::ViolationCollector v;
-    v.Add("loading.load_ratio", "0", "non-zero");
-    v.Add("gear_pair.module_mm", "nan", "finite");
-    v.ThrowIfAny();
-  } catch (const core::InvalidInputError& error) {
-    const auto violations = ToProtoViolations(error, {{"loading.load_ratio", "inner.values[4]"}});
-    ASSERT_EQ(violations.size(), 2u);
-    EXPECT_EQ(violations[0].field, "inner.values[4]");
-    EXPECT_EQ(violations[1].field, "model.gear_pair.module_mm");
-    EXPECT_THAT(violations[1].description, HasSubstr("nan"));
-    EXPECT_THAT(DescribeViolations(violations), HasSubstr("inner.values[4] is 0; must be"));
-  }
 }
 
 // ---------------------------------------------------------------------------------
@@ -473,17 +485,19 @@ TEST(ResultConversion, ASteadyStateResultIsCopiedFieldForField) {
   options.samples_per_period = 64;
   const core::SteadyStateResult result = core::SolveSteadyState(model, options);
   ASSERT_TRUE(result.converged());
-  v1::SteadyStateResponse out;
+  v1::SteadyResult out;
   ToProto(result, &out);
   EXPECT_EQ(out.outcome(), v1::STEADY_OUTCOME_CONVERGED);
+  EXPECT_TRUE(out.converged());
   EXPECT_EQ(out.periods_to_converge(), result.periods_to_converge);
   EXPECT_EQ(out.multiplicity(), result.multiplicity);
-  ASSERT_EQ(out.poincare_points_size(), static_cast<int>(result.poincare_points.size()));
-  EXPECT_EQ(out.poincare_points(0).x_m(), result.poincare_points[0].x_m);
+  ASSERT_EQ(out.strobe_cycle_x_m_size(), static_cast<int>(result.poincare_points.size()));
+  EXPECT_EQ(out.strobe_cycle_x_m(0), result.poincare_points[0].x_m);
+  EXPECT_EQ(out.strobe().v_m_s(), result.poincare_points.back().v_m_s);
   const core::OrbitMetrics& m = result.metrics;
   const v1::OrbitMetrics& pm = out.metrics();
   EXPECT_EQ(pm.status(), ToProto(m.status));
-  EXPECT_EQ(pm.duration_s(), m.duration_s);
+  EXPECT_EQ(pm.orbit_duration_s(), m.duration_s);
   EXPECT_EQ(pm.entries_driving(), m.entries_driving);
   EXPECT_EQ(pm.entries_driven(), m.entries_driven);
   EXPECT_EQ(pm.impact_velocities_driving_m_s_size(),
@@ -499,17 +513,22 @@ TEST(ResultConversion, ASteadyStateResultIsCopiedFieldForField) {
   EXPECT_EQ(pm.a_rms_m_s2(), m.a_rms_m_s2);
   EXPECT_EQ(pm.peak_damping_force_n(), m.peak_damping_force_n);
   EXPECT_EQ(pm.peak_stiffness_force_n(), m.peak_stiffness_force_n);
-  ASSERT_EQ(pm.x_envelope_size(), static_cast<int>(m.x_envelope.size()));
-  if (!m.x_envelope.empty()) {
-    EXPECT_EQ(pm.x_envelope(0).value(), m.x_envelope[0].value);
-  }
-  EXPECT_EQ(pm.a_envelope_size(), static_cast<int>(m.a_envelope.size()));
-  ASSERT_EQ(out.orbit().t_s_size(), static_cast<int>(result.orbit.size()));
-  EXPECT_EQ(out.orbit().x_m(3), result.orbit.x_m[3]);
-  EXPECT_EQ(out.orbit().region_size(), static_cast<int>(result.orbit.size()));
-  EXPECT_EQ(out.orbit_events_size(), static_cast<int>(result.orbit_events.size()));
   EXPECT_EQ(out.statistics().segments(), result.statistics.segments);
   EXPECT_EQ(out.wall_time_s(), result.wall_time_s);
+
+  v1::OrbitDetail detail;
+  ToProto(result, /*with_samples=*/false, &detail);
+  ASSERT_EQ(detail.x_envelope_size(), static_cast<int>(m.x_envelope.size()));
+  if (!m.x_envelope.empty()) {
+    EXPECT_EQ(detail.x_envelope(0).value(), m.x_envelope[0].value);
+  }
+  EXPECT_EQ(detail.a_envelope_size(), static_cast<int>(m.a_envelope.size()));
+  EXPECT_EQ(detail.events_size(), static_cast<int>(result.orbit_events.size()));
+  EXPECT_EQ(detail.samples().t_s_size(), 0);
+  ToProto(result, /*with_samples=*/true, &detail);
+  ASSERT_EQ(detail.samples().t_s_size(), static_cast<int>(result.orbit.size()));
+  EXPECT_EQ(detail.samples().x_m(3), result.orbit.x_m[3]);
+  EXPECT_EQ(detail.samples().region_size(), static_cast<int>(result.orbit.size()));
 }
 
 TEST(ResultConversion, SamplesAppendByRangeAndChannel) {

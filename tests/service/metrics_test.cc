@@ -153,24 +153,25 @@ struct TierSnapshot {
   std::uint64_t misses;
 };
 
-TierSnapshot Snapshot(const char* tier) {
-  CacheTierCounters& counters = Metrics().CacheTier(tier);
+TierSnapshot Snapshot(ServerMetrics& metrics, const char* tier) {
+  CacheTierCounters& counters = metrics.CacheTier(tier);
   return {counters.hits.load(), counters.misses.load()};
 }
 
 TEST(TieredCacheMetrics, CountsEachTierThatALookupReaches) {
   auto store = std::make_unique<NamedStore>();
   store->Put("warm", "value");  // present in the persistent tier only
-  TieredCache cache(4, std::move(store));
-  const TierSnapshot memory_before = Snapshot("memory");
-  const TierSnapshot store_before = Snapshot("teststore");
+  ServerMetrics metrics;  // the cache counts in the metrics it is given, no global
+  TieredCache cache(4, std::move(store), &metrics);
+  const TierSnapshot memory_before = Snapshot(metrics, "memory");
+  const TierSnapshot store_before = Snapshot(metrics, "teststore");
 
   EXPECT_FALSE(cache.Get("cold").has_value());  // memory miss, store miss
   EXPECT_TRUE(cache.Get("warm").has_value());   // memory miss, store hit (copied to the LRU)
   EXPECT_TRUE(cache.Get("warm").has_value());   // memory hit, store not asked
 
-  const TierSnapshot memory_after = Snapshot("memory");
-  const TierSnapshot store_after = Snapshot("teststore");
+  const TierSnapshot memory_after = Snapshot(metrics, "memory");
+  const TierSnapshot store_after = Snapshot(metrics, "teststore");
   EXPECT_EQ(memory_after.hits - memory_before.hits, 1u);
   EXPECT_EQ(memory_after.misses - memory_before.misses, 2u);
   EXPECT_EQ(store_after.hits - store_before.hits, 1u);
@@ -178,25 +179,26 @@ TEST(TieredCacheMetrics, CountsEachTierThatALookupReaches) {
 }
 
 TEST(WorkerPoolMetrics, ReportsRunningAndQueuedJobsAndReturnsToZero) {
-  const std::int64_t queued_before = Metrics().jobs_queued();
-  const std::int64_t running_before = Metrics().jobs_in_flight();
+  ServerMetrics metrics;
+  const std::int64_t queued_before = metrics.jobs_queued();
+  const std::int64_t running_before = metrics.jobs_in_flight();
   std::promise<void> release;
   std::shared_future<void> released = release.get_future().share();
   std::promise<void> started;
   {
-    WorkerPool pool(1, 4);
+    WorkerPool pool(1, 4, &metrics);
     ASSERT_TRUE(pool.TrySubmit([&] {
       started.set_value();
       released.wait();
     }));
     started.get_future().wait();
     ASSERT_TRUE(pool.TrySubmit([released] { released.wait(); }));  // waits for the thread
-    EXPECT_EQ(Metrics().jobs_in_flight() - running_before, 1);
-    EXPECT_EQ(Metrics().jobs_queued() - queued_before, 1);
+    EXPECT_EQ(metrics.jobs_in_flight() - running_before, 1);
+    EXPECT_EQ(metrics.jobs_queued() - queued_before, 1);
     release.set_value();
   }  // the destructor runs both tasks before it joins
-  EXPECT_EQ(Metrics().jobs_in_flight(), running_before);
-  EXPECT_EQ(Metrics().jobs_queued(), queued_before);
+  EXPECT_EQ(metrics.jobs_in_flight(), running_before);
+  EXPECT_EQ(metrics.jobs_queued(), queued_before);
 }
 
 }  // namespace

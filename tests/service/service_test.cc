@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -371,25 +372,28 @@ TEST(SteadyStateRpc, AMissIsComputedAndTheSameRequestThenHitsTheSameKey) {
   request.set_include_orbit(true);
   ASSERT_TRUE(CallSteadyState(server.stub(), request, &with_orbit).ok());
 
-  EXPECT_EQ(first.outcome(), v1::STEADY_OUTCOME_CONVERGED);
+  EXPECT_EQ(first.result().outcome(), v1::STEADY_OUTCOME_CONVERGED);
   EXPECT_FALSE(first.cache_hit());
   EXPECT_TRUE(second.cache_hit());
   EXPECT_TRUE(with_orbit.cache_hit());
   EXPECT_EQ(first.cache_key(), second.cache_key());
   EXPECT_EQ(first.cache_key(), with_orbit.cache_key());
-  EXPECT_EQ(first.metrics().SerializeAsString(), second.metrics().SerializeAsString());
-  EXPECT_EQ(first.orbit().t_s_size(), 0);  // stripped unless include_orbit
-  EXPECT_EQ(with_orbit.orbit().t_s_size(), first.multiplicity() * 256 + 1);
+  EXPECT_EQ(first.result().metrics().SerializeAsString(),
+            second.result().metrics().SerializeAsString());
+  EXPECT_EQ(first.orbit().samples().t_s_size(), 0);  // read from the value only when asked for
+  EXPECT_GT(first.orbit().x_envelope_size(), 0);     // the orbit's shape always comes
+  EXPECT_EQ(first.orbit().SerializeAsString(), second.orbit().SerializeAsString());
+  EXPECT_EQ(with_orbit.orbit().samples().t_s_size(), first.result().multiplicity() * 256 + 1);
   EXPECT_EQ(first.model().mass_kg(), DefaultCoreModel().mass_kg);
 
   core::SteadyStateOptions options;
   options.samples_per_period = 256;
   const core::SteadyStateResult expected = core::SolveSteadyState(DefaultCoreModel(), options);
   EXPECT_EQ(first.cache_key(), SteadyStateCacheKey(DefaultCoreModel(), options, "test"));
-  EXPECT_EQ(first.periods_to_converge(), expected.periods_to_converge);
-  EXPECT_EQ(first.metrics().x_max_m(), expected.metrics.x_max_m);
-  EXPECT_EQ(first.metrics().a_rms_m_s2(), expected.metrics.a_rms_m_s2);
-  EXPECT_TRUE(BitEqual(with_orbit.orbit().x_m(), expected.orbit.x_m));
+  EXPECT_EQ(first.result().periods_to_converge(), expected.periods_to_converge);
+  EXPECT_EQ(first.result().metrics().x_max_m(), expected.metrics.x_max_m);
+  EXPECT_EQ(first.result().metrics().a_rms_m_s2(), expected.metrics.a_rms_m_s2);
+  EXPECT_TRUE(BitEqual(with_orbit.orbit().samples().x_m(), expected.orbit.x_m));
 }
 
 TEST(SteadyStateRpc, EachBadInputIsInvalidArgumentNamingItsField) {
@@ -411,16 +415,14 @@ TEST(SteadyStateRpc, EachBadInputIsInvalidArgumentNamingItsField) {
       {"zero frequency",
        [](auto* r) { r->mutable_model()->mutable_loading()->set_frequency_hz(0.0); },
        "model.loading.frequency_hz"},
-      {"alpha 0", [](auto* r) { r->mutable_model()->mutable_loading()->set_load_ratio(0.0); },
-       "model.loading.load_ratio"},
-      // load_ratio and torques share a oneof, so the conflict that reaches the server is
-      // a mean force given beside the torques that fix it.
-      {"mean force and torques",
+      {"alpha 0",
+       [](auto* r) { r->mutable_model()->mutable_loading()->mutable_forces()->set_load_ratio(0.0); },
+       "model.loading.forces.load_ratio"},
+      {"torques without a force amplitude",
        [](auto* r) {
-         r->mutable_model()->mutable_loading()->set_mean_force_n(600.0);
          r->mutable_model()->mutable_loading()->mutable_torques()->set_driving_mean_nm(10.0);
        },
-       "model.loading.mean_force_n"},
+       "model.loading.torques"},
       {"NaN initial state",
        [](auto* r) { r->mutable_model()->mutable_initial_state()->set_x_m(kNaN); },
        "model.initial_state.x_m"},
@@ -512,23 +514,25 @@ TEST(SteadyStateRpc, AJoinerWhoseDeadlinePassesFreesItsWorkerWhileTheOwnerComput
 
 v1::SweepRequest TwoDimensionalSweep() {
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   for (double alpha : {0.1, 0.3, 0.5, 0.8}) request.mutable_inner()->add_values(alpha);
-  request.mutable_outer()->set_parameter("frequency_hz");
+  request.mutable_outer()->set_parameter(v1::SWEEP_PARAMETER_FREQUENCY_HZ);
   for (double f : {15.0, 20.0, 25.0}) request.mutable_outer()->add_values(f);
   request.mutable_options()->set_samples_per_period(64);
   return request;
 }
 
+// Built by hand, not by the conversion under test: the axes here are load ratio and
+// frequency only.
 core::SweepSpec CoreSweepSpec(const v1::SweepRequest& request) {
   core::SweepSpec spec;
-  spec.inner.parameter = *core::SweepParameterFromString(request.inner().parameter());
-  spec.inner.values.assign(request.inner().values().begin(), request.inner().values().end());
-  if (!request.outer().parameter().empty()) {
-    core::SweepAxis outer;
-    outer.parameter = *core::SweepParameterFromString(request.outer().parameter());
-    outer.values.assign(request.outer().values().begin(), request.outer().values().end());
-    spec.outer = outer;
+  spec.inner = core::SweepAxis::List(
+      core::SweepParameter::kLoadRatio,
+      std::vector<double>(request.inner().values().begin(), request.inner().values().end()));
+  if (request.outer().parameter() == v1::SWEEP_PARAMETER_FREQUENCY_HZ) {
+    spec.outer = core::SweepAxis::List(
+        core::SweepParameter::kFrequencyHz,
+        std::vector<double>(request.outer().values().begin(), request.outer().values().end()));
   }
   spec.steady.samples_per_period = request.options().samples_per_period();
   spec.continuation = request.continuation() == v1::CONTINUATION_FORWARD
@@ -546,11 +550,23 @@ void ExpectSameAsCore(const SweepStream& stream, const v1::SweepRequest& request
     EXPECT_EQ(point.outer_index(), want.outer_index);
     EXPECT_EQ(point.inner_value(), want.inner_value);
     EXPECT_EQ(point.outer_value(), want.outer_value);
-    EXPECT_EQ(point.periods_to_converge(), want.result.periods_to_converge);
-    EXPECT_EQ(point.metrics().x_max_m(), want.result.metrics.x_max_m) << point.index();
-    EXPECT_EQ(point.metrics().a_min_m_s2(), want.result.metrics.a_min_m_s2) << point.index();
-    ASSERT_EQ(point.poincare_points_size(), static_cast<int>(want.result.poincare_points.size()));
-    EXPECT_EQ(point.poincare_points(0).x_m(), want.result.poincare_points[0].x_m);
+    const v1::SteadyResult& result = point.result();
+    EXPECT_EQ(result.periods_to_converge(), want.result.periods_to_converge);
+    EXPECT_EQ(result.metrics().x_max_m(), want.result.metrics.x_max_m) << point.index();
+    EXPECT_EQ(result.metrics().a_min_m_s2(), want.result.metrics.a_min_m_s2) << point.index();
+    ASSERT_EQ(result.strobe_cycle_x_m_size(), static_cast<int>(want.result.poincare_points.size()));
+    EXPECT_EQ(result.strobe_cycle_x_m(0), want.result.poincare_points[0].x_m);
+  }
+}
+
+// The points of a stream of selected points against the same indices of core's sweep
+// of the whole grid.
+void ExpectSameAsCoreAt(const SweepStream& stream, const v1::SweepRequest& whole) {
+  const core::SweepSummary expected = core::RunSweep(CoreSweepSpec(whole));
+  for (const v1::SweepPoint& point : stream.points) {
+    const core::SweepPoint& want = expected.points.at(point.index());
+    EXPECT_EQ(point.inner_value(), want.inner_value);
+    EXPECT_EQ(point.result().metrics().x_max_m(), want.result.metrics.x_max_m) << point.index();
   }
 }
 
@@ -566,7 +582,7 @@ TEST(SweepRpc, ReturnsEveryPointOnceWithProgressAndCoreSweepResults) {
     ++seen[point.index()];
     EXPECT_EQ(point.completed(), i + 1);
     EXPECT_EQ(point.total(), 12u);
-    EXPECT_TRUE(point.valid());
+    EXPECT_TRUE(point.has_result());
     EXPECT_EQ(point.index(), point.outer_index() * 4 + point.inner_index());
     EXPECT_EQ(point.cache_key().size(), 64u);
   }
@@ -577,7 +593,7 @@ TEST(SweepRpc, ReturnsEveryPointOnceWithProgressAndCoreSweepResults) {
 TEST(SweepRpc, ContinuationGivesCoreContinuationResults) {
   TestServer server;
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   for (double alpha : {0.2, 0.4, 0.6, 0.8, 1.0}) request.mutable_inner()->add_values(alpha);
   request.mutable_options()->set_samples_per_period(64);
   request.set_continuation(v1::CONTINUATION_FORWARD);
@@ -597,10 +613,10 @@ TEST(SweepRpc, ARepeatedSweepIsServedFromTheCache) {
   for (const v1::SweepPoint& point : second.points) EXPECT_TRUE(point.cache_hit());
 }
 
-TEST(SweepRpc, AnUnknownParameterNameIsInvalidArgumentNamingTheAxis) {
+TEST(SweepRpc, AnUnknownParameterIsInvalidArgumentNamingTheAxis) {
   TestServer server;
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("stiffness");
+  request.mutable_inner()->set_parameter(static_cast<v1::SweepParameter>(99));
   request.mutable_inner()->add_values(1e8);
   const SweepStream stream = RunSweepCall(server.stub(), request);
   EXPECT_EQ(stream.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
@@ -617,27 +633,98 @@ TEST(SweepRpc, OptionsThatCoreRejectsAreInvalidArgumentNamingTheOption) {
   EXPECT_TRUE(stream.points.empty());
 }
 
-TEST(SweepRpc, AGridOnWhichNoPointResolvesIsInvalidArgument) {
+// Only a malformed request is rejected whole: points the model rejects are streamed,
+// each with its violations, even when that is every point.
+TEST(SweepRpc, AGridOnWhichNoPointResolvesStreamsEveryPointWithItsViolations) {
   TestServer server;
   v1::SweepRequest request;
   request.mutable_model()->mutable_loading()->set_frequency_hz(0.0);
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   request.mutable_inner()->add_values(0.5);
-  SweepStream stream = RunSweepCall(server.stub(), request);
-  EXPECT_EQ(stream.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(BadRequestFields(stream.status), Contains("model.loading.frequency_hz"));
+  request.mutable_inner()->add_values(0.7);
+  const SweepStream stream = RunSweepCall(server.stub(), request);
+  ASSERT_TRUE(stream.status.ok()) << stream.status.error_message();
+  ASSERT_EQ(stream.points.size(), 2u);
+  for (const v1::SweepPoint& point : stream.points) {
+    ASSERT_TRUE(point.has_invalid());
+    ASSERT_EQ(point.invalid().violations_size(), 1);
+    EXPECT_EQ(point.invalid().violations(0).field(), "model.loading.frequency_hz");
+  }
+}
 
-  request.clear_model();
-  request.mutable_inner()->set_values(0, 0.0);  // alpha 0 at every point
-  stream = RunSweepCall(server.stub(), request);
+// The issue that led to the shared plan: this grid used to be accepted, both inner
+// points labelled with load ratios the outer force amplitude had overridden.
+TEST(SweepRpc, AxesOverBothFormsOfTheAmplitudeAreRejectedNamingBoth) {
+  TestServer server;
+  v1::SweepRequest request;
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
+  request.mutable_inner()->add_values(0.5);
+  request.mutable_inner()->add_values(0.9);
+  request.mutable_outer()->set_parameter(v1::SWEEP_PARAMETER_FORCE_AMPLITUDE_N);
+  request.mutable_outer()->add_values(1000.0);
+  request.mutable_outer()->add_values(2000.0);
+  const SweepStream stream = RunSweepCall(server.stub(), request);
   EXPECT_EQ(stream.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(BadRequestFields(stream.status), Contains("inner.values[0]"));
+  EXPECT_THAT(BadRequestFields(stream.status), Contains("inner.parameter"));
+  EXPECT_THAT(BadRequestFields(stream.status), Contains("outer.parameter"));
+  EXPECT_TRUE(stream.points.empty());
+}
+
+TEST(SweepRpc, ARangeIsLaidOutByTheServerLikeCoresPlan) {
+  TestServer server;
+  v1::SweepRequest request;
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
+  request.mutable_inner()->mutable_range()->set_start(0.3);
+  request.mutable_inner()->mutable_range()->set_stop(1.2);
+  request.mutable_inner()->mutable_range()->set_steps(7);
+  request.mutable_options()->set_samples_per_period(64);
+  const SweepStream stream = RunSweepCall(server.stub(), request);
+  ASSERT_TRUE(stream.status.ok()) << stream.status.error_message();
+  core::SweepSpec spec;
+  spec.inner = core::SweepAxis::Linear(core::SweepParameter::kLoadRatio, 0.3, 1.2, 7);
+  const core::SweepPlan plan(spec);
+  ASSERT_EQ(stream.points.size(), 7u);
+  for (const v1::SweepPoint& point : stream.points) {
+    EXPECT_EQ(point.inner_value(), plan.inner_values()[point.inner_index()]);
+  }
+}
+
+// A range asks for nothing large in bytes; the server counts it before it builds it.
+TEST(SweepRpc, AnOversizedRangeIsResourceExhaustedNamingTheLimit) {
+  TestServer server;
+  v1::SweepRequest request;
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
+  request.mutable_inner()->mutable_range()->set_start(0.5);
+  request.mutable_inner()->mutable_range()->set_stop(1.0);
+  request.mutable_inner()->mutable_range()->set_steps(100'000'000);
+  const SweepStream stream = RunSweepCall(server.stub(), request);
+  EXPECT_EQ(stream.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(BadRequestFields(stream.status), Contains("inner.range.steps"));
+  EXPECT_THAT(stream.status.error_message(), HasSubstr("max_sweep_points"));
+}
+
+TEST(SweepRpc, SelectedPointsComeWithTheirIndicesInTheWholeGrid) {
+  TestServer server;
+  v1::SweepRequest request = TwoDimensionalSweep();
+  v1::IndexRange* range = request.add_points();
+  range->set_begin(5);
+  range->set_end(9);
+  const SweepStream part = RunSweepCall(server.stub(), request);
+  ASSERT_TRUE(part.status.ok()) << part.status.error_message();
+  ASSERT_EQ(part.points.size(), 4u);
+  std::set<std::uint64_t> indices;
+  for (const v1::SweepPoint& point : part.points) {
+    indices.insert(point.index());
+    EXPECT_EQ(point.total(), 4u);
+  }
+  EXPECT_EQ(indices, (std::set<std::uint64_t>{5, 6, 7, 8}));
+  ExpectSameAsCoreAt(part, TwoDimensionalSweep());
 }
 
 TEST(SweepRpc, APointThatDoesNotResolveIsReportedInvalidAndTheOthersStillRun) {
   TestServer server;
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   request.mutable_inner()->add_values(0.5);
   request.mutable_inner()->add_values(0.0);
   request.mutable_options()->set_samples_per_period(64);
@@ -646,11 +733,13 @@ TEST(SweepRpc, APointThatDoesNotResolveIsReportedInvalidAndTheOthersStillRun) {
   ASSERT_EQ(stream.points.size(), 2u);
   for (const v1::SweepPoint& point : stream.points) {
     if (point.index() == 0) {
-      EXPECT_TRUE(point.valid());
-      EXPECT_EQ(point.outcome(), v1::STEADY_OUTCOME_CONVERGED);
+      ASSERT_TRUE(point.has_result());
+      EXPECT_EQ(point.result().outcome(), v1::STEADY_OUTCOME_CONVERGED);
     } else {
-      EXPECT_FALSE(point.valid());
-      EXPECT_THAT(point.error(), HasSubstr("inner.values[1]"));
+      ASSERT_TRUE(point.has_invalid());
+      ASSERT_EQ(point.invalid().violations_size(), 1);
+      EXPECT_EQ(point.invalid().violations(0).field(), "model.loading.forces.load_ratio");
+      EXPECT_THAT(point.invalid().violations(0).description(), HasSubstr("is 0"));
     }
   }
 }
@@ -658,9 +747,9 @@ TEST(SweepRpc, APointThatDoesNotResolveIsReportedInvalidAndTheOthersStillRun) {
 TEST(SweepRpc, AGridOverThePointLimitIsResourceExhausted) {
   TestServer server;
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   for (int i = 0; i < 400; ++i) request.mutable_inner()->add_values(0.1 + 0.001 * i);
-  request.mutable_outer()->set_parameter("frequency_hz");
+  request.mutable_outer()->set_parameter(v1::SWEEP_PARAMETER_FREQUENCY_HZ);
   for (int i = 0; i < 300; ++i) request.mutable_outer()->add_values(10.0 + 0.01 * i);
   const SweepStream stream = RunSweepCall(server.stub(), request);
   EXPECT_EQ(stream.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
@@ -669,7 +758,7 @@ TEST(SweepRpc, AGridOverThePointLimitIsResourceExhausted) {
 TEST(SweepRpc, CancellingASweepStopsIt) {
   TestServer server;
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   for (int i = 0; i < 5000; ++i) request.mutable_inner()->add_values(0.1 + 1e-4 * i);
   grpc::ClientContext context;
   auto reader = server.stub().Sweep(&context, request);
@@ -685,7 +774,7 @@ TEST(SweepRpc, CancellingASweepStopsIt) {
 TEST(SweepRpc, ABigSweepGivesBorrowedWorkersBackToOtherCalls) {
   TestServer server;  // two workers: the sweep's own and one it borrows
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   for (int i = 0; i < 20000; ++i) request.mutable_inner()->add_values(0.1 + 1e-5 * i);
   grpc::ClientContext context;
   auto reader = server.stub().Sweep(&context, request);
@@ -693,7 +782,7 @@ TEST(SweepRpc, ABigSweepGivesBorrowedWorkersBackToOtherCalls) {
   ASSERT_TRUE(reader->Read(&point));
 
   v1::SteadyStateRequest steady_request;
-  steady_request.mutable_model()->mutable_loading()->set_load_ratio(3.0);
+  steady_request.mutable_model()->mutable_loading()->mutable_forces()->set_load_ratio(3.0);
   v1::SteadyStateResponse steady;
   EXPECT_TRUE(CallSteadyState(server.stub(), steady_request, &steady).ok());
   ASSERT_TRUE(reader->Read(&point));
@@ -718,7 +807,7 @@ TEST(SweepRpc, AClientThatStopsReadingHoldsOnlyTheSweepsOwnWorker) {
   TestServer server;  // two workers: the sweep's own and one it borrows
   const std::unique_ptr<v1::GearRattle::Stub> sweep_stub = server.NewStub(SmallWindowArguments());
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   for (int i = 0; i < 20000; ++i) request.mutable_inner()->add_values(0.1 + 1e-5 * i);
   request.mutable_options()->set_samples_per_period(64);
   grpc::ClientContext context;
@@ -733,7 +822,7 @@ TEST(SweepRpc, AClientThatStopsReadingHoldsOnlyTheSweepsOwnWorker) {
     grpc::ClientContext steady_context;
     steady_context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
     v1::SteadyStateRequest steady_request;
-    steady_request.mutable_model()->mutable_loading()->set_load_ratio(load_ratio);
+    steady_request.mutable_model()->mutable_loading()->mutable_forces()->set_load_ratio(load_ratio);
     steady_request.mutable_options()->set_samples_per_period(64);
     v1::SteadyStateResponse response;
     return server.stub().SteadyState(&steady_context, steady_request, &response);
@@ -767,9 +856,9 @@ void ExpectEachPointStartsFromItsPredecessor(v1::Continuation direction) {
   const std::unique_ptr<v1::GearRattle::Stub> sweep_stub = server.NewStub(SmallWindowArguments());
   constexpr int kInner = 12;
   v1::SweepRequest request;
-  request.mutable_inner()->set_parameter("load_ratio");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
   for (int i = 0; i < kInner; ++i) request.mutable_inner()->add_values(0.1 + 0.1 * i);
-  request.mutable_outer()->set_parameter("frequency_hz");
+  request.mutable_outer()->set_parameter(v1::SWEEP_PARAMETER_FREQUENCY_HZ);
   for (double f : {15.0, 20.0, 25.0, 30.0}) request.mutable_outer()->add_values(f);
   request.mutable_options()->set_samples_per_period(64);
   request.set_continuation(direction);
@@ -793,24 +882,20 @@ void ExpectEachPointStartsFromItsPredecessor(v1::Continuation direction) {
   for (const v1::SweepPoint& p : stream.points) by_index[p.index()] = &p;
   ASSERT_EQ(by_index.size(), 48u);
   for (const auto& [index, p] : by_index) {
-    core::GearPairSpec gear_pair;
-    core::LoadingSpec loading;
-    loading.load_ratio = core::kDefaultLoadRatio;
-    core::ApplySweepValue(core::SweepParameter::kLoadRatio, p->inner_value(), &gear_pair,
-                          &loading);
-    core::ApplySweepValue(core::SweepParameter::kFrequencyHz, p->outer_value(), &gear_pair,
-                          &loading);
+    core::ModelInputSpecs specs;
+    specs.loading.load_ratio = core::kDefaultLoadRatio;
+    core::ApplySweepValue(core::SweepParameter::kLoadRatio, p->inner_value(), &specs);
+    core::ApplySweepValue(core::SweepParameter::kFrequencyHz, p->outer_value(), &specs);
     core::SteadyStateOptions options;
     options.samples_per_period = 64;
     if (backward ? p->inner_index() + 1 < kInner : p->inner_index() > 0) {
       const v1::SweepPoint& before = *by_index.at(backward ? index + 1 : index - 1);
-      if (before.outcome() == v1::STEADY_OUTCOME_CONVERGED) {
-        const v1::StrobePoint& last = before.poincare_points(before.poincare_points_size() - 1);
-        options.initial_state = {last.x_m(), last.v_m_s()};
+      if (before.result().converged()) {
+        options.initial_state = {before.result().strobe().x_m(), before.result().strobe().v_m_s()};
       }
     }
     const core::Model model =
-        core::ResolveModel(gear_pair, loading, core::DampingLaw::kNonlinear).model;
+        core::ResolveModel(specs.gear_pair, specs.loading, core::DampingLaw::kNonlinear).model;
     EXPECT_EQ(p->cache_key(), SteadyStateCacheKey(model, options, "test")) << "point " << index;
   }
 }
@@ -841,9 +926,9 @@ TEST(DescribeRpc, ReportsVersionsLimitsDefaultsAndSweepParameters) {
   EXPECT_EQ(response.limits().max_sweep_points(), 100'000u);
   EXPECT_EQ(response.limits().default_chunk_samples(), 4096u);
   EXPECT_EQ(response.defaults().gear_pair().pinion_teeth(), 25);
-  EXPECT_EQ(response.defaults().loading().load_ratio(), 0.5);
+  EXPECT_EQ(response.defaults().loading().forces().load_ratio(), 0.5);
   EXPECT_EQ(response.steady_defaults().max_periods(), 2000);
-  EXPECT_EQ(response.sweep_parameters_size(), 14);
+  EXPECT_EQ(response.sweep_parameters_size(), 20);
   EXPECT_THAT(response.sweep_parameters(), Contains("mesh_stiffness_n_per_m"));
   EXPECT_THAT(response.cache_backend(), HasSubstr("memory"));
   EXPECT_EQ(response.workers(), 2);

@@ -56,19 +56,19 @@ TEST_P(GearPairRejection, NamesTheFieldValueAndRange) {
 INSTANTIATE_TEST_SUITE_P(
     EveryField, GearPairRejection,
     ::testing::Values(
-        GearCase{"gear_pair.pinion_teeth", [](GearPairSpec* g) { g->pinion_teeth = 0; }},
-        GearCase{"gear_pair.gear_teeth", [](GearPairSpec* g) { g->gear_teeth = -3; }},
-        GearCase{"gear_pair.module_mm", [](GearPairSpec* g) { g->module_mm = kNaN; }},
-        GearCase{"gear_pair.module_mm", [](GearPairSpec* g) { g->module_mm = -2.0; }},
-        GearCase{"gear_pair.pressure_angle_deg", [](GearPairSpec* g) { g->pressure_angle_deg = 90.0; }},
-        GearCase{"gear_pair.pinion_inertia_kg_m2", [](GearPairSpec* g) { g->pinion_inertia_kg_m2 = 0.0; }},
-        GearCase{"gear_pair.gear_inertia_kg_m2", [](GearPairSpec* g) { g->gear_inertia_kg_m2 = -1e-4; }},
-        GearCase{"gear_pair.half_backlash_m", [](GearPairSpec* g) { g->half_backlash_m = kInf; }},
-        GearCase{"gear_pair.half_backlash_m", [](GearPairSpec* g) { g->half_backlash_m = 0.0; }},
-        GearCase{"gear_pair.mesh_stiffness_n_per_m", [](GearPairSpec* g) { g->mesh_stiffness_n_per_m = -1e8; }},
-        GearCase{"gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = 1.0; }},
-        GearCase{"gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = -0.01; }},
-        GearCase{"gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = kNaN; }}),
+        GearCase{"model.gear_pair.pinion_teeth", [](GearPairSpec* g) { g->pinion_teeth = 0; }},
+        GearCase{"model.gear_pair.gear_teeth", [](GearPairSpec* g) { g->gear_teeth = -3; }},
+        GearCase{"model.gear_pair.module_mm", [](GearPairSpec* g) { g->module_mm = kNaN; }},
+        GearCase{"model.gear_pair.module_mm", [](GearPairSpec* g) { g->module_mm = -2.0; }},
+        GearCase{"model.gear_pair.pressure_angle_deg", [](GearPairSpec* g) { g->pressure_angle_deg = 90.0; }},
+        GearCase{"model.gear_pair.pinion_inertia_kg_m2", [](GearPairSpec* g) { g->pinion_inertia_kg_m2 = 0.0; }},
+        GearCase{"model.gear_pair.gear_inertia_kg_m2", [](GearPairSpec* g) { g->gear_inertia_kg_m2 = -1e-4; }},
+        GearCase{"model.gear_pair.half_backlash_m", [](GearPairSpec* g) { g->half_backlash_m = kInf; }},
+        GearCase{"model.gear_pair.half_backlash_m", [](GearPairSpec* g) { g->half_backlash_m = 0.0; }},
+        GearCase{"model.gear_pair.mesh_stiffness_n_per_m", [](GearPairSpec* g) { g->mesh_stiffness_n_per_m = -1e8; }},
+        GearCase{"model.gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = 1.0; }},
+        GearCase{"model.gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = -0.01; }},
+        GearCase{"model.gear_pair.damping_ratio", [](GearPairSpec* g) { g->damping_ratio = kNaN; }}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 struct LoadingCase {
@@ -89,21 +89,21 @@ TEST_P(LoadingRejection, NamesTheField) {
 INSTANTIATE_TEST_SUITE_P(
     EveryForm, LoadingRejection,
     ::testing::Values(
-        LoadingCase{"loading.load_ratio", [](LoadingSpec* l) { l->load_ratio = 0.0; }},
-        LoadingCase{"loading.load_ratio", [](LoadingSpec* l) { l->load_ratio = kNaN; }},
-        LoadingCase{"loading.load_ratio", [](LoadingSpec* l) { l->load_ratio = -0.5; }},
-        LoadingCase{"loading.mean_force_n", [](LoadingSpec* l) { l->mean_force_n = kInf; }},
-        LoadingCase{"loading.mean_force_n", [](LoadingSpec* l) { l->mean_force_n = 0.0; l->load_ratio = 0.5; }},
-        LoadingCase{"loading.force_amplitude_n", [](LoadingSpec* l) { l->load_ratio = 0.5; l->force_amplitude_n = 100.0; }},
-        LoadingCase{"loading.force_amplitude_n", [](LoadingSpec* l) { l->force_amplitude_n = 0.0; }},
-        LoadingCase{"loading.force_amplitude_n", [](LoadingSpec* l) { l->force_amplitude_n = -5.0; }},
-        LoadingCase{"loading.frequency_hz", [](LoadingSpec* l) { l->frequency_hz = 0.0; }},
-        LoadingCase{"loading.frequency_hz", [](LoadingSpec* l) { l->frequency_hz = -20.0; }},
-        LoadingCase{"loading.frequency_hz", [](LoadingSpec* l) { l->frequency_hz = 1e-9; }},
-        LoadingCase{"loading.phase_rad", [](LoadingSpec* l) { l->phase_rad = kNaN; }},
-        LoadingCase{"loading.load_ratio", [](LoadingSpec* l) { l->torques = TorqueLoading{1, 1, 1, 1}; l->load_ratio = 0.5; }},
-        LoadingCase{"loading.torques", [](LoadingSpec* l) { l->torques = TorqueLoading{5, 0, 3, 0}; }},
-        LoadingCase{"loading.torques.load_mean_nm", [](LoadingSpec* l) { l->torques = TorqueLoading{5, 1, kNaN, 0}; }}),
+        LoadingCase{"model.loading.forces.load_ratio", [](LoadingSpec* l) { l->load_ratio = 0.0; }},
+        LoadingCase{"model.loading.forces.load_ratio", [](LoadingSpec* l) { l->load_ratio = kNaN; }},
+        LoadingCase{"model.loading.forces.load_ratio", [](LoadingSpec* l) { l->load_ratio = -0.5; }},
+        LoadingCase{"model.loading.forces.mean_force_n", [](LoadingSpec* l) { l->mean_force_n = kInf; }},
+        LoadingCase{"model.loading.forces.mean_force_n", [](LoadingSpec* l) { l->mean_force_n = 0.0; l->load_ratio = 0.5; }},
+        LoadingCase{"model.loading.forces.force_amplitude_n", [](LoadingSpec* l) { l->load_ratio = 0.5; l->force_amplitude_n = 100.0; }},
+        LoadingCase{"model.loading.forces.force_amplitude_n", [](LoadingSpec* l) { l->force_amplitude_n = 0.0; }},
+        LoadingCase{"model.loading.forces.force_amplitude_n", [](LoadingSpec* l) { l->force_amplitude_n = -5.0; }},
+        LoadingCase{"model.loading.frequency_hz", [](LoadingSpec* l) { l->frequency_hz = 0.0; }},
+        LoadingCase{"model.loading.frequency_hz", [](LoadingSpec* l) { l->frequency_hz = -20.0; }},
+        LoadingCase{"model.loading.frequency_hz", [](LoadingSpec* l) { l->frequency_hz = 1e-9; }},
+        LoadingCase{"model.loading.phase_rad", [](LoadingSpec* l) { l->phase_rad = kNaN; }},
+        LoadingCase{"model.loading.forces.load_ratio", [](LoadingSpec* l) { l->torques = TorqueLoading{1, 1, 1, 1}; l->load_ratio = 0.5; }},
+        LoadingCase{"model.loading.torques", [](LoadingSpec* l) { l->torques = TorqueLoading{5, 0, 3, 0}; }},
+        LoadingCase{"model.loading.torques.load_mean_nm", [](LoadingSpec* l) { l->torques = TorqueLoading{5, 1, kNaN, 0}; }}),
     [](const auto& param_info) { return "case" + std::to_string(param_info.index); });
 
 TEST(ModelResolution, ReportsEveryViolationAtOnce) {
@@ -111,8 +111,8 @@ TEST(ModelResolution, ReportsEveryViolationAtOnce) {
   gear.module_mm = 0.0;
   gear.damping_ratio = 2.0;
   const auto violations = Violations([&] { ResolveModel(gear, LoadingSpec{}, DampingLaw::kNonlinear); });
-  EXPECT_TRUE(Names(violations, "gear_pair.module_mm"));
-  EXPECT_TRUE(Names(violations, "gear_pair.damping_ratio"));
+  EXPECT_TRUE(Names(violations, "model.gear_pair.module_mm"));
+  EXPECT_TRUE(Names(violations, "model.gear_pair.damping_ratio"));
   EXPECT_NE(std::string(InvalidInputError(violations).what()).find("[0, 1)"), std::string::npos);
 }
 
@@ -123,7 +123,7 @@ TEST(ModelResolution, RejectsUndampedExcitationAtResonance) {
   const Model at_defaults = ResolveModel(gear, loading, DampingLaw::kLinear).model;
   loading.frequency_hz = at_defaults.NaturalFrequency() / (2.0 * M_PI);
   EXPECT_TRUE(Names(Violations([&] { ResolveModel(gear, loading, DampingLaw::kLinear); }),
-                    "loading.frequency_hz"));
+                    "model.loading.frequency_hz"));
 }
 
 TEST(ModelResolution, AcceptsZeroMeanForceWithAnAmplitude) {
@@ -185,12 +185,12 @@ TEST(SimulationOptionsValidation, RejectsEveryBadField) {
   check("sample_dt_s", [](SimulationOptions* o) { o->sample_dt_s = -1e-3; });
   check("sample_times_s[1]", [](SimulationOptions* o) { o->sample_times_s = {0.02, 0.01}; });
   check("sample_times_s[0]", [](SimulationOptions* o) { o->sample_times_s = {1.0}; });
-  check("initial_state.x_m", [](SimulationOptions* o) { o->initial_state.x_m = kInf; });
-  check("solver.cvode.relative_tolerance", [](SimulationOptions* o) {
+  check("model.initial_state.x_m", [](SimulationOptions* o) { o->initial_state.x_m = kInf; });
+  check("model.solver.relative_tolerance", [](SimulationOptions* o) {
     o->solver.kind = SolverKind::kCvode;
     o->solver.cvode.relative_tolerance = 0.5;
   });
-  check("block_size", [](SimulationOptions* o) { o->block_size = 0; });
+  check("chunk_samples", [](SimulationOptions* o) { o->block_size = 0; });
 }
 
 TEST(SimulationOptionsValidation, RejectsMoreForcingPeriodsThanCanBeCounted) {
@@ -211,44 +211,44 @@ TEST(SteadyOptionsValidation, RejectsEveryBadField) {
     spoil(&options);
     EXPECT_TRUE(Names(Violations([&] { SolveSteadyState(model, options); }), field)) << field;
   };
-  check("steady.max_periods", [](SteadyStateOptions* o) { o->max_periods = 1; });
-  check("steady.max_multiplicity", [](SteadyStateOptions* o) { o->max_multiplicity = 0; });
-  check("steady.x_tolerance_m", [](SteadyStateOptions* o) { o->x_tolerance_m = -1.0; });
-  check("steady.samples_per_period", [](SteadyStateOptions* o) { o->samples_per_period = 0; });
-  check("initial_state.v_m_s", [](SteadyStateOptions* o) { o->initial_state.v_m_s = kNaN; });
+  check("options.max_periods", [](SteadyStateOptions* o) { o->max_periods = 1; });
+  check("options.max_multiplicity", [](SteadyStateOptions* o) { o->max_multiplicity = 0; });
+  check("options.x_tolerance_m", [](SteadyStateOptions* o) { o->x_tolerance_m = -1.0; });
+  check("options.samples_per_period", [](SteadyStateOptions* o) { o->samples_per_period = 0; });
+  check("model.initial_state.v_m_s", [](SteadyStateOptions* o) { o->initial_state.v_m_s = kNaN; });
 }
 
 TEST(ModelValidation, RejectsAModelGivenDirectlyWithBadValues) {
   Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
   model.mass_kg = -1.0;
-  EXPECT_TRUE(Names(Violations([&] { ValidateModel(model); }), "model.mass_kg"));
+  EXPECT_TRUE(Names(Violations([&] { ValidateModel(model); }), "resolved.mass_kg"));
   model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
   model.damping_n_s_per_m = 1e9;  // overdamped: zeta >= 1
-  EXPECT_TRUE(Names(Violations([&] { ValidateModel(model); }), "model.damping_n_s_per_m"));
+  EXPECT_TRUE(Names(Violations([&] { ValidateModel(model); }), "resolved.damping_n_s_per_m"));
 }
 
 TEST(SweepValidation, RejectsEmptyAxesNonFiniteValuesAndForcesWithTorques) {
   SweepSpec spec;
-  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.values"));
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "inner.values"));
   spec.inner.values = {0.5, kNaN};
-  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.values[1]"));
-  spec.inner = {SweepParameter::kPinionTeeth, {25.5}};
-  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.values[0]"));
-  spec.inner = {SweepParameter::kGearTeeth, {4294967297.0}};  // would wrap to 1 as an int
-  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.values[0]"));
-  spec.inner = {SweepParameter::kMeanForce, {100.0}};
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "inner.values[1]"));
+  spec.inner = SweepAxis::List(SweepParameter::kPinionTeeth, {25.5});
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "inner.values[0]"));
+  spec.inner = SweepAxis::List(SweepParameter::kGearTeeth, {4294967297.0});  // wraps as an int
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "inner.values[0]"));
+  spec.inner = SweepAxis::List(SweepParameter::kMeanForce, {100.0});
   spec.loading.torques = TorqueLoading{1, 1, 0, 0};
-  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.inner.parameter"));
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "inner.parameter"));
   spec = SweepSpec{};
-  spec.inner = {SweepParameter::kLoadRatio, {0.5}};
-  spec.outer = SweepAxis{SweepParameter::kForceAmplitude, {100.0}};  // both set F_p
-  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.outer.parameter"));
-  spec.outer = SweepAxis{SweepParameter::kLoadRatio, {0.6}};
-  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.outer.parameter"));
+  spec.inner = SweepAxis::List(SweepParameter::kLoadRatio, {0.5});
+  spec.outer = SweepAxis::List(SweepParameter::kForceAmplitude, {100.0});  // both set F_p
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "outer.parameter"));
+  spec.outer = SweepAxis::List(SweepParameter::kLoadRatio, {0.6});
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "outer.parameter"));
   spec = SweepSpec{};
   spec.inner.values = {0.5};
   spec.threads = 0;
-  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "sweep.threads"));
+  EXPECT_TRUE(Names(Violations([&] { RunSweep(spec); }), "threads"));
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../json_output.h"
-#include "../model_params_json.h"
+#include "../params_json.h"
 #include "../number_parsing.h"
 #include "../rpc_errors.h"
 #include "../server_calls.h"

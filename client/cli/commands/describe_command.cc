@@ -4,7 +4,7 @@
 
 #include "../exit_codes.h"
 #include "../json_output.h"
-#include "../model_params_json.h"
+#include "../params_json.h"
 #include "../output_stream.h"
 #include "../server_calls.h"
 #include "../text_table.h"

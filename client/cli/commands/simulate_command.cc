@@ -10,6 +10,7 @@
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../json_output.h"
+#include "../result_json.h"
 #include "../model_flags.h"
 #include "../number_parsing.h"
 #include "../output_stream.h"
@@ -81,7 +82,7 @@ Json HeaderToJson(const v1::SimulateHeader& header) {
   json["type"] = "header";
   json["cache_key"] = header.cache_key();
   json["expected_samples"] = header.expected_samples();
-  json["resolved"] = ResolvedModelToJson(header.model());
+  json["resolved"] = FlatJson(header.model());
   return json;
 }
 
@@ -118,7 +119,7 @@ Json SummaryToJson(const v1::SimulateSummary& summary) {
   json["final_v_m_s"] = summary.final_state().v_m_s();
   json["samples"] = summary.samples();
   json["events"] = summary.events();
-  json["statistics"] = StatisticsToJson(summary.statistics());
+  json["statistics"] = FlatJson(summary.statistics());
   json["wall_time_s"] = summary.wall_time_s();
   return json;
 }

@@ -21,13 +21,14 @@ struct SteadyCommandOptions {
 };
 
 void PrintSteadyTable(const v1::SteadyStateResponse& response, std::ostream& out) {
-  const v1::OrbitMetrics& metrics = response.metrics();
+  const v1::SteadyResult& result = response.result();
+  const v1::OrbitMetrics& metrics = result.metrics();
   const v1::ResolvedModel& model = response.model();
   TextTable table({"quantity", "value", "unit"});
   table.AddRow({"status", ImpactStatusName(metrics.status()), ""});
-  table.AddRow({"outcome", SteadyOutcomeName(response.outcome()), ""});
-  table.AddRow({"periods to converge", std::to_string(response.periods_to_converge()), ""});
-  table.AddRow({"multiplicity (k)", std::to_string(response.multiplicity()), "periods"});
+  table.AddRow({"outcome", SteadyOutcomeName(result.outcome()), ""});
+  table.AddRow({"periods to converge", std::to_string(result.periods_to_converge()), ""});
+  table.AddRow({"multiplicity (k)", std::to_string(result.multiplicity()), "periods"});
   table.AddRow({"x max", FormatForReading(metrics.x_max_m()), "m"});
   table.AddRow({"x min", FormatForReading(metrics.x_min_m()), "m"});
   table.AddRow({"x rms", FormatForReading(metrics.x_rms_m()), "m"});
@@ -44,8 +45,8 @@ void PrintSteadyTable(const v1::SteadyStateResponse& response, std::ostream& out
       {"time in driven contact", FormatForReading(metrics.fraction_driven_contact()), "fraction"});
   table.AddRow({"peak damping force", FormatForReading(metrics.peak_damping_force_n()), "N"});
   table.AddRow({"peak stiffness force", FormatForReading(metrics.peak_stiffness_force_n()), "N"});
-  if (!response.poincare_points().empty()) {
-    const v1::StrobePoint& strobe = *response.poincare_points().rbegin();
+  if (result.has_strobe()) {
+    const v1::StrobePoint& strobe = result.strobe();
     table.AddRow({"strobe x (t = nT)", FormatForReading(strobe.x_m(), 17), "m"});
     table.AddRow({"strobe v (t = nT)", FormatForReading(strobe.v_m_s(), 17), "m/s"});
   }
@@ -54,9 +55,9 @@ void PrintSteadyTable(const v1::SteadyStateResponse& response, std::ostream& out
   table.AddRow({"period T", FormatForReading(model.period_s()), "s"});
   table.AddRow({"cache hit", response.cache_hit() ? "yes" : "no", ""});
   table.AddRow({"cache key", response.cache_key(), ""});
-  table.AddRow({"wall time", FormatForReading(response.wall_time_s(), 3), "s"});
+  table.AddRow({"wall time", FormatForReading(result.wall_time_s(), 3), "s"});
   table.Print(out);
-  if (!response.message().empty()) out << "message: " << response.message() << '\n';
+  if (!result.message().empty()) out << "message: " << result.message() << '\n';
 }
 
 int RunSteady(const SteadyCommandOptions& options, const GlobalOptions& global) {
@@ -73,10 +74,11 @@ int RunSteady(const SteadyCommandOptions& options, const GlobalOptions& global) 
   }
   RequireWritten(std::cout, "stdout");  // a lost result is exit 5, whatever the outcome
   // Not converging is a result about the model (chaos?); failing to compute is not.
-  if (response.outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
-      response.outcome() == v1::STEADY_OUTCOME_CANCELLED) {
-    std::cerr << "error: steady state " << SteadyOutcomeName(response.outcome()) << ": "
-              << response.message() << '\n';
+  const v1::SteadyResult& result = response.result();
+  if (result.outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
+      result.outcome() == v1::STEADY_OUTCOME_CANCELLED) {
+    std::cerr << "error: steady state " << SteadyOutcomeName(result.outcome()) << ": "
+              << result.message() << '\n';
     return kExitServer;
   }
   return kExitSuccess;

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <map>
+#include <stdexcept>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,7 +19,12 @@
 #include "../output_stream.h"
 #include "../progress_bar.h"
 #include "../server_calls.h"
+#include "../input_schema.h"
+#include "../params_json.h"
+#include "../result_json.h"
 #include "../sharded_sweep.h"
+#include "../sweep_shards.h"
+#include "gearrattle/v1/options.pb.h"
 #include "../text_table.h"
 #include "command.h"
 
@@ -49,31 +54,54 @@ struct SweepCommandOptions {
   int shards = 1;
 };
 
-// The server's names are the proto's; the model flags' spellings are accepted too
-// (mean-force -> mean_force_n) when the unit does not change.
-std::string CanonicalSweepParameter(std::string name) {
-  for (char& c : name) {
-    if (c == '-') c = '_';
+// The SweepParameter a name stands for: the value's own name ("mesh_stiffness_n_per_m"),
+// or any name of the input it sets (--mesh-stiffness, alpha, ...), read from the proto.
+v1::SweepParameter ParseSweepParameter(const std::string& name, const std::string& flag) {
+  const google::protobuf::EnumDescriptor* type = v1::SweepParameter_descriptor();
+  const InputField* input = InputSchema::Get().Find(name);
+  std::string known;
+  for (int i = 0; i < type->value_count(); ++i) {
+    const google::protobuf::EnumValueDescriptor* value = type->value(i);
+    if (value->number() == v1::SWEEP_PARAMETER_UNSPECIFIED) continue;
+    const std::string& sets = value->options().GetExtension(v1::sets);
+    if (Normalize(name) == EnumValueName(value) ||
+        (input != nullptr && input->root == InputRoot::kModel && input->RelativePath() == sets)) {
+      return static_cast<v1::SweepParameter>(value->number());
+    }
+    known += (known.empty() ? "" : ", ") + EnumValueName(value);
   }
-  static const std::map<std::string, std::string> kAliases = {
-      {"alpha", "load_ratio"},
-      {"mean_force", "mean_force_n"},
-      {"force_amplitude", "force_amplitude_n"},
-      {"mesh_stiffness", "mesh_stiffness_n_per_m"},
-      {"pinion_inertia", "pinion_inertia_kg_m2"},
-      {"gear_inertia", "gear_inertia_kg_m2"},
-  };
-  const auto alias = kAliases.find(name);
-  return alias == kAliases.end() ? name : alias->second;
+  throw UsageError(flag + " = '" + name + "' is not a sweep parameter; one of: " + known);
 }
 
-std::vector<double> AxisValues(const AxisFlags& axis, const std::string& flag_prefix) {
+// The model input a parameter sets (its (sets) option), for reporting each point's
+// inputs.
+const InputField& InputOf(v1::SweepParameter parameter) {
+  const std::string& sets = v1::SweepParameter_descriptor()
+                                ->FindValueByNumber(parameter)
+                                ->options()
+                                .GetExtension(v1::sets);
+  const InputField* field = InputSchema::Get().FindByRequestPath("model." + sets);
+  if (field == nullptr) throw std::logic_error("SweepParameter sets unknown input " + sets);
+  return *field;
+}
+
+std::string ParameterName(v1::SweepParameter parameter) {
+  return EnumValueName(v1::SweepParameter_descriptor()->FindValueByNumber(parameter));
+}
+
+// The axis as the request carries it: the listed values, or the range for the server to
+// lay out (the grid is computed in one place, the server's plan).
+void FillAxis(const AxisFlags& axis, const std::string& flag_prefix, v1::SweepAxis* out) {
   const bool range = axis.from || axis.to || axis.steps;
   if (axis.values && range) {
     throw UsageError("--" + flag_prefix + "values conflicts with --" + flag_prefix + "from/--" +
                      flag_prefix + "to/--" + flag_prefix + "steps; give a list or a range");
   }
-  if (axis.values) return *axis.values;
+  out->set_parameter(ParseSweepParameter(axis.parameter, "--" + flag_prefix + "param"));
+  if (axis.values) {
+    for (double value : *axis.values) out->add_values(value);
+    return;
+  }
   if (!(axis.from && axis.to && axis.steps)) {
     throw UsageError("give --" + flag_prefix + "values a,b,c or all of --" + flag_prefix +
                      "from A --" + flag_prefix + "to B --" + flag_prefix + "steps N");
@@ -82,15 +110,9 @@ std::vector<double> AxisValues(const AxisFlags& axis, const std::string& flag_pr
     throw UsageError("--" + flag_prefix + "steps = " + std::to_string(*axis.steps) +
                      " is outside the allowed range [1, server limit] (number of points)");
   }
-  std::vector<double> values;
-  const int count = *axis.steps;
-  for (int i = 0; i < count; ++i) {
-    // The last point is `to` itself, not from + (count-1) * step with its rounding error.
-    values.push_back(i + 1 == count && count > 1
-                         ? *axis.to
-                         : *axis.from + (*axis.to - *axis.from) * i / std::max(count - 1, 1));
-  }
-  return values;
+  out->mutable_range()->set_start(*axis.from);
+  out->mutable_range()->set_stop(*axis.to);
+  out->mutable_range()->set_steps(static_cast<std::uint32_t>(*axis.steps));
 }
 
 v1::Continuation ParseContinuation(const std::string& name) {
@@ -98,47 +120,6 @@ v1::Continuation ParseContinuation(const std::string& name) {
   if (name == "forward") return v1::CONTINUATION_FORWARD;
   if (name == "backward") return v1::CONTINUATION_BACKWARD;
   throw UsageError("--continuation = '" + name + "' is not one of: none, forward, backward");
-}
-
-// Sets a sweep parameter in a spec, to report each point's full inputs; false when the
-// name is not one this client knows (the point's params then show the base model).
-bool SetSweepParameter(const std::string& name, double value, v1::ModelSpec* spec) {
-  using Setter = void (*)(double, v1::ModelSpec*);
-  static const std::map<std::string, Setter> kSetters = {
-      {"load_ratio", [](double v, v1::ModelSpec* m) { m->mutable_loading()->set_load_ratio(v); }},
-      {"mean_force_n",
-       [](double v, v1::ModelSpec* m) { m->mutable_loading()->set_mean_force_n(v); }},
-      {"force_amplitude_n",
-       [](double v, v1::ModelSpec* m) { m->mutable_loading()->set_force_amplitude_n(v); }},
-      {"frequency_hz",
-       [](double v, v1::ModelSpec* m) { m->mutable_loading()->set_frequency_hz(v); }},
-      {"phase_rad", [](double v, v1::ModelSpec* m) { m->mutable_loading()->set_phase_rad(v); }},
-      {"mesh_stiffness_n_per_m",
-       [](double v, v1::ModelSpec* m) { m->mutable_gear_pair()->set_mesh_stiffness_n_per_m(v); }},
-      {"damping_ratio",
-       [](double v, v1::ModelSpec* m) { m->mutable_gear_pair()->set_damping_ratio(v); }},
-      {"half_backlash_m",
-       [](double v, v1::ModelSpec* m) { m->mutable_gear_pair()->set_half_backlash_m(v); }},
-      {"module_mm", [](double v, v1::ModelSpec* m) { m->mutable_gear_pair()->set_module_mm(v); }},
-      {"pressure_angle_deg",
-       [](double v, v1::ModelSpec* m) { m->mutable_gear_pair()->set_pressure_angle_deg(v); }},
-      {"pinion_inertia_kg_m2",
-       [](double v, v1::ModelSpec* m) { m->mutable_gear_pair()->set_pinion_inertia_kg_m2(v); }},
-      {"gear_inertia_kg_m2",
-       [](double v, v1::ModelSpec* m) { m->mutable_gear_pair()->set_gear_inertia_kg_m2(v); }},
-      {"pinion_teeth",
-       [](double v, v1::ModelSpec* m) {
-         m->mutable_gear_pair()->set_pinion_teeth(static_cast<int>(std::lround(v)));
-       }},
-      {"gear_teeth",
-       [](double v, v1::ModelSpec* m) {
-         m->mutable_gear_pair()->set_gear_teeth(static_cast<int>(std::lround(v)));
-       }},
-  };
-  const auto setter = kSetters.find(name);
-  if (setter == kSetters.end()) return false;
-  setter->second(value, spec);
-  return true;
 }
 
 class OrderedSweepPrinter {
@@ -167,10 +148,10 @@ class OrderedSweepPrinter {
 
  private:
   void Print(const v1::SweepPoint& point) {
-    if (!point.valid()) {
+    if (point.has_invalid()) {
       invalid_points_.push_back(point.index());
-    } else if (point.outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
-               point.outcome() == v1::STEADY_OUTCOME_CANCELLED) {
+    } else if (point.result().outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
+               point.result().outcome() == v1::STEADY_OUTCOME_CANCELLED) {
       failed_points_.push_back(point.index());
     }
     if (json_) {
@@ -182,36 +163,19 @@ class OrderedSweepPrinter {
   }
 
   Json PointToJson(const v1::SweepPoint& point) const {
-    const bool two_d = !request_.outer().parameter().empty();
-    Json json = Json::object();
-    json["index"] = point.index();
-    json["inner_index"] = point.inner_index();
-    json["outer_index"] = point.outer_index();
-    json["parameter"] = request_.inner().parameter();
-    json[request_.inner().parameter()] = point.inner_value();
-    json["value"] = point.inner_value();
-    if (two_d) {
-      json["outer_parameter"] = request_.outer().parameter();
-      json[request_.outer().parameter()] = point.outer_value();
-      json["outer_value"] = point.outer_value();
-    }
-    json["valid"] = point.valid();
-    if (!point.valid()) json["error"] = point.error();
-    AddOrbitFields(point.outcome(), point.periods_to_converge(), point.multiplicity(),
-                   point.poincare_points(), point.metrics(), &json);
-    json["cache_key"] = point.cache_key();
-    json["cache_hit"] = point.cache_hit();
-
+    const bool two_d = HasOuterAxis(request_);
     // The point's own inputs, so that `check` can pin any line of a sweep.
     v1::ModelSpec spec = request_.model();
-    SetSweepParameter(request_.inner().parameter(), point.inner_value(), &spec);
-    if (two_d) SetSweepParameter(request_.outer().parameter(), point.outer_value(), &spec);
+    SetInputNumber(InputOf(request_.inner().parameter()), point.inner_value(), &spec);
+    if (two_d) SetInputNumber(InputOf(request_.outer().parameter()), point.outer_value(), &spec);
+    Json json = SweepPointToJson(point, ParameterName(request_.inner().parameter()),
+                                 two_d ? ParameterName(request_.outer().parameter()) : "",
+                                 FullParams(defaults_, spec, request_.options()));
     if (request_.continuation() != v1::CONTINUATION_NONE) {
       // With continuation the start state came from a neighbour: only the orbit is pinned.
       json["continuation"] =
           request_.continuation() == v1::CONTINUATION_FORWARD ? "forward" : "backward";
     }
-    json["params"] = FullParams(defaults_, spec, request_.options());
     return json;
   }
 
@@ -222,7 +186,7 @@ class OrderedSweepPrinter {
   }
 
   void PrintRow(const v1::SweepPoint& point) {
-    const bool two_d = !request_.outer().parameter().empty();
+    const bool two_d = HasOuterAxis(request_);
     if (next_index_ == 0) {
       std::cout << Cell("index", 6) << (two_d ? Cell("outer", 12) : "") << Cell("value", 12)
                 << Cell("status", 22) << Cell("k", 3) << Cell("x_max_m", 13) << Cell("x_min_m", 13)
@@ -232,16 +196,21 @@ class OrderedSweepPrinter {
     std::string row = Cell(std::to_string(point.index()), 6);
     if (two_d) row += Cell(FormatForReading(point.outer_value()), 12);
     row += Cell(FormatForReading(point.inner_value()), 12);
-    if (!point.valid()) {
-      std::cout << row << "invalid: " << point.error() << '\n';
+    if (point.has_invalid()) {
+      std::string why;
+      for (const v1::FieldViolation& v : point.invalid().violations()) {
+        why += (why.empty() ? "" : "; ") + v.field() + " " +
+               (v.derived().empty() ? "" : v.derived() + " ") + v.description();
+      }
+      std::cout << row << "invalid: " << why << '\n';
       return;
     }
-    const v1::OrbitMetrics& metrics = point.metrics();
-    row +=
-        Cell(point.outcome() == v1::STEADY_OUTCOME_CONVERGED ? ImpactStatusName(metrics.status())
-                                                             : SteadyOutcomeName(point.outcome()),
-             22);
-    row += Cell(std::to_string(point.multiplicity()), 3);
+    const v1::SteadyResult& result = point.result();
+    const v1::OrbitMetrics& metrics = result.metrics();
+    row += Cell(result.converged() ? ImpactStatusName(metrics.status())
+                                   : SteadyOutcomeName(result.outcome()),
+                22);
+    row += Cell(std::to_string(result.multiplicity()), 3);
     row += Cell(FormatForReading(metrics.x_max_m()), 13);
     row += Cell(FormatForReading(metrics.x_min_m()), 13);
     row += Cell(FormatForReading(metrics.a_max_m_s2()), 13);
@@ -280,16 +249,11 @@ v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
   v1::SweepRequest request;
   *request.mutable_model() = ToModelSpec(options.inputs);
   *request.mutable_options() = ToSteadyOptions(options.inputs);
-  request.mutable_inner()->set_parameter(CanonicalSweepParameter(options.inner.parameter));
-  for (double value : AxisValues(options.inner, "")) request.mutable_inner()->add_values(value);
-
+  FillAxis(options.inner, "", request.mutable_inner());
   const bool outer_given =
       options.outer.values || options.outer.from || options.outer.to || options.outer.steps;
   if (!options.outer.parameter.empty()) {
-    request.mutable_outer()->set_parameter(CanonicalSweepParameter(options.outer.parameter));
-    for (double value : AxisValues(options.outer, "outer-")) {
-      request.mutable_outer()->add_values(value);
-    }
+    FillAxis(options.outer, "outer-", request.mutable_outer());
   } else if (outer_given) {
     throw UsageError("--outer-values/--outer-from/--outer-to/--outer-steps need --outer-param");
   }
@@ -299,10 +263,7 @@ v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
 
 int RunSweep(const SweepCommandOptions& options, const GlobalOptions& global) {
   const v1::SweepRequest request = BuildRequest(options);
-  const std::uint64_t total = static_cast<std::uint64_t>(request.inner().values_size()) *
-                              static_cast<std::uint64_t>(request.outer().parameter().empty()
-                                                             ? 1
-                                                             : request.outer().values_size());
+  const std::uint64_t total = GridSize(request);
 
   const std::shared_ptr<grpc::Channel> channel = OpenChannel(global);
   if (options.shards > 1) {
@@ -359,7 +320,7 @@ int RunSweep(const SweepCommandOptions& options, const GlobalOptions& global) {
   if (!printer.invalid_points().empty()) {
     std::cerr << "error: the server rejected the inputs of " << printer.invalid_points().size()
               << " point(s) (index " << IndexList(printer.invalid_points())
-              << "); see their \"error\"\n";
+              << "); see their \"violations\"\n";
     code = kExitServer;
   }
   if (!printer.failed_points().empty()) {

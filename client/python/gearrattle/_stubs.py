@@ -6,6 +6,7 @@ They are not in the source tree: the CMake target ``python_stubs`` writes them i
 """
 
 try:
+    from gearrattle.v1 import options_pb2
     from gearrattle.v1 import gearrattle_pb2 as pb
     from gearrattle.v1 import gearrattle_pb2_grpc as pb_grpc
     from gearrattle._rpc.google.rpc import error_details_pb2, status_pb2
@@ -16,4 +17,4 @@ except ImportError as error:  # pragma: no cover - the message is the point
         "and put <build>/python on PYTHONPATH beside client/python, or pip install "
         f"client/python ({error})") from error
 
-__all__ = ["pb", "pb_grpc", "error_details_pb2", "status_pb2", "health_pb2"]
+__all__ = ["options_pb2", "pb", "pb_grpc", "error_details_pb2", "status_pb2", "health_pb2"]

@@ -14,33 +14,17 @@ import os
 import grpc
 
 from gearrattle import model as model_inputs
-from gearrattle import results
+from gearrattle import results, schema
 from gearrattle.channel import open_channel, read_token
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
+from gearrattle.flat_json import add_flat_fields, flat_fields
 
 DEFAULT_ADDRESS = "127.0.0.1:50051"
 _CONTINUATION = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWARD,
                  "backward": pb.CONTINUATION_BACKWARD}
 # The CLI's unary deadline; streams (simulate, sweep) run without one unless asked.
 DEFAULT_TIMEOUT_S = 60.0
-
-
-def axis_values(values=None, from_=None, to=None, steps=None, name="values"):
-    """A list, or `steps` points from `from_` to `to` with both ends included (as the CLI's
-    --from/--to/--steps: the last point is `to` itself)."""
-    ranged = (from_, to, steps) != (None, None, None)
-    if values is not None and ranged:
-        raise TypeError(f"give {name} or from_/to/steps, not both")
-    if values is not None:
-        return [float(v) for v in values]
-    if None in (from_, to, steps):
-        raise TypeError(f"give {name}=[...] or all of from_, to and steps")
-    if steps < 1:
-        raise ValueError(f"steps = {steps} is outside the allowed range [1, server limit]")
-    count = int(steps)
-    return [to if i + 1 == count and count > 1 else from_ + (to - from_) * i / max(count - 1, 1)
-            for i in range(count)]
 
 
 class Client:
@@ -83,8 +67,6 @@ class Client:
         response = raise_as_gearrattle_error(
             lambda: self._stub.Describe(pb.DescribeRequest(), timeout=self.timeout_s))
         self._defaults = response.defaults
-        limits = response.limits
-        steady = response.steady_defaults
         return {
             "server_version": response.server_version,
             "model_version": response.model_version,
@@ -93,14 +75,10 @@ class Client:
             "grpc_version": response.grpc_version,
             "build": response.build,
             "cache_backend": response.cache_backend,
-            "limits": {field.name: getattr(limits, field.name)
-                       for field in limits.DESCRIPTOR.fields},
+            "limits": flat_fields(response.limits),
             "workers": response.workers,
             "queue_capacity": response.queue_capacity,
-            "steady_defaults": {"max_periods": steady.max_periods,
-                                "max_multiplicity": steady.max_multiplicity,
-                                "x_tolerance_m": steady.x_tolerance_m,
-                                "samples_per_period": steady.samples_per_period},
+            "steady_defaults": flat_fields(response.steady_defaults),
             "sweep_parameters": list(response.sweep_parameters),
             "defaults": model_inputs.params_from_spec(response.defaults),
         }
@@ -123,9 +101,9 @@ class Client:
 
     # -- SteadyState ---------------------------------------------------------------
 
-    def steady(self, include_orbit=False, samples_per_period=None, **inputs):
+    def steady(self, include_orbit=False, **inputs):
         """One steady orbit: a dict with the keys of `gearrattle steady --json` (numbers in
-        SI, the impact velocities as numpy arrays), plus
+        SI), plus
 
         - "x_envelope", "a_envelope": the orbit's local extrema in time order, as arrays
           t_s, value, is_maximum (the paper's figs. 5 and 8);
@@ -133,33 +111,27 @@ class Client:
           keyed like the simulate CSV (times from the orbit start, samples_per_period per
           forcing period, server default 2048), and "orbit_events".
 
-        max_periods and max_multiplicity are accepted as with the CLI.
+        Steady-state options (max_periods, max_multiplicity, samples_per_period, ...) are
+        keyword arguments like the model inputs, as with the CLI's flags.
         """
-        model_kwargs, option_kwargs = model_inputs.split_inputs(inputs)
-        spec = model_inputs.model_spec(**model_kwargs)
-        options = model_inputs.steady_options(samples_per_period=samples_per_period,
-                                               **option_kwargs)
+        spec = model_inputs.model_spec(**inputs)
+        options = model_inputs.steady_options(**inputs)
         request = pb.SteadyStateRequest(model=spec, options=options,
                                         include_orbit=include_orbit)
         response = raise_as_gearrattle_error(
             lambda: self._stub.SteadyState(request, timeout=self.timeout_s))
-        result = results.orbit_fields(response.outcome, response.periods_to_converge,
-                                      response.multiplicity, response.poincare_points,
-                                      response.metrics)
+        result = flat_fields(response.result)
         result.update({
-            "message": response.message,
             "cache_key": response.cache_key,
             "cache_hit": response.cache_hit,
-            "wall_time_s": response.wall_time_s,
-            "resolved": results.resolved_model(response.model),
-            "statistics": results.statistics(response.statistics),
+            "resolved": flat_fields(response.model),
             "params": self._params(spec, options),
-            "x_envelope": results.envelope_arrays(response.metrics.x_envelope),
-            "a_envelope": results.envelope_arrays(response.metrics.a_envelope),
+            "x_envelope": results.envelope_arrays(response.orbit.x_envelope),
+            "a_envelope": results.envelope_arrays(response.orbit.a_envelope),
         })
         if include_orbit:
-            result["orbit"] = results.sample_columns(response.orbit)
-            result["orbit_events"] = results.events_list(response.orbit_events)
+            result["orbit"] = results.sample_columns(response.orbit.samples)
+            result["orbit_events"] = results.events_list(response.orbit.events)
         return result
 
     # -- Simulate --------------------------------------------------------------------
@@ -212,7 +184,7 @@ class Client:
         result = results.concatenated_columns(chunks)
         result["events"] = event_list
         result["cache_key"] = header.cache_key if header is not None else ""
-        result["resolved"] = results.resolved_model(header.model) if header is not None else None
+        result["resolved"] = flat_fields(header.model) if header is not None else None
         result["summary"] = {
             "outcome": outcome,
             "message": summary.message,
@@ -221,7 +193,7 @@ class Client:
             "final_v_m_s": summary.final_state.v_m_s,
             "samples": summary.samples,
             "events": summary.events,
-            "statistics": results.statistics(summary.statistics),
+            "statistics": flat_fields(summary.statistics),
             "wall_time_s": summary.wall_time_s,
         }
         return result
@@ -236,29 +208,23 @@ class Client:
         the keys of a `gearrattle sweep --json` line. collect_sweep() turns them into
         arrays in index order.
 
-        param: the axis (server names as `describe()["sweep_parameters"]`, SI units; the
-        CLI's aliases alpha, mean_force, mesh_stiffness, ... work too); values=[...] or
-        from_/to/steps as the CLI's --values or --from/--to/--steps. A point whose inputs
-        the server rejects comes with "valid": False, its "error", NaN metrics and
-        status "invalid"; a rejected request raises GearRattleError.
+        param: the axis (server names as `describe()["sweep_parameters"]`, or any name of
+        the input it sets: alpha, mean_force, mesh_stiffness, ...); values=[...] or
+        from_/to/steps as the CLI's --values or --from/--to/--steps (the server lays the
+        range out). A point whose inputs the server rejects comes with "valid": False and
+        its "violations"; a rejected request raises GearRattleError.
         """
-        model_kwargs, option_kwargs = model_inputs.split_inputs(inputs)
-        spec = model_inputs.model_spec(**model_kwargs)
-        options = model_inputs.steady_options(**option_kwargs)
+        spec = model_inputs.model_spec(**inputs)
+        options = model_inputs.steady_options(**inputs)
         if continuation not in _CONTINUATION:
             raise ValueError(f"continuation = {continuation!r} is not one of: "
                              f"{', '.join(_CONTINUATION)}")
-        inner_name = model_inputs.canonical_sweep_parameter(param)
         request = pb.SweepRequest(model=spec, options=options,
                                   continuation=_CONTINUATION[continuation])
-        request.inner.parameter = inner_name
-        request.inner.values.extend(axis_values(values, from_, to, steps))
-        outer_name = None
+        _fill_axis(request.inner, param, values, from_, to, steps, "values")
         if outer_param is not None:
-            outer_name = model_inputs.canonical_sweep_parameter(outer_param)
-            request.outer.parameter = outer_name
-            request.outer.values.extend(axis_values(outer_values, outer_from, outer_to,
-                                                    outer_steps, "outer_values"))
+            _fill_axis(request.outer, outer_param, outer_values, outer_from, outer_to,
+                       outer_steps, "outer_values")
         elif (outer_values, outer_from, outer_to, outer_steps) != (None,) * 4:
             raise TypeError("outer_values/outer_from/outer_to/outer_steps need outer_param")
         defaults = self._server_defaults()
@@ -266,47 +232,69 @@ class Client:
         stream = raise_as_gearrattle_error(lambda: self._stub.Sweep(request, timeout=timeout_s))
         try:
             for point in stream:
-                yield self._sweep_point(point, request, inner_name, outer_name, defaults)
+                yield sweep_point(point, request, defaults)
         except grpc.RpcError as error:
             raise error_from_rpc(error) from error
         finally:
             stream.cancel()  # a caller that stops iterating early stops the server's work
-
-    def _sweep_point(self, point, request, inner_name, outer_name, defaults):
-        result = {"index": point.index, "inner_index": point.inner_index,
-                  "outer_index": point.outer_index, "parameter": inner_name,
-                  inner_name: point.inner_value, "value": point.inner_value}
-        if outer_name is not None:
-            result.update({"outer_parameter": outer_name, outer_name: point.outer_value,
-                           "outer_value": point.outer_value})
-        result["valid"] = point.valid
-        if not point.valid:
-            result["error"] = point.error
-        fields = results.orbit_fields(point.outcome, point.periods_to_converge,
-                                      point.multiplicity, point.poincare_points,
-                                      point.metrics)
-        if not point.valid:
-            fields = {key: (None if isinstance(value, (int, float)) and
-                            not isinstance(value, bool) else value)
-                      for key, value in fields.items()}
-            fields["status"] = "invalid"
-        result.update(fields)
-        result["cache_key"] = point.cache_key
-        result["cache_hit"] = point.cache_hit
-        spec = model_inputs.with_sweep_value(request.model, inner_name, point.inner_value)
-        if outer_name is not None:
-            spec = model_inputs.with_sweep_value(spec, outer_name, point.outer_value)
-        if request.continuation != pb.CONTINUATION_NONE:
-            result["continuation"] = ("forward" if request.continuation ==
-                                      pb.CONTINUATION_FORWARD else "backward")
-        result["params"] = model_inputs.params_from_spec(
-            model_inputs.merged_over_defaults(defaults, spec), request.options)
-        return result
 
     def sweep_arrays(self, *args, **kwargs):
         """sweep(...) collected into one dict of numpy arrays in index order."""
         return results.collect_sweep(self.sweep(*args, **kwargs))
 
 
+def _fill_axis(axis, name, values, from_, to, steps, values_name):
+    """One axis of a SweepRequest: a list, or a range for the server to lay out."""
+    ranged = (from_, to, steps) != (None, None, None)
+    if values is not None and ranged:
+        raise TypeError(f"give {values_name} or from_/to/steps, not both")
+    axis.parameter = schema.sweep_parameter(name)
+    if values is not None:
+        axis.values.extend(float(v) for v in values)
+        return
+    if None in (from_, to, steps):
+        raise TypeError(f"give {values_name}=[...] or all of from_, to and steps")
+    if int(steps) != steps or steps < 1:
+        raise ValueError(f"steps = {steps} is outside the allowed range [1, server limit]")
+    axis.range.start, axis.range.stop, axis.range.steps = float(from_), float(to), int(steps)
+
+
+def _has_outer_axis(request):
+    outer = request.outer
+    return outer.parameter != 0 or len(outer.values) > 0 or outer.HasField("range")
+
+
+def sweep_point(point, request, defaults):
+    """A SweepPoint as the dict of its `gearrattle sweep --json` line (the CLI's
+    json_output.cc SweepPointToJson builds the same)."""
+    inner_name = schema.sweep_parameter_name(request.inner.parameter)
+    result = {"index": point.index, "inner_index": point.inner_index,
+              "outer_index": point.outer_index, "parameter": inner_name,
+              inner_name: point.inner_value, "value": point.inner_value}
+    two_d = _has_outer_axis(request)
+    if two_d:
+        outer_name = schema.sweep_parameter_name(request.outer.parameter)
+        result.update({"outer_parameter": outer_name, outer_name: point.outer_value,
+                       "outer_value": point.outer_value})
+    result["valid"] = not point.HasField("invalid")
+    if point.HasField("invalid"):
+        result["violations"] = [flat_fields(v) for v in point.invalid.violations]
+    else:
+        add_flat_fields(point.result, result)
+        result["cache_key"] = point.cache_key
+        result["cache_hit"] = point.cache_hit
+    spec = model_inputs.with_sweep_value(request.model, request.inner.parameter,
+                                         point.inner_value)
+    if two_d:
+        spec = model_inputs.with_sweep_value(spec, request.outer.parameter, point.outer_value)
+    result["params"] = model_inputs.params_from_spec(
+        model_inputs.merged_over_defaults(defaults, spec), request.options)
+    if request.continuation != pb.CONTINUATION_NONE:
+        result["continuation"] = ("forward" if request.continuation ==
+                                  pb.CONTINUATION_FORWARD else "backward")
+    return result
+
+
 collect_sweep = results.collect_sweep
-__all__ = ["Client", "GearRattleError", "axis_values", "collect_sweep", "DEFAULT_ADDRESS"]
+__all__ = ["Client", "GearRattleError", "collect_sweep", "sweep_point", "DEFAULT_ADDRESS"]
+

@@ -1,229 +1,164 @@
 """Model inputs as keyword arguments named like the CLI's flags.
 
-A flag's Python name is the flag without its dashes, dashes turned into underscores, in
-the flag's unit: ``--load-ratio`` is ``load_ratio``, ``--half-backlash-um`` is
-``half_backlash_um`` (micrometres), ``--mesh-stiffness`` is ``mesh_stiffness`` (N/m),
-``--v0`` is ``v0`` (m/s). ``v0_m_s`` is accepted too, so that the ``params`` object of a
+The names come from the proto (gearrattle.schema): a flag's Python name is the flag
+without its dashes, dashes turned into underscores, in the flag's unit: ``--load-ratio``
+is ``load_ratio``, ``--half-backlash-um`` is ``half_backlash_um`` (micrometres),
+``--mesh-stiffness`` is ``mesh_stiffness`` (N/m). Aliases and the proto field names are
+accepted too (``alpha``, ``mesh_stiffness_n_per_m``), so that the ``params`` object of a
 result can be passed back as ``**params``. Unset inputs take the server's defaults.
 """
 
+from google.protobuf.descriptor import FieldDescriptor
+
+from gearrattle import schema
 from gearrattle._stubs import pb
 
-# name -> (message path inside ModelSpec, field, divisor: given value / divisor = SI value).
-# Micrometres are divided by 1e6 as the CLI does: one rounding, so the same bits reach
-# the server from either client.
-_NUMBER_INPUTS = {
-    "pinion_teeth": (("gear_pair",), "pinion_teeth", None),
-    "gear_teeth": (("gear_pair",), "gear_teeth", None),
-    "module_mm": (("gear_pair",), "module_mm", 1.0),
-    "pressure_angle_deg": (("gear_pair",), "pressure_angle_deg", 1.0),
-    "pinion_inertia": (("gear_pair",), "pinion_inertia_kg_m2", 1.0),
-    "gear_inertia": (("gear_pair",), "gear_inertia_kg_m2", 1.0),
-    "half_backlash_m": (("gear_pair",), "half_backlash_m", 1.0),
-    "half_backlash_um": (("gear_pair",), "half_backlash_m", 1e6),
-    "mesh_stiffness": (("gear_pair",), "mesh_stiffness_n_per_m", 1.0),
-    "damping_ratio": (("gear_pair",), "damping_ratio", 1.0),
-    "mean_force": (("loading",), "mean_force_n", 1.0),
-    "load_ratio": (("loading",), "load_ratio", 1.0),
-    "force_amplitude": (("loading",), "force_amplitude_n", 1.0),
-    "frequency_hz": (("loading",), "frequency_hz", 1.0),
-    "phase_rad": (("loading",), "phase_rad", 1.0),
-    "driving_mean_torque": (("loading", "torques"), "driving_mean_nm", 1.0),
-    "driving_torque_amplitude": (("loading", "torques"), "driving_amplitude_nm", 1.0),
-    "load_mean_torque": (("loading", "torques"), "load_mean_nm", 1.0),
-    "load_torque_amplitude": (("loading", "torques"), "load_amplitude_nm", 1.0),
-    "x0_m": (("initial_state",), "x_m", 1.0),
-    "x0_um": (("initial_state",), "x_m", 1e6),
-    "v0": (("initial_state",), "v_m_s", 1.0),
-    "v0_m_s": (("initial_state",), "v_m_s", 1.0),
-    "rtol": (("solver",), "relative_tolerance", 1.0),
-    "atol_m": (("solver",), "absolute_tolerance_m", 1.0),
-}
-_CHOICE_INPUTS = {
-    "damping": (("damping",), {"nonlinear": pb.DAMPING_LAW_NONLINEAR,
-                               "linear": pb.DAMPING_LAW_LINEAR}),
-    "solver": (("solver", "kind"), {"exact": pb.SOLVER_KIND_EXACT,
-                                    "cvode": pb.SOLVER_KIND_CVODE}),
-    "cvode_method": (("solver", "cvode_method"), {"adams": pb.CVODE_METHOD_ADAMS,
-                                                  "bdf": pb.CVODE_METHOD_BDF}),
-}
-# Several names for one field (the flag pairs --half-backlash-um/-m, --x0-um/-m, --v0).
-_SAME_FIELD = {"half_backlash_um": "half_backlash_m", "x0_um": "x0_m", "v0_m_s": "v0"}
 
-MODEL_INPUTS = tuple(_NUMBER_INPUTS) + tuple(_CHOICE_INPUTS)
-STEADY_INPUTS = ("max_periods", "max_multiplicity", "samples_per_period")
-
-# The sweep axis names the CLI accepts besides the server's (proto) names.
-_SWEEP_ALIASES = {
-    "alpha": "load_ratio",
-    "mean_force": "mean_force_n",
-    "force_amplitude": "force_amplitude_n",
-    "mesh_stiffness": "mesh_stiffness_n_per_m",
-    "pinion_inertia": "pinion_inertia_kg_m2",
-    "gear_inertia": "gear_inertia_kg_m2",
-}
+def _holder(root, item, create):
+    """The message that holds item's field inside root (None when not set and not create)."""
+    message = root
+    for f in item.path[:-1]:
+        if not create and not message.HasField(f.name):
+            return None
+        message = getattr(message, f.name)
+    return message
 
 
-def _message(spec, path):
-    for name in path:
-        spec = getattr(spec, name)
-    return spec
+def _set(root, item, value, micrometres, given_as):
+    f = item.field
+    holder = _holder(root, item, create=True)
+    if f.label == FieldDescriptor.LABEL_REPEATED:
+        element_type = f.message_type
+        for element in value:
+            parts = ([element[p.name] for p in element_type.fields] if isinstance(element, dict)
+                     else list(element))
+            if len(parts) != len(element_type.fields):
+                raise ValueError(f"{given_as}: each element needs {item.element_form}")
+            new = getattr(holder, f.name).add()
+            for part, number in zip(element_type.fields, parts):
+                setattr(new, part.name, int(number) if part.type != part.TYPE_DOUBLE
+                        else float(number))
+        return
+    if f.type == FieldDescriptor.TYPE_ENUM:
+        choice = schema.find_choice(f.enum_type, str(value))
+        if choice is None:
+            raise ValueError(f"{given_as} = {value!r} is not one of: {', '.join(item.choices())}")
+        setattr(holder, f.name, choice.number)
+    elif f.type == FieldDescriptor.TYPE_INT32:
+        if int(value) != value:
+            raise ValueError(f"{given_as} must be a whole number, got {value!r}")
+        setattr(holder, f.name, int(value))
+    else:
+        # Micrometres are divided by 1e6 as the CLI does: one rounding, the same bits.
+        setattr(holder, f.name, float(value) / 1e6 if micrometres else float(value))
+
+
+def _oneof_conflicts(given):
+    """TypeError when two inputs are alternatives of one oneof (the CLI's rule)."""
+    chosen = {}
+    for name, item in given:
+        where = item.root
+        for f in item.path:
+            if f.containing_oneof is not None:
+                key = (where, f.containing_oneof.name)
+                other_name, other = chosen.setdefault(key, (name, f))
+                if other is not f:
+                    raise TypeError(f"conflicting inputs: {name!r} and {other_name!r} are "
+                                    f"alternatives ({where}.{f.containing_oneof.name}); give one")
+            where += "." + f.name
+
+
+def _build(inputs, root_kind, message):
+    given, seen = [], {}
+    for name, value in inputs.items():
+        if value is None:
+            continue
+        item, micrometres = schema.find(name)
+        if item is None:
+            raise TypeError(f"unknown model input {name!r} (the CLI's flag names, dashes as "
+                            f"underscores: {', '.join(sorted(i.key for i in schema.FIELDS))})")
+        if item.root != root_kind:
+            continue
+        if item.request_path in seen:
+            raise TypeError(f"{name!r} and {seen[item.request_path]!r} set the same input")
+        seen[item.request_path] = name
+        given.append((name, item))
+        _set(message, item, value, micrometres, name)
+    _oneof_conflicts(given)
+    return message
 
 
 def model_spec(**inputs):
     """A gearrattle.v1.ModelSpec from flag-named keyword arguments (None means unset).
 
     Unknown names and unknown choice values raise TypeError / ValueError here, before
-    anything is sent; everything about ranges is the server's to judge.
+    anything is sent; everything about ranges is the server's to judge. Steady-state
+    options among the arguments are ignored here (see steady_options).
     """
-    spec = pb.ModelSpec()
-    given_fields = {}
-    for name, value in inputs.items():
-        if value is None:
-            continue
-        field_key = _SAME_FIELD.get(name, name)
-        if field_key in given_fields:
-            raise TypeError(f"{name!r} and {given_fields[field_key]!r} set the same input")
-        given_fields[field_key] = name
-        if name in _NUMBER_INPUTS:
-            path, field, divisor = _NUMBER_INPUTS[name]
-            message = _message(spec, path)
-            if divisor is None:
-                if int(value) != value:
-                    raise ValueError(f"{name} must be a whole number, got {value!r}")
-                setattr(message, field, int(value))
-            else:
-                setattr(message, field, float(value) / divisor if divisor != 1.0
-                        else float(value))
-        elif name in _CHOICE_INPUTS:
-            path, choices = _CHOICE_INPUTS[name]
-            if value not in choices:
-                raise ValueError(f"{name} = {value!r} is not one of: {', '.join(choices)}")
-            setattr(_message(spec, path[:-1]), path[-1], choices[value])
-        else:
-            raise TypeError(f"unknown model input {name!r} (the CLI's flag names, dashes as "
-                            f"underscores: {', '.join(sorted(MODEL_INPUTS))})")
-    return spec
+    return _build(inputs, schema.MODEL, pb.ModelSpec())
 
 
-def steady_options(max_periods=None, max_multiplicity=None, samples_per_period=None):
-    options = pb.SteadyOptions()
-    if max_periods is not None:
-        options.max_periods = int(max_periods)
-    if max_multiplicity is not None:
-        options.max_multiplicity = int(max_multiplicity)
-    if samples_per_period is not None:
-        options.samples_per_period = int(samples_per_period)
-    return options
+def steady_options(**inputs):
+    """A gearrattle.v1.SteadyOptions from the steady-state keyword arguments among inputs."""
+    return _build(inputs, schema.STEADY, pb.SteadyOptions())
 
 
 def split_inputs(inputs):
     """(model inputs, steady-option inputs) of one keyword-argument dict."""
-    model = {k: v for k, v in inputs.items() if k not in STEADY_INPUTS}
-    options = {k: v for k, v in inputs.items() if k in STEADY_INPUTS}
+    def root_of(name):
+        item, _ = schema.find(name)
+        return item.root if item is not None else schema.MODEL
+    model = {k: v for k, v in inputs.items() if root_of(k) == schema.MODEL}
+    options = {k: v for k, v in inputs.items() if root_of(k) == schema.STEADY}
     return model, options
 
 
-def canonical_sweep_parameter(name):
-    """The server's name of a sweep axis: 'mesh-stiffness' -> 'mesh_stiffness_n_per_m'."""
-    name = name.replace("-", "_")
-    return _SWEEP_ALIASES.get(name, name)
-
-
-_SWEEP_TARGETS = {
-    "load_ratio": ("loading", "load_ratio", float),
-    "mean_force_n": ("loading", "mean_force_n", float),
-    "force_amplitude_n": ("loading", "force_amplitude_n", float),
-    "frequency_hz": ("loading", "frequency_hz", float),
-    "phase_rad": ("loading", "phase_rad", float),
-    "mesh_stiffness_n_per_m": ("gear_pair", "mesh_stiffness_n_per_m", float),
-    "damping_ratio": ("gear_pair", "damping_ratio", float),
-    "half_backlash_m": ("gear_pair", "half_backlash_m", float),
-    "module_mm": ("gear_pair", "module_mm", float),
-    "pressure_angle_deg": ("gear_pair", "pressure_angle_deg", float),
-    "pinion_inertia_kg_m2": ("gear_pair", "pinion_inertia_kg_m2", float),
-    "gear_inertia_kg_m2": ("gear_pair", "gear_inertia_kg_m2", float),
-    "pinion_teeth": ("gear_pair", "pinion_teeth", lambda v: int(round(v))),
-    "gear_teeth": ("gear_pair", "gear_teeth", lambda v: int(round(v))),
-}
-
-
 def with_sweep_value(spec, parameter, value):
-    """A copy of spec with one sweep axis set, to report a point's own inputs; the spec
-    itself when this client does not know the axis."""
-    target = _SWEEP_TARGETS.get(parameter)
-    if target is None:
-        return spec
+    """A copy of spec with one sweep parameter (a SweepParameter number) set, to report a
+    point's own inputs."""
+    item = schema.input_of_sweep_parameter(parameter)
     copy = pb.ModelSpec()
     copy.CopyFrom(spec)
-    message, field, convert = target
-    setattr(getattr(copy, message), field, convert(value))
+    number = int(round(value)) if item.field.type == FieldDescriptor.TYPE_INT32 else value
+    setattr(_holder(copy, item, create=True), item.field.name, number)
     return copy
 
 
 def merged_over_defaults(defaults, spec):
-    """spec with every unset field taken from the server's defaults (Describe)."""
+    """spec with every unset field taken from the server's defaults (Describe), by
+    protobuf's merge: a oneof member set in spec replaces the default's."""
     merged = pb.ModelSpec()
     merged.CopyFrom(defaults)
-    merged.MergeFrom(spec)  # set fields and oneof cases of spec win
-    if spec.loading.WhichOneof("amplitude") == "torques" and not spec.loading.HasField(
-            "mean_force_n"):
-        merged.loading.ClearField("mean_force_n")
+    merged.MergeFrom(spec)
     return merged
 
 
-def _choice_name(name, value):
-    choices = _CHOICE_INPUTS[name][1]
-    for text, number in choices.items():
-        if number == value:
-            return text
-    return next(iter(choices))  # UNSPECIFIED (0) means the first choice: the default
+def _value(root, item):
+    holder = _holder(root, item, create=False)
+    if holder is None:
+        return None
+    f = item.field
+    if f.label == FieldDescriptor.LABEL_REPEATED:
+        elements = getattr(holder, f.name)
+        return [{p.name: getattr(e, p.name) for p in f.message_type.fields}
+                for e in elements] or None
+    if f.has_presence and not holder.HasField(f.name):
+        return None
+    value = getattr(holder, f.name)
+    if f.type == FieldDescriptor.TYPE_ENUM:
+        return None if value == 0 else schema.choice_name(f.enum_type.values_by_number[value])
+    return value
 
 
 def params_from_spec(spec, options=None):
-    """The ``params`` object of `gearrattle steady --json` for a (merged) spec."""
-    params = {"damping": _choice_name("damping", spec.damping)}
-    pair = spec.gear_pair
-    for key, field in (("module_mm", "module_mm"), ("pinion_teeth", "pinion_teeth"),
-                       ("gear_teeth", "gear_teeth"), ("pinion_inertia", "pinion_inertia_kg_m2"),
-                       ("gear_inertia", "gear_inertia_kg_m2"),
-                       ("pressure_angle_deg", "pressure_angle_deg"),
-                       ("half_backlash_m", "half_backlash_m"),
-                       ("mesh_stiffness", "mesh_stiffness_n_per_m"),
-                       ("damping_ratio", "damping_ratio")):
-        if pair.HasField(field):
-            params[key] = getattr(pair, field)
-    loading = spec.loading
-    amplitude = loading.WhichOneof("amplitude")
-    if amplitude == "torques":
-        torques = loading.torques
-        params.update(driving_mean_torque=torques.driving_mean_nm,
-                      driving_torque_amplitude=torques.driving_amplitude_nm,
-                      load_mean_torque=torques.load_mean_nm,
-                      load_torque_amplitude=torques.load_amplitude_nm)
-    else:
-        if loading.HasField("mean_force_n"):
-            params["mean_force"] = loading.mean_force_n
-        if amplitude == "load_ratio":
-            params["load_ratio"] = loading.load_ratio
-        elif amplitude == "force_amplitude_n":
-            params["force_amplitude"] = loading.force_amplitude_n
-    if loading.HasField("frequency_hz"):
-        params["frequency_hz"] = loading.frequency_hz
-    if loading.HasField("phase_rad"):
-        params["phase_rad"] = loading.phase_rad
-    params["x0_m"] = spec.initial_state.x_m
-    params["v0_m_s"] = spec.initial_state.v_m_s
-    params["solver"] = _choice_name("solver", spec.solver.kind)
-    if spec.solver.kind == pb.SOLVER_KIND_CVODE:
-        params["cvode_method"] = _choice_name("cvode_method", spec.solver.cvode_method)
-        if spec.solver.HasField("relative_tolerance"):
-            params["rtol"] = spec.solver.relative_tolerance
-        if spec.solver.HasField("absolute_tolerance_m"):
-            params["atol_m"] = spec.solver.absolute_tolerance_m
-    if options is not None:
-        if options.HasField("max_periods"):
-            params["max_periods"] = options.max_periods
-        if options.HasField("max_multiplicity"):
-            params["max_multiplicity"] = options.max_multiplicity
+    """The ``params`` object of `gearrattle steady --json` for a (merged) spec: every input
+    set, under its canonical key (the CLI's params_json.cc writes the same)."""
+    params = {}
+    for item in schema.FIELDS:
+        root = spec if item.root == schema.MODEL else options
+        if root is None:
+            continue
+        value = _value(root, item)
+        if value is not None:
+            params[item.key] = value
     return params

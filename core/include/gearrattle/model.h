@@ -46,12 +46,14 @@ struct ResolvedModel {
 
 // Resolves the engineering description to the SI model. Every field is validated and
 // all violations are reported together by throwing InvalidInputError (field, value and
-// allowed range). Field names are those of the structs, prefixed "gear_pair." and
-// "loading.".
+// allowed range). Field names are the API's paths ("model.gear_pair.module_mm",
+// "model.loading.forces.load_ratio"); a rule on a derived quantity (w / w_n, c_m) names
+// the input it comes from and the quantity as FieldViolation::derived.
 ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loading,
                            DampingLaw damping_law);
 
-// Validates a model given directly in SI (for callers that bypass the specs).
+// Validates a model given directly in SI (for callers that bypass the specs). Field
+// names are "resolved.<member>", after the API's ResolvedModel.
 void ValidateModel(const Model& model);
 
 }  // namespace gearrattle::core

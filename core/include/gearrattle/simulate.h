@@ -24,7 +24,9 @@ struct SimulationOptions {
   std::size_t block_size = 4096;  // samples per SampleBlock handed to the sink
 
   bool IsValid(std::string* error) const;
-  // Records every violation of the options alone (field names as in this struct).
+  // Records every violation of the options alone (field names those of
+  // SimulateRequest: "t_end_s", "sample_times_s[3]", "chunk_samples" for block_size,
+  // "model.initial_state.*", "model.solver.*").
   void CheckInto(ViolationCollector* violations) const;
 };
 

@@ -31,7 +31,7 @@ struct SolverOptions {
 
   // Returns false and explains in *error (field, value, allowed range) if invalid.
   bool IsValid(std::string* error) const;
-  // Records every violation, with field names prefixed by "solver.".
+  // Records every violation (field names "model.solver.*").
   void CheckInto(ViolationCollector* violations) const;
 };
 

@@ -36,7 +36,8 @@ struct SteadyStateOptions {
   bool keep_orbit_samples = true;
 
   bool IsValid(std::string* error) const;
-  // Records every violation (field names "steady.*", "initial_state.*", "solver.*").
+  // Records every violation (field names "options.*", "model.initial_state.*",
+  // "model.solver.*").
   void CheckInto(ViolationCollector* violations) const;
   double EffectiveTolerance() const;
 };

@@ -1,0 +1,241 @@
+// Internal: the search along one arc of the exact solver for the end of the arc (a region
+// switch) and, when the observer wants them, the turning points of x, v and a.
+//
+// Bracketing is what makes or breaks such a solver (a scan that only looks at signs of
+// x -+ b misses grazing crossings, where the turning point of the motion just reaches
+// the boundary). The arc is cut into pieces on which v has at most one zero (the cuts
+// are the caller's: see exact_propagator.cc); the zero is found, which leaves
+// sub-pieces on which x is monotone, and on a monotone piece a crossing shows as a sign
+// change at its ends. In contact the cuts alone do not make a piece simple, so a piece
+// is halved until a chord bound proves it is (BoundContactPiece).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "bracketed_root.h"
+#include "kinematics.h"
+#include "propagator.h"
+
+namespace gearrattle::core::internal {
+
+struct ArcEnd {
+  double s = 0.0;         // arc length in time
+  bool switched = false;  // a region boundary was crossed at s
+  Region next_region = Region::kFreeFlight;
+  Kinematics at_end;
+};
+
+// Halvings of a contact piece whose chord bound cannot yet exclude a hidden crossing;
+// 2^-30 of the step is far below any bounce (contact phases last ~pi / w_d).
+inline constexpr int kMaxContactSubdivisions = 30;
+
+// Scans one arc. Motion: At(s) -> Kinematics, ContactHorizon/QuietHorizon/
+// DerivativeBound (see contact_motion.h). Cuts: s -> the next cut after s.
+template <typename Motion, typename Cuts>
+class ArcScanner {
+ public:
+  // The arc starts at tau0 inside the period that begins at absolute time time_origin,
+  // in `region`, and may last up to s_max.
+  ArcScanner(const Model& model, const Motion& motion, Region region, double tau0,
+             double s_max, const Cuts& next_cut, double time_origin,
+             PropagationObserver* observer)
+      : model_(model), motion_(motion), region_(region), side_(SideSign(region)), tau0_(tau0),
+        s_max_(s_max), next_cut_(next_cut), time_origin_(time_origin), observer_(observer),
+        want_critical_(observer != nullptr && observer->WantsCriticalPoints()),
+        b_(model.half_backlash_m) {}
+
+  ArcEnd Scan() {
+    Kinematics k_left = motion_.At(0.0);
+    if (want_critical_) Report(CriticalKind::kArcStart, 0.0, k_left);
+    double left = 0.0;
+    ArcEnd end;
+    while (left < s_max_) {
+      if (StrideOverQuietStretch(&left, &k_left)) continue;
+      double right = std::min(next_cut_(left), s_max_);
+      Kinematics k_right = motion_.At(right);
+      if (side_ != 0) BoundContactPiece(left, k_left, &right, &k_right);
+      if (FindSwitchInPiece(left, k_left, right, k_right, &end)) {
+        if (want_critical_) {
+          ReportCritical(left, k_left, end.s, end.at_end, /*r_is_interior=*/false);
+          Report(CriticalKind::kArcEnd, end.s, end.at_end);
+        }
+        return end;
+      }
+      if (want_critical_) ReportCritical(left, k_left, right, k_right, right < s_max_);
+      left = right;
+      k_left = k_right;
+    }
+    end.s = s_max_;
+    end.switched = false;
+    end.next_region = region_;
+    end.at_end = k_left;
+    if (want_critical_) Report(CriticalKind::kArcEnd, s_max_, k_left);
+    return end;
+  }
+
+ private:
+  double Tolerance(double s) const { return TimeTolerance(tau0_ + s); }
+
+  void Report(CriticalKind kind, double s, const Kinematics& k, bool is_maximum = false) {
+    // time_origin + (tau0 + s): the same sum that stamps the next arc's start.
+    observer_->OnCriticalPoint(
+        kind, MakeSample(model_, time_origin_ + (tau0_ + s), region_, k.x, k.v, k.a), is_maximum);
+  }
+
+  // Strides over a stretch where provably nothing happens: no switch, and when turning
+  // points are wanted, none of those either. True when it moved.
+  bool StrideOverQuietStretch(double* left, Kinematics* k_left) {
+    const double horizon =
+        want_critical_ ? motion_.QuietHorizon(*k_left) : motion_.ContactHorizon(*k_left);
+    if (!(horizon > 0.0 && *left + horizon > next_cut_(*left))) return false;
+    *left = std::min(*left + horizon, s_max_);
+    *k_left = motion_.At(*left);
+    return true;
+  }
+
+  // A bounce can leave and return between two samples (v with two zeros inside), or a
+  // bracket can hold three crossings. A function f cannot vanish on [l, r] if f(l) and
+  // f(r) share a sign and min |f| exceeds h^2 / 8 max |f''| (f stays above its chord
+  // minus that). The piece is halved until one of these holds: the penetration g has no
+  // zero (no switch at all), v has none (g monotone: at most one crossing, seen as a
+  // sign change), or a has none (v monotone: at most one turning point, where the search
+  // splits).
+  void BoundContactPiece(double left, const Kinematics& k_left, double* right,
+                         Kinematics* k_right) const {
+    auto cannot_vanish = [](double fl, double fr, double h, double curvature) {
+      return fl * fr > 0.0 && std::min(std::abs(fl), std::abs(fr)) > 0.125 * h * h * curvature;
+    };
+    for (int depth = 0; depth < kMaxContactSubdivisions; ++depth) {
+      const double h = *right - left;
+      if (cannot_vanish(side_ * k_left.x - b_, side_ * k_right->x - b_, h,
+                        motion_.DerivativeBound(2, k_left)) ||
+          cannot_vanish(k_left.v, k_right->v, h, motion_.DerivativeBound(3, k_left)) ||
+          cannot_vanish(k_left.a, k_right->a, h, motion_.DerivativeBound(4, k_left))) {
+        return;
+      }
+      *right = left + 0.5 * h;
+      *k_right = motion_.At(*right);
+    }
+  }
+
+  // Splits [left, right] at the turning point of x, if any, so that x is monotone on
+  // each sub-piece, and looks for a switch on them in time order.
+  bool FindSwitchInPiece(double left, const Kinematics& k_left, double right,
+                         const Kinematics& k_right, ArcEnd* end) {
+    double split = right;
+    Kinematics k_split = k_right;
+    if (k_left.v * k_right.v < 0.0) {
+      split = FindZero(&Kinematics::v, &Kinematics::a, left, right, k_left);
+      k_split = motion_.At(split);
+    }
+    return FindSwitch(left, k_left, split, k_split, end) ||
+           (split < right && FindSwitch(split, k_split, right, k_right, end));
+  }
+
+  // The zero of a component of the kinematics on [l, r], given its sign change there.
+  double FindZero(double Kinematics::*component, double Kinematics::*slope, double l, double r,
+                  const Kinematics& kl) const {
+    return FindSignChangeWithSlope(
+        [&](double t) {
+          const Kinematics k = motion_.At(t);
+          return std::pair(k.*component, k.*slope);
+        },
+        l, r, kl.*component, kl.*slope, Tolerance(r));
+  }
+
+  // Looks for a switch on [l, r], on which x is monotone.
+  bool FindSwitch(double l, const Kinematics& kl, double r, const Kinematics& kr, ArcEnd* end) {
+    const bool found = side_ == 0 ? FindContactEntry(l, kl, r, kr, end)
+                                  : FindSeparation(l, kl, r, kr, end);
+    if (!found) return false;
+    end->switched = true;
+    end->at_end = motion_.At(end->s);
+    return true;
+  }
+
+  // In free flight the direction of the piece decides which boundary it can reach. A
+  // piece may start *on* that boundary: after a grazing exit the motion dips into the
+  // gap by less than rounding (x(turning point) == b) and comes straight back; the
+  // switch is then at the piece's start, not never (a strict x < b test let it fly
+  // through the tooth).
+  bool FindContactEntry(double l, const Kinematics& kl, double r, const Kinematics& kr,
+                        ArcEnd* end) const {
+    const bool rising = kl.v + kr.v > 0.0;
+    double offset = 0.0;
+    if (rising && kl.x <= b_ && kr.x >= b_) {
+      offset = -b_;
+      end->next_region = Region::kDrivingContact;
+    } else if (!rising && kl.x >= -b_ && kr.x <= -b_) {
+      offset = b_;
+      end->next_region = Region::kDrivenContact;
+    } else {
+      return false;
+    }
+    end->s = FindSignChangeWithSlope(
+        [this, offset](double t) {
+          const Kinematics k = motion_.At(t);
+          return std::pair(k.x + offset, k.v);
+        },
+        l, r, kl.x + offset, kl.v, Tolerance(r));
+    return true;
+  }
+
+  // In contact the penetration g = side x - b >= 0; the teeth separate where it turns
+  // negative.
+  bool FindSeparation(double l, const Kinematics& kl, double r, const Kinematics& kr,
+                      ArcEnd* end) const {
+    const double gl = side_ * kl.x - b_;
+    const double gr = side_ * kr.x - b_;
+    if (!(gl >= 0.0 && gr < 0.0)) return false;
+    // Shifted so that the finder's "reached the sign of f(hi)" means g < 0.
+    auto g = [this](double t) {
+      const Kinematics k = motion_.At(t);
+      const double value = side_ * k.x - b_;
+      return std::pair(value < 0.0 ? value : std::max(value, std::numeric_limits<double>::min()),
+                       side_ * k.v);
+    };
+    end->s = FindSignChangeWithSlope(g, l, r, std::max(gl, std::numeric_limits<double>::min()),
+                                     side_ * kl.v, Tolerance(r));
+    end->next_region = Region::kFreeFlight;
+    return true;
+  }
+
+  // Interior zeros of v, a and jerk on [l, r] (at most one each on a cut piece). A zero
+  // exactly on a cut (in free flight the jerk vanishes with F', a cut) belongs to the
+  // piece it ends, unless that is the end of the arc, which is reported anyway.
+  void ReportCritical(double l, const Kinematics& kl, double r, const Kinematics& kr,
+                      bool r_is_interior) {
+    auto scan = [&](CriticalKind kind, double Kinematics::*component,
+                    double Kinematics::*slope) {
+      const double fl = kl.*component;
+      const double fr = kr.*component;
+      if (fr == 0.0 && fl != 0.0 && r_is_interior) {
+        Report(kind, r, kr, /*is_maximum=*/fl > 0.0);
+        return;
+      }
+      if (!(fl * fr < 0.0)) return;
+      const double s = FindZero(component, slope, l, r, kl);
+      Report(kind, s, motion_.At(s), /*is_maximum=*/fl > 0.0);
+    };
+    scan(CriticalKind::kXExtremum, &Kinematics::v, &Kinematics::a);
+    scan(CriticalKind::kVExtremum, &Kinematics::a, &Kinematics::jerk);
+    scan(CriticalKind::kAExtremum, &Kinematics::jerk, &Kinematics::snap);
+  }
+
+  const Model& model_;
+  const Motion& motion_;
+  const Region region_;
+  const int side_;
+  const double tau0_;
+  const double s_max_;
+  const Cuts& next_cut_;
+  const double time_origin_;
+  PropagationObserver* const observer_;
+  const bool want_critical_;
+  const double b_;
+};
+
+}  // namespace gearrattle::core::internal
