@@ -3,12 +3,19 @@
 add_library(gearrattle_core
   src/cvode_integrator.cc
   src/cvode_propagator.cc
+  src/branch_events.cc
+  src/branch_system.cc
   src/contact_motion.cc
+  src/continuation.cc
   src/exact_propagator.cc
   src/free_flight_motion.cc
   src/input_error.cc
   src/model.cc
   src/orbit_observer.cc
+  src/orbit_pass.cc
+  src/periodic_orbit.cc
+  src/shooting.cc
+  src/stroboscopic_map.cc
   src/propagator.cc
   src/sample_grid.cc
   src/simulate.cc
@@ -17,6 +24,7 @@ add_library(gearrattle_core
   src/sweep.cc
   src/sweep_parameter.cc
   src/sweep_plan.cc
+  src/tangent.cc
   src/trajectory.cc
   src/types.cc
   src/version.cc

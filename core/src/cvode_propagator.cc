@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -27,6 +28,7 @@
 #include "cvode_integrator.h"
 #include "mesh_dynamics.h"
 #include "propagator.h"
+#include "tangent.h"
 
 namespace gearrattle::core::internal {
 namespace {
@@ -54,17 +56,33 @@ double AwayFromZero(double value) {
   return value != 0.0 ? value : std::numeric_limits<double>::min();
 }
 
-// The equation of motion in the current region, as CVODE's system.
+// The largest state: (x, v) and, with the tangent, the state-transition matrix Phi of
+// the current arc by columns (Phi11, Phi21, Phi12, Phi22).
+constexpr int kTangentStateSize = 6;
+using StateBuffer = std::array<double, kTangentStateSize>;
+
+// The equation of motion in the current region, as CVODE's system; with `tangent`, also
+// its variational equations Phi' = J Phi, J = [[0, 1], [da/dx, da/dv]] (the general route
+// to the monodromy, for models without closed-form arcs).
 class MeshSystem final : public OdeSystem {
  public:
-  explicit MeshSystem(const MeshDynamics* dynamics) : dynamics_(dynamics) {}
+  MeshSystem(const MeshDynamics* dynamics, bool tangent)
+      : dynamics_(dynamics), tangent_(tangent) {}
 
   void set_region(Region region) { region_ = region; }
   Region region() const { return region_; }
+  int size() const { return tangent_ ? kTangentStateSize : 2; }
 
   void RightHandSide(double tau, const double* y, double* y_dot) const override {
     y_dot[0] = y[1];
     y_dot[1] = dynamics_->Acceleration(tau, y[0], y[1], region_);
+    if (!tangent_) return;
+    const double j21 = dynamics_->AccelerationPerDisplacement(tau, region_);
+    const double j22 = dynamics_->AccelerationPerVelocity(tau, region_);
+    for (int column = 2; column < kTangentStateSize; column += 2) {
+      y_dot[column] = y[column + 1];
+      y_dot[column + 1] = j21 * y[column] + j22 * y[column + 1];
+    }
   }
 
   bool RootFunctions(double tau, const double* y, double* g, int count) const override {
@@ -85,31 +103,50 @@ class MeshSystem final : public OdeSystem {
     return true;
   }
 
-  // [[0, 1], [da/dx, da/dv]], column major.
+  // [[0, 1], [da/dx, da/dv]], column major; with the tangent, the same block for each
+  // column of Phi (J does not depend on the state: the model is linear in each region).
   void Jacobian(double tau, const double* /*y*/, double* jacobian) const override {
-    jacobian[0] = 0.0;
-    jacobian[1] = dynamics_->AccelerationPerDisplacement(tau, region_);
-    jacobian[2] = 1.0;
-    jacobian[3] = dynamics_->AccelerationPerVelocity(tau, region_);
+    const int n = size();
+    for (int i = 0; i < n * n; ++i) jacobian[i] = 0.0;
+    const double j21 = dynamics_->AccelerationPerDisplacement(tau, region_);
+    const double j22 = dynamics_->AccelerationPerVelocity(tau, region_);
+    for (int block = 0; block < n; block += 2) {
+      // Column `block` (d/d of the block's first component), then the next column.
+      jacobian[block * n + block + 1] = j21;
+      jacobian[(block + 1) * n + block] = 1.0;
+      jacobian[(block + 1) * n + block + 1] = j22;
+    }
   }
 
  private:
   const MeshDynamics* dynamics_;
+  const bool tangent_;
   Region region_ = Region::kFreeFlight;
 };
 
-std::vector<double> AbsoluteTolerance(const Model& model, const CvodeOptions& options) {
+std::vector<double> AbsoluteTolerance(const Model& model, const CvodeOptions& options,
+                                      bool tangent) {
   // The tolerance on v is the one on x times w_n, so that both components of the
   // contact oscillation x = A sin(w_n t), v = A w_n cos(w_n t) are weighted alike.
-  return {options.absolute_tolerance_m, options.absolute_tolerance_m * model.NaturalFrequency()};
+  const double x = options.absolute_tolerance_m;
+  const double wn = model.NaturalFrequency();
+  if (!tangent) return {x, x * wn};
+  // Phi is d(x, v)/d(x0, v0): relative to b it is the x tolerance's share of b, with the
+  // same w_n weighting of each column's v row and of the v0 column.
+  const double relative = x / model.half_backlash_m;
+  return {x, x * wn, relative, relative * wn, relative / wn, relative};
 }
+
+Matrix2 TransitionOf(const StateBuffer& y) { return {y[2], y[4], y[3], y[5]}; }
 
 class CvodePropagator final : public Propagator {
  public:
   CvodePropagator(const Model& model, const CvodeOptions& options)
       : model_(model), dynamics_(model), options_(options), period_(model.Period()),
-        system_(&dynamics_),
-        integrator_(&system_, 2, options, AbsoluteTolerance(model, options)) {
+        systems_{MeshSystem(&dynamics_, false), MeshSystem(&dynamics_, true)} {
+    integrators_[0] = std::make_unique<CvodeIntegrator>(&systems_[0], 2, options,
+                                                        AbsoluteTolerance(model, options, false));
+    active_ = integrators_[0].get();
     statistics_.steps = 0;
     statistics_.rhs_evaluations = 0;
     statistics_.root_returns = 0;
@@ -119,7 +156,7 @@ class CvodePropagator final : public Propagator {
                      PhaseState* phase_state, PropagationObserver* observer,
                      const CancellationToken* cancel) override;
   const SolverStatistics& statistics() const override { return statistics_; }
-  std::string failure_message() const override { return integrator_.failure(); }
+  std::string failure_message() const override { return active_->failure(); }
 
  private:
   // One Advance: the stretch, where it is and what it reports to.
@@ -130,6 +167,7 @@ class CvodePropagator final : public Propagator {
     PropagationObserver* observer = nullptr;
     bool want_critical = false;
     CvodePoint previous;  // the last point reached
+    StateBuffer previous_state{};  // all of it, Phi included
     double arc_start = 0.0;
     int arcs_without_progress = 0;
     std::int64_t steps_at_start = 0;
@@ -161,34 +199,78 @@ class CvodePropagator final : public Propagator {
   }
   StepOutcome Fail(const std::string& what);
   bool PublishStatistics();
+  // Selects the integrator without or with the variational equations; false when it
+  // cannot be set up.
+  bool UseTangent(bool tangent);
+  void SetRegion(Region region);
+  StateBuffer RestartState(const State& state) const;
+  // The arc's transition read from the dense output at the switch, then the saltation:
+  // S = I + (f+ - f-) n^T / (n^T f-), f the vector field, n = (1, 0): the jump of the
+  // acceleration over v (only the damping jumps across x = +-b).
+  bool ReportSwitchTangent(const CvodePoint& at, Region before, Region after,
+                           PropagationObserver* observer);
 
   Model model_;
   MeshDynamics dynamics_;
   CvodeOptions options_;
   double period_;
-  MeshSystem system_;
-  CvodeIntegrator integrator_;
+  // [0]: (x, v); [1]: with the variational equations, made on first use.
+  MeshSystem systems_[2];
+  std::unique_ptr<CvodeIntegrator> integrators_[2];
+  CvodeIntegrator* active_ = nullptr;
+  MeshSystem* system_ = &systems_[0];
   SolverStatistics statistics_;
 };
 
 CvodePropagator::StepOutcome CvodePropagator::Fail(const std::string& what) {
-  if (!what.empty()) integrator_.set_failure(what);
+  if (!what.empty()) active_->set_failure(what);
   // Counters are best effort here: the failure being reported matters more.
-  const std::string failure = integrator_.failure();
+  const std::string failure = active_->failure();
   static_cast<void>(PublishStatistics());
-  integrator_.set_failure(failure);
+  active_->set_failure(failure);
   return StepOutcome::kFailed;
 }
 
 bool CvodePropagator::PublishStatistics() {
-  return integrator_.Counters(&statistics_.steps, &statistics_.rhs_evaluations);
+  std::int64_t steps = 0, rhs = 0;
+  for (const auto& integrator : integrators_) {
+    std::int64_t s = 0, r = 0;
+    if (integrator != nullptr && !integrator->Counters(&s, &r)) return false;
+    steps += s;
+    rhs += r;
+  }
+  statistics_.steps = steps;
+  statistics_.rhs_evaluations = rhs;
+  return true;
+}
+
+bool CvodePropagator::UseTangent(bool tangent) {
+  const int which = tangent ? 1 : 0;
+  if (integrators_[which] == nullptr) {
+    integrators_[which] = std::make_unique<CvodeIntegrator>(
+        &systems_[which], systems_[which].size(), options_,
+        AbsoluteTolerance(model_, options_, tangent));
+  }
+  active_ = integrators_[which].get();
+  system_ = &systems_[which];
+  return active_->ready();
+}
+
+void CvodePropagator::SetRegion(Region region) {
+  for (MeshSystem& system : systems_) system.set_region(region);
+}
+
+// The state to restart from: (x, v) and, with the tangent, Phi = I.
+StateBuffer CvodePropagator::RestartState(const State& state) const {
+  return {state.x_m, state.v_m_s, 1.0, 0.0, 0.0, 1.0};
 }
 
 RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
                                     double tau_end, PhaseState* phase_state,
                                     PropagationObserver* observer,
                                     const CancellationToken* cancel) {
-  if (!integrator_.ready()) return RunOutcome::kSolverFailure;  // failure() says why
+  const bool tangent = observer != nullptr && observer->WantsTangent();
+  if (!UseTangent(tangent)) return RunOutcome::kSolverFailure;  // failure() says why
   Stretch stretch;
   stretch.time_origin = static_cast<double>(period_index) * period_;
   stretch.tau_end = tau_end;
@@ -198,18 +280,19 @@ RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
   stretch.previous = {tau_begin, phase_state->state.x_m, phase_state->state.v_m_s};
   stretch.arc_start = tau_begin;
 
-  system_.set_region(phase_state->region);
-  const double y[2] = {phase_state->state.x_m, phase_state->state.v_m_s};
+  SetRegion(phase_state->region);
+  const StateBuffer y = RestartState(phase_state->state);
+  stretch.previous_state = y;
   std::int64_t rhs = 0;
-  if (!integrator_.UseRootCount(stretch.want_critical ? kAllRootCount : kBoundaryRootCount) ||
-      !integrator_.Restart(tau_begin, tau_end, y) ||
-      !integrator_.Counters(&stretch.steps_at_start, &rhs)) {
+  if (!active_->UseRootCount(stretch.want_critical ? kAllRootCount : kBoundaryRootCount) ||
+      !active_->Restart(tau_begin, tau_end, y.data()) ||
+      !active_->Counters(&stretch.steps_at_start, &rhs)) {
     Fail("");
     return RunOutcome::kSolverFailure;
   }
   if (stretch.want_critical && observer != nullptr) {  // want_critical implies an observer
     observer->OnCriticalPoint(CriticalKind::kArcStart,
-                              SampleAt(stretch, stretch.previous, system_.region()), false);
+                              SampleAt(stretch, stretch.previous, system_->region()), false);
   }
   for (;;) {
     if (IsCancelled(cancel)) {
@@ -228,14 +311,15 @@ RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
 }
 
 CvodePropagator::StepOutcome CvodePropagator::TakeStep(Stretch* stretch) {
-  double y[2] = {0.0, 0.0};
+  StateBuffer y{};
   double tau_reached = stretch->previous.tau;
-  const CvodeIntegrator::StepResult result = integrator_.Step(stretch->tau_end, &tau_reached, y);
+  const CvodeIntegrator::StepResult result =
+      active_->Step(stretch->tau_end, &tau_reached, y.data());
   if (result == CvodeIntegrator::StepResult::kFailure) {
-    return Fail(integrator_.failure() + Where(*stretch, stretch->previous.tau));
+    return Fail(active_->failure() + Where(*stretch, stretch->previous.tau));
   }
   std::int64_t steps = 0, rhs = 0;
-  if (!integrator_.Counters(&steps, &rhs)) return Fail("");
+  if (!active_->Counters(&steps, &rhs)) return Fail("");
   if (steps - stretch->steps_at_start > options_.max_steps_per_period) {
     return Fail("CVODE: more than " + std::to_string(options_.max_steps_per_period) +
                 " steps in one forcing period (max_steps_per_period)" +
@@ -245,15 +329,16 @@ CvodePropagator::StepOutcome CvodePropagator::TakeStep(Stretch* stretch) {
   std::optional<CvodeSwitch> event;
   std::array<int, kAllRootCount> critical_found{};  // CVODE root directions, 0 = none
   if (!LocateSwitch(*stretch, reached, result, &event, &critical_found)) {
-    return Fail(integrator_.failure() + Where(*stretch, reached.tau));
+    return Fail(active_->failure() + Where(*stretch, reached.tau));
   }
   const double arc_bound = event.has_value() ? event->at.tau : reached.tau;
   if (!DeliverSamples(*stretch, stretch->previous.tau, arc_bound)) {
-    return Fail(integrator_.failure() + Where(*stretch, arc_bound));
+    return Fail(active_->failure() + Where(*stretch, arc_bound));
   }
   if (stretch->want_critical) ReportCriticalRoots(*stretch, reached, critical_found);
   if (event.has_value()) return TakeSwitch(stretch, *event);
   stretch->previous = reached;
+  stretch->previous_state = y;
   if (result == CvodeIntegrator::StepResult::kStopTime) {
     FinishStretch(stretch);
     return StepOutcome::kDone;
@@ -266,24 +351,24 @@ bool CvodePropagator::LocateSwitch(const Stretch& stretch, const CvodePoint& rea
                                    std::optional<CvodeSwitch>* event,
                                    std::array<int, kAllRootCount>* critical_found) {
   auto interpolate = [this](double tau, CvodePoint* p) {
-    double y[2];
-    if (!integrator_.Interpolate(tau, y)) return false;
+    StateBuffer y{};
+    if (!active_->Interpolate(tau, y.data())) return false;
     *p = {tau, y[0], y[1]};
     return true;
   };
-  if (!FindGrazingCrossing(system_.region(), model_.half_backlash_m, stretch.previous, reached,
+  if (!FindGrazingCrossing(system_->region(), model_.half_backlash_m, stretch.previous, reached,
                            interpolate, event)) {
     return false;
   }
   if (result != CvodeIntegrator::StepResult::kRoot) return true;
   ++statistics_.root_returns;
   std::array<int, kAllRootCount> roots{};
-  if (!integrator_.RootDirections(roots.data())) return false;
+  if (!active_->RootDirections(roots.data())) return false;
   if (event->has_value()) return true;  // the grazing crossing comes first
   for (int root : {kUpperBoundaryRoot, kLowerBoundaryRoot}) {
     if (roots[root] == 0) continue;
-    const Region next = RegionAfterCrossing(system_.region(), root, roots[root]);
-    if (next == system_.region()) continue;  // not a switch: ignore
+    const Region next = RegionAfterCrossing(system_->region(), root, roots[root]);
+    if (next == system_->region()) continue;  // not a switch: ignore
     *event = CvodeSwitch{reached, next, root == kUpperBoundaryRoot ? +1 : -1};
   }
   const int root_count = stretch.want_critical ? kAllRootCount : kBoundaryRootCount;
@@ -302,10 +387,10 @@ bool CvodePropagator::DeliverSamples(const Stretch& stretch, double window_start
     if (!(tau < bound)) return true;  // also ends on +inf
     // A sample time that rounds to just before the window (at a period start) is taken
     // at the window start: they differ by an ulp.
-    double y[2];
+    StateBuffer y{};
     const double at = std::max(tau, window_start);
-    if (!integrator_.Interpolate(at, y)) return false;
-    const Region region = system_.region();
+    if (!active_->Interpolate(at, y.data())) return false;
+    const Region region = system_->region();
     observer->OnSample(
         MakeSample(model_, t, region, y[0], y[1], dynamics_.Acceleration(at, y[0], y[1], region)));
   }
@@ -319,20 +404,23 @@ void CvodePropagator::ReportCriticalRoots(const Stretch& stretch, const CvodePoi
     if (found[root] == 0) continue;
     // CVODE reports -1 where the root function decreases: its integral peaks.
     stretch.observer->OnCriticalPoint(kKinds[root - kVelocityRoot],
-                                      SampleAt(stretch, reached, system_.region()), found[root] < 0);
+                                      SampleAt(stretch, reached, system_->region()), found[root] < 0);
   }
 }
 
 CvodePropagator::StepOutcome CvodePropagator::TakeSwitch(Stretch* stretch,
                                                          const CvodeSwitch& event) {
   PropagationObserver* observer = stretch->observer;
-  const Region old_region = system_.region();
+  const Region old_region = system_->region();
   CvodePoint at = event.at;
   at.x = event.boundary_side * model_.half_backlash_m;
   ++statistics_.segments;
   if (observer != nullptr) {
     observer->OnArc(old_region, stretch->time_origin + stretch->arc_start,
                     stretch->time_origin + at.tau);
+    if (observer->WantsTangent() && !ReportSwitchTangent(at, old_region, event.next, observer)) {
+      return Fail(active_->failure() + Where(*stretch, at.tau));
+    }
   }
   const bool at_end = stretch->tau_end - at.tau <= kNegligibleRemainder * std::abs(stretch->tau_end);
   if (stretch->want_critical) {
@@ -353,7 +441,7 @@ CvodePropagator::StepOutcome CvodePropagator::TakeSwitch(Stretch* stretch,
   }
   stretch->phase_state->state = {at.x, at.v};
   stretch->phase_state->region = event.next;
-  system_.set_region(event.next);
+  SetRegion(event.next);
 
   stretch->arcs_without_progress = at.tau > stretch->arc_start ? 0 : stretch->arcs_without_progress + 1;
   if (stretch->arcs_without_progress > kMaxArcsWithoutProgress) {
@@ -361,12 +449,31 @@ CvodePropagator::StepOutcome CvodePropagator::TakeSwitch(Stretch* stretch,
   }
   stretch->arc_start = at.tau;
   stretch->previous = at;
+  stretch->previous_state = RestartState({at.x, at.v});
   if (at_end) return StepOutcome::kDone;
-  const double y[2] = {at.x, at.v};
-  if (!integrator_.Restart(at.tau, stretch->tau_end, y)) {
-    return Fail(integrator_.failure() + Where(*stretch, at.tau));
+  const StateBuffer y = RestartState({at.x, at.v});
+  if (!active_->Restart(at.tau, stretch->tau_end, y.data())) {
+    return Fail(active_->failure() + Where(*stretch, at.tau));
   }
   return StepOutcome::kContinue;
+}
+
+bool CvodePropagator::ReportSwitchTangent(const CvodePoint& at, Region before, Region after,
+                                          PropagationObserver* observer) {
+  StateBuffer y{};
+  if (!active_->Interpolate(at.tau, y.data())) return false;
+  ScaledMatrix2 transition{TransitionOf(y), 0.0};
+  transition.Normalize();
+  observer->OnArcTransition(transition);
+  const double jump = dynamics_.Acceleration(at.tau, at.x, at.v, after) -
+                      dynamics_.Acceleration(at.tau, at.x, at.v, before);
+  // At v = 0 (grazing) the quotient is undefined; its limit for this model is the
+  // damping formula, which the exact solver uses throughout.
+  observer->OnSaltation(at.v != 0.0 ? Matrix2{1.0, 0.0, jump / at.v, 1.0}
+                                    : DampingSaltation(dynamics_.model().DampingIn(before),
+                                                       dynamics_.model().DampingIn(after),
+                                                       model_.mass_kg));
+  return true;
 }
 
 // The last arc, cut by the end of the stretch rather than by a switch.
@@ -375,12 +482,17 @@ void CvodePropagator::FinishStretch(Stretch* stretch) {
   stretch->phase_state->state = {last.x, last.v};
   ++statistics_.segments;
   if (stretch->observer != nullptr) {
-    stretch->observer->OnArc(system_.region(), stretch->time_origin + stretch->arc_start,
+    stretch->observer->OnArc(system_->region(), stretch->time_origin + stretch->arc_start,
                              stretch->time_origin + stretch->tau_end);
+    if (stretch->observer->WantsTangent()) {
+      ScaledMatrix2 transition{TransitionOf(stretch->previous_state), 0.0};
+      transition.Normalize();
+      stretch->observer->OnArcTransition(transition);
+    }
   }
   if (stretch->want_critical) {
     stretch->observer->OnCriticalPoint(CriticalKind::kArcEnd,
-                                       SampleAt(*stretch, last, system_.region()), false);
+                                       SampleAt(*stretch, last, system_->region()), false);
   }
 }
 

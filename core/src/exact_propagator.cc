@@ -22,6 +22,7 @@
 #include "contact_motion.h"
 #include "free_flight_motion.h"
 #include "propagator.h"
+#include "tangent.h"
 
 namespace gearrattle::core::internal {
 namespace {
@@ -55,7 +56,8 @@ class ExactPropagator final : public Propagator {
         contact_(model),
         period_(model.Period()),
         contact_step_(std::min(std::numbers::pi / (8.0 * contact_.damped_frequency),
-                               model.Period() / 64.0)) {}
+                               model.Period() / 64.0)),
+        free_flight_decay_rate_(-model.DampingIn(Region::kFreeFlight) / model.mass_kg) {}
 
   RunOutcome Advance(std::int64_t period_index, double tau_begin, double tau_end,
                      PhaseState* phase_state, PropagationObserver* observer,
@@ -75,6 +77,12 @@ class ExactPropagator final : public Propagator {
     if (observer != nullptr) EmitSamples(model_, motion, region, tau0, end.s, time_origin, observer);
     return end;
   }
+  // The closed-form state-transition matrix of an arc of `duration` in `region`.
+  void ReportTransition(Region region, double duration, PropagationObserver* observer) const {
+    observer->OnArcTransition(region == Region::kFreeFlight
+                                  ? FreeFlightTransition(free_flight_decay_rate_, duration)
+                                  : ContactTransition(contact_, duration));
+  }
   // Moves the phase state to the end of the arc and reports the switch, if any.
   void FinishArc(const ArcEnd& end, Region region, double t_switch, PhaseState* phase_state,
                  PropagationObserver* observer) const;
@@ -86,6 +94,7 @@ class ExactPropagator final : public Propagator {
   ContactConstants contact_;
   double period_;
   double contact_step_;
+  double free_flight_decay_rate_;  // -c_f / m
   SolverStatistics statistics_;
   std::string failure_;
 };
@@ -155,7 +164,10 @@ RunOutcome ExactPropagator::Advance(std::int64_t period_index, double tau_begin,
     ++statistics_.segments;
 
     const double tau_next = end.switched ? tau + end.s : tau_end;
-    if (observer != nullptr) observer->OnArc(region, time_origin + tau, time_origin + tau_next);
+    if (observer != nullptr) {
+      observer->OnArc(region, time_origin + tau, time_origin + tau_next);
+      if (observer->WantsTangent()) ReportTransition(region, end.switched ? end.s : s_max, observer);
+    }
     arcs_without_progress = (tau_next > tau) ? 0 : arcs_without_progress + 1;
     if (arcs_without_progress > kMaxArcsWithoutProgress) {
       failure_ = "region switching made no progress at t = " +
@@ -181,6 +193,10 @@ void ExactPropagator::FinishArc(const ArcEnd& end, Region region, double t_switc
   phase_state->state.x_m = crossed_side * model_.half_backlash_m;
   phase_state->region = end.next_region;
   if (observer == nullptr) return;
+  if (observer->WantsTangent()) {
+    observer->OnSaltation(DampingSaltation(model_.DampingIn(region),
+                                           model_.DampingIn(end.next_region), model_.mass_kg));
+  }
   ContactEvent event;
   event.t_s = t_switch;
   event.side = crossed_side > 0 ? ContactSide::kDriving : ContactSide::kDriven;

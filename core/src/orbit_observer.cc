@@ -10,6 +10,7 @@ OrbitObserver::OrbitObserver(const Model& model, double duration, int sample_cou
     : model_(model), duration_(duration), sample_count_(sample_count),
       keep_samples_(keep_samples) {
   metrics_.duration_s = duration;
+  metrics_.grazing_margin_m = model.half_backlash_m;  // "at least b" until a turning point says less
   if (keep_samples_) samples_.reserve(static_cast<std::size_t>(sample_count) + 1);
 }
 
@@ -65,11 +66,33 @@ void OrbitObserver::Consider(const Sample& s) {
       std::max(metrics_.peak_stiffness_force_n, std::abs(s.stiffness_force_n));
 }
 
+// A turning point of x that faces a boundary of its region: how far it stays from it. A
+// free flight that almost touches, or a contact that almost separates, is this close to
+// a change of the orbit's arc sequence (an arc that only just happens shows the same way:
+// its own turning point lies just past the boundary it crossed).
+void OrbitObserver::ConsiderGrazing(const Sample& extremum, bool is_maximum) {
+  const double b = model_.half_backlash_m;
+  double distance = 0.0;
+  switch (extremum.region) {
+    case Region::kFreeFlight: distance = is_maximum ? b - extremum.x_m : extremum.x_m + b; break;
+    case Region::kDrivingContact:
+      if (is_maximum) return;  // faces away from the boundary
+      distance = extremum.x_m - b;
+      break;
+    case Region::kDrivenContact:
+      if (!is_maximum) return;
+      distance = -b - extremum.x_m;
+      break;
+  }
+  metrics_.grazing_margin_m = std::min(metrics_.grazing_margin_m, distance);
+}
+
 void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, bool is_maximum) {
   Consider(sample);
   switch (kind) {
     case CriticalKind::kXExtremum:
       metrics_.x_envelope.push_back({sample.t_s, sample.x_m, is_maximum});
+      ConsiderGrazing(sample, is_maximum);
       break;
     case CriticalKind::kAExtremum:
       metrics_.a_envelope.push_back({sample.t_s, sample.a_m_s2, is_maximum});

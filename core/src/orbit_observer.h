@@ -7,6 +7,7 @@
 
 #include "gearrattle/orbit_metrics.h"
 #include "propagator.h"
+#include "tangent.h"
 
 namespace gearrattle::core::internal {
 
@@ -22,6 +23,13 @@ class OrbitObserver final : public PropagationObserver {
   void OnArc(Region region, double t_begin, double t_end) override;
   bool WantsCriticalPoints() const override { return true; }
   void OnCriticalPoint(CriticalKind kind, const Sample& sample, bool is_maximum) override;
+  // The orbit's monodromy comes with its metrics: a few closed forms per arc.
+  bool WantsTangent() const override { return true; }
+  void OnArcTransition(const ScaledMatrix2& transition) override {
+    tangent_.OnArcTransition(transition);
+  }
+  void OnSaltation(const Matrix2& saltation) override { tangent_.OnSaltation(saltation); }
+  const ScaledMatrix2& monodromy() const { return tangent_.monodromy(); }
 
   void AddClosingSample(const Sample& sample);
   OrbitMetrics Finish();
@@ -31,6 +39,7 @@ class OrbitObserver final : public PropagationObserver {
 
  private:
   void Consider(const Sample& sample);
+  void ConsiderGrazing(const Sample& extremum, bool is_maximum);
 
   const Model& model_;
   double duration_;
@@ -47,6 +56,7 @@ class OrbitObserver final : public PropagationObserver {
 
   SampleBlock samples_;
   std::vector<ContactEvent> events_;
+  TangentAccumulator tangent_;
 };
 
 }  // namespace gearrattle::core::internal

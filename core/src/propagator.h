@@ -13,6 +13,7 @@
 #include "gearrattle/simulate.h"
 #include "gearrattle/solver_options.h"
 #include "gearrattle/trajectory.h"
+#include "matrix2.h"
 
 namespace gearrattle::core::internal {
 
@@ -52,6 +53,13 @@ class PropagationObserver {
   virtual bool WantsCriticalPoints() const { return false; }
   virtual void OnCriticalPoint(CriticalKind /*kind*/, const Sample& /*sample*/,
                                bool /*is_maximum*/) {}
+  // The tangent dynamics, only when WantsTangent(): after each OnArc, the state-transition
+  // matrix of that arc (d state(end) / d state(start) along it); then, when the arc ended
+  // in a switch, the saltation matrix of the switch. Their product over a stretch is the
+  // Jacobian of the map from its start state to its end state.
+  virtual bool WantsTangent() const { return false; }
+  virtual void OnArcTransition(const ScaledMatrix2& /*transition*/) {}
+  virtual void OnSaltation(const Matrix2& /*saltation*/) {}
 };
 
 class Propagator {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "gearrattle/input_error.h"
-#include "orbit_observer.h"
+#include "orbit_pass.h"
 #include "propagator.h"
 
 namespace gearrattle::core {
@@ -182,22 +182,11 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
   }
 
   // The orbit: k periods from t = n T, with times measured from there.
-  internal::OrbitObserver orbit(model, k * period, k * options.samples_per_period,
-                                options.keep_orbit_samples);
-  for (int p = 0; p < k; ++p) {
-    const RunOutcome outcome = propagator->Advance(p, 0.0, period, &phase_state, &orbit, cancel);
-    if (outcome != RunOutcome::kCompleted) {
-      result.outcome = FromRunOutcome(outcome);
-      result.message = propagator->failure_message();
-      result.statistics = propagator->statistics();
-      return finish(result);
-    }
-  }
-  // Closing sample at k T (arcs are half-open); tau = T is phase 0 again.
-  orbit.AddClosingSample(internal::SampleFromState(model, k * period, 0.0, phase_state));
-  result.metrics = orbit.Finish();
-  result.orbit = std::move(orbit.samples());
-  result.orbit_events = std::move(orbit.events());
+  const RunOutcome walked =
+      internal::WalkOrbit(model, propagator.get(), k, options.samples_per_period,
+                          options.keep_orbit_samples, result.converged(), &phase_state, &result,
+                          cancel);
+  if (walked != RunOutcome::kCompleted) result.outcome = FromRunOutcome(walked);
   result.statistics = propagator->statistics();
   return finish(result);
 }

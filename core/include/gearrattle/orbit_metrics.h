@@ -41,6 +41,12 @@ struct OrbitMetrics {
   double x_rms_m = 0.0;
   double a_rms_m_s2 = 0.0;
 
+  // How close the orbit comes to changing its sequence of arcs: the smallest distance
+  // from a turning point of x to the boundary of its region that it faces (a free flight
+  // that almost touches, a contact that almost separates); b when it is at least that.
+  // Below kGrazingTolerance b (floquet.h) the orbit is grazing.
+  double grazing_margin_m = 0.0;
+
   // Largest magnitudes of the two mesh forces over the orbit.
   double peak_damping_force_n = 0.0;
   double peak_stiffness_force_n = 0.0;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "gearrattle/cancellation.h"
+#include "gearrattle/floquet.h"
 #include "gearrattle/input_error.h"
 #include "gearrattle/model.h"
 #include "gearrattle/orbit_metrics.h"
@@ -60,6 +61,9 @@ struct SteadyStateResult {
   // Metrics over the k periods that follow t = n T (for a converged orbit, the steady
   // orbit; otherwise the last period reached, for diagnosis).
   OrbitMetrics metrics;
+  // The multipliers of the orbit's k-period monodromy (exact: closed-form arcs and
+  // saltations); computed for a converged orbit only.
+  FloquetAnalysis floquet;
   // Orbit samples, times relative to the start of the orbit (t = n T): k *
   // samples_per_period + 1 samples, the last at k T.
   SampleBlock orbit;
