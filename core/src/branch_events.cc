@@ -13,8 +13,10 @@ namespace {
 // to the step, at which it stops: 1e-6 of a step that is itself at most 5 % of the range.
 constexpr int kMaxLocateIterations = 40;
 constexpr double kLocateTolerance = 1e-6;
-// Bisections for a change of arc sequence: 2^-20 of the step.
-constexpr int kGrazingBisections = 20;
+// Bisections for a change of arc sequence: 2^-32 of the step, which puts the located
+// orbit within ~1e-12 b of grazing (the margin is linear in the parameter), well inside
+// kGrazingTolerance.
+constexpr int kGrazingBisections = 32;
 // The period-2k branch is looked for this far (in the scaled parameter) beyond the
 // doubling, from the k orbit displaced this far (in b) along the multiplier's
 // eigenvector: close enough to be in the new orbit's basin of Newton, far enough from the

@@ -60,25 +60,25 @@ std::string_view ToString(BranchEnd end) {
 
 void ContinuationSpec::CheckInto(ViolationCollector* v) const {
   if (!IsContinuous(parameter)) {
-    v->Add("parameter", std::string(ToString(parameter)),
+    v->Add("continuation.parameter", std::string(ToString(parameter)),
            "a continuous model input (not a number of teeth, not the initial state)");
   }
   if (GroupOf(parameter) == ParameterGroup::kForces && loading.torques.has_value()) {
-    v->Add("parameter", std::string(ToString(parameter)),
+    v->Add("continuation.parameter", std::string(ToString(parameter)),
            "a parameter other than a force when the loading is given as torques");
   }
   if (GroupOf(parameter) == ParameterGroup::kTorques && !loading.torques.has_value()) {
-    v->Add("parameter", std::string(ToString(parameter)),
+    v->Add("continuation.parameter", std::string(ToString(parameter)),
            "a parameter other than a torque when the loading is given as forces");
   }
-  v->RequireFinite("start", start);
-  if (v->RequireFinite("stop", stop) && std::isfinite(start) && !(stop != start)) {
-    v->Add("stop", FormatDouble(stop), "different from start");
+  v->RequireFinite("continuation.start", start);
+  if (v->RequireFinite("continuation.stop", stop) && std::isfinite(start) && !(stop != start)) {
+    v->Add("continuation.stop", FormatDouble(stop), "different from start");
   }
-  v->RequireIntInRange("max_points", max_points, 1, 1000000);
-  v->RequireInRange("initial_step", initial_step, 1e-9, 1.0, true);
-  v->RequireInRange("max_step", max_step, 1e-9, 1.0, true);
-  v->RequireInRange("min_step", min_step, 1e-15, 1e-2, true);
+  v->RequireIntInRange("continuation.max_points", max_points, 1, 1000000);
+  v->RequireInRange("continuation.initial_step", initial_step, 1e-9, 1.0, true);
+  v->RequireInRange("continuation.max_step", max_step, 1e-9, 1.0, true);
+  v->RequireInRange("continuation.min_step", min_step, 1e-15, 1e-2, true);
   steady.CheckInto(v);
 }
 
@@ -316,6 +316,7 @@ bool Tracer::SwitchToHalfPeriod(const Vector3& y, Node* node) {
   }
   step_ = spec_.initial_step;
   just_switched_ = true;
+  summary_.multiplicity = k;
   return true;
 }
 

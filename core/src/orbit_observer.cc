@@ -66,24 +66,13 @@ void OrbitObserver::Consider(const Sample& s) {
       std::max(metrics_.peak_stiffness_force_n, std::abs(s.stiffness_force_n));
 }
 
-// A turning point of x that faces a boundary of its region: how far it stays from it. A
-// free flight that almost touches, or a contact that almost separates, is this close to
-// a change of the orbit's arc sequence (an arc that only just happens shows the same way:
-// its own turning point lies just past the boundary it crossed).
-void OrbitObserver::ConsiderGrazing(const Sample& extremum, bool is_maximum) {
-  const double b = model_.half_backlash_m;
-  double distance = 0.0;
-  switch (extremum.region) {
-    case Region::kFreeFlight: distance = is_maximum ? b - extremum.x_m : extremum.x_m + b; break;
-    case Region::kDrivingContact:
-      if (is_maximum) return;  // faces away from the boundary
-      distance = extremum.x_m - b;
-      break;
-    case Region::kDrivenContact:
-      if (!is_maximum) return;
-      distance = -b - extremum.x_m;
-      break;
-  }
+// A turning point of x: how far it stays from the boundary |x| = b nearest to it. A free
+// flight that almost touches, or a contact that almost separates, is this close to a
+// change of the orbit's arc sequence; so is an arc that only just happens (a contact
+// barely entered, a free flight barely begun), whose turning point lies just past the
+// boundary it crossed. Turning points far from both boundaries do not lower the margin.
+void OrbitObserver::ConsiderGrazing(const Sample& extremum) {
+  const double distance = std::abs(std::abs(extremum.x_m) - model_.half_backlash_m);
   metrics_.grazing_margin_m = std::min(metrics_.grazing_margin_m, distance);
 }
 
@@ -92,7 +81,7 @@ void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, boo
   switch (kind) {
     case CriticalKind::kXExtremum:
       metrics_.x_envelope.push_back({sample.t_s, sample.x_m, is_maximum});
-      ConsiderGrazing(sample, is_maximum);
+      ConsiderGrazing(sample);
       break;
     case CriticalKind::kAExtremum:
       metrics_.a_envelope.push_back({sample.t_s, sample.a_m_s2, is_maximum});

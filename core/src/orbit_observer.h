@@ -39,7 +39,7 @@ class OrbitObserver final : public PropagationObserver {
 
  private:
   void Consider(const Sample& sample);
-  void ConsiderGrazing(const Sample& extremum, bool is_maximum);
+  void ConsiderGrazing(const Sample& extremum);
 
   const Model& model_;
   double duration_;

@@ -15,9 +15,9 @@ void ShootingOptions::CheckInto(ViolationCollector* v) const {
   solver.CheckInto(v);
   v->RequireFinite("model.initial_state.x_m", guess.x_m);
   v->RequireFinite("model.initial_state.v_m_s", guess.v_m_s);
-  v->RequireIntInRange("multiplicity", multiplicity, 1, 64);
-  v->RequireIntInRange("max_iterations", max_iterations, 1, 1000);
-  v->RequireInRange("tolerance", tolerance, 1e-16, 1e-3, true);
+  v->RequireIntInRange("options.multiplicity", multiplicity, 1, 64);
+  v->RequireIntInRange("options.max_iterations", max_iterations, 1, 1000);
+  v->RequireInRange("options.tolerance", tolerance, 1e-16, 1e-3, true);
   v->RequireIntInRange("options.samples_per_period", samples_per_period, 1, 10000000);
 }
 

@@ -43,8 +43,8 @@ struct ContinuationSpec {
   double max_step = 0.05;
   double min_step = 1e-7;
 
-  // Records every violation ("parameter", "start", "stop", "max_points", "initial_step",
-  // "max_step", "min_step" and the steady options').
+  // Records every violation ("continuation.parameter", ".start", ".stop", ".max_points",
+  // ".initial_step", ".max_step", ".min_step" and the steady options').
   void CheckInto(ViolationCollector* violations) const;
 };
 
@@ -78,7 +78,7 @@ struct ContinuationSummary {
   BranchEnd end = BranchEnd::kLeftInterval;
   std::string message;
   std::size_t points = 0;
-  int multiplicity = 0;
+  int multiplicity = 0;  // k of the branch at its end (halved where it merged at a doubling)
   double wall_time_s = 0.0;
 };
 

@@ -24,8 +24,8 @@ struct ShootingOptions {
   int samples_per_period = 2048;  // of the orbit returned
   bool keep_orbit_samples = true;
 
-  // Records every violation (field names "model.initial_state.*", "model.solver.*",
-  // "multiplicity", "options.samples_per_period").
+  // Records every violation (field names "model.initial_state.*", "model.solver.*", "options.*"
+  // for multiplicity, max_iterations, tolerance and samples_per_period).
   void CheckInto(ViolationCollector* violations) const;
 };
 
