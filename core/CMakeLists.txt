@@ -21,6 +21,9 @@ add_library(gearrattle_core
   src/simulate.cc
   src/solver_options.cc
   src/steady_state.cc
+  src/period_detection.cc
+  src/lyapunov.cc
+  src/bifurcation.cc
   src/sweep.cc
   src/sweep_parameter.cc
   src/sweep_plan.cc

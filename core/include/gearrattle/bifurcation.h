@@ -1,0 +1,61 @@
+// Bifurcation diagrams by brute force: one parameter stepped up and/or down through a
+// list of values, the state carried from each value to the next (so that coexisting
+// attractors and hysteresis show), and at each value the attractor reached after a
+// transient described by its strobe points, its Lyapunov exponents and a verdict.
+// The values and their checks are a sweep's (SweepPlan): one inner axis, no outer one.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "gearrattle/cancellation.h"
+#include "gearrattle/lyapunov.h"
+#include "gearrattle/sweep_plan.h"
+
+namespace gearrattle::core {
+
+// kUp walks the values in the axis's order (from the range's start to its stop), kDown
+// in reverse, kBoth up and then back down from where the up pass ended.
+enum class DiagramDirection { kUp, kDown, kBoth };
+std::string_view ToString(DiagramDirection direction);
+
+struct BifurcationSpec {
+  // The base model and the axis (spec.inner); spec.steady.initial_state is where the
+  // first value starts, spec.steady.solver the solver. The rest of spec.steady and
+  // spec.continuation are not used: the direction decides the order.
+  SweepSpec sweep;
+  DiagramDirection direction = DiagramDirection::kUp;
+  // Per value (its solver and initial state are replaced by the above): the transient
+  // discarded, the periods averaged for the exponents, the strobe points kept.
+  LyapunovOptions attractor;
+
+  // Records every violation, with the sweep plan's names ("inner.*", "outer" when
+  // given) and the attractor options' ("options.*").
+  void CheckInto(ViolationCollector* violations) const;
+};
+
+struct DiagramPoint {
+  std::size_t index = 0;  // in streaming order: the up pass first, then the down pass
+  std::size_t value_index = 0;  // into the axis's values
+  DiagramDirection direction = DiagramDirection::kUp;  // kUp or kDown
+  double value = 0.0;
+  bool valid = true;                       // false when the model rejected this value
+  std::vector<FieldViolation> violations;  // why, when !valid (the pass carries on)
+  LyapunovResult attractor;
+};
+
+struct DiagramSummary {
+  std::size_t points = 0;
+  bool cancelled = false;
+  double wall_time_s = 0.0;
+};
+
+using DiagramCallback = std::function<void(const DiagramPoint&)>;
+
+// Runs the passes in order on the calling thread, calling on_point after each value.
+// Throws InvalidInputError for a bad spec.
+DiagramSummary TraceBifurcationDiagram(const BifurcationSpec& spec,
+                                       const CancellationToken* cancel,
+                                       const DiagramCallback& on_point);
+
+}  // namespace gearrattle::core
