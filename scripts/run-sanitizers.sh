@@ -3,7 +3,8 @@
 # UndefinedBehaviorSanitizer (preset asan) and ThreadSanitizer (preset tsan). Only these
 # test executables are built in the sanitizer trees, to keep CI within its budget:
 #   asan: core - sweeps on threads, steady states, both solvers (SUNDIALS memory),
-#         input validation; service - conversion, limits, the cache tiers and the
+#         input validation, the tangent dynamics (Floquet, shooting, continuation,
+#         Lyapunov, diagrams); service - conversion, limits, the cache tiers and the
 #         in-process gRPC service with its worker pool, streams and cancellation.
 #   tsan: the threaded sweeps and steady states, and the cache (single flight, LRU and
 #         SQLite tiers used from many threads). Not the gRPC service: Debian's libgrpc
@@ -19,7 +20,8 @@ cd "$(dirname "$0")/.."
 
 asan_tests=(sweep_test sweep_plan_test steady_state_test exact_solver_test cvode_propagator_test
             input_validation_test conversion_test limits_test cache_test cache_bounds_test
-            service_test)
+            floquet_test periodic_orbit_test continuation_test lyapunov_test bifurcation_test
+            service_test dynamics_service_test)
 tsan_tests=(sweep_test sweep_plan_test steady_state_test cache_test cache_bounds_test)
 
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=1"

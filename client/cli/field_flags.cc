@@ -9,7 +9,7 @@ namespace gearrattle::cli {
 namespace {
 
 // The commands' own fields, as declared in commands/*.cc.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 16> kCommandFlags{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 30> kCommandFlags{{
     {"t_end_s", "--t-end"},
     {"sample_dt_s", "--sample-dt"},
     {"sample_times_s", "--times"},
@@ -26,6 +26,22 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 16> kCommand
     {"outer.range.steps", "--outer-steps"},
     {"continuation", "--continuation"},
     {"points", "--shards"},
+    // continue
+    {"continuation.parameter", "--param"},
+    {"continuation.start", "--from"},
+    {"continuation.stop", "--to"},
+    {"continuation.max_points", "--max-points"},
+    {"continuation.initial_step", "--initial-step"},
+    {"continuation.max_step", "--max-step"},
+    {"continuation.min_step", "--min-step"},
+    // bifurcation
+    {"axis.parameter", "--param"},
+    {"axis.values", "--values"},
+    {"axis.range", "--from/--to/--steps"},
+    {"axis.range.start", "--from"},
+    {"axis.range.stop", "--to"},
+    {"axis.range.steps", "--steps"},
+    {"direction", "--direction"},
 }};
 
 // A few flags at most, or none: naming every flag of the gear pair helps nobody.

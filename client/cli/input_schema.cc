@@ -85,10 +85,15 @@ InputSchema::InputSchema() {
   std::vector<const gp::FieldDescriptor*> prefix;
   Collect(InputRoot::kModel, v1::ModelSpec::descriptor(), &prefix);
   Collect(InputRoot::kSteady, v1::SteadyOptions::descriptor(), &prefix);
-  // One namespace: a name that stood for two fields would make flags ambiguous. The
-  // proto is ours, so this is a programming error, caught by the first run of any test.
+  Collect(InputRoot::kShooting, v1::ShootingOptions::descriptor(), &prefix);
+  Collect(InputRoot::kLyapunov, v1::LyapunovOptions::descriptor(), &prefix);
+  // One namespace per command (the model and one options message): a name that stood
+  // for two fields would make flags ambiguous. The proto is ours, so this is a
+  // programming error, caught by the first run of any test.
   for (std::size_t i = 0; i < fields_.size(); ++i) {
     for (std::size_t j = i + 1; j < fields_.size(); ++j) {
+      const InputRoot a = fields_[i].root, b = fields_[j].root;
+      if (a != b && a != InputRoot::kModel && b != InputRoot::kModel) continue;
       for (const std::string& name : fields_[i].names) {
         if (std::find(fields_[j].names.begin(), fields_[j].names.end(), name) !=
             fields_[j].names.end()) {
@@ -135,6 +140,7 @@ void InputSchema::Collect(InputRoot root, const gp::Descriptor* message,
 const InputField* InputSchema::Find(std::string_view name, bool* micrometres) const {
   const std::string wanted = Normalize(name);
   for (const InputField& field : fields_) {
+    if (field.root != InputRoot::kModel && field.root != InputRoot::kSteady) continue;
     if (std::find(field.names.begin(), field.names.end(), wanted) == field.names.end()) continue;
     if (micrometres != nullptr) {
       *micrometres = !field.micrometre_flag.empty() && Normalize(field.micrometre_flag) == wanted;

@@ -1,5 +1,6 @@
 // The model inputs as the proto defines them: every field of ModelSpec (and of the
-// messages inside it) and of SteadyOptions that carries an (input) option
+// messages inside it) and of the options messages (SteadyOptions, ShootingOptions,
+// LyapunovOptions) that carries an (input) option
 // (proto/gearrattle/v1/options.proto), read once through the descriptors. The CLI's
 // model flags, the JSON "params" keys and the names in error messages all come from
 // here, so a new input is an edit of the proto alone.
@@ -13,8 +14,9 @@
 
 namespace gearrattle::cli {
 
-// Where an input lives: in the request's model or in its steady-state options.
-enum class InputRoot { kModel, kSteady };
+// Where an input lives: in the request's model or in one of the options messages (each
+// request has one, at "options").
+enum class InputRoot { kModel, kSteady, kShooting, kLyapunov };
 
 struct InputField {
   InputRoot root = InputRoot::kModel;
@@ -50,12 +52,15 @@ std::string ChoiceName(const google::protobuf::EnumValueDescriptor* value);
 
 class InputSchema {
  public:
-  // ModelSpec and SteadyOptions, built on first use.
+  // ModelSpec and the options messages, built on first use. Names are unique within the
+  // model and any one options message (the fields a command offers); two options
+  // messages may share one (max_multiplicity, samples_per_period), with the same flag.
   static const InputSchema& Get();
 
   const std::vector<InputField>& fields() const { return fields_; }
-  // The field a name (flag, key, alias, proto field name) stands for, or nullptr. With
-  // `micrometres`, set when the name was the field's micrometre twin.
+  // The model or steady-state field a name (flag, key, alias, proto field name) stands
+  // for, or nullptr. With `micrometres`, set when the name was the field's micrometre
+  // twin.
   const InputField* Find(std::string_view name, bool* micrometres = nullptr) const;
   // The field at a request path ("model.loading.forces.load_ratio"), or nullptr.
   const InputField* FindByRequestPath(std::string_view path) const;

@@ -76,7 +76,8 @@ int Main(int argc, char** argv) {
            }
            global.timeout_s = seconds;
          },
-         "RPC deadline in seconds (default: none for simulate and sweep, 60 for the others)")
+         "RPC deadline in seconds (default: none for the streaming commands simulate, sweep, "
+         "continue and bifurcation; 60 for the others)")
       ->type_name("SECONDS");
   AddAccessFlags(&app, &global);
 
@@ -84,6 +85,8 @@ int Main(int argc, char** argv) {
       AddSimulateCommand(&app, &global), AddSteadyCommand(&app, &global),
       AddSweepCommand(&app, &global),    AddCheckCommand(&app, &global),
       AddDescribeCommand(&app, &global), AddHealthCommand(&app, &global),
+      AddOrbitCommand(&app, &global),    AddContinueCommand(&app, &global),
+      AddLyapunovCommand(&app, &global), AddBifurcationCommand(&app, &global),
   };
 
   int code = RunCommandLine(app, commands, argc, argv);

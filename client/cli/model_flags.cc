@@ -89,4 +89,12 @@ void AddSteadyFlags(CLI::App* command, ModelInputs* inputs) {
   AddFlags(command, inputs, InputRoot::kSteady, kSteadyGroup);
 }
 
+void AddShootingFlags(CLI::App* command, ModelInputs* inputs) {
+  AddFlags(command, inputs, InputRoot::kShooting, "Shooting (the guess is --x0/--v0)");
+}
+
+void AddLyapunovFlags(CLI::App* command, ModelInputs* inputs) {
+  AddFlags(command, inputs, InputRoot::kLyapunov, "Attractor (after the transient)");
+}
+
 }  // namespace gearrattle::cli

@@ -13,7 +13,10 @@ namespace gearrattle::cli {
 // Registers a flag for every model input on `command`.
 void AddModelFlags(CLI::App* command, ModelInputs* inputs);
 
-// Registers a flag for every steady-state option (steady, sweep, check, ...).
+// Registers a flag for every steady-state option (steady, sweep, check, continue, ...).
 void AddSteadyFlags(CLI::App* command, ModelInputs* inputs);
+// The shooting options (orbit) and the Lyapunov options (lyapunov, bifurcation).
+void AddShootingFlags(CLI::App* command, ModelInputs* inputs);
+void AddLyapunovFlags(CLI::App* command, ModelInputs* inputs);
 
 }  // namespace gearrattle::cli

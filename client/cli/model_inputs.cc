@@ -202,21 +202,34 @@ void ModelInputs::CheckConflicts() const {
   }
 }
 
-v1::ModelSpec ModelInputs::ToModelSpec() const {
+void ModelInputs::Fill(InputRoot root, gp::Message* message) const {
   CheckConflicts();
-  v1::ModelSpec spec;
   for (const Entry& entry : entries_) {
-    if (entry.field->root == InputRoot::kModel) Apply(*entry.field, entry.value, &spec);
+    if (entry.field->root == root) Apply(*entry.field, entry.value, message);
   }
+}
+
+v1::ModelSpec ModelInputs::ToModelSpec() const {
+  v1::ModelSpec spec;
+  Fill(InputRoot::kModel, &spec);
   return spec;
 }
 
 v1::SteadyOptions ModelInputs::ToSteadyOptions() const {
-  CheckConflicts();
   v1::SteadyOptions options;
-  for (const Entry& entry : entries_) {
-    if (entry.field->root == InputRoot::kSteady) Apply(*entry.field, entry.value, &options);
-  }
+  Fill(InputRoot::kSteady, &options);
+  return options;
+}
+
+v1::ShootingOptions ModelInputs::ToShootingOptions() const {
+  v1::ShootingOptions options;
+  Fill(InputRoot::kShooting, &options);
+  return options;
+}
+
+v1::LyapunovOptions ModelInputs::ToLyapunovOptions() const {
+  v1::LyapunovOptions options;
+  Fill(InputRoot::kLyapunov, &options);
   return options;
 }
 

@@ -45,6 +45,8 @@ class ModelInputs {
   // given twice under different names.
   gearrattle::v1::ModelSpec ToModelSpec() const;
   gearrattle::v1::SteadyOptions ToSteadyOptions() const;
+  gearrattle::v1::ShootingOptions ToShootingOptions() const;
+  gearrattle::v1::LyapunovOptions ToLyapunovOptions() const;
 
  private:
   struct Entry {
@@ -53,6 +55,8 @@ class ModelInputs {
     std::string given_as;  // "--mean-force", "case 'f50': params.mean_force"
   };
   void CheckConflicts() const;
+  // The entries of `root` applied to `message`, after CheckConflicts.
+  void Fill(InputRoot root, google::protobuf::Message* message) const;
 
   std::vector<Entry> entries_;
 };

@@ -63,7 +63,9 @@ Json ValueOf(const InputField& field, const gp::Message& root) {
 
 std::string KnownKeys() {
   std::string keys;
-  for (const InputField& field : InputSchema::Get().fields()) keys += " " + field.key;
+  for (const InputField& field : InputSchema::Get().fields()) {
+    if (field.root == InputRoot::kModel || field.root == InputRoot::kSteady) keys += " " + field.key;
+  }
   return keys;
 }
 
@@ -93,6 +95,7 @@ ModelInputs ModelInputsFromJson(const Json& params, const std::string& context) 
 Json ParamsJsonFromSpec(const v1::ModelSpec& spec, const v1::SteadyOptions& options) {
   Json params = Json::object();
   for (const InputField& field : InputSchema::Get().fields()) {
+    if (field.root != InputRoot::kModel && field.root != InputRoot::kSteady) continue;
     const gp::Message& root = field.root == InputRoot::kModel
                                   ? static_cast<const gp::Message&>(spec)
                                   : static_cast<const gp::Message&>(options);

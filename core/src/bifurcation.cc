@@ -16,7 +16,7 @@ std::string_view ToString(DiagramDirection direction) {
 void BifurcationSpec::CheckInto(ViolationCollector* v) const {
   if (sweep.outer) v->Add("outer", "given", "none: a bifurcation diagram has one axis");
   if (GroupOf(sweep.inner.parameter) == ParameterGroup::kInitialState) {
-    v->Add("inner.parameter", std::string(ToString(sweep.inner.parameter)),
+    v->Add("axis.parameter", std::string(ToString(sweep.inner.parameter)),
            "a model input other than the initial state (the diagram carries the state "
            "from each value to the next)");
   }
@@ -27,92 +27,85 @@ void BifurcationSpec::CheckInto(ViolationCollector* v) const {
     line.points.clear();
     const SweepPlan plan(std::move(line));
   } catch (const InvalidInputError& error) {
-    v->Append(error.violations());
+    // The plan names the sweep's inner axis; here it is the request's one axis.
+    for (FieldViolation violation : error.violations()) {
+      if (violation.field.starts_with("inner")) violation.field.replace(0, 5, "axis");
+      v->Append({violation});
+    }
   }
   attractor.CheckInto(v);
 }
 
-namespace {
+void WalkBifurcationDiagram(const BifurcationSpec& spec, const DiagramValueSolver& solve,
+                            const std::function<bool()>& proceed) {
+  ViolationCollector violations;
+  spec.CheckInto(&violations);
+  violations.ThrowIfAny();
 
-class DiagramTracer {
- public:
-  DiagramTracer(const BifurcationSpec& spec, const CancellationToken* cancel,
-                const DiagramCallback& on_point)
-      : spec_(spec), cancel_(cancel), on_point_(on_point) {}
-
-  // One pass over the values in `direction`, from `*start`; leaves in *start the state
-  // the last value reached.
-  void Pass(DiagramDirection direction, State* start) {
-    SweepSpec line = spec_.sweep;
+  std::size_t index = 0;
+  State carried = spec.sweep.steady.initial_state;
+  // One pass is a sweep line under continuation: the plan orders it and carries the
+  // state; `carried` takes the last state on to the next pass.
+  auto pass = [&](DiagramDirection direction) {
+    SweepSpec line = spec.sweep;
     line.continuation = direction == DiagramDirection::kUp ? ContinuationDirection::kForward
                                                             : ContinuationDirection::kBackward;
     line.points.clear();
-    line.steady.initial_state = *start;
+    line.steady.initial_state = carried;
     const SweepPlan plan(std::move(line));
     plan.Walk(
         plan.work().front(),
-        [&](const SweepPointInputs& inputs) { return Solve(inputs, direction, start); },
-        [&] { return !cancelled_ && !IsCancelled(cancel_); });
-  }
+        [&](const SweepPointInputs& point) {
+          DiagramValueInputs value;
+          value.index = index++;
+          value.value_index = point.inner_index;
+          value.direction = direction;
+          value.value = point.inner_value;
+          value.gear_pair = point.gear_pair;
+          value.loading = point.loading;
+          value.damping_law = point.damping_law;
+          value.attractor = spec.attractor;
+          value.attractor.solver = point.steady.solver;
+          value.attractor.initial_state = point.steady.initial_state;
+          const std::optional<State> next = solve(value);
+          if (next) carried = *next;
+          return next;
+        },
+        proceed);
+  };
+  if (spec.direction != DiagramDirection::kDown) pass(DiagramDirection::kUp);
+  if (spec.direction != DiagramDirection::kUp && proceed()) pass(DiagramDirection::kDown);
+}
 
-  bool cancelled() const { return cancelled_ || IsCancelled(cancel_); }
-  std::size_t points() const { return next_index_; }
-
- private:
-  std::optional<State> Solve(const SweepPointInputs& inputs, DiagramDirection direction,
-                             State* last) {
+DiagramSummary TraceBifurcationDiagram(const BifurcationSpec& spec,
+                                       const CancellationToken* cancel,
+                                       const DiagramCallback& on_point) {
+  const auto started = std::chrono::steady_clock::now();
+  DiagramSummary summary;
+  auto solve = [&](const DiagramValueInputs& inputs) -> std::optional<State> {
     DiagramPoint point;
-    point.index = next_index_;
-    point.value_index = inputs.inner_index;
-    point.direction = direction;
-    point.value = inputs.inner_value;
+    point.index = inputs.index;
+    point.value_index = inputs.value_index;
+    point.direction = inputs.direction;
+    point.value = inputs.value;
     try {
       const Model model = ResolveModel(inputs.gear_pair, inputs.loading, inputs.damping_law).model;
-      LyapunovOptions options = spec_.attractor;
-      options.solver = inputs.steady.solver;
-      options.initial_state = inputs.steady.initial_state;
-      point.attractor = ComputeLyapunov(model, options, cancel_);
+      point.attractor = ComputeLyapunov(model, inputs.attractor, cancel);
     } catch (const InvalidInputError& error) {
       point.valid = false;
       point.violations = error.violations();
     }
     if (point.valid && point.attractor.outcome == RunOutcome::kCancelled) {
-      cancelled_ = true;
+      summary.cancelled = true;
       return std::nullopt;
     }
-    ++next_index_;
-    if (on_point_) on_point_(point);
+    ++summary.points;
+    if (on_point) on_point(point);
     if (!point.valid || point.attractor.outcome != RunOutcome::kCompleted) return std::nullopt;
-    *last = point.attractor.final_state;
     return point.attractor.final_state;
-  }
-
-  const BifurcationSpec& spec_;
-  const CancellationToken* cancel_;
-  const DiagramCallback& on_point_;
-  std::size_t next_index_ = 0;
-  bool cancelled_ = false;
-};
-
-}  // namespace
-
-DiagramSummary TraceBifurcationDiagram(const BifurcationSpec& spec,
-                                       const CancellationToken* cancel,
-                                       const DiagramCallback& on_point) {
-  ViolationCollector violations;
-  spec.CheckInto(&violations);
-  violations.ThrowIfAny();
-  const auto started = std::chrono::steady_clock::now();
-
-  DiagramTracer tracer(spec, cancel, on_point);
-  State state = spec.sweep.steady.initial_state;
-  if (spec.direction != DiagramDirection::kDown) tracer.Pass(DiagramDirection::kUp, &state);
-  if (spec.direction != DiagramDirection::kUp && !tracer.cancelled()) {
-    tracer.Pass(DiagramDirection::kDown, &state);
-  }
-  DiagramSummary summary;
-  summary.points = tracer.points();
-  summary.cancelled = tracer.cancelled();
+  };
+  WalkBifurcationDiagram(spec, solve, [&] { return !summary.cancelled && !IsCancelled(cancel); });
+  summary.cancelled = summary.cancelled || IsCancelled(cancel);
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return summary;

@@ -14,7 +14,8 @@ namespace gearrattle::server {
 // Version of a stored entry: the table layout (SQLite), the sealed layout (Redis) and
 // the meaning of their fields. Entries written under another version are dropped on read.
 // 2: the value is a SteadyValue (src/steady_value.h), no longer a whole response.
-inline constexpr int kCacheEntrySchemaVersion = 2;
+// 3: its result carries the Floquet multipliers; Lyapunov values (v1::AttractorResult).
+inline constexpr int kCacheEntrySchemaVersion = 3;
 
 // The code versions an entry was computed with ("<model version>/<solver version>"),
 // stored beside it and checked on read. The key already covers them; the check is

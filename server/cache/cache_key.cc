@@ -16,6 +16,8 @@ using internal::CanonicalEncoder;
 
 constexpr std::string_view kSteadyTag = "gearrattle-steady-key";
 constexpr std::string_view kSimulationTag = "gearrattle-simulation-key";
+constexpr std::string_view kOrbitTag = "gearrattle-orbit-key";
+constexpr std::string_view kLyapunovTag = "gearrattle-lyapunov-key";
 
 // Enums are written as codes fixed here rather than as their underlying values, so
 // that reordering an enum in core cannot silently change (or alias) keys.
@@ -124,6 +126,34 @@ std::string SimulationCacheKey(const core::Model& model, const core::SimulationO
   for (const double t : options.sample_times_s) encoder.AppendDouble("sample_times_s", t);
   // block_size only cuts the same samples into different pieces, and report_events
   // only selects whether the events are delivered: neither changes the motion.
+  return Sha256Hex(encoder.bytes());
+}
+
+std::string PeriodicOrbitCacheKey(const core::Model& model, const core::ShootingOptions& options,
+                                  std::string_view salt) {
+  CanonicalEncoder encoder;
+  AppendHeader(kOrbitTag, salt, &encoder);
+  AppendModel(model, &encoder);
+  AppendInitialState(options.guess, &encoder);
+  AppendSolver(options.solver, &encoder);
+  encoder.AppendInt64(options.multiplicity);
+  encoder.AppendInt64(options.max_iterations);
+  encoder.AppendDouble("options.tolerance", options.tolerance);
+  encoder.AppendInt64(options.samples_per_period);
+  return Sha256Hex(encoder.bytes());
+}
+
+std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptions& options,
+                             std::string_view salt) {
+  CanonicalEncoder encoder;
+  AppendHeader(kLyapunovTag, salt, &encoder);
+  AppendModel(model, &encoder);
+  AppendInitialState(options.initial_state, &encoder);
+  AppendSolver(options.solver, &encoder);
+  encoder.AppendInt64(options.transient_periods);
+  encoder.AppendInt64(options.periods);
+  encoder.AppendInt64(options.strobe_points);
+  encoder.AppendInt64(options.max_multiplicity);
   return Sha256Hex(encoder.bytes());
 }
 

@@ -5,7 +5,9 @@
 #include <string>
 #include <string_view>
 
+#include "gearrattle/lyapunov.h"
 #include "gearrattle/model.h"
+#include "gearrattle/periodic_orbit.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
 
@@ -41,6 +43,19 @@ std::string SteadyStateCacheKey(const core::Model& model, const core::SteadyStat
 // and are left out.
 std::string SimulationCacheKey(const core::Model& model, const core::SimulationOptions& options,
                                std::string_view salt);
+
+// Key of a periodic orbit found by shooting: the same header, model and solver under the
+// tag "gearrattle-orbit-key", the guess (as the initial state), then multiplicity,
+// max_iterations, tolerance and samples_per_period.
+std::string PeriodicOrbitCacheKey(const core::Model& model, const core::ShootingOptions& options,
+                                  std::string_view salt);
+
+// Key of a Lyapunov computation: the header, model, initial state and solver under the
+// tag "gearrattle-lyapunov-key", then transient_periods, periods, strobe_points and
+// max_multiplicity. A bifurcation diagram's values use it too, their initial state being
+// the state carried from the previous value.
+std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptions& options,
+                             std::string_view salt);
 
 // Lower-case hex SHA-256 of bytes (OpenSSL EVP).
 std::string Sha256Hex(std::string_view bytes);

@@ -20,4 +20,18 @@ grpc::ServerUnaryReactor* StartSteadyStateCall(ServiceContext* service,
 grpc::ServerWriteReactor<v1::SweepPoint>* StartSweepCall(ServiceContext* service,
                                                          const v1::SweepRequest& request);
 
+grpc::ServerUnaryReactor* StartPeriodicOrbitCall(ServiceContext* service,
+                                                 const v1::PeriodicOrbitRequest& request,
+                                                 v1::SteadyStateResponse* response);
+
+grpc::ServerWriteReactor<v1::ContinueResponse>* StartContinueCall(
+    ServiceContext* service, const v1::ContinueRequest& request);
+
+grpc::ServerUnaryReactor* StartLyapunovCall(ServiceContext* service,
+                                            const v1::LyapunovRequest& request,
+                                            v1::LyapunovResponse* response);
+
+grpc::ServerWriteReactor<v1::DiagramPoint>* StartBifurcationCall(
+    ServiceContext* service, const v1::BifurcationRequest& request);
+
 }  // namespace gearrattle::server

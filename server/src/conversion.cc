@@ -90,31 +90,6 @@ std::string LowerName(std::string_view upper) {
   return name;
 }
 
-core::SweepParameter FromProto(v1::SweepParameter parameter, const std::string& path,
-                               std::vector<FieldViolation>* violations) {
-  const std::string& name = v1::SweepParameter_Name(parameter);
-  if (parameter != v1::SWEEP_PARAMETER_UNSPECIFIED && name.starts_with(kSweepParameterPrefix)) {
-    if (auto p = core::SweepParameterFromString(LowerName(name.substr(kSweepParameterPrefix.size())))) {
-      return *p;
-    }
-  }
-  std::string names;
-  for (const std::string& known : SweepParameterNames()) names += (names.empty() ? "" : ", ") + known;
-  violations->push_back(UnknownEnum(path + ".parameter", parameter, "one of " + names));
-  return core::SweepParameter::kLoadRatio;
-}
-
-core::SweepAxis FromProto(const v1::SweepAxis& axis, const std::string& path,
-                          std::vector<FieldViolation>* violations) {
-  core::SweepAxis out;
-  out.parameter = FromProto(axis.parameter(), path, violations);
-  out.values.assign(axis.values().begin(), axis.values().end());
-  if (axis.has_range()) {
-    out.range = core::LinearGrid{axis.range().start(), axis.range().stop(), axis.range().steps()};
-  }
-  return out;
-}
-
 core::ContinuationDirection FromProto(v1::Continuation continuation,
                                       std::vector<FieldViolation>* violations) {
   switch (continuation) {
@@ -152,6 +127,31 @@ void ToProto(const std::vector<core::Extremum>& in,
 
 // ---------------------------------------------------------------------------------
 // proto -> core
+
+core::SweepParameter FromProto(v1::SweepParameter parameter, const std::string& path,
+                               std::vector<FieldViolation>* violations) {
+  const std::string& name = v1::SweepParameter_Name(parameter);
+  if (parameter != v1::SWEEP_PARAMETER_UNSPECIFIED && name.starts_with(kSweepParameterPrefix)) {
+    if (auto p = core::SweepParameterFromString(LowerName(name.substr(kSweepParameterPrefix.size())))) {
+      return *p;
+    }
+  }
+  std::string names;
+  for (const std::string& known : SweepParameterNames()) names += (names.empty() ? "" : ", ") + known;
+  violations->push_back(UnknownEnum(path + ".parameter", parameter, "one of " + names));
+  return core::SweepParameter::kLoadRatio;
+}
+
+core::SweepAxis FromProto(const v1::SweepAxis& axis, const std::string& path,
+                          std::vector<FieldViolation>* violations) {
+  core::SweepAxis out;
+  out.parameter = FromProto(axis.parameter(), path, violations);
+  out.values.assign(axis.values().begin(), axis.values().end());
+  if (axis.has_range()) {
+    out.range = core::LinearGrid{axis.range().start(), axis.range().stop(), axis.range().steps()};
+  }
+  return out;
+}
 
 ModelInputs FromProto(const v1::ModelSpec& spec) {
   std::vector<FieldViolation> violations;
@@ -339,6 +339,7 @@ void ToProto(const core::OrbitMetrics& m, v1::OrbitMetrics* out) {
   out->set_a_rms_m_s2(m.a_rms_m_s2);
   out->set_peak_damping_force_n(m.peak_damping_force_n);
   out->set_peak_stiffness_force_n(m.peak_stiffness_force_n);
+  out->set_grazing_margin_m(m.grazing_margin_m);
 }
 
 void ToProto(const core::ContactEvent& event, v1::ContactEvent* out) {
@@ -406,6 +407,7 @@ void ToProto(const core::SteadyStateResult& r, v1::SteadyResult* out) {
   ToProto(r.metrics, out->mutable_metrics());
   ToProto(r.statistics, out->mutable_statistics());
   out->set_wall_time_s(r.wall_time_s);
+  ToProto(r.floquet, out);
 }
 
 void ToProto(const core::SteadyStateResult& r, bool with_samples, v1::OrbitDetail* out) {

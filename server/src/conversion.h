@@ -12,8 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "gearrattle/bifurcation.h"
+#include "gearrattle/continuation.h"
 #include "gearrattle/input_error.h"
+#include "gearrattle/lyapunov.h"
 #include "gearrattle/model.h"
+#include "gearrattle/periodic_orbit.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
@@ -69,6 +73,25 @@ ChannelSelection ToChannelSelection(const google::protobuf::RepeatedField<int>& 
 core::SweepSpec ToSweepSpec(const v1::SweepRequest& request, const ModelInputs& base);
 // Whether the request has an outer axis: a parameter, values or a range.
 bool HasOuterAxis(const v1::SweepRequest& request);
+// One axis, its parameter mapped by name; an unknown one is recorded as
+// "<path>.parameter".
+core::SweepParameter FromProto(v1::SweepParameter parameter, const std::string& path,
+                               std::vector<core::FieldViolation>* violations);
+core::SweepAxis FromProto(const v1::SweepAxis& axis, const std::string& path,
+                          std::vector<core::FieldViolation>* violations);
+
+// The dynamics requests (conversion_dynamics.cc). Unset optional fields take core's
+// defaults; the solver and initial state (the guess, the start) come from the model.
+core::ShootingOptions ToShootingOptions(const v1::ShootingOptions& options,
+                                        const ModelInputs& inputs);
+core::ContinuationSpec ToContinuationSpec(const v1::ContinueRequest& request,
+                                          const ModelInputs& base);
+// `defaults` for the unset fields: a Lyapunov call's, or a diagram's per value.
+core::LyapunovOptions ToLyapunovOptions(const v1::LyapunovOptions& options,
+                                        const ModelInputs& inputs,
+                                        const core::LyapunovOptions& defaults = {});
+core::BifurcationSpec ToBifurcationSpec(const v1::BifurcationRequest& request,
+                                        const ModelInputs& base);
 
 // ---------------------------------------------------------------------------------
 // core -> proto
@@ -90,6 +113,12 @@ void ToProto(const core::SteadyStateResult& result, v1::SteadyResult* out);
 // The orbit's envelopes and events; its samples only when `with_samples`.
 void ToProto(const core::SteadyStateResult& result, bool with_samples, v1::OrbitDetail* out);
 void ToProto(const std::vector<core::FieldViolation>& violations, v1::InvalidPoint* out);
+// The multipliers, stability and grazing of a steady-state or shooting result.
+void ToProto(const core::FloquetAnalysis& floquet, v1::SteadyResult* out);
+void ToProto(const core::BranchPoint& point, v1::BranchPoint* out);
+void ToProto(const core::ContinuationSummary& summary, v1::BranchSummary* out);
+void ToProto(const core::LyapunovResult& result, v1::AttractorResult* out);
+v1::DiagramDirection ToProto(core::DiagramDirection direction);
 
 // Appends samples [begin, end) of `block` to `out`: t_s always, the rest as selected.
 void AppendSamples(const core::SampleBlock& block, std::size_t begin, std::size_t end,
@@ -101,6 +130,10 @@ v1::ModelSpec ToProto(const ModelInputs& inputs);
 // Describe.
 v1::ModelSpec DefaultModelSpec();
 v1::SteadyOptions DefaultSteadyOptions();
+v1::ShootingOptions DefaultShootingOptions();
+v1::ContinuationOptions DefaultContinuationOptions();  // the optional fields
+v1::LyapunovOptions DefaultLyapunovOptions();
+v1::LyapunovOptions DefaultDiagramOptions();
 // The names of the SweepParameter values ("load_ratio", ...), in the proto's order.
 std::vector<std::string> SweepParameterNames();
 

@@ -77,4 +77,59 @@ void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits) 
            std::to_string(limits.max_sweep_points) + " points per sweep (max_sweep_points)");
 }
 
+void CheckShootingLimits(const core::ShootingOptions& options, const ServiceLimits& limits) {
+  if (options.samples_per_period > limits.max_samples_per_period) {
+    Exceeded("options.samples_per_period", "options.samples_per_period",
+             std::to_string(options.samples_per_period),
+             std::to_string(limits.max_samples_per_period));
+  }
+  const std::int64_t orbit_samples =
+      std::int64_t{options.multiplicity} * options.samples_per_period + 1;
+  if (orbit_samples > limits.max_orbit_samples) {
+    Exceeded("options.samples_per_period", "options.multiplicity * options.samples_per_period + 1",
+             std::to_string(orbit_samples),
+             std::to_string(limits.max_orbit_samples) + " samples per orbit");
+  }
+}
+
+void CheckContinuationLimits(const core::ContinuationSpec& spec, const ServiceLimits& limits) {
+  if (spec.max_points > limits.max_branch_points) {
+    Exceeded("continuation.max_points", "continuation.max_points", std::to_string(spec.max_points),
+             std::to_string(limits.max_branch_points) + " branch points");
+  }
+  CheckSteadyLimits(spec.steady, limits);
+}
+
+void CheckLyapunovLimits(const core::LyapunovOptions& options, const ServiceLimits& limits) {
+  const std::int64_t periods = std::int64_t{options.transient_periods} + options.periods;
+  if (periods > limits.max_lyapunov_periods) {
+    Exceeded("options.periods", "options.transient_periods + options.periods",
+             std::to_string(periods),
+             std::to_string(limits.max_lyapunov_periods) + " forcing periods");
+  }
+  if (options.strobe_points > limits.max_strobe_points) {
+    Exceeded("options.strobe_points", "options.strobe_points", std::to_string(options.strobe_points),
+             std::to_string(limits.max_strobe_points));
+  }
+}
+
+void CheckDiagramLimits(const core::BifurcationSpec& spec, const ServiceLimits& limits) {
+  const std::uint64_t values = spec.sweep.inner.size();
+  const std::string path = spec.sweep.inner.range ? "axis.range.steps" : "axis.values";
+  if (values > limits.max_diagram_values) {
+    Exceeded(path, "axis values", std::to_string(values),
+             std::to_string(limits.max_diagram_values) + " values per diagram");
+  }
+  CheckLyapunovLimits(spec.attractor, limits);
+  const std::uint64_t passes = spec.direction == core::DiagramDirection::kBoth ? 2 : 1;
+  const std::uint64_t per_value =
+      static_cast<std::uint64_t>(spec.attractor.transient_periods) + spec.attractor.periods;
+  const std::uint64_t periods = values * passes * per_value;  // < 2^64: each factor is bounded
+  if (periods > static_cast<std::uint64_t>(limits.max_diagram_periods)) {
+    Exceeded(path, "axis values * passes * (options.transient_periods + options.periods)",
+             std::to_string(periods),
+             std::to_string(limits.max_diagram_periods) + " forcing periods per diagram");
+  }
+}
+
 }  // namespace gearrattle::server

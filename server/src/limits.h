@@ -5,6 +5,10 @@
 
 #include <cstdint>
 
+#include "gearrattle/bifurcation.h"
+#include "gearrattle/continuation.h"
+#include "gearrattle/lyapunov.h"
+#include "gearrattle/periodic_orbit.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
@@ -39,6 +43,18 @@ struct ServiceLimits {
   // limit of default clients).
   std::uint32_t default_chunk_samples = 4096;
   std::uint32_t max_chunk_samples = 32768;
+  // ContinuationOptions.max_points: a branch point costs a few map evaluations, about
+  // 0.2 ms at the defaults (a 200-point branch takes ~0.05 s), so 10^4 points is seconds.
+  int max_branch_points = 10'000;
+  // Forcing periods of one Lyapunov call (transient_periods + periods): the exact solver
+  // with its tangent covers 2-10 * 10^4 periods a second at 1 kHz, so 2 * 10^6 periods is
+  // under two minutes, like the Simulate bound.
+  std::int64_t max_lyapunov_periods = 2'000'000;
+  // Forcing periods of one Bifurcation call, over all values and both passes.
+  std::int64_t max_diagram_periods = 10'000'000;
+  std::uint64_t max_diagram_values = 10'000;
+  // LyapunovOptions.strobe_points: 16 bytes each in one message (1.6 MB at the limit).
+  int max_strobe_points = 100'000;
 };
 
 // Throw ServiceError(kLimit) naming the field, its value and the limit.
@@ -47,5 +63,10 @@ void CheckSimulationLimits(const core::Model& model, const core::SimulationOptio
 void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits);
 // Counts the grid without building it, so an oversized one costs nothing.
 void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits);
+void CheckShootingLimits(const core::ShootingOptions& options, const ServiceLimits& limits);
+void CheckContinuationLimits(const core::ContinuationSpec& spec, const ServiceLimits& limits);
+void CheckLyapunovLimits(const core::LyapunovOptions& options, const ServiceLimits& limits);
+// Counts the axis without building it.
+void CheckDiagramLimits(const core::BifurcationSpec& spec, const ServiceLimits& limits);
 
 }  // namespace gearrattle::server

@@ -36,6 +36,11 @@ void FillLimits(const ServiceLimits& limits, v1::Limits* out) {
   out->set_default_chunk_samples(limits.default_chunk_samples);
   out->set_max_simulated_periods(limits.max_simulated_periods);
   out->set_max_orbit_samples(limits.max_orbit_samples);
+  out->set_max_branch_points(limits.max_branch_points);
+  out->set_max_lyapunov_periods(limits.max_lyapunov_periods);
+  out->set_max_diagram_periods(limits.max_diagram_periods);
+  out->set_max_diagram_values(limits.max_diagram_values);
+  out->set_max_strobe_points(limits.max_strobe_points);
 }
 
 }  // namespace
@@ -74,6 +79,28 @@ grpc::ServerWriteReactor<v1::SweepPoint>* GearRattleService::Sweep(
   return StartSweepCall(context_.get(), *request);
 }
 
+grpc::ServerUnaryReactor* GearRattleService::PeriodicOrbit(
+    grpc::CallbackServerContext* /*context*/, const v1::PeriodicOrbitRequest* request,
+    v1::SteadyStateResponse* response) {
+  return StartPeriodicOrbitCall(context_.get(), *request, response);
+}
+
+grpc::ServerWriteReactor<v1::ContinueResponse>* GearRattleService::Continue(
+    grpc::CallbackServerContext* /*context*/, const v1::ContinueRequest* request) {
+  return StartContinueCall(context_.get(), *request);
+}
+
+grpc::ServerUnaryReactor* GearRattleService::Lyapunov(grpc::CallbackServerContext* /*context*/,
+                                                      const v1::LyapunovRequest* request,
+                                                      v1::LyapunovResponse* response) {
+  return StartLyapunovCall(context_.get(), *request, response);
+}
+
+grpc::ServerWriteReactor<v1::DiagramPoint>* GearRattleService::Bifurcation(
+    grpc::CallbackServerContext* /*context*/, const v1::BifurcationRequest* request) {
+  return StartBifurcationCall(context_.get(), *request);
+}
+
 grpc::ServerUnaryReactor* GearRattleService::Describe(grpc::CallbackServerContext* context,
                                                       const v1::DescribeRequest* /*request*/,
                                                       v1::DescribeResponse* response) {
@@ -95,6 +122,10 @@ grpc::ServerUnaryReactor* GearRattleService::Describe(grpc::CallbackServerContex
   FillLimits(config_.limits, response->mutable_limits());
   *response->mutable_defaults() = DefaultModelSpec();
   *response->mutable_steady_defaults() = DefaultSteadyOptions();
+  *response->mutable_shooting_defaults() = DefaultShootingOptions();
+  *response->mutable_continuation_defaults() = DefaultContinuationOptions();
+  *response->mutable_lyapunov_defaults() = DefaultLyapunovOptions();
+  *response->mutable_diagram_defaults() = DefaultDiagramOptions();
   for (const std::string& name : SweepParameterNames()) response->add_sweep_parameters(name);
   response->set_cache_backend(context_->backend->Describe());
   response->set_workers(context_->pool.threads());

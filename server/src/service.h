@@ -3,7 +3,8 @@
 // Every RPC handler only converts and validates (cheap, bounded by the request size) and
 // hands the computation to the service's WorkerPool; the streaming calls then write
 // from OnWriteDone with back-pressure (stream_writer.h). The calls are in
-// simulate_call.cc, steady_state_call.cc and sweep_call.cc.
+// simulate_call.cc, steady_state_call.cc (SteadyState, PeriodicOrbit), sweep_call.cc,
+// continue_call.cc, lyapunov_call.cc and bifurcation_call.cc.
 #pragma once
 
 #include <chrono>
@@ -51,6 +52,16 @@ class GearRattleService final : public gearrattle::v1::GearRattle::CallbackServi
   grpc::ServerUnaryReactor* Describe(grpc::CallbackServerContext* context,
                                      const v1::DescribeRequest* request,
                                      v1::DescribeResponse* response) override;
+  grpc::ServerUnaryReactor* PeriodicOrbit(grpc::CallbackServerContext* context,
+                                          const v1::PeriodicOrbitRequest* request,
+                                          v1::SteadyStateResponse* response) override;
+  grpc::ServerWriteReactor<v1::ContinueResponse>* Continue(
+      grpc::CallbackServerContext* context, const v1::ContinueRequest* request) override;
+  grpc::ServerUnaryReactor* Lyapunov(grpc::CallbackServerContext* context,
+                                     const v1::LyapunovRequest* request,
+                                     v1::LyapunovResponse* response) override;
+  grpc::ServerWriteReactor<v1::DiagramPoint>* Bifurcation(
+      grpc::CallbackServerContext* context, const v1::BifurcationRequest* request) override;
 
   // Shutdown, in this order: StartDraining (new calls get UNAVAILABLE),
   // WaitUntilIdle(grace), CancelAll (the rest finish CANCELLED within milliseconds).

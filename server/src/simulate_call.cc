@@ -16,9 +16,7 @@
 #include "src/conversion.h"
 #include "src/limits.h"
 #include "src/metrics.h"
-#include "src/request_log.h"
-#include "src/status.h"
-#include "src/stream_writer.h"
+#include "src/pooled_stream_call.h"
 
 namespace gearrattle::server {
 namespace {
@@ -83,50 +81,28 @@ class ChunkSink final : public core::TrajectorySink {
   bool stopped_ = false;
 };
 
-class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
+class SimulateCall final : public PooledStreamCall<v1::SimulateResponse> {
  public:
   SimulateCall(ServiceContext* service, const v1::SimulateRequest& request)
-      : StreamWriter(&service->tracker, kQueuedMessages), service_(service), log_("Simulate", service->metrics) {
-    if (!admitted()) {
-      Complete(DrainingStatus());
-      return;
-    }
-    try {
-      Prepare(request);
-    } catch (...) {
-      Complete(ToGrpcStatus(std::current_exception()));
-      return;
-    }
-    if (!service_->pool.TrySubmit([this] { Run(); })) {
-      Complete(PoolFullStatus());
-    }
+      : PooledStreamCall(service, "Simulate", kQueuedMessages) {
+    Start([&] { Prepare(request); });
   }
 
  private:
   // Conversion, core's validation and the limits: cheap, so done on the gRPC thread.
   void Prepare(const v1::SimulateRequest& request) {
     resolved_ = ResolveModelSpec(request.model());
-    options_ = ToSimulationOptions(request, resolved_.inputs, service_->limits.default_chunk_samples);
+    options_ = ToSimulationOptions(request, resolved_.inputs, service()->limits.default_chunk_samples);
     channels_ = ToChannelSelection(request.channels());
     core::ValidateSimulation(resolved_.resolved.model, options_);  // core's own rules
     expected_samples_ = core::CountSamples(options_);
-    CheckSimulationLimits(resolved_.resolved.model, options_, expected_samples_, service_->limits);
-    cache_key_ = SimulationCacheKey(resolved_.resolved.model, options_, service_->cache_salt);
-    log_.set_cache_key(cache_key_);
+    CheckSimulationLimits(resolved_.resolved.model, options_, expected_samples_, service()->limits);
+    cache_key_ = SimulationCacheKey(resolved_.resolved.model, options_, service()->cache_salt);
+    log().set_cache_key(cache_key_);
   }
 
   // On a pool thread.
-  void Run() {
-    grpc::Status status;
-    try {
-      status = Compute();
-    } catch (...) {
-      status = ToGrpcStatus(std::current_exception());
-    }
-    Complete(std::move(status));
-  }
-
-  grpc::Status Compute() {
+  grpc::Status Compute() override {
     v1::SimulateResponse header;
     ToProto(resolved_, header.mutable_header()->mutable_model());
     header.mutable_header()->set_cache_key(cache_key_);
@@ -135,12 +111,12 @@ class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
 
     ChunkSink sink(
         channels_, options_.block_size,
-        [this](v1::SimulateResponse chunk) { return Write(std::move(chunk)); }, service_->metrics);
+        [this](v1::SimulateResponse chunk) { return Write(std::move(chunk)); }, service()->metrics);
     const core::SimulationSummary summary =
         core::Simulate(resolved_.resolved.model, options_, &sink, &cancel_token());
     sink.Flush();
     if (cancelled() || summary.outcome == core::RunOutcome::kCancelled) return Cancelled();
-    log_.set_detail("samples=" + std::to_string(summary.samples_written));
+    log().set_detail("samples=" + std::to_string(summary.samples_written));
 
     v1::SimulateResponse last;
     ToProto(summary, last.mutable_summary());
@@ -152,14 +128,6 @@ class SimulateCall final : public StreamWriter<v1::SimulateResponse> {
     return grpc::Status(grpc::StatusCode::CANCELLED, "the simulation was cancelled");
   }
 
-  // The last access to this object: it may be deleted as soon as Finish runs.
-  void Complete(grpc::Status status) {
-    log_.Write(status);
-    FinishWhenWritten(std::move(status));
-  }
-
-  ServiceContext* const service_;
-  RequestLog log_;
   ResolvedInputs resolved_;
   core::SimulationOptions options_;
   ChannelSelection channels_;

@@ -6,6 +6,7 @@
 // requests with different gear geometry can share a key).
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "cache/single_flight.h"
@@ -23,6 +24,13 @@ struct SteadyLookup {
   bool cache_hit = false;   // read from the cache backend
   bool shared = false;      // joined a concurrent caller's computation of the key
 };
+
+// Any computation whose answer is a steady-state result (a steady state, a periodic orbit
+// found by shooting), keyed by the caller. Counts the result's source in `metrics`.
+using SteadySolver = std::function<core::SteadyStateResult(const core::CancellationToken*)>;
+SteadyLookup SolveThroughCache(SingleFlightCache* cache, const std::string& key,
+                               const SteadySolver& solve, const core::CancellationToken* cancel,
+                               ServerMetrics* metrics);
 
 // Throws core::InvalidInputError when core rejects the options. Counts the result's
 // source in `metrics`.

@@ -32,6 +32,7 @@
 #include "gearrattle/version.h"
 #include "google/rpc/error_details.pb.h"
 #include "google/rpc/status.pb.h"
+#include "service/test_server.h"
 
 namespace gearrattle::server {
 namespace {
@@ -50,62 +51,6 @@ v1::SimulateRequest LongSimulation() {
   request.set_sample_dt_s(1e-4);
   return request;
 }
-
-// A server with its own cache and service, listening on an ephemeral port.
-class TestServer {
- public:
-  explicit TestServer(ServiceConfig config = DefaultConfig())
-      : cache_(MakeCacheBackend("memory", 256)) {
-    config.cache = cache_.get();
-    service_ = std::make_unique<GearRattleService>(config);
-    grpc::ServerBuilder builder;
-    int port = 0;
-    builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
-    builder.RegisterService(service_.get());
-    server_ = builder.BuildAndStart();
-    EXPECT_NE(port, 0);
-    address_ = "127.0.0.1:" + std::to_string(port);
-    channel_ = grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
-    stub_ = v1::GearRattle::NewStub(channel_);
-  }
-
-  ~TestServer() {
-    // Calls still running (a failed test) are cancelled; then the pool joins.
-    service_->CancelAll();
-    server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
-  }
-
-  static ServiceConfig DefaultConfig() {
-    ServiceConfig config;
-    config.workers = 2;
-    config.queue_capacity = 8;
-    config.cache_salt = "test";
-    return config;
-  }
-
-  v1::GearRattle::Stub& stub() { return *stub_; }
-
-  // A stub on a channel (a connection) of its own, with `args`.
-  std::unique_ptr<v1::GearRattle::Stub> NewStub(const grpc::ChannelArguments& args) const {
-    return v1::GearRattle::NewStub(
-        grpc::CreateCustomChannel(address_, grpc::InsecureChannelCredentials(), args));
-  }
-  GearRattleService& service() { return *service_; }
-
-  // True once no call is in flight on the server, i.e. every computation has stopped
-  // (a call ends only after its worker has returned).
-  bool WaitUntilIdle(std::chrono::milliseconds timeout = std::chrono::seconds(5)) {
-    return service_->WaitUntilIdle(timeout);
-  }
-
- private:
-  std::unique_ptr<CacheBackend> cache_;
-  std::unique_ptr<GearRattleService> service_;
-  std::unique_ptr<grpc::Server> server_;
-  std::string address_;
-  std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::GearRattle::Stub> stub_;
-};
 
 struct SimulateStream {
   grpc::Status status;
@@ -141,23 +86,6 @@ grpc::Status CallSteadyState(v1::GearRattle::Stub& stub, const v1::SteadyStateRe
                              v1::SteadyStateResponse* response) {
   grpc::ClientContext context;
   return stub.SteadyState(&context, request, response);
-}
-
-// The fields of the BadRequest packed in the status's binary details.
-std::vector<std::string> BadRequestFields(const grpc::Status& status) {
-  google::rpc::Status details;
-  EXPECT_TRUE(details.ParseFromString(status.error_details()));
-  EXPECT_EQ(details.code(), static_cast<int>(status.error_code()));
-  std::vector<std::string> fields;
-  for (const google::protobuf::Any& any : details.details()) {
-    google::rpc::BadRequest bad_request;
-    if (!any.UnpackTo(&bad_request)) continue;
-    for (const auto& violation : bad_request.field_violations()) {
-      EXPECT_FALSE(violation.description().empty());
-      fields.push_back(violation.field());
-    }
-  }
-  return fields;
 }
 
 bool BitEqual(const google::protobuf::RepeatedField<double>& a, const std::vector<double>& b) {

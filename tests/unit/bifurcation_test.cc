@@ -97,7 +97,7 @@ TEST(Bifurcation, RejectsAnAxisOverTheInitialStateAndASecondAxis) {
   } catch (const InvalidInputError& e) {
     ASSERT_EQ(e.violations().size(), 2u);
     EXPECT_EQ(e.violations()[0].field, "outer");
-    EXPECT_EQ(e.violations()[1].field, "inner.parameter");
+    EXPECT_EQ(e.violations()[1].field, "axis.parameter");
   }
 }
 

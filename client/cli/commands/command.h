@@ -21,5 +21,9 @@ Command AddSweepCommand(CLI::App* app, const GlobalOptions* global);
 Command AddCheckCommand(CLI::App* app, const GlobalOptions* global);
 Command AddDescribeCommand(CLI::App* app, const GlobalOptions* global);
 Command AddHealthCommand(CLI::App* app, const GlobalOptions* global);
+Command AddOrbitCommand(CLI::App* app, const GlobalOptions* global);
+Command AddContinueCommand(CLI::App* app, const GlobalOptions* global);
+Command AddLyapunovCommand(CLI::App* app, const GlobalOptions* global);
+Command AddBifurcationCommand(CLI::App* app, const GlobalOptions* global);
 
 }  // namespace gearrattle::cli

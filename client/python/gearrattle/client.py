@@ -5,6 +5,7 @@
         s = client.steady(load_ratio=0.996, damping="linear")   # steady --json keys
         run = client.simulate(t_end=0.05, sample_dt=1e-5)         # numpy columns t_s, x_m, ...
         points = list(client.sweep("load_ratio", from_=0.3, to=1.2, steps=91))
+        branch = client.continuation("frequency_hz", 2000, 9000, damping="linear", load_ratio=5)
 
 Model inputs are keyword arguments named like the CLI's flags (gearrattle.model).
 """
@@ -16,6 +17,7 @@ import grpc
 from gearrattle import model as model_inputs
 from gearrattle import results, schema
 from gearrattle.channel import open_channel, read_token
+from gearrattle.dynamics import DynamicsCalls
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
 from gearrattle.flat_json import add_flat_fields, flat_fields
@@ -27,8 +29,11 @@ _CONTINUATION = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWAR
 DEFAULT_TIMEOUT_S = 60.0
 
 
-class Client:
+class Client(DynamicsCalls):
     """One channel to a gearrattle-server.
+
+    The dynamics calls (periodic_orbit, continuation, lyapunov, bifurcation) are
+    gearrattle.dynamics's.
 
     address: any gRPC target (HOST:PORT, `ipv4:A:P,B:Q`, `dns:///name:port`; several
     addresses are used round robin), default $GEARRATTLE_SERVER or 127.0.0.1:50051.

@@ -68,15 +68,16 @@ def _oneof_conflicts(given):
             where += "." + f.name
 
 
-def _build(inputs, root_kind, message):
+def _build(inputs, root_kind, message, call=schema.STEADY_CALL):
     given, seen = [], {}
     for name, value in inputs.items():
         if value is None:
             continue
-        item, micrometres = schema.find(name)
+        item, micrometres = schema.find(name, call)
         if item is None:
+            known = sorted(i.key for i in schema.FIELDS if i.root in call)
             raise TypeError(f"unknown model input {name!r} (the CLI's flag names, dashes as "
-                            f"underscores: {', '.join(sorted(i.key for i in schema.FIELDS))})")
+                            f"underscores: {', '.join(known)})")
         if item.root != root_kind:
             continue
         if item.request_path in seen:
@@ -86,6 +87,22 @@ def _build(inputs, root_kind, message):
         _set(message, item, value, micrometres, name)
     _oneof_conflicts(given)
     return message
+
+
+def model_spec_for(call, **inputs):
+    """The ModelSpec of a call that accepts the inputs of `call` (schema.SHOOTING_CALL,
+    schema.LYAPUNOV_CALL): its options' names are known, and left for the options."""
+    return _build(inputs, schema.MODEL, pb.ModelSpec(), call)
+
+
+def shooting_options(**inputs):
+    """A gearrattle.v1.ShootingOptions from the shooting keyword arguments among inputs."""
+    return _build(inputs, schema.SHOOTING, pb.ShootingOptions(), schema.SHOOTING_CALL)
+
+
+def lyapunov_options(**inputs):
+    """A gearrattle.v1.LyapunovOptions from the Lyapunov keyword arguments among inputs."""
+    return _build(inputs, schema.LYAPUNOV, pb.LyapunovOptions(), schema.LYAPUNOV_CALL)
 
 
 def model_spec(**inputs):
@@ -154,7 +171,7 @@ def params_from_spec(spec, options=None):
     """The ``params`` object of `gearrattle steady --json` for a (merged) spec: every input
     set, under its canonical key (the CLI's params_json.cc writes the same)."""
     params = {}
-    for item in schema.FIELDS:
+    for item in (i for i in schema.FIELDS if i.root in schema.STEADY_CALL):
         root = spec if item.root == schema.MODEL else options
         if root is None:
             continue

@@ -1,7 +1,8 @@
 """The model inputs as the proto defines them, read through the descriptors.
 
-Every field of ModelSpec (and of the messages inside it) and of SteadyOptions with an
-(input) option (proto/gearrattle/v1/options.proto) is an input. Its keyword argument
+Every field of ModelSpec (and of the messages inside it) and of the options messages
+(SteadyOptions, ShootingOptions, LyapunovOptions) with an (input) option
+(proto/gearrattle/v1/options.proto) is an input. Its keyword argument
 and JSON key is its canonical flag with '-' as '_' ("pinion_inertia"); its aliases, its
 proto field name and its micrometre twin ("half_backlash_um") are accepted too, compared
 without regard to case or to '-' against '_'. The CLI reads the same options (its
@@ -14,7 +15,13 @@ import re
 from gearrattle._stubs import options_pb2, pb
 
 MODEL = "model"
-STEADY = "options"
+STEADY = "options"  # SteadyOptions (the kinds below sit at "options" in their requests too)
+SHOOTING = "shooting"
+LYAPUNOV = "lyapunov"
+# The kinds of input a call of each sort accepts: the model and one options message.
+STEADY_CALL = (MODEL, STEADY)
+SHOOTING_CALL = (MODEL, SHOOTING)
+LYAPUNOV_CALL = (MODEL, LYAPUNOV)
 
 
 def normalize(name):
@@ -48,7 +55,7 @@ def find_choice(enum_type, name):
 
 @dataclass
 class InputField:
-    root: str                      # MODEL or STEADY
+    root: str                      # MODEL, STEADY, SHOOTING or LYAPUNOV
     path: list                     # field descriptors from the root message down
     flag: str                      # canonical, dashed: "pinion-inertia"
     key: str                       # "pinion_inertia"
@@ -68,7 +75,7 @@ class InputField:
 
     @property
     def request_path(self):
-        return f"{self.root}.{self.relative_path}"
+        return f"{'model' if self.root == MODEL else 'options'}.{self.relative_path}"
 
     def choices(self):
         if self.field.enum_type is None:
@@ -97,29 +104,37 @@ def _build():
     fields = []
     _collect(MODEL, pb.ModelSpec.DESCRIPTOR, [], fields)
     _collect(STEADY, pb.SteadyOptions.DESCRIPTOR, [], fields)
-    seen = {}
-    for item in fields:
-        for name in item.names:
-            if name in seen:
-                raise RuntimeError(f"input name {name!r} is used by {seen[name].request_path} "
-                                   f"and {item.request_path}")
-            seen[name] = item
-    return fields, seen
+    _collect(SHOOTING, pb.ShootingOptions.DESCRIPTOR, [], fields)
+    _collect(LYAPUNOV, pb.LyapunovOptions.DESCRIPTOR, [], fields)
+    # One namespace per call (the model and one options message); two options messages
+    # may share a name (max_multiplicity), as the CLI's commands do.
+    by_call = {}
+    for call in (STEADY_CALL, SHOOTING_CALL, LYAPUNOV_CALL):
+        seen = {}
+        for item in (i for i in fields if i.root in call):
+            for name in item.names:
+                if name in seen:
+                    raise RuntimeError(f"input name {name!r} is used by "
+                                       f"{seen[name].request_path} and {item.request_path}")
+                seen[name] = item
+        by_call[call] = seen
+    return fields, by_call
 
 
-FIELDS, _BY_NAME = _build()
+FIELDS, _BY_CALL = _build()
 
 
-def find(name):
-    """(InputField, micrometres) for a name, or (None, False)."""
-    item = _BY_NAME.get(normalize(name))
+def find(name, call=STEADY_CALL):
+    """(InputField, micrometres) for a name among the inputs of `call`, or (None, False)."""
+    item = _BY_CALL[call].get(normalize(name))
     if item is None:
         return None, False
     return item, bool(item.micrometre_flag) and normalize(item.micrometre_flag) == normalize(name)
 
 
-def find_by_request_path(path):
-    return next((item for item in FIELDS if item.request_path == path), None)
+def find_by_request_path(path, call=STEADY_CALL):
+    return next((item for item in FIELDS if item.request_path == path and item.root in call),
+                None)
 
 
 SWEEP_PREFIX = "SWEEP_PARAMETER_"

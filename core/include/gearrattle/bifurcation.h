@@ -19,6 +19,16 @@ namespace gearrattle::core {
 enum class DiagramDirection { kUp, kDown, kBoth };
 std::string_view ToString(DiagramDirection direction);
 
+// Per value, by default: fewer periods than a Lyapunov call's (a diagram has many
+// values, and its exponents need only tell the sign) and strobe points to draw.
+inline LyapunovOptions DefaultDiagramAttractor() {
+  LyapunovOptions options;
+  options.transient_periods = 500;
+  options.periods = 500;
+  options.strobe_points = 64;
+  return options;
+}
+
 struct BifurcationSpec {
   // The base model and the axis (spec.inner); spec.steady.initial_state is where the
   // first value starts, spec.steady.solver the solver. The rest of spec.steady and
@@ -27,10 +37,10 @@ struct BifurcationSpec {
   DiagramDirection direction = DiagramDirection::kUp;
   // Per value (its solver and initial state are replaced by the above): the transient
   // discarded, the periods averaged for the exponents, the strobe points kept.
-  LyapunovOptions attractor;
+  LyapunovOptions attractor = DefaultDiagramAttractor();
 
-  // Records every violation, with the sweep plan's names ("inner.*", "outer" when
-  // given) and the attractor options' ("options.*").
+  // Records every violation: the axis's as the request's "axis.*" (the sweep plan's
+  // "inner.*"), "outer" when one is given, and the attractor options' ("options.*").
   void CheckInto(ViolationCollector* violations) const;
 };
 
@@ -51,6 +61,27 @@ struct DiagramSummary {
 };
 
 using DiagramCallback = std::function<void(const DiagramPoint&)>;
+
+// The inputs of one value of a diagram, in streaming order.
+struct DiagramValueInputs {
+  std::size_t index = 0;
+  std::size_t value_index = 0;
+  DiagramDirection direction = DiagramDirection::kUp;
+  double value = 0.0;
+  GearPairSpec gear_pair;  // with the value applied
+  LoadingSpec loading;
+  DampingLaw damping_law = DampingLaw::kNonlinear;
+  LyapunovOptions attractor;  // its initial_state: the state carried to this value
+};
+// Solves one value; returns the state the next value starts from (nullopt: the pass's
+// start state, as after a value the model rejects or that failed).
+using DiagramValueSolver = std::function<std::optional<State>(const DiagramValueInputs&)>;
+
+// The passes of `spec` (checked first: throws InvalidInputError), each value handed to
+// `solve` in order while `proceed` says so. TraceBifurcationDiagram solves with
+// ComputeLyapunov; a service solves through its cache.
+void WalkBifurcationDiagram(const BifurcationSpec& spec, const DiagramValueSolver& solve,
+                            const std::function<bool()>& proceed);
 
 // Runs the passes in order on the calling thread, calling on_point after each value.
 // Throws InvalidInputError for a bad spec.
