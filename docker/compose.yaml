@@ -1,8 +1,6 @@
-# Several gearrattle-server replicas behind Envoy, sharing one Redis cache.
-#
-# NOT RUN HERE: the development machine has no Docker engine. tests/deploy checks what
-# can be checked without one (this file parses, names existing files, flags and ports
-# that agree with docker/envoy.yaml and the Dockerfile). From the repository root:
+# Several gearrattle-server replicas behind a gRPC balancer (HAProxy), sharing one Redis
+# cache. Every image builds from Debian packages on debian:bookworm(-slim): nothing but
+# the base images is pulled. From the repository root:
 #
 #   docker compose -f docker/compose.yaml up --build -d
 #   docker compose -f docker/compose.yaml ps                  # servers "(healthy)"
@@ -10,13 +8,13 @@
 #   docker compose -f docker/compose.yaml up -d --scale server=5   # more replicas
 #   docker compose -f docker/compose.yaml down                # SIGTERM, drain, exit 0
 #
-# Paths are relative to this file's directory (docker/): the build context `..` is the
-# repository root, where .dockerignore lives.
+# podman-compose (Debian's 1.0.3) runs the same file: scripts/run-container-tests.sh
+# builds the images, starts the stack with it and checks it (docs/operations.md,
+# "Compose"); its `down` needs `-t 20` for the drain, as it ignores stop_grace_period.
 #
-# Envoy is the only published port. It balances every gRPC call (an HTTP/2 request) on
-# its own, round robin over the replicas that pass its gRPC health check, so one client
-# connection is spread over all of them; a client may also skip Envoy and balance
-# itself (docs/operations.md, "Scale").
+# Paths are relative to this file's directory (docker/): the server's build context `..`
+# is the repository root, where .dockerignore lives. GEARRATTLE_PORT (default 50051)
+# moves the one published port.
 
 name: gearrattle
 
@@ -62,14 +60,18 @@ services:
     stop_signal: SIGTERM
 
   redis:
-    # Debian 12 ships Redis 7.0 too; the official image is used for its small size.
-    image: redis:7.0-bookworm
+    # Debian's Redis 7.0 (docker/redis/Dockerfile), the same server the official
+    # redis:7.0-bookworm image has.
+    build:
+      context: redis
+    image: gearrattle-redis:latest
     # A cache, not a database: no snapshots, no append-only file, and when full the
     # least recently used keys go (any key may go: every entry can be recomputed).
     # maxmemory must stay below the container's memory limit: Redis needs some room of
-    # its own on top of the data.
+    # its own on top of the data. Protected mode off: it would refuse the replicas
+    # (other hosts, no password); Redis is reachable on the Compose network only.
     command: ["redis-server", "--maxmemory", "256mb", "--maxmemory-policy", "allkeys-lru",
-              "--save", "", "--appendonly", "no"]
+              "--save", "", "--appendonly", "no", "--protected-mode", "no"]
     expose:
       - "6379"
     restart: unless-stopped
@@ -83,15 +85,19 @@ services:
         limits:
           memory: 320m
 
-  envoy:
-    image: envoyproxy/envoy:v1.31-latest
-    command: ["envoy", "--config-path", "/etc/envoy/envoy.yaml"]
-    volumes:
-      - ./envoy.yaml:/etc/envoy/envoy.yaml:ro
+  balancer:
+    # HAProxy from Debian (docker/balancer/Dockerfile, configured by
+    # docker/balancer/haproxy.cfg): per-call round robin over the replicas that accept
+    # connections, following the name "server" through the engine's DNS.
+    build:
+      context: balancer
+    image: gearrattle-balancer:latest
     ports:
       # Published on the host's loopback only: the API has no authentication and no TLS.
-      - "127.0.0.1:50051:8080"
+      - "127.0.0.1:${GEARRATTLE_PORT:-50051}:8080"
     depends_on:
       server:
         condition: service_healthy
     restart: unless-stopped
+    # HAProxy's soft stop lets running streams finish, for up to its hard-stop-after.
+    stop_grace_period: 20s

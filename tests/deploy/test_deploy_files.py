@@ -1,12 +1,14 @@
-"""The deployment files, checked without a Docker engine, Envoy or a cluster.
+"""The deployment files, checked statically: fast, and on every CI run of ctest.
 
-docker/Dockerfile, docker/compose.yaml, docker/envoy.yaml and docker/k8s/ cannot be run
-on the development machines, so these tests check what can be checked there: the YAML
+docker/Dockerfile, docker/compose.yaml (with docker/redis and docker/balancer) and
+docker/k8s/ are also built and run for real by scripts/run-container-tests.sh (podman,
+podman-compose); these tests check what can be checked without any container: the YAML
 parses; every path a file names exists in the repository; every program and flag it
 passes to our binaries is one they accept (asked from the built binaries' --help); the
-ports and names agree across the files; the Dockerfile's build stage runs exactly the
-scripts CI runs and copies binaries the release preset builds; its runtime stage
-installs the package of every shared library those binaries load directly.
+ports and names agree across the files; every image builds from Debian's base images
+only; the Dockerfile's build stage runs exactly the scripts CI runs and copies binaries
+the release preset builds; its runtime stage installs the package of every shared
+library those binaries load directly.
 """
 
 import functools
@@ -48,10 +50,10 @@ def load_yaml(path):
 
 # --- the Dockerfile ------------------------------------------------------------------
 
-def dockerfile_instructions():
+def dockerfile_instructions(path=os.path.join(DOCKER, "Dockerfile")):
     """[(stage, KEYWORD, arguments)] with continuation lines joined, comments dropped."""
     instructions, stage, pending = [], None, ""
-    for raw in read(os.path.join(DOCKER, "Dockerfile")).splitlines():
+    for raw in read(path).splitlines():
         line = raw.strip()
         if line.startswith("#") or (not line and not pending):
             continue  # comments (also inside continuations, as Docker does) and blanks
@@ -194,9 +196,9 @@ def server_command():
 # --- tests: the Dockerfile -----------------------------------------------------------
 
 def test_yaml_files_parse():
-    paths = [os.path.join(DOCKER, "compose.yaml"), os.path.join(DOCKER, "envoy.yaml")]
+    paths = [os.path.join(DOCKER, "compose.yaml")]
     paths += [os.path.join(K8S, name) for name in sorted(os.listdir(K8S)) if name.endswith(".yaml")]
-    assert len(paths) >= 5
+    assert len(paths) >= 4
     for path in paths:
         documents = load_yaml(path)
         assert documents and all(isinstance(doc, dict) for doc in documents), path
@@ -206,6 +208,21 @@ def test_dockerfile_builds_on_bookworm_and_runs_on_bookworm_slim():
     stages = [a.split() for _, k, a in dockerfile_instructions() if k == "FROM"]
     assert stages[0] == ["debian:bookworm", "AS", "build"]
     assert stages[-1] == ["debian:bookworm-slim", "AS", "runtime"]
+
+
+def dockerfiles():
+    found = [os.path.join(directory, "Dockerfile") for directory, _, files in os.walk(DOCKER)
+             if "Dockerfile" in files]
+    assert len(found) == 3, found  # the server, Redis and the balancer
+    return sorted(found)
+
+
+def test_every_image_starts_from_debian_bookworm_only():
+    # The container tests build them where no registry answers, from a base image made
+    # there with debootstrap under these two names (scripts/lib/debian-base-image.sh).
+    for path in dockerfiles():
+        bases = [a.split()[0] for _, k, a in dockerfile_instructions(path) if k == "FROM"]
+        assert bases and set(bases) <= {"debian:bookworm", "debian:bookworm-slim"}, path
 
 
 def test_dockerfile_copies_only_paths_that_exist_and_are_in_the_context():
@@ -324,23 +341,42 @@ def owning_packages(paths):
             for c in sorted(candidates) if c in owner}
 
 
-# --- tests: compose.yaml and envoy.yaml ----------------------------------------------
+# --- tests: compose.yaml and the balancer ---------------------------------------------
 
 def compose():
     return load_yaml(os.path.join(DOCKER, "compose.yaml"))[0]
 
 
-def envoy():
-    return load_yaml(os.path.join(DOCKER, "envoy.yaml"))[0]
+def haproxy_config():
+    """{(section, name or ""): [words of each line]} of docker/balancer/haproxy.cfg."""
+    sections, current = {}, None
+    for raw in read(os.path.join(DOCKER, "balancer", "haproxy.cfg")).splitlines():
+        line = raw.split("#", 1)[0].rstrip()
+        if not line.strip():
+            continue
+        words = line.split()
+        if not raw[0].isspace():  # a section header starts in the first column
+            current = (words[0], words[1] if len(words) > 1 else "")
+            assert current not in sections, current
+            sections[current] = []
+        else:
+            assert current is not None, raw
+            sections[current].append(words)
+    return sections
+
+
+def lines_starting(section, *words):
+    return [line for line in section if line[:len(words)] == list(words)]
 
 
 def test_compose_names_existing_files_services_programs_and_flags():
     services = compose()["services"]
-    assert {SERVER_SERVICE, "redis", "envoy"} <= set(services)
+    assert {SERVER_SERVICE, "redis", "balancer"} <= set(services)
     for name, service in services.items():
-        if "build" in service:
-            context = os.path.normpath(os.path.join(DOCKER, service["build"]["context"]))
-            assert os.path.isfile(os.path.join(context, service["build"]["dockerfile"])), name
+        assert "build" in service, f"{name}: every image is built here, none is pulled"
+        context = os.path.normpath(os.path.join(DOCKER, service["build"]["context"]))
+        dockerfile = service["build"].get("dockerfile", "Dockerfile")
+        assert os.path.isfile(os.path.join(context, dockerfile)), name
         for volume in service.get("volumes", []):
             source = volume.split(":")[0]
             if source.startswith("."):
@@ -379,41 +415,54 @@ def test_compose_redis_is_an_lru_cache_that_the_servers_point_at():
     assert match.group(2) in services[match.group(1)]["expose"]
 
 
-def test_envoy_balances_per_request_over_the_servers_with_grpc_health_checks():
-    config = envoy()
-    clusters = {c["name"]: c for c in config["static_resources"]["clusters"]}
-    listen_port = port_of(flag_value(server_command(), "--listen"))
-    for cluster in clusters.values():
-        assert cluster["lb_policy"] == "ROUND_ROBIN"
-        assert cluster["type"] == "STRICT_DNS"  # follows the replicas Compose's DNS returns
-        options = cluster["typed_extension_protocol_options"][
-            "envoy.extensions.upstreams.http.v3.HttpProtocolOptions"]
-        assert "http2_protocol_options" in options["explicit_http_config"]  # gRPC upstream
-        assert [check["grpc_health_check"]["service_name"] for check in cluster["health_checks"]
-                ] == ["gearrattle.v1.GearRattle"]
-        for group in cluster["load_assignment"]["endpoints"]:
-            for endpoint in group["lb_endpoints"]:
-                socket = endpoint["endpoint"]["address"]["socket_address"]
-                assert socket["address"] == SERVER_SERVICE
-                assert socket["port_value"] == listen_port
+def test_the_balancer_sends_each_call_round_robin_over_http2_to_the_servers():
+    config = haproxy_config()
+    (frontend,) = [body for (kind, _), body in config.items() if kind == "frontend"]
+    (bind,) = lines_starting(frontend, "bind")
+    assert bind[bind.index("proto") + 1] == "h2", bind  # gRPC: HTTP/2 without TLS
+    (default_backend,) = lines_starting(frontend, "default_backend")
+    backend = config[("backend", default_backend[1])]
+    assert lines_starting(backend, "balance") == [["balance", "roundrobin"]]
+    # Every server line (the template and its defaults) speaks HTTP/2 to the replicas,
+    # is checked, and follows the engine's DNS.
+    (defaults,) = lines_starting(backend, "default-server")
+    (template,) = lines_starting(backend, "server-template")
+    options = defaults[1:] + template[1:]
+    assert options[options.index("proto") + 1] == "h2"
+    assert "check" in options
+    resolvers = options[options.index("resolvers") + 1]
+    assert lines_starting(config[("resolvers", resolvers)], "parse-resolv-conf")
+    host, port = template[-1].rsplit(":", 1)
+    assert host == SERVER_SERVICE
+    assert int(port) == port_of(flag_value(server_command(), "--listen"))
+    assert int(template[2]) >= compose()["services"][SERVER_SERVICE]["deploy"]["replicas"]
 
-    listeners = config["static_resources"]["listeners"]
-    published = [int(p.rsplit(":", 1)[1]) for p in compose()["services"]["envoy"]["ports"]]
-    assert [l["address"]["socket_address"]["port_value"] for l in listeners] == published
-    for listener in listeners:
-        for chain in listener["filter_chains"]:
-            for network_filter in chain["filters"]:
-                manager = network_filter["typed_config"]
-                for host in manager["route_config"]["virtual_hosts"]:
-                    for route in host["routes"]:
-                        assert route["route"]["cluster"] in clusters
+    # The published port is the frontend's, on the host's loopback only.
+    (published,) = compose()["services"]["balancer"]["ports"]
+    host_ip, container_port = published.split(":")[0], published.rsplit(":", 1)[1]
+    assert host_ip == "127.0.0.1", published
+    assert int(container_port) == port_of(bind[1])
 
 
-def test_compose_mounts_envoy_yaml_where_envoy_reads_it():
-    service = compose()["services"]["envoy"]
-    mounts = {v.split(":")[1]: v.split(":")[0] for v in service["volumes"]}
-    config_path = flag_value(service["command"], "--config-path")
-    assert mounts[config_path] == "./envoy.yaml"
+def test_the_balancer_image_runs_the_config_it_copies():
+    instructions = dockerfile_instructions(os.path.join(DOCKER, "balancer", "Dockerfile"))
+    copies = [a.split() for _, k, a in instructions if k == "COPY"]
+    assert copies == [["haproxy.cfg", "/etc/haproxy/haproxy.cfg"]]
+    entrypoint = exec_form([a for _, k, a in instructions if k == "ENTRYPOINT"][0])
+    assert entrypoint[0] == "haproxy" and flag_value(entrypoint, "-f") == copies[0][1]
+    # The image build itself checks the configuration (haproxy -c).
+    assert any(k == "RUN" and a.split()[:2] == ["haproxy", "-c"] for _, k, a in instructions)
+
+
+def test_the_redis_image_has_what_compose_runs():
+    instructions = dockerfile_instructions(os.path.join(DOCKER, "redis", "Dockerfile"))
+    installs = " ".join(a for _, k, a in instructions if k == "RUN")
+    assert "redis-server" in installs.split()  # brings redis-tools, for redis-cli
+    redis = compose()["services"]["redis"]
+    assert redis["command"][0] == "redis-server"
+    assert redis["healthcheck"]["test"][:2] == ["CMD", "redis-cli"]
+    # Without a configuration file Redis refuses other hosts unless protected mode is off.
+    assert flag_value(redis["command"], "--protected-mode") == "no"
 
 
 # --- tests: Kubernetes ---------------------------------------------------------------
