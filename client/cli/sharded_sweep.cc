@@ -20,9 +20,13 @@ namespace {
 
 constexpr auto kFirstRetryDelay = std::chrono::milliseconds(200);
 
+// UNKNOWN is never sent by the server: gRPC reports it for a stream that ended without
+// a status, which is what a proxy in front of the replicas (the HAProxy of
+// docker/compose.yaml) passes on when the replica streaming a shard dies.
 bool IsTransient(grpc::StatusCode code) {
   return code == grpc::StatusCode::UNAVAILABLE || code == grpc::StatusCode::RESOURCE_EXHAUSTED ||
-         code == grpc::StatusCode::ABORTED || code == grpc::StatusCode::CANCELLED;
+         code == grpc::StatusCode::ABORTED || code == grpc::StatusCode::CANCELLED ||
+         code == grpc::StatusCode::UNKNOWN;
 }
 
 class ShardedSweep {

@@ -2,7 +2,8 @@
 // round_robin channel spreads them over the replicas behind its target. A stream is
 // never re-balanced once started; a shard that fails with a transient status
 // (UNAVAILABLE: its replica died or drains; RESOURCE_EXHAUSTED: its replica is full;
-// ABORTED, CANCELLED by the server) is retried, as a new call that the balancer sends to
+// ABORTED, CANCELLED by the server; UNKNOWN: a proxy cut the stream of a replica that
+// died) is retried, as a new call that the balancer sends to
 // a replica that is up, for the points it has not delivered yet (see RemainingShards).
 #pragma once
 
