@@ -45,16 +45,17 @@ services:
     expose:
       - "50051"
       - "9090"
+    # The image's cache volume, as a tmpfs: with Redis as their cache the replicas store
+    # nothing there, and an anonymous volume per replica would outlive `down`.
+    tmpfs:
+      - /var/cache/gearrattle
     depends_on:
       redis:
         condition: service_healthy
     restart: unless-stopped
-    healthcheck:
-      test: ["CMD", "gearrattle", "--server", "127.0.0.1:50051", "--timeout", "3", "health"]
-      interval: 30s
-      timeout: 5s
-      retries: 3
-      start_period: 10s
+    # Health: the image's own HEALTHCHECK (`gearrattle ... health`, every 30 s). Not
+    # repeated here: podman-compose 1.0.3 (Debian 12) consumes a list-form `test` while
+    # setting up the first replica and fails on the second.
     # Longer than GEARRATTLE_DRAIN_SECONDS (10 s) + 2 s + 2 s of shutdown grace.
     stop_grace_period: 20s
     stop_signal: SIGTERM

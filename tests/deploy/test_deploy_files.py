@@ -386,10 +386,12 @@ def test_compose_names_existing_files_services_programs_and_flags():
     server = services[SERVER_SERVICE]
     assert server["deploy"]["replicas"] >= 2
     assert_server_accepts(server["command"])
-    probe = server["healthcheck"]["test"]
-    assert probe[0] == "CMD"
-    assert_cli_command(probe[1:])
+    # The replicas' health check is the image's HEALTHCHECK (checked against the
+    # Dockerfile's --listen above), which a `healthcheck:` here would replace.
+    assert "healthcheck" not in server
     listen_port = port_of(flag_value(server["command"], "--listen"))
+    runtime = {k: a for stage, k, a in dockerfile_instructions() if stage == "runtime"}
+    probe = exec_form(runtime["HEALTHCHECK"].split("CMD ", 1)[1])
     assert port_of(flag_value(probe, "--server")) == listen_port
     assert str(listen_port) in server["expose"]
 
