@@ -9,14 +9,16 @@
 #   docker run --rm -p 127.0.0.1:50051:50051 -v gearrattle-cache:/var/cache/gearrattle \
 #       --stop-timeout 20 gearrattle-server
 #
-# or through docker/compose.yaml (replicas, Redis, Envoy). docs/operations.md describes
-# flags, cache, health, metrics and draining.
+# or through docker/compose.yaml (replicas, Redis, a gRPC balancer). docs/operations.md
+# describes flags, cache, health, metrics and draining.
 #
-# NOT BUILT HERE: the development machine has no Docker engine. What can be checked
-# without one is, by tests/deploy/check_deploy_files.py (ctest -L deploy): the paths this
-# file copies exist, the build stage runs exactly the scripts CI runs, the binaries it
-# copies are targets the release preset builds, and every shared library those binaries
-# need directly comes from a package installed below (or from the base image).
+# Built and run for real by scripts/run-container-tests.sh (podman, on CI too), which
+# builds it unchanged with `podman build --pull=never --format docker` (the OCI format
+# would drop the HEALTHCHECK); tests/deploy/test_deploy_files.py (ctest -L deploy) checks
+# statically that the paths it copies exist, the build stage runs exactly the scripts CI
+# runs, the binaries it copies are targets the release preset builds, and every shared
+# library those binaries need directly comes from a package installed below (or from
+# the base image).
 
 # ---------------------------------------------------------------------------------
 # build: the project's own scripts, as CI runs them (.ci/run -> scripts/run-tests.sh,

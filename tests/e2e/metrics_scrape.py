@@ -16,6 +16,12 @@ def scrape(url):
     with urllib.request.urlopen(url, timeout=10) as response:
         content_type = response.headers.get("Content-Type")
         text = response.read().decode("utf-8")
+    return parse(text), content_type, text
+
+
+def parse(text):
+    """The samples of a scrape's text, as scrape() returns them (the container tests
+    fetch the text from inside a container)."""
     samples = {}
     for line in text.splitlines():
         if not line or line.startswith("#"):
@@ -26,7 +32,7 @@ def scrape(url):
         key = (name, frozenset(_LABEL.findall(labels or "")))
         assert key not in samples, f"series listed twice: {line!r}"
         samples[key] = float(number)
-    return samples, content_type, text
+    return samples
 
 
 def value(samples, name, **labels):

@@ -1,0 +1,155 @@
+"""One gearrattle-server container, built from docker/Dockerfile, as a user would run it:
+
+    podman run -d -p 127.0.0.1:PORT:50051 -v VOLUME:/var/cache/gearrattle IMAGE
+
+It must run as its unprivileged user, become healthy through the image's own
+HEALTHCHECK command, answer the host's CLI with the paper's six cases exactly as a
+server built on the host does, keep its SQLite cache on the named volume across a
+restart, drain and exit 0 on SIGTERM, and refuse bad flags with a clear message.
+"""
+
+import datetime
+import subprocess
+import time
+import types
+
+import pytest
+
+import podman
+from results import PAPER_CASES, cache_hits, result, steady_arguments
+
+IMAGE_USER = "10001:10001"  # docker/Dockerfile's USER, which docker/k8s repeats
+# What docs/operations.md promises for a stop: the drain, then up to 2 s for cancelled
+# calls to finish and 2 s for gRPC to close its connections (server/main.cc).
+SHUTDOWN_GRACE_S = 4.0
+
+
+@pytest.fixture(scope="module")
+def cache_volume():
+    volume = podman.create_volume("cache")
+    yield volume
+    podman.remove_volume(volume)
+
+
+@pytest.fixture(scope="module")
+def container(cache_volume, figures):
+    port = podman.free_port()
+    started = time.monotonic()
+    name = podman.run_detached("single", podman.SERVER_IMAGE, options=[
+        "-p", f"127.0.0.1:{port}:50051", "-v", f"{cache_volume}:/var/cache/gearrattle"])
+    try:
+        podman.wait_healthy(name)
+        # From `podman run` (a new container on a new volume) to the first passing check.
+        figures["single_container_start_to_healthy_s"] = round(time.monotonic() - started, 3)
+        yield types.SimpleNamespace(name=name, address=f"127.0.0.1:{port}")
+    finally:
+        podman.remove_container(name)
+
+
+def test_the_image_keeps_its_healthcheck_user_and_volume(figures):
+    image = podman.image_inspect(podman.SERVER_IMAGE)
+    # An OCI-format image drops HEALTHCHECK with only a warning: the script builds with
+    # --format docker, and this says so if that ever changes.
+    assert (image.get("Healthcheck") or {}).get("Test") == [
+        "CMD", "gearrattle", "--server", "127.0.0.1:50051", "--timeout", "3", "health"], image
+    assert image["Config"]["User"] == IMAGE_USER
+    assert "/var/cache/gearrattle" in image["Config"]["Volumes"]
+    figures["server_image_mb"] = round(image["Size"] / 1e6, 1)
+
+
+def test_the_server_runs_as_the_unprivileged_user(container):
+    status = podman.podman("exec", container.name, "cat", "/proc/1/status").stdout
+    uids = next(line.split()[1:] for line in status.splitlines() if line.startswith("Uid:"))
+    gids = next(line.split()[1:] for line in status.splitlines() if line.startswith("Gid:"))
+    assert uids == ["10001"] * 4 and gids == ["10001"] * 4  # real, effective, saved, fs
+    command = podman.podman("exec", container.name, "cat", "/proc/1/cmdline").stdout
+    assert command.split("\0")[0] == "gearrattle-server"
+
+
+def test_the_container_is_healthy_by_its_own_healthcheck(container):
+    health = podman.state(container.name)["Health"]  # "Healthcheck" in older podman
+    assert health["Status"] == "healthy", health
+
+
+def test_the_paper_cases_equal_the_host_built_servers_bit_for_bit(container, host_server, cli):
+    for alpha, damping in PAPER_CASES:
+        ours = cli(*steady_arguments(alpha, damping), server=container.address)
+        assert ours.returncode == 0, ours.stderr
+        reference = cli(*steady_arguments(alpha, damping), server=host_server.address)
+        assert reference.returncode == 0, reference.stderr
+        assert result(ours.stdout) == result(reference.stdout), (alpha, damping)
+        assert cache_hits(ours.stdout) == [False], "a new volume: every case is computed"
+
+
+def test_the_cache_on_the_volume_survives_a_restart(container, cli, figures):
+    before = {case: result(cli(*steady_arguments(*case), server=container.address).stdout)
+              for case in PAPER_CASES}
+    podman.podman("stop", "-t", "20", container.name, timeout_s=60)
+    assert podman.state(container.name)["ExitCode"] == 0, podman.logs(container.name)
+    started = time.monotonic()
+    podman.podman("start", container.name)
+    podman.wait_healthy(container.name)
+    figures["single_container_restart_to_healthy_s"] = round(time.monotonic() - started, 3)
+    for case in PAPER_CASES:
+        again = cli(*steady_arguments(*case), server=container.address)
+        assert again.returncode == 0, again.stderr
+        assert cache_hits(again.stdout) == [True], f"{case} was computed again"
+        assert result(again.stdout) == before[case]
+
+
+def test_a_bad_flag_exits_non_zero_with_a_clear_message(server_container):
+    for flags, message in [
+        (["--no-such-flag"], "The following argument was not expected: --no-such-flag"),
+        (["--workers", "0"], "--workers: must be > 0, got 0"),
+        (["--cache", "bogus:x"], 'cache spec "bogus:x"'),
+    ]:
+        started = server_container(f"bad{flags[0].strip('-')}", *flags)
+        exit_code = podman.wait_exited(started.name, timeout_s=30)
+        assert exit_code != 0, flags
+        assert message in podman.logs(started.name), (flags, podman.logs(started.name))
+
+
+def finished_at(container):
+    """When the container's process exited, as a Unix time."""
+    text = podman.state(container)["FinishedAt"]  # e.g. 2026-12-17T04:01:02.123456789Z
+    whole, _, rest = text.partition(".")
+    fraction = "".join(ch for ch in rest if ch.isdigit())[:6] or "0"
+    moment = datetime.datetime.strptime(whole.rstrip("Z"), "%Y-%m-%dT%H:%M:%S")
+    offset = rest.lstrip("0123456789")
+    moment = moment.replace(tzinfo=datetime.timezone.utc)
+    if offset not in ("Z", "", "+00:00"):
+        raise AssertionError(f"unexpected time zone in FinishedAt: {text}")
+    return moment.timestamp() + int(fraction) / 10 ** len(fraction)
+
+
+def test_sigterm_drains_and_exits_0_within_the_drain_time(server_container, cli, figures):
+    drain_s = 2.0
+    started = server_container("drain", options=["-e", f"GEARRATTLE_DRAIN_SECONDS={drain_s}",
+                                                 "-e", "GEARRATTLE_CACHE=none"])
+    podman.wait_healthy(started.name)
+    # A sweep far longer than the drain (tens of seconds of computing), in flight when
+    # SIGTERM arrives: it is cancelled after the drain, and the server still exits 0.
+    sweep = subprocess.Popen(
+        [cli.binary, "--server", started.address, "sweep", "--param", "load_ratio",
+         "--from", "0.3", "--to", "1.05", "--steps", "40000", "--json"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        first = sweep.stdout.readline()
+        assert first, "the sweep produced no point: " + sweep.stderr.read()
+        podman.podman("kill", "--signal", "TERM", started.name)
+        signalled = time.time()
+        exit_code = podman.wait_exited(started.name, timeout_s=drain_s + 30)
+        _, errors = sweep.communicate(timeout=30)
+    finally:
+        if sweep.poll() is None:
+            sweep.kill()
+            sweep.wait()
+    stop_s = finished_at(started.name) - signalled
+    figures["sigterm_to_exit_s"] = round(stop_s, 3)
+    log = podman.logs(started.name)
+    assert exit_code == 0, log
+    assert stop_s <= drain_s + SHUTDOWN_GRACE_S, (stop_s, log)
+    assert stop_s >= drain_s - 0.1, "exited before the drain ended although a call was running"
+    assert f"draining for up to {drain_s:g} s" in log, log
+    assert "rpc=Sweep" in log and "status=CANCELLED" in log, log
+    assert sweep.returncode != 0 and "CANCELLED" in errors, errors
