@@ -70,11 +70,6 @@ trap 'exit 143' TERM
 
 phase "installing container tools"
 install_container_packages
-if ! command -v kubectl >/dev/null 2>&1; then
-  # Only for `kubectl kustomize` (rendering docker/k8s offline).
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-    kubernetes-client
-fi
 configure_podman
 
 phase "host build (the reference server and the CLI)"

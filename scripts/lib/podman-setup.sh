@@ -1,7 +1,8 @@
 # Sourced by scripts/run-container-tests.sh: makes this Debian 12 machine run containers
 # with podman, without a Docker engine and without an image registry.
 #
-#   install_container_packages   the Debian packages (idempotent, like install-deps.sh)
+#   install_container_packages   the Debian packages (idempotent, like install-deps.sh),
+#                                and Debian's kubectl when there is none
 #   configure_podman             a containers.conf drop-in of our own (rewritten each run)
 #
 # Why each setting (found by running containers on the development machines):
@@ -12,9 +13,10 @@
 #                           "setrlimit ... Operation not permitted".
 #   network_backend         netavark with aardvark-dns: a Compose network needs its
 #                           containers to find each other by service name (the replicas
-#                           "redis", the balancer "server"); Debian's CNI plugins have no
-#                           DNS. Set explicitly: podman's automatic choice falls back to
-#                           CNI on a machine that has images already.
+#                           "redis", the balancer "server"), which aardvark-dns answers.
+#                           Set explicitly: podman's automatic choice is CNI on a machine
+#                           that has images already, which resolves no names without
+#                           the separate dnsname plugin.
 
 container_packages=(
   podman runc conmon uidmap slirp4netns fuse-overlayfs
@@ -27,6 +29,10 @@ container_packages=(
 
 install_container_packages() {
   local missing=() p
+  if ! command -v kubectl >/dev/null 2>&1; then
+    # Only for `kubectl kustomize` (rendering docker/k8s offline); any kubectl will do.
+    container_packages+=(kubernetes-client)
+  fi
   for p in "${container_packages[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$p")

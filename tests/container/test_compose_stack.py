@@ -15,95 +15,23 @@ import signal
 import subprocess
 import sys
 import time
-import types
 
 import pytest
 
 import podman
-from conftest import REPO
 from results import SWEEP, SWEEP_POINTS, cache_hits, points
+from stack import COMPOSE_FILE, REPO, TEST_SETTINGS, running_stack
 
 sys.path.insert(0, os.path.join(REPO, "tests", "scaleout"))
 from cluster import Replica  # noqa: E402
-from metrics_scrape import parse, value  # noqa: E402
-
-COMPOSE_FILES = [os.path.join(REPO, "docker", "compose.yaml"),
-                 os.path.join(REPO, "tests", "container", "compose.test.yaml")]
-PROJECT = podman.PREFIX  # podman-compose names everything PROJECT_... and labels it
-REPLICAS = 3  # deploy.replicas of compose.yaml's server service
-METRICS_PORT = 9090
-
-
-def compose(*arguments, environment, timeout_s=600):
-    files = [argument for path in COMPOSE_FILES for argument in ("-f", path)]
-    result = subprocess.run(["podman-compose", "-p", PROJECT, *files, *arguments],
-                            capture_output=True, text=True, env=environment, cwd=REPO,
-                            timeout=timeout_s)
-    assert result.returncode == 0, (f"podman-compose {' '.join(arguments)} exited "
-                                    f"{result.returncode}:\n{result.stdout}\n{result.stderr}")
-    return result
-
-
-def service_containers(service):
-    listed = podman.podman("ps", "-a", "--format", "{{.Names}}", "--filter",
-                           f"label=io.podman.compose.project={PROJECT}", "--filter",
-                           f"label=com.docker.compose.service={service}").stdout.split()
-    return sorted(listed)
-
-
-def replica_metrics(replica):
-    return parse(podman.http_get_inside(replica, METRICS_PORT, "/metrics"))
-
-
-def counts(stack, name, **labels):
-    return {replica: value(replica_metrics(replica), name, **labels)
-            for replica in stack.replicas}
-
-
-def wait_until_balanced(stack, cli, timeout_s=60):
-    """Until every replica has been sent a call by the balancer (HAProxy finds the
-    replicas through DNS and checks them before it sends them calls)."""
-    before = counts(stack, "gearrattle_requests_total", method="Describe", code="OK")
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        assert cli("describe", server=stack.address, timeout_s=30).returncode == 0
-        now = counts(stack, "gearrattle_requests_total", method="Describe", code="OK")
-        if all(now[replica] > before[replica] for replica in stack.replicas):
-            return
-        time.sleep(0.2)
-    raise AssertionError(f"the balancer did not reach every replica in {timeout_s} s:\n"
-                         + podman.logs(stack.balancer))
-
-
-def redis_cli(stack, *arguments):
-    return podman.podman("exec", stack.redis, "redis-cli", *arguments).stdout.strip()
 
 
 @pytest.fixture(scope="module")
 def stack(cli, figures):
-    environment = dict(os.environ, GEARRATTLE_PORT=str(podman.free_port()))
-    try:
-        started = time.monotonic()
-        compose("up", "-d", environment=environment)
-        replicas = service_containers("server")
-        assert len(replicas) == REPLICAS, replicas
-        for replica in replicas:
-            podman.wait_healthy(replica)
-        (redis,) = service_containers("redis")
-        (balancer,) = service_containers("balancer")
-        result = types.SimpleNamespace(
-            replicas=replicas, redis=redis, balancer=balancer,
-            address=f"127.0.0.1:{environment['GEARRATTLE_PORT']}")
-        wait_until_balanced(result, cli)
+    started = time.monotonic()
+    with running_stack(podman.PREFIX, [COMPOSE_FILE, TEST_SETTINGS], cli.binary) as up:
         figures["stack_up_to_balanced_s"] = round(time.monotonic() - started, 3)
-        yield result
-    finally:
-        # podman-compose's down ignores stop_grace_period (1 s by default): give the
-        # replicas their drain. It leaves the project's network behind (1.0.3).
-        compose("down", "-t", "20", environment=environment)
-        for network in podman.podman("network", "ls", "-q", "--filter",
-                                     f"label=io.podman.compose.project={PROJECT}").stdout.split():
-            podman.podman("network", "rm", "-f", network)
+        yield up
 
 
 @pytest.fixture(scope="module")
@@ -128,26 +56,26 @@ def test_a_sharded_sweep_through_the_balancer_equals_one_servers(stack, cli, ref
     assert result.returncode == 0, result.stderr
     assert points(result.stdout) == reference  # same values, same (index) order
     assert not any(cache_hits(result.stdout)), "Redis was empty: every point is computed"
-    assert redis_cli(stack, "DBSIZE") == str(SWEEP_POINTS)
+    assert stack.redis_cli("DBSIZE") == str(SWEEP_POINTS)
 
 
 def test_the_same_sweep_again_is_served_from_redis(stack, cli, reference):
-    hits = counts(stack, "gearrattle_cache_hits_total", tier="redis")
-    misses = counts(stack, "gearrattle_cache_misses_total", tier="redis")
+    hits = stack.counts("gearrattle_cache_hits_total", tier="redis")
+    misses = stack.counts("gearrattle_cache_misses_total", tier="redis")
     result = cli(*SWEEP, "--shards", "3", server=stack.address)
     assert result.returncode == 0, result.stderr
     assert points(result.stdout) == reference
     assert all(cache_hits(result.stdout))
     # No LRU on the replicas: one Redis hit per point, summed over the replicas.
-    hits_after = counts(stack, "gearrattle_cache_hits_total", tier="redis")
-    misses_after = counts(stack, "gearrattle_cache_misses_total", tier="redis")
+    hits_after = stack.counts("gearrattle_cache_hits_total", tier="redis")
+    misses_after = stack.counts("gearrattle_cache_misses_total", tier="redis")
     assert sum(hits_after.values()) - sum(hits.values()) == SWEEP_POINTS
     assert sum(misses_after.values()) == sum(misses.values())
 
 
 def test_the_balancer_spreads_calls_over_every_replica(stack, cli):
-    steady = counts(stack, "gearrattle_requests_total", method="SteadyState", code="OK")
-    sweeps = counts(stack, "gearrattle_requests_total", method="Sweep", code="OK")
+    steady = stack.counts("gearrattle_requests_total", method="SteadyState", code="OK")
+    sweeps = stack.counts("gearrattle_requests_total", method="Sweep", code="OK")
     calls = 9
     for number in range(calls):  # each a new CLI process, so a new client connection
         alpha = f"{0.41 + 0.01 * number:.2f}"
@@ -157,8 +85,8 @@ def test_the_balancer_spreads_calls_over_every_replica(stack, cli):
     grid = ["sweep", "--param", "load_ratio", "--from", "0.6", "--to", "0.7", "--steps", "30",
             "--json", "--shards", "3"]
     assert cli(*grid, server=stack.address).returncode == 0
-    steady_after = counts(stack, "gearrattle_requests_total", method="SteadyState", code="OK")
-    sweeps_after = counts(stack, "gearrattle_requests_total", method="Sweep", code="OK")
+    steady_after = stack.counts("gearrattle_requests_total", method="SteadyState", code="OK")
+    sweeps_after = stack.counts("gearrattle_requests_total", method="Sweep", code="OK")
     steady_delta = {r: steady_after[r] - steady[r] for r in stack.replicas}
     sweep_delta = {r: sweeps_after[r] - sweeps[r] for r in stack.replicas}
     assert sum(steady_delta.values()) == calls and sum(sweep_delta.values()) == 3
@@ -209,7 +137,7 @@ def interrupted_sweep(stack, cli, actions):
 
 
 def test_a_replica_killed_mid_sweep_loses_no_point(stack, cli, long_reference):
-    redis_cli(stack, "FLUSHALL")  # computed again, so that the shards take a while
+    stack.redis_cli("FLUSHALL")  # computed again, so that the shards take a while
     victim = stack.replicas[1]
     restarts = podman.inspect(victim)["RestartCount"]
     # SIGKILL from the host to the container's PID 1, the server: a crash (as the OOM
@@ -225,25 +153,25 @@ def test_a_replica_killed_mid_sweep_loses_no_point(stack, cli, long_reference):
     # restart: unless-stopped brings the replica back, and the balancer sends it calls.
     podman.wait_healthy(victim, timeout_s=60)
     assert podman.inspect(victim)["RestartCount"] == restarts + 1
-    wait_until_balanced(stack, cli)
+    stack.wait_until_balanced()
 
 
 def test_redis_restarted_mid_sweep_degrades_to_computing_and_recovers(stack, cli,
                                                                       long_reference):
-    redis_cli(stack, "FLUSHALL")
+    stack.redis_cli("FLUSHALL")
     code, stdout, errors = interrupted_sweep(stack, cli, [
         (20, lambda: podman.podman("stop", "-t", "0", stack.redis)),
         (LONG_POINTS // 2, lambda: podman.podman("start", stack.redis))])
     assert code == 0, errors
     assert points(stdout) == long_reference  # computed while Redis was away: same results
-    assert redis_cli(stack, "PING") == "PONG"
+    assert stack.redis_cli("PING") == "PONG"
     # The replicas reconnect after their backoff (at most 2 s) and store results again.
     deadline = time.monotonic() + 30
-    while int(redis_cli(stack, "DBSIZE")) == 0 and time.monotonic() < deadline:
+    while int(stack.redis_cli("DBSIZE")) == 0 and time.monotonic() < deadline:
         assert cli("steady", "--load-ratio", "0.777", "--json",
                    server=stack.address).returncode == 0
         time.sleep(0.3)
-    assert int(redis_cli(stack, "DBSIZE")) >= 1, "no replica stored a result in Redis again"
+    assert int(stack.redis_cli("DBSIZE")) >= 1, "no replica stored a result in Redis again"
     logs = {replica: podman.logs(replica) for replica in stack.replicas}
     assert any("serving without it" in log for log in logs.values()), logs
     assert any("reachable again" in log for log in logs.values()), logs

@@ -10,6 +10,7 @@ restart, drain and exit 0 on SIGTERM, and refuse bad flags with a clear message.
 
 import datetime
 import subprocess
+import threading
 import time
 import types
 
@@ -109,47 +110,65 @@ def test_a_bad_flag_exits_non_zero_with_a_clear_message(server_container):
         assert message in podman.logs(started.name), (flags, podman.logs(started.name))
 
 
-def finished_at(container):
-    """When the container's process exited, as a Unix time."""
-    text = podman.state(container)["FinishedAt"]  # e.g. 2026-12-17T04:01:02.123456789Z
+def engine_time(text):
+    """An RFC 3339 UTC time as podman writes it (2026-12-17T04:01:02.123456789Z), as a
+    Unix time."""
     whole, _, rest = text.partition(".")
-    fraction = "".join(ch for ch in rest if ch.isdigit())[:6] or "0"
+    digits = "".join(ch for ch in rest if ch.isdigit())[:6] or "0"
+    if not text.endswith("Z"):
+        raise AssertionError(f"not a UTC time: {text}")
     moment = datetime.datetime.strptime(whole.rstrip("Z"), "%Y-%m-%dT%H:%M:%S")
-    offset = rest.lstrip("0123456789")
-    moment = moment.replace(tzinfo=datetime.timezone.utc)
-    if offset not in ("Z", "", "+00:00"):
-        raise AssertionError(f"unexpected time zone in FinishedAt: {text}")
-    return moment.timestamp() + int(fraction) / 10 ** len(fraction)
+    return moment.replace(tzinfo=datetime.timezone.utc).timestamp() + int(digits) / 10 ** len(digits)
+
+
+def logged_at(container, text):
+    """When the container's log got the first line containing text (podman's own
+    timestamp of the line), as a Unix time."""
+    logs = podman.podman("logs", "-t", container)  # the server's stderr comes as stderr
+    for line in (logs.stdout + logs.stderr).splitlines():
+        if text in line:
+            return engine_time(line.split(" ", 1)[0])
+    raise AssertionError(f"{text!r} not in the log of {container}:\n{podman.logs(container)}")
 
 
 def test_sigterm_drains_and_exits_0_within_the_drain_time(server_container, cli, figures):
     drain_s = 2.0
-    started = server_container("drain", options=["-e", f"GEARRATTLE_DRAIN_SECONDS={drain_s}",
-                                                 "-e", "GEARRATTLE_CACHE=none"])
+    started = server_container("drain", options=["-e", f"GEARRATTLE_DRAIN_SECONDS={drain_s}"])
     podman.wait_healthy(started.name)
     # A sweep far longer than the drain (tens of seconds of computing), in flight when
     # SIGTERM arrives: it is cancelled after the drain, and the server still exits 0.
+    # Its output is read as it comes, as a client does (a client that stops reading
+    # holds gRPC's shutdown up: docs/operations.md, "What running the containers
+    # showed").
     sweep = subprocess.Popen(
         [cli.binary, "--server", started.address, "sweep", "--param", "load_ratio",
          "--from", "0.3", "--to", "1.05", "--steps", "40000", "--json"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    output = {}
     try:
         first = sweep.stdout.readline()
         assert first, "the sweep produced no point: " + sweep.stderr.read()
+        reader = threading.Thread(
+            target=lambda: output.update(zip(("out", "err"), sweep.communicate(timeout=60))))
+        reader.start()
         podman.podman("kill", "--signal", "TERM", started.name)
-        signalled = time.time()
         exit_code = podman.wait_exited(started.name, timeout_s=drain_s + 30)
-        _, errors = sweep.communicate(timeout=30)
+        reader.join(timeout=60)
     finally:
         if sweep.poll() is None:
             sweep.kill()
             sweep.wait()
-    stop_s = finished_at(started.name) - signalled
-    figures["sigterm_to_exit_s"] = round(stop_s, 3)
     log = podman.logs(started.name)
     assert exit_code == 0, log
+    # From the server's receipt of SIGTERM (its log line) to the process's exit, both
+    # on the engine's clock: what the server controls, without podman's own latency.
+    received = logged_at(started.name, "received Terminated")
+    cancelled = logged_at(started.name, "cancelling them")
+    stop_s = engine_time(podman.state(started.name)["FinishedAt"]) - received
+    figures["sigterm_to_exit_s"] = round(stop_s, 3)
+    # 10 ms: the log line is stamped by the engine when it reads it, not by the server.
+    assert cancelled - received >= drain_s - 0.01, "cancelled before the drain ended"
     assert stop_s <= drain_s + SHUTDOWN_GRACE_S, (stop_s, log)
-    assert stop_s >= drain_s - 0.1, "exited before the drain ended although a call was running"
     assert f"draining for up to {drain_s:g} s" in log, log
     assert "rpc=Sweep" in log and "status=CANCELLED" in log, log
-    assert sweep.returncode != 0 and "CANCELLED" in errors, errors
+    assert sweep.returncode != 0 and "CANCELLED" in output.get("err", ""), output.get("err")
