@@ -14,6 +14,8 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
+import threading
 import time
 
 import pytest
@@ -109,31 +111,39 @@ def long_reference(cli, tmp_path_factory):
     return points(result.stdout)
 
 
-def interrupted_sweep(stack, cli, actions):
+def interrupted_sweep(stack, cli, actions, timeout_s=180):
     """The sharded LONG_SWEEP through the balancer; actions: [(lines, action)], each
     action called once that many points are printed. Returns (exit code, stdout,
     stderr)."""
     command = [cli.binary, "--server", stack.address, *LONG_SWEEP, "--shards", "3"]
     environment = dict(os.environ)
     environment.pop("GEARRATTLE_SERVER", None)
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True, env=environment)
-    lines = []
-    try:
-        # Points print in index order, so N lines mean shard 0 is N points in, and the
-        # other shards, started at the same moment, about as far into theirs.
-        for after_lines, action in actions:
-            while len(lines) < after_lines:
-                line = process.stdout.readline()
-                assert line, f"the sweep ended after {len(lines)} points: {process.stderr.read()}"
-                lines.append(line)
-            action()
-        rest, errors = process.communicate(timeout=180)
-    finally:
-        if process.poll() is None:
-            process.kill()
+    with tempfile.TemporaryFile(mode="w+") as errors:
+        process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=errors, text=True,
+                                   env=environment)
+        watchdog = threading.Timer(timeout_s, process.kill)  # a hung sweep fails, not hangs
+        watchdog.start()
+        try:
+            # Points print in index order, so N lines mean shard 0 is N points in, and
+            # the other shards, started at the same moment, about as far into theirs.
+            # Everything is read through the same buffered file: communicate() would
+            # read the pipe beside it and lose what readline() had buffered already.
+            lines = []
+            for after_lines, action in actions:
+                while len(lines) < after_lines:
+                    line = process.stdout.readline()
+                    assert line, f"the sweep ended after {len(lines)} points"
+                    lines.append(line)
+                action()
+            lines.append(process.stdout.read())
             process.wait()
-    return process.returncode, "".join(lines) + rest, errors
+        finally:
+            watchdog.cancel()
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+        errors.seek(0)
+        return process.returncode, "".join(lines), errors.read()
 
 
 def test_a_replica_killed_mid_sweep_loses_no_point(stack, cli, long_reference):

@@ -10,6 +10,8 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
+import threading
 import time
 import types
 
@@ -115,20 +117,30 @@ def test_a_replica_killed_mid_sweep_leaves_the_results_identical(cluster, cli, r
     command = [cli.binary, "--server", cluster.target, *SWEEP, "--shards", "3"]
     environment = dict(os.environ)
     environment.pop("GEARRATTLE_SERVER", None)
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True, env=environment)
-    try:
-        # Points print in index order, so 20 lines mean shard 0 is 20 points in, and the
-        # other shards, started at the same moment, about as far into theirs.
-        lines = [process.stdout.readline() for _ in range(20)]
-        cluster.replicas[1].kill()
-        rest, errors = process.communicate(timeout=120)
-    finally:
-        if process.poll() is None:
-            process.kill()
+    with tempfile.TemporaryFile(mode="w+") as stderr:
+        process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=stderr, text=True,
+                                   env=environment)
+        watchdog = threading.Timer(120, process.kill)  # a hung sweep fails, not hangs
+        watchdog.start()
+        try:
+            # Points print in index order, so 20 lines mean shard 0 is 20 points in, and
+            # the other shards, started at the same moment, about as far into theirs.
+            # The rest is read through the same buffered file: communicate() would read
+            # the pipe beside it and lose what readline() had buffered already (seen as
+            # a line cut in two by the container tests' copy of this test).
+            lines = [process.stdout.readline() for _ in range(20)]
+            cluster.replicas[1].kill()
+            lines.append(process.stdout.read())
             process.wait()
+        finally:
+            watchdog.cancel()
+            if process.poll() is None:
+                process.kill()
+                process.wait()
+        stderr.seek(0)
+        errors = stderr.read()
     assert process.returncode == 0, errors
-    stdout = "".join(lines) + rest
+    stdout = "".join(lines)
     assert sweep_points(stdout) == reference
     assert "a sweep shard failed (UNAVAILABLE" in errors, "the kill must hit a running shard"
     assert not all(cache_hits(stdout)), "Redis was flushed: points were computed again"
