@@ -1,7 +1,8 @@
 # Deployment tests (label deploy), pytest on real binaries:
-#   deploy_files    docker/ (Dockerfile, compose.yaml, envoy.yaml, k8s/) checked without a
-#                   Docker engine: the YAML parses, paths, programs, flags and ports exist
-#                   and agree (well under a second).
+#   deploy_files    docker/ (Dockerfiles, compose.yaml, haproxy.cfg, k8s/) checked
+#                   statically: the YAML parses, paths, programs, flags and ports exist
+#                   and agree (well under a second). scripts/run-container-tests.sh runs
+#                   the containers themselves.
 #   deploy_metrics  /metrics of real gearrattle-server processes scraped after known
 #                   requests (a few seconds).
 # The interpreter is the e2e tests' (tests/e2e/CMakeLists.txt, added before this folder),
