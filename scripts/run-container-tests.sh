@@ -42,8 +42,25 @@ label=org.gearrattle.container-tests
 out_dir="$repo/out/container-tests"
 mkdir -p "$out_dir"
 
+# A long step runs in the background and is waited for: a non-interactive bash does not
+# act on Ctrl-C while a foreground program that handles SIGINT itself (podman) runs, so
+# the run would go on to the next step; `wait` returns at once and the trap runs.
+step_pid=""
+interruptible() {
+  "$@" &
+  step_pid=$!
+  local status=0
+  wait "$step_pid" || status=$?
+  step_pid=""
+  return "$status"
+}
+
 cleanup() {
   local status=$? filter ids
+  if [ -n "$step_pid" ]; then
+    kill "$step_pid" 2>/dev/null || true
+    wait "$step_pid" 2>/dev/null || true
+  fi
   for filter in "label=$label=$prefix" "label=io.podman.compose.project=$prefix"; do
     ids=$(podman ps -aq --filter "$filter" 2>/dev/null || true)
     # shellcheck disable=SC2086  # one id per word
@@ -75,7 +92,7 @@ configure_podman
 phase "host build (the reference server and the CLI)"
 bash scripts/install-deps.sh
 cmake --preset release >/dev/null
-nice -n 15 cmake --build --preset release >"$out_dir/host-build.log" 2>&1 || {
+interruptible nice -n 15 cmake --build --preset release >"$out_dir/host-build.log" 2>&1 || {
   tail -n 40 "$out_dir/host-build.log" >&2
   echo "container-tests: the host build failed" >&2
   exit 1
@@ -90,8 +107,8 @@ build_image() {
   shift
   local begun
   begun=$(date +%s)
-  if ! nice -n 15 podman build --pull=never --format docker --layers -t "$image:latest" "$@" \
-      >"$log" 2>&1; then
+  if ! interruptible nice -n 15 podman build --pull=never --format docker --layers \
+      -t "$image:latest" "$@" >"$log" 2>&1; then
     tail -n 60 "$log" >&2
     echo "container-tests: building $image failed (log: $log)" >&2
     exit 1
@@ -119,7 +136,7 @@ GEARRATTLE_CT_PREFIX=$prefix GEARRATTLE_CT_FIGURES=$figures \
   GEARRATTLE_CLI_BIN="$repo/build/release/bin/gearrattle" \
   GEARRATTLE_SERVER_BIN="$repo/build/release/bin/gearrattle-server" \
   PYTHONDONTWRITEBYTECODE=1 \
-  timeout 1800 /usr/bin/python3 -m pytest -p no:cacheprovider -v -rs tests/container "$@"
+  timeout --foreground 1800 /usr/bin/python3 -m pytest -p no:cacheprovider -v -rs tests/container "$@"
 result=$?
 set -e
 if [ -f "$figures" ]; then

@@ -68,7 +68,7 @@ def test_the_server_runs_as_the_unprivileged_user(container):
 
 
 def test_the_container_is_healthy_by_its_own_healthcheck(container):
-    health = podman.state(container.name)["Health"]  # "Healthcheck" in older podman
+    health = podman.state(container.name)["Health"]
     assert health["Status"] == "healthy", health
 
 
