@@ -45,17 +45,22 @@ ensure_debian_base_image() {
 trim_rootfs() {
   local rootfs=$1
   # The suites an official bookworm image lists, so that apt-get in a build gets the
-  # same (point release and security) package versions as the host it is compared to.
+  # same (point release and security) package versions as the host it is compared to,
+  # from the mirror debootstrap used (its security archive beside it, as on Debian's
+  # default mirror).
+  local mirror
+  mirror=$(awk '$1 == "deb" { print $2; exit }' "$rootfs/etc/apt/sources.list")
+  [ -n "$mirror" ] || { echo "container-tests: no mirror in the rootfs's sources.list" >&2; return 1; }
   rm -f "$rootfs/etc/apt/sources.list"
-  cat >"$rootfs/etc/apt/sources.list.d/debian.sources" <<'EOF'
+  cat >"$rootfs/etc/apt/sources.list.d/debian.sources" <<EOF
 Types: deb
-URIs: http://deb.debian.org/debian
+URIs: $mirror
 Suites: bookworm bookworm-updates
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 
 Types: deb
-URIs: http://deb.debian.org/debian-security
+URIs: $mirror-security
 Suites: bookworm-security
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
