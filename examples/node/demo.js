@@ -6,7 +6,7 @@
 //
 //   steady    the paper's case alpha = 0.5 with linear damping
 //   simulate  0.05 s of x(t) sampled every 1 ms, streamed in chunks
-//   sweep     the load ratio over the paper's three values, nonlinear damping
+//   sweep     the load ratio over 0.5, 1.25 and 2, nonlinear damping
 //   invalid   a damping ratio of -0.1: INVALID_ARGUMENT, with the field the server names
 //
 // Exits 0 when every call went as described (the invalid one rejected), 1 otherwise.
@@ -32,7 +32,7 @@ async function main() {
     print('simulate', client.simulateSummary(
         await client.simulate(stub, {loadRatio: 0.5}, {tEndS: 0.05, sampleDtS: 1e-3})));
 
-    const points = await client.sweep(stub, 'load_ratio', [0.5, 0.996, 2], {loadRatio: 0.5});
+    const points = await client.sweep(stub, 'load_ratio', [0.5, 1.25, 2], {loadRatio: 0.5});
     print('sweep', {points: points.map(client.pointSummary)});
 
     try {

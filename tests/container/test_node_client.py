@@ -69,8 +69,9 @@ def test_its_streamed_simulation_arrives_whole(demo_lines):
 
 def test_its_sweep_is_the_clis(demo_lines, cli):
     lines, address = demo_lines
+    # The same three values as an evenly spaced grid, with the CLI's stable flags.
     expected = cli_json(cli, address, "sweep", "--param", "load_ratio",
-                        "--values", "0.5,0.996,2")
+                        "--from", "0.5", "--to", "2", "--steps", "3")
     got = lines["sweep"]["points"]
     assert [p["index"] for p in got] == [p["index"] for p in expected] == [0, 1, 2]
     for ours, theirs in zip(got, expected):
