@@ -55,11 +55,27 @@ interruptible() {
   return "$status"
 }
 
+# An interrupted podman build leaves its working containers (buildah's, named
+# ...-working-container, not listed by `podman ps`) behind, even with --force-rm: the ones
+# created since this run started are its own.
+run_started=$(date +%s)
+remove_build_leftovers() {
+  local id created
+  while read -r id created; do
+    [ -n "$id" ] || continue
+    if [ "$(date -d "$created" +%s 2>/dev/null || echo 0)" -ge "$run_started" ]; then
+      podman rm -f "$id" >/dev/null 2>&1 || true
+    fi
+  done < <(podman ps -a --external --filter name=working-container \
+             --format '{{.ID}} {{.CreatedAt}}' 2>/dev/null | sed 's/ UTC$//')
+}
+
 cleanup() {
   local status=$? filter ids
   if [ -n "$step_pid" ]; then
     kill "$step_pid" 2>/dev/null || true
     wait "$step_pid" 2>/dev/null || true
+    remove_build_leftovers
   fi
   for filter in "label=$label=$prefix" "label=io.podman.compose.project=$prefix"; do
     ids=$(podman ps -aq --filter "$filter" 2>/dev/null || true)
@@ -102,13 +118,15 @@ phase "base image"
 ensure_debian_base_image
 
 # --format docker: the OCI image format has no HEALTHCHECK, and podman drops it there.
+# --force-rm: a failed or interrupted build removes its working containers too (they
+# stayed behind, holding their layers, when a build was interrupted without it).
 build_image() {
   local image=$1 log="$out_dir/build-$1.log"
   shift
   local begun
   begun=$(date +%s)
   if ! interruptible nice -n 15 podman build --pull=never --format docker --layers \
-      -t "$image:latest" "$@" >"$log" 2>&1; then
+      --force-rm -t "$image:latest" "$@" >"$log" 2>&1; then
     tail -n 60 "$log" >&2
     echo "container-tests: building $image failed (log: $log)" >&2
     exit 1
