@@ -118,8 +118,8 @@ phase "base image"
 ensure_debian_base_image
 
 # --format docker: the OCI image format has no HEALTHCHECK, and podman drops it there.
-# --force-rm: a failed or interrupted build removes its working containers too (they
-# stayed behind, holding their layers, when a build was interrupted without it).
+# --force-rm: a failed build removes its working containers too (an interrupted one
+# does not: remove_build_leftovers above).
 build_image() {
   local image=$1 log="$out_dir/build-$1.log"
   shift
