@@ -36,10 +36,18 @@ function connect(address) {
 
 const DAMPING = {nonlinear: 'DAMPING_LAW_NONLINEAR', linear: 'DAMPING_LAW_LINEAR'};
 
-// ModelSpec of the paper's case: every input at its default but the load ratio and the
-// damping law ('nonlinear' or 'linear'); extra gear-pair fields may be given.
+// ModelSpec of the paper's case: every input at its default but the load ratio (the
+// loading given as forces) and the damping law ('nonlinear' or 'linear'); extra
+// gear-pair fields may be given.
 function model({loadRatio, damping = 'nonlinear', gearPair = {}}) {
-  return {loading: {load_ratio: loadRatio}, damping: DAMPING[damping], gear_pair: gearPair};
+  return {loading: {forces: {load_ratio: loadRatio}}, damping: DAMPING[damping],
+          gear_pair: gearPair};
+}
+
+// 'load_ratio' -> 'SWEEP_PARAMETER_LOAD_RATIO': the sweep parameters are an enum whose
+// value names are the parameters' names (Describe lists them).
+function sweepParameter(name) {
+  return 'SWEEP_PARAMETER_' + name.toUpperCase();
 }
 
 function deadline(seconds) {
@@ -54,15 +62,19 @@ function steadyState(client, spec, {timeoutS = 60} = {}) {
   });
 }
 
-// The result of a SteadyState response as plain values.
+// The result of a SteadyState response as plain values: the orbit's metrics and its
+// Floquet multipliers ([re, im] pairs, largest modulus first) with the stability verdict.
 function steadySummary(response) {
+  const result = response.result;
   return {
-    outcome: response.outcome,
-    status: response.metrics.status,
-    multiplicity: response.multiplicity,
-    x_max_m: response.metrics.x_max_m,
-    x_min_m: response.metrics.x_min_m,
-    a_rms_m_s2: response.metrics.a_rms_m_s2,
+    outcome: result.outcome,
+    status: result.metrics.status,
+    multiplicity: result.multiplicity,
+    x_max_m: result.metrics.x_max_m,
+    x_min_m: result.metrics.x_min_m,
+    a_rms_m_s2: result.metrics.a_rms_m_s2,
+    floquet_multipliers: result.floquet_multipliers.map((mu) => [mu.re, mu.im]),
+    stable: result.stable,
     cache_hit: response.cache_hit,
   };
 }
@@ -112,7 +124,7 @@ function simulateSummary(result) {
 // Sweep over one parameter (a name Describe lists): resolves with the points, sorted by
 // index (the server sends them as they finish).
 function sweep(client, parameter, values, spec, {timeoutS = 120} = {}) {
-  const request = {model: model(spec), inner: {parameter, values}};
+  const request = {model: model(spec), inner: {parameter: sweepParameter(parameter), values}};
   return new Promise((resolve, reject) => {
     const call = client.Sweep(request, {deadline: deadline(timeoutS)});
     const points = [];
@@ -122,13 +134,16 @@ function sweep(client, parameter, values, spec, {timeoutS = 120} = {}) {
   });
 }
 
+// A point carries either its result or, when the server rejected its inputs, the
+// violations (the oneof `answer`).
 function pointSummary(point) {
+  const valid = point.answer === 'result';
   return {
     index: point.index,
     value: point.inner_value,
-    valid: point.valid,
-    status: point.valid ? point.metrics.status : null,
-    x_max_m: point.valid ? point.metrics.x_max_m : null,
+    valid,
+    status: valid ? point.result.metrics.status : null,
+    x_max_m: valid ? point.result.metrics.x_max_m : null,
   };
 }
 

@@ -55,7 +55,8 @@ def test_its_steady_state_is_the_clis(demo_lines, cli):
     steady = lines["steady"]
     assert steady["outcome"] == "STEADY_OUTCOME_CONVERGED"
     assert steady["status"] == "IMPACT_STATUS_" + expected["status"].upper()
-    for key in ("multiplicity", "x_max_m", "x_min_m", "a_rms_m_s2"):
+    for key in ("multiplicity", "x_max_m", "x_min_m", "a_rms_m_s2", "floquet_multipliers",
+                "stable"):
         assert steady[key] == expected[key], key  # doubles through JSON: bit for bit
 
 
