@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The paper's figures 4-14 and thresholds, drawn from the running service.
+# The paper's figures 4-14 and thresholds, and the figures of docs/dynamics.md, drawn
+# from the running service.
 #
 #   1. installs missing Debian packages and builds gearrattle-server and the Python stubs
 #      if needed (CMake preset "release"; builds take the shared build lock);
@@ -8,7 +9,8 @@
 #      a server that is already running;
 #   3. runs `python3 -m gearrattle.reproduce --address ... --out OUT`: PNG figures and the
 #      CSV data behind each under OUT/figures/, the six paper cases and the thresholds on
-#      stdout;
+#      stdout; then `python3 -m gearrattle.dynamics_figures --out OUT/dynamics` (the
+#      frequency response with its folds, bifurcation diagrams, a basin; about 25 s);
 #   4. stops the server it started, whatever happens.
 #
 # usage: scripts/reproduce-paper.sh [--address HOST:PORT] [--out DIR (default <repo>/out)]
@@ -23,7 +25,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --address) address=$2; shift 2 ;;
     --out) out_dir=$2; shift 2 ;;
-    -h | --help) sed -n '2,15p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -h | --help) sed -n '2,18p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "reproduce-paper: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -58,3 +60,5 @@ fi
 # --- 3. the figures ------------------------------------------------------------------
 PYTHONPATH="$build_dir/python:$repo/client/python${PYTHONPATH:+:$PYTHONPATH}" MPLBACKEND=Agg \
   "$python" -m gearrattle.reproduce --address "$address" --out "$out_dir"
+PYTHONPATH="$build_dir/python:$repo/client/python${PYTHONPATH:+:$PYTHONPATH}" MPLBACKEND=Agg \
+  "$python" -m gearrattle.dynamics_figures --address "$address" --out "$out_dir/dynamics"

@@ -149,7 +149,8 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
   // The orbit: k periods from t = n T, with times measured from there.
   const RunOutcome walked =
       internal::WalkOrbit(model, propagator.get(), k, options.samples_per_period,
-                          options.keep_orbit_samples, result.converged(), &phase_state, &result,
+                          options.keep_orbit_samples, result.converged() && options.compute_floquet,
+                          &phase_state, &result,
                           cancel);
   if (walked != RunOutcome::kCompleted) result.outcome = FromRunOutcome(walked);
   result.statistics = propagator->statistics();

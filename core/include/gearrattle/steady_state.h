@@ -35,6 +35,10 @@ struct SteadyStateOptions {
   int samples_per_period = 2048;
   // Keep the orbit samples in the result (the metrics are computed either way).
   bool keep_orbit_samples = true;
+  // The Floquet multipliers of a converged orbit (the tangent carried along the metrics
+  // pass; docs/performance.md has its cost). Services always compute them: a cached
+  // result must hold everything a request can ask for.
+  bool compute_floquet = true;
 
   bool IsValid(std::string* error) const;
   // Records every violation (field names "options.*", "model.initial_state.*",

@@ -1,0 +1,82 @@
+// Benchmarks of the nonlinear dynamics (docs/performance.md, "Dynamics"): what the exact
+// Floquet multipliers add to a steady state, a 200-point frequency continuation of the
+// GSLD alpha 5 case, and Lyapunov exponents over 10^4 periods at 1 kHz.
+#include <benchmark/benchmark.h>
+
+#include "gearrattle/continuation.h"
+#include "gearrattle/lyapunov.h"
+#include "gearrattle/model.h"
+#include "gearrattle/steady_state.h"
+
+namespace gearrattle::core {
+namespace {
+
+Model At(DampingLaw law, double alpha, double frequency_hz) {
+  LoadingSpec loading;
+  loading.load_ratio = alpha;
+  loading.frequency_hz = frequency_hz;
+  return ResolveModel(GearPairSpec{}, loading, law).model;
+}
+
+// A steady state from rest, metrics included, orbit samples not kept; with or without
+// the multipliers (the tangent rides along the metrics pass, one orbit).
+void SteadyState(benchmark::State& state, double alpha, double frequency_hz, bool floquet) {
+  const Model model = At(DampingLaw::kNonlinear, alpha, frequency_hz);
+  SteadyStateOptions options;
+  options.keep_orbit_samples = false;
+  options.compute_floquet = floquet;
+  for (auto _ : state) {
+    const SteadyStateResult r = SolveSteadyState(model, options);
+    if (!r.converged()) state.SkipWithError("steady state did not converge");
+    if (floquet != r.floquet.computed) state.SkipWithError("multipliers not as asked");
+    benchmark::DoNotOptimize(r.floquet.multipliers[0].re);
+  }
+}
+
+BENCHMARK_CAPTURE(SteadyState, paper_20Hz_alpha0.5_plain, 0.5, 20.0, false);
+BENCHMARK_CAPTURE(SteadyState, paper_20Hz_alpha0.5_floquet, 0.5, 20.0, true);
+BENCHMARK_CAPTURE(SteadyState, 1kHz_alpha0.5_plain, 0.5, 1000.0, false);
+BENCHMARK_CAPTURE(SteadyState, 1kHz_alpha0.5_floquet, 0.5, 1000.0, true);
+BENCHMARK_CAPTURE(SteadyState, 3100Hz_alpha0.5_plain, 0.5, 3100.0, false);
+BENCHMARK_CAPTURE(SteadyState, 3100Hz_alpha0.5_floquet, 0.5, 3100.0, true);
+
+// 200 branch points of the GSLD alpha 5 resonance from 2000 Hz, folds and grazings
+// located on the way (max_step 0.005: the 200 points end before 9000 Hz).
+void ContinuationGsld5(benchmark::State& state) {
+  ContinuationSpec spec;
+  spec.damping_law = DampingLaw::kLinear;
+  spec.loading.load_ratio = 5.0;
+  spec.start = 2000.0;
+  spec.stop = 9000.0;
+  spec.max_points = 200;
+  spec.max_step = 0.005;
+  spec.steady.samples_per_period = 64;
+  std::size_t points = 0;
+  for (auto _ : state) {
+    points = 0;
+    const ContinuationSummary summary =
+        Continue(spec, nullptr, [&](const BranchPoint&) { ++points; });
+    if (summary.end != BranchEnd::kMaxPoints) state.SkipWithError(summary.message.c_str());
+  }
+  state.counters["points"] = static_cast<double>(points);
+}
+BENCHMARK(ContinuationGsld5)->Unit(benchmark::kMillisecond);
+
+// 10^4 periods of tangent map and QR at 1 kHz (no transient): a periodic attractor
+// (alpha 0.5) and a chaotic one (alpha 0.3).
+void Lyapunov(benchmark::State& state, double alpha) {
+  const Model model = At(DampingLaw::kNonlinear, alpha, 1000.0);
+  LyapunovOptions options;
+  options.transient_periods = 0;
+  options.periods = 10000;
+  for (auto _ : state) {
+    const LyapunovResult r = ComputeLyapunov(model, options);
+    benchmark::DoNotOptimize(r.exponents[0]);
+  }
+  state.counters["periods"] = options.periods;
+}
+BENCHMARK_CAPTURE(Lyapunov, 1kHz_alpha0.5_periodic, 0.5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Lyapunov, 1kHz_alpha0.3_chaotic, 0.3)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace gearrattle::core
