@@ -144,3 +144,26 @@ def test_bad_dynamics_requests_name_the_flag_and_exit_3(cli, server):
     with Client(server.address) as client, pytest.raises(GearRattleError) as error:
         client.lyapunov(periods=1)
     assert "options.periods" in str(error.value)
+
+
+def test_the_dynamics_figures_are_drawn_through_the_service(server, tmp_path):
+    """python -m gearrattle.dynamics_figures: every PNG of docs/dynamics.md, and the
+    summary's folds where continuation puts them (the docs quote 5685.586 and
+    4989.411 Hz)."""
+    import subprocess
+    import sys
+    out = tmp_path / "dynamics"
+    run = subprocess.run([sys.executable, "-m", "gearrattle.dynamics_figures", "--address",
+                          server.address, "--out", str(out)], capture_output=True, text=True,
+                         timeout=280)
+    assert run.returncode == 0, run.stderr
+    for name in ("frc_gsld_alpha5", "diagram_frequency_defaults", "diagram_alpha_1khz",
+                 "basin_gsld_alpha5_5400hz"):
+        assert (out / f"{name}.png").stat().st_size > 10_000, name
+    summary = json.loads((out / "summary.json").read_text())
+    upper, lower = summary["frequency_response"]["folds_hz"]
+    # Located to ~1e-10 relative; 1e-3 Hz is the docs' rounding.
+    assert abs(upper - 5685.586) < 1e-3 and abs(lower - 4989.411) < 1e-3
+    assert summary["basin_attractors"] == 2
+    verdicts = dict(zip(summary["alpha_table"]["load_ratio"], summary["alpha_table"]["verdict"]))
+    assert verdicts[0.3] == "chaotic" and verdicts[0.9] == "periodic"
