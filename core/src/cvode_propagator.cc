@@ -423,7 +423,7 @@ CvodePropagator::StepOutcome CvodePropagator::TakeSwitch(Stretch* stretch,
     }
   }
   const bool at_end = stretch->tau_end - at.tau <= kNegligibleRemainder * std::abs(stretch->tau_end);
-  if (stretch->want_critical) {
+  if (observer != nullptr && stretch->want_critical) {
     observer->OnCriticalPoint(CriticalKind::kArcEnd, SampleAt(*stretch, at, old_region), false);
     // At the very end the new arc starts in the next Advance(), which reports it.
     if (!at_end) {

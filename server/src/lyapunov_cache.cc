@@ -19,7 +19,7 @@ AttractorLookup ComputeLyapunovCached(SingleFlightCache* cache, const std::strin
     ToProto(result, &message);
     return {message.SerializeAsString(), result.outcome == core::RunOutcome::kCompleted};
   };
-  computation.open = [&](std::string bytes) { return lookup.result.ParseFromString(bytes); };
+  computation.open = [&](const std::string& bytes) { return lookup.result.ParseFromString(bytes); };
   computation.opened_cancelled = [&] {
     return lookup.result.outcome() == v1::RUN_OUTCOME_CANCELLED;
   };
