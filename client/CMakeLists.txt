@@ -3,17 +3,25 @@
 find_package(CLI11 CONFIG QUIET)
 find_package(nlohmann_json 3.10 REQUIRED)
 
-# gearrattle: the command-line client.
+# gearrattle: the command-line client. Everything but main() is the library
+# gearrattle::cli, which the CLI's unit tests (tests/cli) link too.
 file(GLOB gearrattle_cli_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/commands/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/check/*.cc)
-add_executable(gearrattle ${gearrattle_cli_sources})
-target_link_libraries(gearrattle PRIVATE gearrattle::proto nlohmann_json::nlohmann_json
-                      gearrattle::warnings)
+list(REMOVE_ITEM gearrattle_cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cc)
+add_library(gearrattle_cli STATIC ${gearrattle_cli_sources})
+add_library(gearrattle::cli ALIAS gearrattle_cli)
+target_include_directories(gearrattle_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gearrattle_cli PUBLIC gearrattle::proto nlohmann_json::nlohmann_json
+                      PRIVATE gearrattle::warnings)
 if(TARGET CLI11::CLI11)
-  target_link_libraries(gearrattle PRIVATE CLI11::CLI11)
+  target_link_libraries(gearrattle_cli PUBLIC CLI11::CLI11)
 endif()
+target_compile_definitions(gearrattle_cli PRIVATE GEARRATTLE_VERSION="${PROJECT_VERSION}")
+
+add_executable(gearrattle cli/main.cc)
+target_link_libraries(gearrattle PRIVATE gearrattle::cli gearrattle::warnings)
 target_compile_definitions(gearrattle PRIVATE GEARRATTLE_VERSION="${PROJECT_VERSION}")
 
 # python_stubs: the generated modules of the Python package `gearrattle` (client/python),

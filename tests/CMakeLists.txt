@@ -33,6 +33,17 @@ if(TARGET gearrattle::server)
   endif()
 endif()
 
+if(TARGET gearrattle::cli)
+  # The CLI's own logic without a server: reference files, comparisons, reports.
+  file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cc)
+  foreach(source ${cli_sources})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE gearrattle::cli GTest::gtest_main gearrattle::warnings)
+    gtest_discover_tests(${name} PROPERTIES LABELS "unit;cli" DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/CMakeLists.txt)
   add_subdirectory(e2e)
   add_subdirectory(scaleout)  # after e2e: it reuses GEARRATTLE_TEST_PYTHON

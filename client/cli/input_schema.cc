@@ -22,6 +22,17 @@ std::string EnumPrefix(const gp::EnumDescriptor* type) {
   return prefix + "_";
 }
 
+// The options messages of the requests, each the root of its inputs.
+struct OptionsMessage {
+  InputRoot root;
+  const gp::Descriptor* (*type)();
+};
+constexpr OptionsMessage kOptionsMessages[] = {
+    {InputRoot::kSteady, &v1::SteadyOptions::descriptor},
+    {InputRoot::kShooting, &v1::ShootingOptions::descriptor},
+    {InputRoot::kLyapunov, &v1::LyapunovOptions::descriptor},
+};
+
 std::string Joined(const std::vector<const gp::FieldDescriptor*>& path) {
   std::string text;
   for (const gp::FieldDescriptor* f : path) text += (text.empty() ? "" : ".") + f->name();
@@ -84,9 +95,9 @@ const InputSchema& InputSchema::Get() {
 InputSchema::InputSchema() {
   std::vector<const gp::FieldDescriptor*> prefix;
   Collect(InputRoot::kModel, v1::ModelSpec::descriptor(), &prefix);
-  Collect(InputRoot::kSteady, v1::SteadyOptions::descriptor(), &prefix);
-  Collect(InputRoot::kShooting, v1::ShootingOptions::descriptor(), &prefix);
-  Collect(InputRoot::kLyapunov, v1::LyapunovOptions::descriptor(), &prefix);
+  for (const OptionsMessage& options : kOptionsMessages) {
+    Collect(options.root, options.type(), &prefix);
+  }
   // One namespace per command (the model and one options message): a name that stood
   // for two fields would make flags ambiguous. The proto is ours, so this is a
   // programming error, caught by the first run of any test.
@@ -137,10 +148,22 @@ void InputSchema::Collect(InputRoot root, const gp::Descriptor* message,
   }
 }
 
+std::optional<InputRoot> OptionsRootOf(const gp::Descriptor* type) {
+  for (const OptionsMessage& options : kOptionsMessages) {
+    if (options.type() == type) return options.root;
+  }
+  return std::nullopt;
+}
+
 const InputField* InputSchema::Find(std::string_view name, bool* micrometres) const {
+  return Find(name, InputRoot::kSteady, micrometres);
+}
+
+const InputField* InputSchema::Find(std::string_view name, InputRoot options_root,
+                                    bool* micrometres) const {
   const std::string wanted = Normalize(name);
   for (const InputField& field : fields_) {
-    if (field.root != InputRoot::kModel && field.root != InputRoot::kSteady) continue;
+    if (field.root != InputRoot::kModel && field.root != options_root) continue;
     if (std::find(field.names.begin(), field.names.end(), wanted) == field.names.end()) continue;
     if (micrometres != nullptr) {
       *micrometres = !field.micrometre_flag.empty() && Normalize(field.micrometre_flag) == wanted;

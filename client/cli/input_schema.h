@@ -8,6 +8,7 @@
 
 #include <google/protobuf/descriptor.h>
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +40,10 @@ struct InputField {
   std::vector<std::string> Choices() const;
 };
 
+// The options root whose inputs a message type holds (SteadyOptions: kSteady), or nullopt
+// for a message that is no options message of the schema.
+std::optional<InputRoot> OptionsRootOf(const google::protobuf::Descriptor* type);
+
 // Names compare without regard to case or to '-' against '_': "Half-Backlash-um" ->
 // "half_backlash_um".
 std::string Normalize(std::string_view name);
@@ -62,6 +67,9 @@ class InputSchema {
   // for, or nullptr. With `micrometres`, set when the name was the field's micrometre
   // twin.
   const InputField* Find(std::string_view name, bool* micrometres = nullptr) const;
+  // The same among the model's fields and those of one options message (`options_root`),
+  // as a request of that options message sees them.
+  const InputField* Find(std::string_view name, InputRoot options_root, bool* micrometres) const;
   // The field at a request path ("model.loading.forces.load_ratio"), or nullptr.
   const InputField* FindByRequestPath(std::string_view path) const;
 

@@ -47,6 +47,8 @@ class ModelInputs {
   gearrattle::v1::SteadyOptions ToSteadyOptions() const;
   gearrattle::v1::ShootingOptions ToShootingOptions() const;
   gearrattle::v1::LyapunovOptions ToLyapunovOptions() const;
+  // The inputs of one options root, set in `options` (a message of that root's type).
+  void FillOptions(InputRoot root, google::protobuf::Message* options) const { Fill(root, options); }
 
  private:
   struct Entry {

@@ -1,6 +1,9 @@
 #include "params_json.h"
 
+#include <optional>
+
 #include "errors.h"
+#include "message_json.h"
 
 namespace gearrattle::cli {
 namespace gp = google::protobuf;
@@ -61,29 +64,87 @@ Json ValueOf(const InputField& field, const gp::Message& root) {
   }
 }
 
-std::string KnownKeys() {
+// The model and options fields of a request message (either may be missing).
+struct RequestParts {
+  const gp::FieldDescriptor* model = nullptr;
+  const gp::FieldDescriptor* options = nullptr;
+  InputRoot options_root = InputRoot::kModel;  // kModel: no options message
+};
+
+RequestParts PartsOf(const gp::Descriptor* request) {
+  RequestParts parts;
+  for (int i = 0; i < request->field_count(); ++i) {
+    const gp::FieldDescriptor* f = request->field(i);
+    if (f->message_type() == nullptr) continue;
+    if (f->message_type() == v1::ModelSpec::descriptor()) {
+      parts.model = f;
+    } else if (const std::optional<InputRoot> root = OptionsRootOf(f->message_type())) {
+      parts.options = f;
+      parts.options_root = *root;
+    }
+  }
+  return parts;
+}
+
+bool IsOwnArgument(const RequestParts& parts, const gp::FieldDescriptor* f) {
+  return f != nullptr && f != parts.model && f != parts.options;
+}
+
+std::string KnownKeys(InputRoot options_root, const gp::Descriptor* request) {
   std::string keys;
   for (const InputField& field : InputSchema::Get().fields()) {
-    if (field.root == InputRoot::kModel || field.root == InputRoot::kSteady) keys += " " + field.key;
+    if (field.root == InputRoot::kModel || field.root == options_root) keys += " " + field.key;
+  }
+  if (request == nullptr) return keys;
+  const RequestParts parts = PartsOf(request);
+  for (int i = 0; i < request->field_count(); ++i) {
+    if (IsOwnArgument(parts, request->field(i))) keys += " " + request->field(i)->name();
   }
   return keys;
+}
+
+// The inputs of `params` (those of the model and of `options_root`), with the request's
+// own arguments set in `request` when there is one.
+ModelInputs ReadInputs(const Json& params, InputRoot options_root, gp::Message* request,
+                       const std::string& context) {
+  if (!params.is_object()) {
+    throw UsageError(context + " must be a JSON object, got " + params.dump());
+  }
+  const RequestParts parts = request != nullptr ? PartsOf(request->GetDescriptor()) : RequestParts();
+  ModelInputs inputs;
+  for (const auto& [key, value] : params.items()) {
+    const std::string where = context + "." + key;
+    if (value.is_null()) continue;  // null reads as "unset": the server's default
+    if (request != nullptr) {
+      const gp::FieldDescriptor* own = request->GetDescriptor()->FindFieldByName(key);
+      if (IsOwnArgument(parts, own)) {
+        SetFieldFromJson(value, own, request, where);
+        continue;
+      }
+    }
+    bool micrometres = false;
+    const InputField* field = InputSchema::Get().Find(key, options_root, &micrometres);
+    if (field == nullptr) {
+      throw UsageError(where + ": unknown parameter; known:" +
+                       KnownKeys(options_root, request != nullptr ? request->GetDescriptor() : nullptr));
+    }
+    inputs.SetFromJson(*field, value, micrometres, where);
+  }
+  return inputs;
+}
+
+void AddInputs(InputRoot root, const gp::Message& message, Json* params) {
+  for (const InputField& field : InputSchema::Get().fields()) {
+    if (field.root != root) continue;
+    Json value = ValueOf(field, message);
+    if (!value.is_null()) (*params)[field.key] = std::move(value);
+  }
 }
 
 }  // namespace
 
 ModelInputs ModelInputsFromJson(const Json& params, const std::string& context) {
-  if (!params.is_object()) {
-    throw UsageError(context + " must be a JSON object, got " + params.dump());
-  }
-  ModelInputs inputs;
-  for (const auto& [key, value] : params.items()) {
-    const std::string where = context + "." + key;
-    if (value.is_null()) continue;  // null reads as "unset": the server's default
-    bool micrometres = false;
-    const InputField* field = InputSchema::Get().Find(key, &micrometres);
-    if (field == nullptr) throw UsageError(where + ": unknown parameter; known:" + KnownKeys());
-    inputs.SetFromJson(*field, value, micrometres, where);
-  }
+  ModelInputs inputs = ReadInputs(params, InputRoot::kSteady, nullptr, context);
   try {
     static_cast<void>(inputs.ToModelSpec());
   } catch (const UsageError& error) {
@@ -94,15 +155,41 @@ ModelInputs ModelInputsFromJson(const Json& params, const std::string& context) 
 
 Json ParamsJsonFromSpec(const v1::ModelSpec& spec, const v1::SteadyOptions& options) {
   Json params = Json::object();
-  for (const InputField& field : InputSchema::Get().fields()) {
-    if (field.root != InputRoot::kModel && field.root != InputRoot::kSteady) continue;
-    const gp::Message& root = field.root == InputRoot::kModel
-                                  ? static_cast<const gp::Message&>(spec)
-                                  : static_cast<const gp::Message&>(options);
-    Json value = ValueOf(field, root);
-    if (!value.is_null()) params[field.key] = std::move(value);
+  AddInputs(InputRoot::kModel, spec, &params);
+  AddInputs(InputRoot::kSteady, options, &params);
+  return params;
+}
+
+Json RequestParamsJson(const gp::Message& request) {
+  const RequestParts parts = PartsOf(request.GetDescriptor());
+  const gp::Reflection* r = request.GetReflection();
+  Json params = Json::object();
+  if (parts.model != nullptr) AddInputs(InputRoot::kModel, r->GetMessage(request, parts.model), &params);
+  if (parts.options != nullptr) {
+    AddInputs(parts.options_root, r->GetMessage(request, parts.options), &params);
+  }
+  const gp::Descriptor* type = request.GetDescriptor();
+  for (int i = 0; i < type->field_count(); ++i) {
+    const gp::FieldDescriptor* f = type->field(i);
+    if (!IsOwnArgument(parts, f)) continue;
+    const bool set = f->is_repeated() ? r->FieldSize(request, f) > 0 : r->HasField(request, f);
+    if (set) params[f->name()] = FieldToJson(request, f);
   }
   return params;
+}
+
+void RequestFromParamsJson(const Json& params, gp::Message* request, const std::string& context) {
+  const RequestParts parts = PartsOf(request->GetDescriptor());
+  const ModelInputs inputs = ReadInputs(params, parts.options_root, request, context);
+  const gp::Reflection* r = request->GetReflection();
+  try {
+    if (parts.model != nullptr) r->MutableMessage(request, parts.model)->CopyFrom(inputs.ToModelSpec());
+    if (parts.options != nullptr) {
+      inputs.FillOptions(parts.options_root, r->MutableMessage(request, parts.options));
+    }
+  } catch (const UsageError& error) {
+    throw UsageError(context + ": " + error.what());
+  }
 }
 
 v1::ModelSpec MergeOverDefaults(const v1::ModelSpec& defaults, const v1::ModelSpec& request) {

@@ -24,6 +24,18 @@ ModelInputs ModelInputsFromJson(const Json& params, const std::string& context);
 Json ParamsJsonFromSpec(const gearrattle::v1::ModelSpec& spec,
                         const gearrattle::v1::SteadyOptions& options);
 
+// A whole request's params object: each input of its model and of its options message
+// under its canonical key (as above), then every other field the request sets (the
+// command's own arguments: "continuation", "axis", "direction", ...) under its proto
+// name, by the rules of message_json.h. Reading it back gives the same request.
+Json RequestParamsJson(const google::protobuf::Message& request);
+
+// Fills `request` (a fresh message of the request's type) from a params object written
+// by RequestParamsJson, or by hand with any name of each input (aliases, flags, proto
+// names). UsageErrors are prefixed with `context`, as for ModelInputsFromJson.
+void RequestFromParamsJson(const Json& params, google::protobuf::Message* request,
+                           const std::string& context);
+
 // The request as the server will see it: `request` over `defaults` (from Describe), by
 // protobuf's merge: set fields win, and a oneof member set in the request replaces the
 // default's (torques replace the default forces).

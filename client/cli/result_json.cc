@@ -9,38 +9,11 @@ namespace {
 
 using FieldType = gp::FieldDescriptor::CppType;
 
-Json Scalar(const gp::Message& m, const gp::FieldDescriptor* f, int index) {
-  const gp::Reflection* r = m.GetReflection();
-  const bool repeated = index >= 0;
-  switch (f->cpp_type()) {
-    case FieldType::CPPTYPE_DOUBLE:
-      return repeated ? r->GetRepeatedDouble(m, f, index) : r->GetDouble(m, f);
-    case FieldType::CPPTYPE_FLOAT:
-      return repeated ? r->GetRepeatedFloat(m, f, index) : r->GetFloat(m, f);
-    case FieldType::CPPTYPE_INT32:
-      return repeated ? r->GetRepeatedInt32(m, f, index) : r->GetInt32(m, f);
-    case FieldType::CPPTYPE_INT64:
-      return repeated ? r->GetRepeatedInt64(m, f, index) : r->GetInt64(m, f);
-    case FieldType::CPPTYPE_UINT32:
-      return repeated ? r->GetRepeatedUInt32(m, f, index) : r->GetUInt32(m, f);
-    case FieldType::CPPTYPE_UINT64:
-      return repeated ? r->GetRepeatedUInt64(m, f, index) : r->GetUInt64(m, f);
-    case FieldType::CPPTYPE_BOOL:
-      return repeated ? r->GetRepeatedBool(m, f, index) : r->GetBool(m, f);
-    case FieldType::CPPTYPE_STRING:
-      return repeated ? r->GetRepeatedString(m, f, index) : r->GetString(m, f);
-    case FieldType::CPPTYPE_ENUM:
-      return EnumValueName(repeated ? r->GetRepeatedEnum(m, f, index) : r->GetEnum(m, f));
-    case FieldType::CPPTYPE_MESSAGE: break;
-  }
-  return nullptr;
-}
-
 // A message as the list of its fields' values (an element of a repeated message).
 Json Tuple(const gp::Message& m) {
   Json tuple = Json::array();
   const gp::Descriptor* type = m.GetDescriptor();
-  for (int i = 0; i < type->field_count(); ++i) tuple.push_back(Scalar(m, type->field(i), -1));
+  for (int i = 0; i < type->field_count(); ++i) tuple.push_back(ScalarJson(m, type->field(i), -1));
   return tuple;
 }
 
@@ -56,13 +29,13 @@ void AddField(const gp::Message* m, const gp::FieldDescriptor* f, const std::str
     for (int i = 0; i < size; ++i) {
       list.push_back(f->cpp_type() == FieldType::CPPTYPE_MESSAGE
                          ? Tuple(m->GetReflection()->GetRepeatedMessage(*m, f, i))
-                         : Scalar(*m, f, i));
+                         : ScalarJson(*m, f, i));
     }
     (*out)[key] = std::move(list);
     return;
   }
   if (f->cpp_type() != FieldType::CPPTYPE_MESSAGE) {
-    (*out)[key] = m != nullptr ? Scalar(*m, f, -1) : Json(nullptr);
+    (*out)[key] = m != nullptr ? ScalarJson(*m, f, -1) : Json(nullptr);
     return;
   }
   const gp::Message* child = m != nullptr && m->GetReflection()->HasField(*m, f)
@@ -89,6 +62,33 @@ void AddFields(const gp::Message* message, const gp::Descriptor* type, const std
 }
 
 }  // namespace
+
+Json ScalarJson(const gp::Message& m, const gp::FieldDescriptor* f, int index) {
+  const gp::Reflection* r = m.GetReflection();
+  const bool repeated = index >= 0;
+  switch (f->cpp_type()) {
+    case FieldType::CPPTYPE_DOUBLE:
+      return repeated ? r->GetRepeatedDouble(m, f, index) : r->GetDouble(m, f);
+    case FieldType::CPPTYPE_FLOAT:
+      return repeated ? r->GetRepeatedFloat(m, f, index) : r->GetFloat(m, f);
+    case FieldType::CPPTYPE_INT32:
+      return repeated ? r->GetRepeatedInt32(m, f, index) : r->GetInt32(m, f);
+    case FieldType::CPPTYPE_INT64:
+      return repeated ? r->GetRepeatedInt64(m, f, index) : r->GetInt64(m, f);
+    case FieldType::CPPTYPE_UINT32:
+      return repeated ? r->GetRepeatedUInt32(m, f, index) : r->GetUInt32(m, f);
+    case FieldType::CPPTYPE_UINT64:
+      return repeated ? r->GetRepeatedUInt64(m, f, index) : r->GetUInt64(m, f);
+    case FieldType::CPPTYPE_BOOL:
+      return repeated ? r->GetRepeatedBool(m, f, index) : r->GetBool(m, f);
+    case FieldType::CPPTYPE_STRING:
+      return repeated ? r->GetRepeatedString(m, f, index) : r->GetString(m, f);
+    case FieldType::CPPTYPE_ENUM:
+      return EnumValueName(repeated ? r->GetRepeatedEnum(m, f, index) : r->GetEnum(m, f));
+    case FieldType::CPPTYPE_MESSAGE: break;
+  }
+  return nullptr;
+}
 
 std::string EnumValueName(const gp::EnumValueDescriptor* value) { return ChoiceName(value); }
 

@@ -26,6 +26,11 @@ void AddFlatFields(const google::protobuf::Message& message, Json* out);
 // `message` as one object by the same rules.
 Json FlatJson(const google::protobuf::Message& message);
 
+// One value of a scalar field (`index` >= 0: an element of a repeated field), an enum by
+// its printed name; null for a message field.
+Json ScalarJson(const google::protobuf::Message& message,
+                const google::protobuf::FieldDescriptor* field, int index);
+
 // An enum value's printed name: IMPACT_STATUS_DOUBLE_SIDED -> "double_sided".
 std::string EnumValueName(const google::protobuf::EnumValueDescriptor* value);
 

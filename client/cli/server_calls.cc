@@ -9,39 +9,66 @@
 namespace gearrattle::cli {
 namespace v1 = gearrattle::v1;
 
+namespace {
+
+// One unary call with the CLI's unary deadline; `name` is the method's, for the error.
+template <typename Request, typename Response>
+Response CallUnary(grpc::Status (v1::GearRattle::Stub::*method)(grpc::ClientContext*,
+                                                                  const Request&, Response*),
+                   v1::GearRattle::Stub& stub, const GlobalOptions& global,
+                   const Request& request, const char* name) {
+  grpc::ClientContext context;
+  ApplyDeadline(global, kDefaultUnaryTimeoutS, &context);
+  Response response;
+  const grpc::Status status = (stub.*method)(&context, request, &response);
+  if (!status.ok()) throw RpcFailure(std::string(name) + " on " + global.server, status);
+  return response;
+}
+
+}  // namespace
+
 v1::SteadyStateResponse CallSteadyState(v1::GearRattle::Stub& stub, const GlobalOptions& global,
                                         const v1::ModelSpec& model,
                                         const v1::SteadyOptions& options) {
   v1::SteadyStateRequest request;
   *request.mutable_model() = model;
   *request.mutable_options() = options;
-  grpc::ClientContext context;
-  ApplyDeadline(global, kDefaultUnaryTimeoutS, &context);
-  v1::SteadyStateResponse response;
-  const grpc::Status status = stub.SteadyState(&context, request, &response);
-  if (!status.ok()) throw RpcFailure("SteadyState on " + global.server, status);
-  return response;
+  return CallUnary(&v1::GearRattle::Stub::SteadyState, stub, global, request, "SteadyState");
 }
 
 v1::DescribeResponse CallDescribe(v1::GearRattle::Stub& stub, const GlobalOptions& global) {
-  grpc::ClientContext context;
-  ApplyDeadline(global, kDefaultUnaryTimeoutS, &context);
-  v1::DescribeResponse response;
-  const grpc::Status status = stub.Describe(&context, v1::DescribeRequest(), &response);
-  if (!status.ok()) throw RpcFailure("Describe on " + global.server, status);
-  return response;
+  return CallUnary(&v1::GearRattle::Stub::Describe, stub, global, v1::DescribeRequest(),
+                   "Describe");
+}
+
+v1::SteadyStateResponse CallPeriodicOrbit(v1::GearRattle::Stub& stub, const GlobalOptions& global,
+                                          const v1::PeriodicOrbitRequest& request) {
+  return CallUnary(&v1::GearRattle::Stub::PeriodicOrbit, stub, global, request, "PeriodicOrbit");
+}
+
+v1::LyapunovResponse CallLyapunov(v1::GearRattle::Stub& stub, const GlobalOptions& global,
+                                  const v1::LyapunovRequest& request) {
+  return CallUnary(&v1::GearRattle::Stub::Lyapunov, stub, global, request, "Lyapunov");
+}
+
+std::optional<v1::DescribeResponse> FetchDescribe(v1::GearRattle::Stub& stub,
+                                                  const GlobalOptions& global,
+                                                  const std::string& without) {
+  try {
+    return CallDescribe(stub, global);
+  } catch (const RpcFailure& failure) {
+    std::cerr << "warning: " << failure.what() << " failed: "
+              << DescribeRpcStatus(failure.status()) << "; " << without << '\n';
+    return std::nullopt;
+  }
 }
 
 std::optional<v1::ModelSpec> FetchServerDefaults(v1::GearRattle::Stub& stub,
                                                  const GlobalOptions& global) {
-  try {
-    return CallDescribe(stub, global).defaults();
-  } catch (const RpcFailure& failure) {
-    std::cerr << "warning: could not read the server's defaults (" << failure.what() << ": "
-              << DescribeRpcStatus(failure.status())
-              << "); \"params\" lists only the inputs given explicitly\n";
-    return std::nullopt;
-  }
+  const std::optional<v1::DescribeResponse> describe =
+      FetchDescribe(stub, global, kParamsWithoutDefaults);
+  if (!describe) return std::nullopt;
+  return describe->defaults();
 }
 
 Json FullParams(const std::optional<v1::ModelSpec>& defaults, const v1::ModelSpec& request,

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "cli_json.h"
 #include "connection.h"
@@ -17,6 +18,24 @@ gearrattle::v1::SteadyStateResponse CallSteadyState(gearrattle::v1::GearRattle::
 
 gearrattle::v1::DescribeResponse CallDescribe(gearrattle::v1::GearRattle::Stub& stub,
                                               const GlobalOptions& global);
+
+gearrattle::v1::SteadyStateResponse CallPeriodicOrbit(
+    gearrattle::v1::GearRattle::Stub& stub, const GlobalOptions& global,
+    const gearrattle::v1::PeriodicOrbitRequest& request);
+
+gearrattle::v1::LyapunovResponse CallLyapunov(gearrattle::v1::GearRattle::Stub& stub,
+                                              const GlobalOptions& global,
+                                              const gearrattle::v1::LyapunovRequest& request);
+
+// What a printed "params" object lacks when Describe fails.
+inline constexpr const char* kParamsWithoutDefaults =
+    "without the server's defaults, \"params\" lists only the inputs given explicitly";
+
+// Describe, or nullopt with a warning on stderr saying what goes without it (`without`,
+// e.g. "\"params\" lists only the inputs given explicitly").
+std::optional<gearrattle::v1::DescribeResponse> FetchDescribe(gearrattle::v1::GearRattle::Stub& stub,
+                                                              const GlobalOptions& global,
+                                                              const std::string& without);
 
 // The server's fully defaulted ModelSpec, or nullopt (with a warning on stderr) when
 // Describe fails: the caller then reports only the inputs that were set explicitly.

@@ -6,12 +6,15 @@
 #include <string>
 
 #include "../axis_flags.h"
+#include "../dynamics_json.h"
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../json_output.h"
 #include "../model_flags.h"
 #include "../output_stream.h"
+#include "../pinned_request.h"
 #include "../result_json.h"
+#include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -36,30 +39,6 @@ v1::DiagramDirection ParseDirection(const std::string& name) {
 
 std::string Name(const google::protobuf::EnumDescriptor* type, int number) {
   return EnumValueName(type->FindValueByNumber(number));
-}
-
-Json PointJson(const v1::DiagramPoint& point, const std::string& name) {
-  Json json = Json::object();
-  json["index"] = point.index();
-  json["value_index"] = point.value_index();
-  json["parameter"] = name;
-  json[name] = point.value();
-  json["value"] = point.value();
-  json["direction"] = Name(v1::DiagramDirection_descriptor(), point.direction());
-  json["valid"] = !point.has_invalid();
-  if (point.has_invalid()) {
-    Json violations = Json::array();
-    for (const v1::FieldViolation& v : point.invalid().violations()) violations.push_back(FlatJson(v));
-    json["violations"] = std::move(violations);
-    return json;
-  }
-  const v1::AttractorResult& r = point.result();
-  AddFlatFields(r, &json);
-  json["lyapunov_max"] = r.exponents().empty() ? Json(nullptr) : Json(r.exponents(0));
-  if (r.verdict() != v1::ATTRACTOR_VERDICT_PERIODIC) json["multiplicity"] = nullptr;
-  json["cache_key"] = point.cache_key();
-  json["cache_hit"] = point.cache_hit();
-  return json;
 }
 
 std::string Cell(std::string text, std::size_t width) {
@@ -100,6 +79,10 @@ int RunBifurcation(const BifurcationCommandOptions& options, const GlobalOptions
   const std::string name = ParameterName(request.axis().parameter());
 
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
+  Json params;
+  if (options.json) {
+    params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
+  }
   grpc::ClientContext context;
   ApplyDeadline(global, std::nullopt, &context);
   auto reader = stub->Bifurcation(&context, request);
@@ -110,7 +93,7 @@ int RunBifurcation(const BifurcationCommandOptions& options, const GlobalOptions
     if (point.has_result() && point.result().outcome() != v1::RUN_OUTCOME_COMPLETED) ++failed;
     try {
       if (options.json) {
-        std::cout << PointJson(point, name).dump() << '\n';
+        std::cout << DiagramPointToJson(point, name, params).dump() << '\n';
       } else {
         PrintRow(point, printed == 0);
       }

@@ -8,13 +8,16 @@
 #include <string>
 
 #include "../axis_flags.h"
+#include "../dynamics_json.h"
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../json_output.h"
 #include "../model_flags.h"
 #include "../number_parsing.h"
 #include "../output_stream.h"
+#include "../pinned_request.h"
 #include "../result_json.h"
+#include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -53,12 +56,6 @@ v1::ContinueRequest BuildRequest(const ContinueCommandOptions& options) {
   return request;
 }
 
-// The event's name, or null for an ordinary point.
-Json EventJson(v1::BranchEvent event) {
-  if (event == v1::BRANCH_EVENT_NONE) return nullptr;
-  return EnumValueName(v1::BranchEvent_descriptor()->FindValueByNumber(event));
-}
-
 // Fixed-width columns, so that rows print as the points arrive.
 std::string Cell(std::string text, std::size_t width) {
   if (text.size() < width) text.resize(width, ' ');
@@ -73,9 +70,11 @@ void PrintRow(const v1::BranchPoint& point, bool first) {
   }
   const v1::SteadyResult& orbit = point.orbit();
   const double mu1 = orbit.floquet_log_moduli().empty() ? 0.0 : orbit.floquet_log_moduli(0);
-  const Json event = EventJson(point.event());
   std::cout << Cell(std::to_string(point.index()), 6) << Cell(FormatForReading(point.value(), 10), 14)
-            << Cell(event.is_null() ? "-" : event.get<std::string>(), 16)
+            << Cell(point.event() == v1::BRANCH_EVENT_NONE
+                        ? "-"
+                        : EnumValueName(v1::BranchEvent_descriptor()->FindValueByNumber(point.event())),
+                    16)
             << Cell(std::to_string(orbit.multiplicity()), 3) << Cell(orbit.stable() ? "yes" : "no", 7)
             << Cell(FormatForReading(std::exp(mu1)), 12)
             << Cell(ImpactStatusName(orbit.metrics().status()), 22)
@@ -87,6 +86,10 @@ int RunContinue(const ContinueCommandOptions& options, const GlobalOptions& glob
   const v1::ContinueRequest request = BuildRequest(options);
   const std::string name = ParameterName(request.continuation().parameter());
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
+  Json params;
+  if (options.json) {
+    params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
+  }
   grpc::ClientContext context;
   ApplyDeadline(global, std::nullopt, &context);
   auto reader = stub->Continue(&context, request);
@@ -99,11 +102,7 @@ int RunContinue(const ContinueCommandOptions& options, const GlobalOptions& glob
     const v1::BranchPoint& point = message.point();
     try {
       if (options.json) {
-        Json json = FlatJson(point);
-        json[name] = point.value();
-        json["parameter"] = name;
-        json["event"] = EventJson(point.event());
-        std::cout << json.dump() << '\n';
+        std::cout << BranchPointToJson(point, name, params).dump() << '\n';
       } else {
         PrintRow(point, first);
       }

@@ -3,13 +3,15 @@
 #include <iostream>
 #include <memory>
 
+#include "../dynamics_json.h"
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../json_output.h"
 #include "../model_flags.h"
 #include "../output_stream.h"
+#include "../pinned_request.h"
 #include "../result_json.h"
-#include "../rpc_errors.h"
+#include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -55,22 +57,12 @@ int RunLyapunov(const LyapunovCommandOptions& options, const GlobalOptions& glob
   *request.mutable_model() = ToModelSpec(options.inputs);
   *request.mutable_options() = options.inputs.ToLyapunovOptions();
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
-  grpc::ClientContext context;
-  ApplyDeadline(global, kDefaultUnaryTimeoutS, &context);
-  v1::LyapunovResponse response;
-  const grpc::Status status = stub->Lyapunov(&context, request, &response);
-  if (!status.ok()) throw RpcFailure("Lyapunov on " + global.server, status);
+  const v1::LyapunovResponse response = CallLyapunov(*stub, global, request);
 
   const v1::AttractorResult& result = response.result();
   if (options.json) {
-    Json json = FlatJson(result);
-    // The period only means something for a periodic attractor.
-    if (result.verdict() != v1::ATTRACTOR_VERDICT_PERIODIC) json["multiplicity"] = nullptr;
-    json["lyapunov_max"] = result.exponents().empty() ? Json(nullptr) : Json(result.exponents(0));
-    json["cache_key"] = response.cache_key();
-    json["cache_hit"] = response.cache_hit();
-    json["resolved"] = FlatJson(response.model());
-    std::cout << json.dump() << '\n';
+    const Json params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
+    std::cout << LyapunovResponseToJson(response, params).dump() << '\n';
   } else {
     PrintTable(response, std::cout);
   }

@@ -4,12 +4,14 @@
 #include <iostream>
 #include <memory>
 
+#include "../dynamics_json.h"
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../json_output.h"
 #include "../model_flags.h"
 #include "../output_stream.h"
-#include "../result_json.h"
+#include "../pinned_request.h"
+#include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -54,17 +56,10 @@ int RunOrbit(const OrbitCommandOptions& options, const GlobalOptions& global) {
   *request.mutable_model() = ToModelSpec(options.inputs);
   *request.mutable_options() = options.inputs.ToShootingOptions();
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
-  grpc::ClientContext context;
-  ApplyDeadline(global, kDefaultUnaryTimeoutS, &context);
-  v1::SteadyStateResponse response;
-  const grpc::Status status = stub->PeriodicOrbit(&context, request, &response);
-  if (!status.ok()) throw RpcFailure("PeriodicOrbit on " + global.server, status);
+  const v1::SteadyStateResponse response = CallPeriodicOrbit(*stub, global, request);
   if (options.json) {
-    Json json = FlatJson(response.result());
-    json["cache_key"] = response.cache_key();
-    json["cache_hit"] = response.cache_hit();
-    json["resolved"] = FlatJson(response.model());
-    std::cout << json.dump() << '\n';
+    const Json params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
+    std::cout << OrbitResponseToJson(response, params).dump() << '\n';
   } else {
     PrintTable(response, std::cout);
   }
