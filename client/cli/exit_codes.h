@@ -8,7 +8,7 @@ enum ExitCode : int {
   kExitUsage = 2,     // bad flags or a bad input file: nothing was sent, or the file is unusable
   kExitServer = 3,    // the server or the RPC failed (unreachable, INVALID_ARGUMENT, deadline, ...)
   kExitMismatch = 4,  // `check`: a mismatch beyond tolerance, or a case that compared nothing
-  kExitOutput = 5,    // the output (stdout, --output, --events) could not be written in full
+  kExitOutput = 5,    // the output (stdout, --output, --events, --junit) could not be written in full
 };
 
 // Text for `gearrattle --help`.
@@ -20,7 +20,7 @@ inline constexpr const char* kExitCodeHelp =
     "     sweep: a point rejected, solver_failure or cancelled)\n"
     "  4  check: a result differs from the reference beyond its tolerance, or a case\n"
     "     compared no field\n"
-    "  5  local output error: stdout, --output or --events could not be written in full\n"
-    "     (disk full, I/O error); takes precedence over 3 and 4\n";
+    "  5  local output error: stdout, --output, --events or --junit could not be written\n"
+    "     in full (disk full, I/O error); takes precedence over 3 and 4\n";
 
 }  // namespace gearrattle::cli

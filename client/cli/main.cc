@@ -24,8 +24,8 @@ int RunCommandLine(CLI::App& app, const std::vector<Command>& commands, int argc
     for (const Command& command : commands) {
       if (command.subcommand->parsed()) return command.run();
     }
-    std::cerr << "error: no command given; one of: simulate, steady, sweep, check, describe, "
-                 "health\n(see `gearrattle --help`)\n";
+    std::cerr << "error: no command given; one of: simulate, steady, sweep, orbit, continue, "
+                 "lyapunov, bifurcation, check, pin, describe, health\n(see `gearrattle --help`)\n";
     return kExitUsage;
   } catch (const CLI::ParseError& error) {
     // --help and --version arrive here too, with exit code 0.
@@ -84,6 +84,7 @@ int Main(int argc, char** argv) {
   const std::vector<Command> commands = {
       AddSimulateCommand(&app, &global), AddSteadyCommand(&app, &global),
       AddSweepCommand(&app, &global),    AddCheckCommand(&app, &global),
+      AddPinCommand(&app, &global),
       AddDescribeCommand(&app, &global), AddHealthCommand(&app, &global),
       AddOrbitCommand(&app, &global),    AddContinueCommand(&app, &global),
       AddLyapunovCommand(&app, &global), AddBifurcationCommand(&app, &global),

@@ -1,35 +1,25 @@
-// Field-by-field comparison of a steady result with its reference, with a stated
-// tolerance per field. Defaults, when the reference gives none:
-//   exact   status, outcome, converged, periods_to_converge, multiplicity, entries_*,
-//           and every string or boolean;
-//   1e-9 b  x fields (x_max_m, x_min_m, x_rms_m, strobe_x_m, strobe_cycle_x_m): the
-//           reference data agree with an independent integrator to ~1e-11 b, so 1e-9 b
-//           leaves room for another root finder and summation order, not for a bug;
-//   1e-9 b w_n  velocities (strobe_v_m_s, impact velocities): the x tolerance over the
-//           fastest time scale 1/w_n;
-//   1e-6 relative  accelerations and peak forces: a is k x / m with k x ~ 1e4 times the
-//           difference of nearly equal terms near the switches, so it loses ~4 digits;
-//   1e-9 absolute  time fractions; 1e-9 relative anything else numeric.
-// A tolerance in the file is a number (absolute), {"abs": x, "rel": y} or "exact".
-// --tolerance-scale multiplies every numeric tolerance (never an exact one).
+// Field-by-field comparison of a result with its reference, with a stated tolerance per
+// field: the reference file's for that field if it gives one, else the first default
+// rule of the result's kind that matches (default_tolerances.h). Arrays are compared
+// element by element (`field[i]`), their lengths exactly; a field the server does not
+// return is skipped, as is one a rule declares not comparable (with its reason).
+// Results made of rows (a branch, a diagram) are compared row by row, each row's fields
+// named after it ("point[12].x_max_m"); rows that one side lacks are mismatches naming
+// the first index where they differ in number.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "../cli_json.h"
+#include "tolerance.h"
 
 namespace gearrattle::cli {
 
-struct ToleranceContext {
-  double half_backlash_m;          // b of the resolved model
-  double natural_frequency_rad_s;  // w_n of the resolved model
-  double scale = 1.0;              // --tolerance-scale
-};
-
 struct FieldComparison {
-  enum class Verdict { kOk, kMismatch, kSkipped };
-  std::string field;  // "x_max_m", "strobe_cycle_x_m[0]", ...
+  enum class Verdict { kOk, kMismatch, kSkipped, kNotComparable };
+  std::string field;  // "x_max_m", "strobe_cycle_x_m[0]", "point[3].event", ...
   std::string expected;
   std::string got;
   std::string difference;  // |got - expected| for numbers, empty otherwise
@@ -37,10 +27,24 @@ struct FieldComparison {
   Verdict verdict;
 };
 
-// Compares every field of `expected` with the same field of `got`. A field that `got`
-// lacks is kSkipped (the reference may hold diagnostics this server does not compute);
-// throws UsageError for a malformed tolerance.
+// How one row (an object of fields) is compared.
+struct ComparisonRules {
+  const std::vector<ToleranceRule>* defaults = nullptr;
+  Json overrides = Json::object();  // field -> tolerance, from the reference file
+  ToleranceContext context;
+  double widening = 1.0;  // multiplies the numeric defaults (never the file's tolerances)
+};
+
+// Compares every field of `expected` with the same field of `got`; `prefix` leads each
+// field's name ("point[3]."). Throws UsageError for a malformed tolerance in the file.
 std::vector<FieldComparison> CompareFields(const Json& expected, const Json& got,
-                                           const Json& tolerances, const ToleranceContext& context);
+                                           const ComparisonRules& rules,
+                                           const std::string& prefix = "");
+
+// Compares two lists of rows, row i with row i, each with the rules `rules_for` gives
+// for its expected row; `noun` names the rows ("point").
+std::vector<FieldComparison> CompareRows(
+    const Json& expected_rows, const Json& got_rows, const std::string& noun,
+    const std::function<ComparisonRules(const Json& expected_row)>& rules_for);
 
 }  // namespace gearrattle::cli

@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <sstream>
 
 #include "../errors.h"
@@ -10,58 +9,68 @@
 namespace gearrattle::cli {
 namespace {
 
-// Keys of CLI output that describe the run rather than its result: never compared.
-const std::set<std::string>& NotResultKeys() {
-  static const std::set<std::string> keys = {
-      "params",      "name",     "cache_key",    "cache_hit",  "wall_time_s",
-      "message",     "resolved", "statistics",   "index",      "inner_index",
-      "outer_index", "value",    "outer_value",  "parameter",  "outer_parameter",
-      "valid",       "error",    "continuation", "tolerances",
-  };
-  return keys;
+// The expected values of a case: given ("expected", or "result" as in the reference
+// data), or every result key of a printed object. A printed line of a kind with rows is
+// the first row of its result.
+Json ExpectedOf(const Json& object, const ResultKind& kind) {
+  if (object.contains("expected")) return object["expected"];
+  if (object.contains("result")) return object["result"];
+  Json expected = ExpectedFromOutput(kind, object);
+  if (!kind.has_rows()) return expected;
+  Json rows = Json::array();
+  if (!expected.empty()) rows.push_back(std::move(expected));
+  return rows;
 }
 
-// A steady --json object or a sweep --json line: everything but the run's description.
-Json ExpectedFromOutput(const Json& output) {
-  std::set<std::string> skipped = NotResultKeys();
-  // A sweep line repeats its swept value under the parameter's own name.
-  for (const char* key : {"parameter", "outer_parameter"}) {
-    if (output.contains(key) && output[key].is_string())
-      skipped.insert(output[key].get<std::string>());
+void CheckExpected(const ReferenceCase& reference, bool requests_allowed) {
+  const Json& expected = reference.expected;
+  const bool empty = expected.is_null() || expected.empty();
+  if (empty && requests_allowed) return;
+  const std::string where = "case '" + reference.name + "'";
+  if (empty) throw UsageError(where + ": nothing to compare (no expected values)");
+  if (!reference.kind->has_rows() && !expected.is_object()) {
+    throw UsageError(where + ": \"expected\" must be an object of fields");
   }
-  Json expected = Json::object();
-  for (const auto& [key, value] : output.items()) {
-    if (!skipped.count(key)) expected[key] = value;
+  if (reference.kind->has_rows()) {
+    if (!expected.is_array()) {
+      throw UsageError(where + ": \"expected\" of a " + reference.kind->name +
+                       " result must be a list of " + reference.kind->row_noun + "s");
+    }
+    for (const Json& row : expected) {
+      if (!row.is_object()) {
+        throw UsageError(where + ": each " + std::string(reference.kind->row_noun) +
+                         " must be an object of fields");
+      }
+    }
   }
-  return expected;
 }
 
-ReferenceCase CaseFromObject(const Json& object, const std::string& default_name,
-                             const Json& file_tolerances) {
-  if (!object.is_object()) throw UsageError(default_name + ": expected a JSON object");
+// The case's "name", or `fallback` (its place in the file).
+std::string NameOr(const Json& object, const std::string& fallback) {
+  const auto name = object.find("name");
+  return name != object.end() && name->is_string() ? name->get<std::string>() : fallback;
+}
+
+ReferenceCase CaseFromObject(const Json& object, const ResultKind& kind, const std::string& name,
+                             const Json& file_tolerances, bool requests_allowed) {
   ReferenceCase reference;
-  reference.name = object.contains("name") && object["name"].is_string()
-                       ? object["name"].get<std::string>()
-                       : default_name;
+  reference.name = name;
+  const std::string where = "case '" + reference.name + "'";
+  reference.kind = &kind;
   if (!object.contains("params")) {
-    throw UsageError("case '" + reference.name + "': no \"params\" object");
+    throw UsageError(where + ": no \"params\" object (the request to re-run; `gearrattle pin` "
+                             "writes it, docs/cli.md)");
   }
   reference.params = object["params"];
-  if (object.contains("expected")) {
-    reference.expected = object["expected"];
-  } else if (object.contains("result")) {
-    reference.expected = object["result"];  // the shape of shared/reference/public.json
-  } else {
-    reference.expected = ExpectedFromOutput(object);
-  }
-  if (!reference.expected.is_object() || reference.expected.empty()) {
-    throw UsageError("case '" + reference.name + "': nothing to compare (no expected values)");
-  }
+  reference.expected = ExpectedOf(object, *reference.kind);
+  CheckExpected(reference, requests_allowed);
   reference.tolerances = file_tolerances.is_object() ? file_tolerances : Json::object();
+  reference.own_tolerances = Json::object();
   if (object.contains("tolerances")) {
     if (!object["tolerances"].is_object()) {
-      throw UsageError("case '" + reference.name + "': \"tolerances\" must be an object");
+      throw UsageError(where + ": \"tolerances\" must be an object");
     }
+    reference.own_tolerances = object["tolerances"];
     for (const auto& [field, tolerance] : object["tolerances"].items()) {
       reference.tolerances[field] = tolerance;
     }
@@ -69,69 +78,127 @@ ReferenceCase CaseFromObject(const Json& object, const std::string& default_name
   return reference;
 }
 
-std::vector<ReferenceCase> CasesFromDocument(const Json& document, const std::string& stem) {
+// Whether `output` belongs to the result of `group`, a case of a kind with rows whose
+// last printed line was `last`.
+bool Continues(const ReferenceCase& group, const Json& last, const ResultKind& kind,
+               const Json& output) {
+  if (group.kind != &kind) return false;
+  if (kind.continues != nullptr) return kind.continues(last, output);
+  return group.params == output.value("params", Json());
+}
+
+// Printed objects in order, with the name each gets as a case of its own. Consecutive
+// lines of a kind with rows that belong together (ResultKind::continues) join one case,
+// named `stem`, then stem#2, ...
+std::vector<ReferenceCase> CasesFromOutputs(const std::vector<Json>& outputs,
+                                            const std::vector<std::string>& names,
+                                            const std::string& stem, bool requests_allowed) {
   std::vector<ReferenceCase> cases;
-  if (document.is_object() && document.contains("cases")) {
-    const Json& list = document["cases"];
-    if (!list.is_array()) throw UsageError("\"cases\" must be an array");
-    const Json tolerances = document.value("tolerances", Json::object());
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      cases.push_back(CaseFromObject(list[i], stem + "[" + std::to_string(i) + "]", tolerances));
+  const Json* last = nullptr;  // the last line of the case being grouped, if any
+  int groups = 0;
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const Json& output = outputs[i];
+    if (!output.is_object()) throw UsageError(names[i] + ": expected a JSON object");
+    const ResultKind& kind = KindOf(output, names[i]);
+    if (last != nullptr && Continues(cases.back(), *last, kind, output)) {
+      cases.back().expected.push_back(ExpectedFromOutput(kind, output));
+      last = &output;
+      continue;
     }
-  } else if (document.is_object()) {
-    cases.push_back(CaseFromObject(document, stem, Json::object()));
-  } else if (document.is_array()) {
-    for (std::size_t i = 0; i < document.size(); ++i) {
-      cases.push_back(
-          CaseFromObject(document[i], stem + "[" + std::to_string(i) + "]", Json::object()));
+    last = kind.has_rows() ? &output : nullptr;
+    // A case written by hand may carry its name; a gearbox line's "name" is its gear's.
+    std::string name = NameOr(output, names[i]);
+    if (kind.has_rows()) {
+      name = stem;
+      if (++groups > 1) name += '#' + std::to_string(groups);
     }
-  } else {
-    throw UsageError("expected a JSON object or array at the top level");
+    cases.push_back(CaseFromObject(output, kind, name, Json::object(), requests_allowed));
   }
   return cases;
 }
 
-// `sweep --json` output: one object per line, each a case named after its index.
-std::vector<ReferenceCase> CasesFromJsonLines(const std::string& text, const std::string& stem) {
-  std::vector<ReferenceCase> cases;
+// The kind of a case of the project's format: its "kind", a steady state by default.
+const ResultKind& CaseKind(const Json& object, const std::string& where) {
+  if (!object.is_object()) throw UsageError(where + ": expected a JSON object");
+  return object.contains("kind") ? KindOf(object, where) : KindNamed("steady", where);
+}
+
+ReferenceFile FileFromDocument(const Json& document, const std::string& stem,
+                               bool requests_allowed) {
+  ReferenceFile file;
+  file.tolerances = Json::object();
+  if (document.is_object() && document.contains("cases")) {
+    const Json& list = document["cases"];
+    if (!list.is_array()) throw UsageError("\"cases\" must be an array");
+    file.tolerances = document.value("tolerances", Json::object());
+    file.pinned = document.value("pinned", Json());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string place = stem + "[" + std::to_string(i) + "]";
+      const ResultKind& kind = CaseKind(list[i], place);
+      file.cases.push_back(
+          CaseFromObject(list[i], kind, NameOr(list[i], place), file.tolerances, requests_allowed));
+    }
+  } else if (document.is_object()) {
+    file.cases = CasesFromOutputs({document}, {stem}, stem, requests_allowed);
+  } else if (document.is_array()) {
+    std::vector<Json> outputs(document.begin(), document.end());
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < outputs.size(); ++i) names.push_back(stem + "[" + std::to_string(i) + "]");
+    file.cases = CasesFromOutputs(outputs, names, stem, requests_allowed);
+  } else {
+    throw UsageError("expected a JSON object or array at the top level");
+  }
+  return file;
+}
+
+// JSON Lines: one printed object per line, named after its index (or its line).
+ReferenceFile FileFromJsonLines(const std::string& text, const std::string& stem,
+                                bool requests_allowed) {
+  std::vector<Json> outputs;
+  std::vector<std::string> names;
   std::istringstream lines(text);
   std::string line;
   for (int number = 1; std::getline(lines, line); ++number) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const Json object = Json::parse(line);  // throws parse_error, reported by the caller
-    const std::string name =
-        stem + "[" + (object.contains("index") ? object["index"].dump() : std::to_string(number)) +
-        "]";
-    cases.push_back(CaseFromObject(object, name, Json::object()));
+    outputs.push_back(Json::parse(line));  // throws parse_error, reported by the caller
+    const Json& object = outputs.back();
+    names.push_back(stem + "[" +
+                    (object.is_object() && object.contains("index") ? object["index"].dump()
+                                                                    : std::to_string(number)) +
+                    "]");
   }
-  return cases;
+  ReferenceFile file;
+  file.tolerances = Json::object();
+  file.cases = CasesFromOutputs(outputs, names, stem, requests_allowed);
+  return file;
 }
 
 }  // namespace
 
-std::vector<ReferenceCase> LoadReferenceFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw UsageError("--reference: cannot read '" + path + "'");
+ReferenceFile LoadReferenceFile(const std::string& path, bool requests_allowed) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw UsageError("--reference: cannot read '" + path + "'");
   std::ostringstream buffer;
-  buffer << file.rdbuf();
+  buffer << stream.rdbuf();
   const std::string text = buffer.str();
   const std::string stem = std::filesystem::path(path).stem().string();
 
-  std::vector<ReferenceCase> cases;
+  ReferenceFile file;
   try {
-    cases = CasesFromDocument(Json::parse(text), stem);
-  } catch (const Json::parse_error& whole_file_error) {
     try {
-      cases = CasesFromJsonLines(text, stem);
-    } catch (const Json::parse_error&) {
-      throw UsageError("--reference '" + path +
-                       "' is neither JSON nor JSON Lines: " + whole_file_error.what());
+      file = FileFromDocument(Json::parse(text), stem, requests_allowed);
+    } catch (const Json::parse_error& whole_file_error) {
+      try {
+        file = FileFromJsonLines(text, stem, requests_allowed);
+      } catch (const Json::parse_error&) {
+        throw UsageError("is neither JSON nor JSON Lines: " + std::string(whole_file_error.what()));
+      }
     }
   } catch (const UsageError& error) {
     throw UsageError("--reference '" + path + "': " + error.what());
   }
-  if (cases.empty()) throw UsageError("--reference '" + path + "' holds no case");
-  return cases;
+  if (file.cases.empty()) throw UsageError("--reference '" + path + "' holds no case");
+  return file;
 }
 
 }  // namespace gearrattle::cli

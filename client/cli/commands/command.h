@@ -19,6 +19,7 @@ Command AddSimulateCommand(CLI::App* app, const GlobalOptions* global);
 Command AddSteadyCommand(CLI::App* app, const GlobalOptions* global);
 Command AddSweepCommand(CLI::App* app, const GlobalOptions* global);
 Command AddCheckCommand(CLI::App* app, const GlobalOptions* global);
+Command AddPinCommand(CLI::App* app, const GlobalOptions* global);
 Command AddDescribeCommand(CLI::App* app, const GlobalOptions* global);
 Command AddHealthCommand(CLI::App* app, const GlobalOptions* global);
 Command AddOrbitCommand(CLI::App* app, const GlobalOptions* global);

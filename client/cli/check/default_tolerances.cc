@@ -1,0 +1,222 @@
+#include "default_tolerances.h"
+
+namespace gearrattle::cli {
+namespace {
+
+using Match = ToleranceRule::Match;
+using Unit = ToleranceRule::Unit;
+using When = ToleranceRule::When;
+
+constexpr const char* kDiscrete =
+    "a discrete result: any change is another orbit or another convergence history";
+constexpr const char* kOtherNumbers =
+    "computed in double precision through a few well-conditioned steps";
+
+// The rattle metrics (issue 13) of a steady orbit and of a gearbox's totals: the energy
+// the impacts bring per second, the rattle index in dB, the powers of forcing and damping.
+void AddEnergyRules(std::vector<ToleranceRule>* rules) {
+  rules->push_back({Match::kName, "impact_energy_rate_w", Unit::kRelative, 1e-6,
+                    "a sum of 1/2 m v^2 over the entries: the velocities' bound of 1e-9 b w_n "
+                    "is 1e-9 relative only for entries near b w_n; 1e-6 leaves room for "
+                    "entries 1000 times softer"});
+  rules->push_back({Match::kName, "rattle_index", Unit::kAbsolute, 1e-5,
+                    "10 log10(1 + E / 1 pW) dB moves by at most 4.34 dB times the relative "
+                    "change of the impact energy rate E, whose bound is 1e-6"});
+  ToleranceRule powers{Match::kSuffix, "_power_w", Unit::kLargestOf, 1e-9,
+                       "the forcing's and the damping's mean powers are equal over a periodic "
+                       "orbit (the energy balance): 1e-9 of the larger bounds each, also one "
+                       "that the balance makes 0"};
+  powers.sources = {"input_power_w", "dissipated_power_w"};
+  rules->push_back(powers);
+}
+
+// The rules every steady orbit shares, in the order they are tried.
+std::vector<ToleranceRule> SteadyRules() {
+  std::vector<ToleranceRule> rules;
+  for (const char* name : {"status", "outcome", "converged", "periods_to_converge",
+                           "multiplicity", "stable", "grazing"}) {
+    rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
+  }
+  rules.push_back({Match::kPrefix, "entries_", Unit::kExact, 0.0, "contact counts: discrete"});
+  rules.push_back({Match::kName, "grazing_margin_m", Unit::kHalfBacklash, 1e-9,
+                   "a distance to |x| = b, zero at grazing: bounded in b like x, never relative "
+                   "to a value that may be 0"});
+  for (const char* prefix : {"x_", "strobe_x", "strobe_cycle_x"}) {
+    rules.push_back({Match::kPrefix, prefix, Unit::kHalfBacklash, 1e-9,
+                     "the reference data agree with an independent integrator to ~1e-11 b; "
+                     "1e-9 b leaves room for another root finder and summation order, not for "
+                     "a bug"});
+  }
+  for (const char* prefix : {"strobe_v", "strobe_cycle_v", "impact_velocities"}) {
+    rules.push_back({Match::kPrefix, prefix, Unit::kBacklashNaturalFrequency, 1e-9,
+                     "the x tolerance over the fastest time scale 1/w_n"});
+  }
+  for (const char* prefix : {"a_", "peak_"}) {
+    rules.push_back({Match::kPrefix, prefix, Unit::kRelative, 1e-6,
+                     "a = (F - k x) / m cancels ~4 digits near the switches"});
+  }
+  rules.push_back({Match::kPrefix, "fraction_", Unit::kAbsolute, 1e-9,
+                   "time fractions in [0, 1], from switch times good to ~1e-12 of the period"});
+  ToleranceRule multipliers{Match::kName, "floquet_multipliers", Unit::kLargestOf, 1e-9,
+                            "both are eigenvalues of one 2x2 monodromy, whose rounding is "
+                            "relative to its largest entry; a multiplier near 0 has its own "
+                            "digits checked in floquet_log_moduli"};
+  multipliers.sources = {"floquet_multipliers"};
+  rules.push_back(multipliers);
+  rules.push_back({Match::kName, "floquet_log_moduli", Unit::kAbsolute, 1e-9,
+                   "1e-9 in ln|mu| is 1e-9 relative in |mu|, also where |mu| = 1 and "
+                   "ln|mu| = 0 (at a fold)"});
+  rules.push_back({Match::kPrefix, "impact_velocity_", Unit::kBacklashNaturalFrequency, 1e-9,
+                   "contact-entry velocities (RMS, largest), bounded as impact_velocities_*"});
+  AddEnergyRules(&rules);
+  rules.push_back({Match::kAny, "", Unit::kRelative, 1e-9, kOtherNumbers});
+  return rules;
+}
+
+// A gearbox's totals: counts, then sums over the converged gears of rates, energies and
+// powers, each of one sign, so that the summands' relative bounds carry over.
+std::vector<ToleranceRule> GearboxTotalRules() {
+  std::vector<ToleranceRule> rules;
+  for (const char* name : {"gears", "converged", "loudest_gear"}) {
+    rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
+  }
+  AddEnergyRules(&rules);
+  rules.push_back({Match::kAny, "", Unit::kRelative, 1e-9,
+                   "a sum of per-gear values of one sign, each good to 1e-9 relative"});
+  return rules;
+}
+
+std::vector<ToleranceRule> BranchRules() {
+  std::vector<ToleranceRule> rules = {
+      {Match::kName, "value", Unit::kParameterSpan, 1e-9,
+       "an ordinary point is corrected until the scaled Newton step is below 1e-10 of the "
+       "range (core/src/branch_system.cc): 10 times that"},
+      {Match::kName, "event", Unit::kExact, 0.0,
+       "where the branch folds, doubles or grazes is its structure: an event at another "
+       "point is a mismatch at both points"},
+      {Match::kName, "doubled_branch_value", Unit::kParameterSpan, 1e-9,
+       "the doubling's value plus a fixed offset of 1e-3 of the range"},
+      {Match::kName, "doubled_branch_start_x_m", Unit::kHalfBacklash, 1e-7,
+       "the period-2k orbit's amplitude grows like the square root of the distance to the "
+       "doubling, so it moves ~16 times more than the doubling itself: 1e-5 b with the "
+       "event widening"},
+      {Match::kName, "doubled_branch_start_v_m_s", Unit::kBacklashNaturalFrequency, 1e-7,
+       "as doubled_branch_start_x_m, over the time scale 1/w_n"},
+  };
+  for (const ToleranceRule& rule : SteadyRules()) rules.push_back(rule);
+  return rules;
+}
+
+// An attractor that does not repeat (verdict chaotic, quasi_periodic or not_settled) is
+// compared by its statistics, averages over N = periods_averaged periods of one
+// trajectory: any change of the solver moves that trajectory elsewhere on the attractor.
+// Measured at 1 kHz (GSND, alpha 0.25 to 0.95), each run against 15 to 20 runs started
+// 1e-12 m to 2e-11 m away: the exponents differed by up to 4.2 |lambda_1| / sqrt(N) (rms
+// 1.9) at N = 10^4 and by up to 5.3 (rms 2.9) at N = 500, the contact fraction by up to
+// 0.23 / sqrt(N); 3 exponent_uncertainty fell short of the difference in 2 of 6 cases.
+void AddNotPeriodicRules(std::vector<ToleranceRule>* rules) {
+  for (const char* name : {"exponents", "lyapunov_max"}) {
+    ToleranceRule rule{Match::kName, name, Unit::kAveragedExponent, 3.0,
+                       "a time average whose error falls like 1/sqrt(N): 10 |lambda_1| / "
+                       "sqrt(N) is about twice the largest difference measured between runs "
+                       "started 1e-12 m apart (docs/cli.md); 3 uncertainties, as in the "
+                       "verdict's zero band, where the reference's own estimate is wider",
+                       When::kNotPeriodic};
+    rule.spread = 10.0;
+    rules->push_back(rule);
+  }
+  rules->push_back({Match::kName, "exponent_uncertainty", Unit::kNotCompared, 0.0,
+                    "half the difference of two half-averages: one draw of the spread, not a "
+                    "result (at alpha 0.3 it ranged from 1 to 16 1/s over runs started "
+                    "1e-12 m apart); the exponents' bound uses the reference's",
+                    When::kNotPeriodic});
+  for (const char* name : {"strobe_x_m", "strobe_v_m_s", "final_state_x_m", "final_state_v_m_s"}) {
+    rules->push_back({Match::kName, name, Unit::kNotCompared, 0.0,
+                      "a trajectory that does not repeat amplifies rounding by e^(lambda_1 t): "
+                      "any change of the solver moves these points anywhere on the attractor; "
+                      "its statistics (exponents, contact fraction) are compared instead",
+                      When::kNotPeriodic});
+  }
+  rules->push_back({Match::kName, "contact_fraction", Unit::kAveragedFraction, 1.0,
+                    "a time average over one trajectory: 1 / sqrt(N) is over 4 times the "
+                    "largest difference measured between runs started 1e-12 m apart",
+                    When::kNotPeriodic});
+}
+
+// A periodic attractor is one attracting orbit, which any nearby start reaches: runs
+// started 1e-12 m apart gave exponents within 1e-14 relative and the same strobe points
+// to 1e-18 m.
+void AddPeriodicRules(std::vector<ToleranceRule>* rules) {
+  for (const char* name : {"exponents", "lyapunov_max"}) {
+    rules->push_back({Match::kName, name, Unit::kRelative, 1e-9,
+                      "averages along one attracting orbit: runs started 1e-12 m apart agreed "
+                      "to 1e-14 relative; 1e-9 as for any other number"});
+  }
+  ToleranceRule uncertainty{Match::kName, "exponent_uncertainty", Unit::kLargestOf, 1e-9,
+                            "half the difference of two half-averages of the exponents: its "
+                            "rounding is theirs, 1e-9 of their size"};
+  uncertainty.sources = {"exponents"};
+  rules->push_back(uncertainty);
+  // Each coordinate's strobe points and the final state share one scale.
+  const std::vector<std::vector<std::string>> coordinates = {{"strobe_x_m", "final_state_x_m"},
+                                                             {"strobe_v_m_s", "final_state_v_m_s"}};
+  for (const std::vector<std::string>& fields : coordinates) {
+    for (const std::string& name : fields) {
+      ToleranceRule rule{Match::kName, name, Unit::kLargestOf, 1e-9,
+                         "1e-9 of the periodic attractor's own size, as 1e-9 b for a steady "
+                         "orbit (a diagram row has no resolved model to take b from)"};
+      rule.sources = fields;
+      rules->push_back(rule);
+    }
+  }
+  rules->push_back({Match::kName, "contact_fraction", Unit::kAbsolute, 1e-9,
+                    "a time fraction of a periodic orbit, as fraction_* of a steady orbit"});
+}
+
+std::vector<ToleranceRule> AttractorRules() {
+  std::vector<ToleranceRule> rules;
+  for (const char* name : {"outcome", "verdict", "multiplicity", "periods_averaged", "valid",
+                           "direction", "value_index"}) {
+    rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
+  }
+  rules.push_back({Match::kName, "value", Unit::kExact, 0.0,
+                   "an input laid out by the server's plan, start + (stop - start) i / "
+                   "(steps - 1): not a result"});
+  AddNotPeriodicRules(&rules);  // first: they apply only where the verdict is not periodic
+  AddPeriodicRules(&rules);
+  rules.push_back({Match::kAny, "", Unit::kRelative, 1e-9, kOtherNumbers});
+  return rules;
+}
+
+}  // namespace
+
+const std::vector<ToleranceRule>& SteadyResultTolerances() {
+  static const std::vector<ToleranceRule> rules = SteadyRules();
+  return rules;
+}
+
+const std::vector<ToleranceRule>& BranchPointTolerances() {
+  static const std::vector<ToleranceRule> rules = BranchRules();
+  return rules;
+}
+
+const EventWidening& BranchEventWidening() {
+  static const EventWidening widening{
+      100.0,
+      "an event is located by regula falsi to 1e-6 of a step (a step is at most 0.05 of "
+      "the range) rather than corrected to 1e-10: up to 5e-8 along the branch, so every "
+      "numeric bound is 100 times wider at an event point (value: 1e-7 |B - A|, x: 1e-7 b)"};
+  return widening;
+}
+
+const std::vector<ToleranceRule>& GearboxTotalTolerances() {
+  static const std::vector<ToleranceRule> rules = GearboxTotalRules();
+  return rules;
+}
+
+const std::vector<ToleranceRule>& AttractorTolerances() {
+  static const std::vector<ToleranceRule> rules = AttractorRules();
+  return rules;
+}
+
+}  // namespace gearrattle::cli

@@ -1,0 +1,124 @@
+// A gearbox: `gearbox --file F --json` prints one line per gear ({"name": ..., the steady
+// keys}) and then one with "total": true. The lines up to the total are one result, re-run
+// by one call, but each gear and the totals are reported as cases of their own
+// ("<case>/<gear>", "<case>/total"): a CI report then says which gear moved. Gears are
+// matched by name, not by place (the server streams them as they finish); a gear that
+// one side lacks is a mismatch of its own.
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "kind_support.h"
+
+namespace gearrattle::cli::kinds {
+namespace {
+
+constexpr const char* kTotalPart = "total";
+
+bool IsTotal(const Json& line) {
+  const auto total = line.find("total");
+  return total != line.end() && total->is_boolean() && total->get<bool>();
+}
+
+bool IsGearboxLine(const Json& output) {
+  // A case of a reference file has a name too, but always with its expected values.
+  if (output.contains("expected") || output.contains("result")) return false;
+  return output.contains("total") || output.contains("name");
+}
+
+// The name and the total flag stay in the expected lines: they say which part a line is.
+bool DescribesGearboxLine(const std::string& key, const Json&) {
+  return key != "name" && DescribesAnyRun(key);
+}
+
+// A gearbox's lines end with its total.
+bool ContinuesGearbox(const Json& last, const Json&) { return !IsTotal(last); }
+
+std::string PartName(const Json& line) {
+  if (IsTotal(line)) return kTotalPart;
+  const auto name = line.find("name");
+  return name != line.end() && name->is_string() ? name->get<std::string>() : "(unnamed)";
+}
+
+// The lines under their part names, in order; a name given twice gets "#2", "#3", ...
+std::vector<std::pair<std::string, Json>> ByPart(const Json& lines) {
+  std::vector<std::pair<std::string, Json>> parts;
+  std::map<std::string, int> seen;
+  for (const Json& line : lines) {
+    const std::string name = PartName(line);
+    const int count = ++seen[name];
+    Json fields = line;
+    fields.erase("name");
+    fields.erase("total");
+    parts.emplace_back(count == 1 ? name : name + "#" + std::to_string(count), std::move(fields));
+  }
+  return parts;
+}
+
+const Json* Find(const std::vector<std::pair<std::string, Json>>& parts, const std::string& name) {
+  for (const auto& part : parts) {
+    if (part.first == name) return &part.second;
+  }
+  return nullptr;
+}
+
+// A gear's scales are its own: b and w_n of the model it resolved to, as printed under
+// "resolved" by the re-run; the run's (fallback) scales without one.
+ToleranceContext GearContext(const Json* got, const ToleranceContext& run) {
+  ToleranceContext context = run;
+  if (got == nullptr || !got->contains("resolved") || !(*got)["resolved"].is_object()) {
+    return context;
+  }
+  const Json& resolved = (*got)["resolved"];
+  const auto positive = [&resolved](const char* key) {
+    const auto value = resolved.find(key);
+    return value != resolved.end() && value->is_number() && value->get<double>() > 0.0
+               ? value->get<double>()
+               : 0.0;
+  };
+  if (positive("half_backlash_m") > 0.0) context.half_backlash_m = positive("half_backlash_m");
+  if (positive("natural_frequency_rad_s") > 0.0) {
+    context.natural_frequency_rad_s = positive("natural_frequency_rad_s");
+  }
+  return context;
+}
+
+std::vector<ResultPart> GearboxParts(const ResultKind& kind, const Json& expected_lines,
+                                     const KindRun& run, const Json& overrides) {
+  const auto expected = ByPart(expected_lines);
+  const auto got = ByPart(run.printed);
+  const auto part = [&](const std::string& name, const Json* expected_line, const Json* got_line) {
+    const Json& row = expected_line != nullptr ? *expected_line : *got_line;
+    ComparisonRules rules = kind.RulesFor(row, GearContext(got_line, run.context), overrides);
+    if (name == kTotalPart) rules.defaults = &GearboxTotalTolerances();
+    return ResultPart{name, expected_line != nullptr ? *expected_line : Json(),
+                      got_line != nullptr ? *got_line : Json(), std::move(rules)};
+  };
+  std::vector<ResultPart> parts;
+  for (const auto& [name, line] : expected) parts.push_back(part(name, &line, Find(got, name)));
+  for (const auto& [name, line] : got) {
+    if (Find(expected, name) == nullptr) parts.push_back(part(name, nullptr, &line));
+  }
+  return parts;
+}
+
+}  // namespace
+
+// TODO(issue 13): read_request, with_defaults and run arrive with the Gearbox RPC: the
+// request is the gearbox file the command reads (its "params"), the run prints each
+// GearboxResponse through the command's own JSON function, as RunBranch does.
+ResultKind GearboxKind() {
+  return {.name = "gearbox",
+          .row_noun = "gear",
+          .recognises = &IsGearboxLine,
+          .describes = &DescribesGearboxLine,
+          .continues = &ContinuesGearbox,
+          .tolerances = &SteadyResultTolerances,
+          .parts = &GearboxParts,
+          .summary_tolerances = &GearboxTotalTolerances,
+          .not_yet = "the gearbox command arrives with issue 13 (client/cli/check/gearbox_kind.cc "
+                     "has the comparison)"};
+}
+
+}  // namespace gearrattle::cli::kinds

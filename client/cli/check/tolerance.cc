@@ -1,0 +1,162 @@
+#include "tolerance.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "../errors.h"
+#include "../number_parsing.h"
+#include "../text_table.h"
+
+namespace gearrattle::cli {
+namespace {
+
+// The largest magnitude of the numbers in `value` (nested lists included), 0 for none.
+double LargestMagnitude(const Json& value) {
+  if (value.is_number()) return std::abs(value.get<double>());
+  double largest = 0.0;
+  if (value.is_array()) {
+    for (const Json& item : value) largest = std::max(largest, LargestMagnitude(item));
+  }
+  return largest;
+}
+
+std::string Number(double value) { return FormatForReading(value, 3); }
+
+// |lambda_1| of an attractor's row: its exponents[0], or lyapunov_max (its copy) in a
+// row written without the exponents; 0 for neither.
+double LargestExponent(const Json& row) {
+  const Json& exponents = row.value("exponents", Json());
+  if (exponents.is_array() && !exponents.empty() && exponents[0].is_number()) {
+    return std::abs(exponents[0].get<double>());
+  }
+  const Json& largest = row.value("lyapunov_max", Json());
+  return largest.is_number() ? std::abs(largest.get<double>()) : 0.0;
+}
+
+// sqrt(N) of the row's periods_averaged = N; infinite (no bound from it) without one.
+double RootPeriods(const Json& row) {
+  const Json& periods = row.value("periods_averaged", Json());
+  if (!periods.is_number() || !(periods.get<double>() > 0.0)) return INFINITY;
+  return std::sqrt(periods.get<double>());
+}
+
+}  // namespace
+
+bool ToleranceRule::Matches(const std::string& field, const Json& expected_row) const {
+  if (when == When::kNotPeriodic) {
+    const auto verdict = expected_row.find("verdict");
+    if (verdict == expected_row.end() || *verdict == "periodic") return false;
+  }
+  switch (match) {
+    case Match::kName: return field == pattern;
+    case Match::kPrefix: return field.rfind(pattern, 0) == 0;
+    case Match::kSuffix:
+      return field.size() >= pattern.size() &&
+             field.compare(field.size() - pattern.size(), pattern.size(), pattern) == 0;
+    case Match::kAny: return true;
+  }
+  return false;
+}
+
+Tolerance ToleranceRule::Resolve(const ToleranceContext& context, const Json& expected_row,
+                                 std::size_t element) const {
+  const std::string basis = Description();
+  switch (unit) {
+    case Unit::kExact: return {Tolerance::Form::kExact, 0.0, 0.0, "exact"};
+    case Unit::kNotCompared: return {Tolerance::Form::kNotCompared, 0.0, 0.0, reason};
+    case Unit::kAbsolute: return {Tolerance::Form::kBound, factor, 0.0, basis};
+    case Unit::kRelative: return {Tolerance::Form::kBound, 0.0, factor, basis};
+    case Unit::kHalfBacklash:
+      return {Tolerance::Form::kBound, factor * context.half_backlash_m, 0.0, basis};
+    case Unit::kBacklashNaturalFrequency:
+      return {Tolerance::Form::kBound,
+              factor * context.half_backlash_m * context.natural_frequency_rad_s, 0.0, basis};
+    case Unit::kParameterSpan:
+      return {Tolerance::Form::kBound, factor * context.parameter_span, 0.0, basis};
+    case Unit::kAveragedExponent: {
+      const Json& uncertainties = expected_row.value("exponent_uncertainty", Json());
+      const Json& uncertainty =
+          uncertainties.is_array() && element < uncertainties.size() ? uncertainties[element]
+                                                                     : uncertainties;
+      const double own =
+          factor * (uncertainty.is_number() ? std::abs(uncertainty.get<double>()) : 0.0);
+      const double averaging = spread * LargestExponent(expected_row) / RootPeriods(expected_row);
+      return {Tolerance::Form::kBound, std::max(own, averaging), 0.0, basis};
+    }
+    case Unit::kAveragedFraction:
+      return {Tolerance::Form::kBound, factor / RootPeriods(expected_row), 0.0, basis};
+    case Unit::kLargestOf: {
+      double largest = 0.0;
+      for (const std::string& name : sources) {
+        largest = std::max(largest, LargestMagnitude(expected_row.value(name, Json())));
+      }
+      return {Tolerance::Form::kBound, factor * largest, 0.0, basis};
+    }
+  }
+  return {};
+}
+
+std::string ToleranceRule::Description() const {
+  const std::string f = Number(factor);
+  switch (unit) {
+    case Unit::kExact: return "exact";
+    case Unit::kNotCompared: return "not compared";
+    case Unit::kAbsolute: return f + " abs";
+    case Unit::kRelative: return f + " rel";
+    case Unit::kHalfBacklash: return f + " b";
+    case Unit::kBacklashNaturalFrequency: return f + " b w_n";
+    case Unit::kParameterSpan: return f + " |B - A|";
+    case Unit::kAveragedExponent:
+      return f + " exponent_uncertainty[i], >= " + Number(spread) + " |lambda_1| / sqrt(N)";
+    case Unit::kAveragedFraction: return f + " / sqrt(N)";
+    case Unit::kLargestOf: {
+      std::string names;
+      for (const std::string& name : sources) names += (names.empty() ? "" : ", ") + name;
+      return f + " max|" + names + "|";
+    }
+  }
+  return "";
+}
+
+std::string ToleranceRule::FieldsDescription() const {
+  std::string fields;
+  switch (match) {
+    case Match::kName: fields = pattern; break;
+    case Match::kPrefix: fields = pattern + "*"; break;
+    case Match::kSuffix: fields = "*" + pattern; break;
+    case Match::kAny: fields = "other numbers"; break;
+  }
+  return when == When::kNotPeriodic ? fields + " (verdict not periodic)" : fields;
+}
+
+Tolerance ToleranceFromJson(const Json& spec, const std::string& field) {
+  const std::string where = "tolerances." + field;
+  if (spec.is_string() && spec.get<std::string>() == "exact") {
+    return {Tolerance::Form::kExact, 0.0, 0.0, "exact"};
+  }
+  if (spec.is_number() && spec.get<double>() >= 0.0) {
+    return {Tolerance::Form::kBound, spec.get<double>(), 0.0, "file"};
+  }
+  if (spec.is_object()) {
+    Tolerance tolerance{Tolerance::Form::kBound, 0.0, 0.0, "file"};
+    for (const auto& [key, value] : spec.items()) {
+      if (!value.is_number() || value.get<double>() < 0.0) {
+        throw UsageError(where + "." + key + " must be a number >= 0, got " + value.dump());
+      }
+      if (key == "abs" || key == "absolute") {
+        tolerance.absolute = value.get<double>();
+      } else if (key == "rel" || key == "relative") {
+        tolerance.relative = value.get<double>();
+      } else {
+        throw UsageError(where + ": unknown key '" + key + "' (allowed: abs, rel)");
+      }
+    }
+    return tolerance;
+  }
+  throw UsageError(where +
+                   " must be a number >= 0 (absolute), {\"abs\": x, \"rel\": y} or "
+                   "\"exact\", got " +
+                   spec.dump());
+}
+
+}  // namespace gearrattle::cli

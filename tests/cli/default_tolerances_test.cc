@@ -1,0 +1,173 @@
+// The default tolerances of each kind as check applies them: which rule a field meets,
+// the bound it resolves to in its row, and a reference file's tolerance over both.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "cli/check/comparison.h"
+#include "cli/check/default_tolerances.h"
+#include "cli/check/result_kind.h"
+#include "cli/errors.h"
+
+namespace gearrattle::cli {
+namespace {
+
+// The comparison row of `field` when `expected` and `got` differ only there.
+FieldComparison CompareOne(const ResultKind& kind, const Json& expected, const std::string& field,
+                           const Json& got_value, const Json& overrides = Json::object(),
+                           ToleranceContext context = {50e-6, 4e4, 7000.0, 1.0}) {
+  Json got = expected;
+  got[field] = got_value;
+  const std::vector<FieldComparison> rows =
+      CompareFields(expected, got, kind.RulesFor(expected, context, overrides));
+  for (const FieldComparison& row : rows) {
+    if (row.field == field || row.field == field + "[0]") return row;
+  }
+  ADD_FAILURE() << field << " was not compared";
+  return {};
+}
+
+const ResultKind& Kind(const char* name) { return KindNamed(name, "test"); }
+
+// lyapunov --json of a chaotic attractor (alpha 0.3, 1 kHz), the keys that matter here.
+Json Chaotic() {
+  return Json::parse(R"({"verdict": "chaotic", "exponents": [1134.8, -3316.3],
+                         "exponent_uncertainty": [4.05, 4.29], "periods_averaged": 10000,
+                         "contact_fraction": 0.5553, "lyapunov_max": 1134.8,
+                         "strobe_x_m": [3.1e-05], "final_state_x_m": 3.06e-05})");
+}
+
+TEST(AttractorTolerances, ChaoticExponentsAgreeWithinTenLambdaOverRootNOfAveraging) {
+  // 10 |lambda_1| / sqrt(10^4) = 113.48 1/s, wider than 3 uncertainties (12.15).
+  const Json expected = Chaotic();
+  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "exponents", Json::array({1134.8 + 113.0, -3316.3}))
+                .verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "exponents", Json::array({1134.8 + 114.0, -3316.3}))
+                .verdict,
+            FieldComparison::Verdict::kMismatch);
+}
+
+TEST(AttractorTolerances, ChaoticExponentsUseThreeUncertaintiesWhereTheyAreWider) {
+  Json expected = Chaotic();
+  expected["exponent_uncertainty"] = Json::array({50.0, 50.0});  // 3 u = 150 > 113.48
+  const FieldComparison row =
+      CompareOne(Kind("lyapunov"), expected, "lyapunov_max", 1134.8 + 149.0);
+  EXPECT_EQ(row.verdict, FieldComparison::Verdict::kOk) << row.tolerance;
+}
+
+TEST(AttractorTolerances, AShorterAverageHasAWiderBound) {
+  Json expected = Chaotic();
+  expected["periods_averaged"] = 500;  // 10 |lambda_1| / sqrt(500) = 507.5 1/s
+  EXPECT_EQ(CompareOne(Kind("bifurcation"), expected, "lyapunov_max", 1134.8 + 500.0).verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(CompareOne(Kind("bifurcation"), expected, "lyapunov_max", 1134.8 + 510.0).verdict,
+            FieldComparison::Verdict::kMismatch);
+}
+
+TEST(AttractorTolerances, AChaoticTrajectorysPointsAndUncertaintyAreNotCompared) {
+  const Json expected = Chaotic();
+  for (const char* field : {"strobe_x_m", "final_state_x_m", "exponent_uncertainty"}) {
+    EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, field, Json::array({1.0})).verdict,
+              FieldComparison::Verdict::kNotComparable)
+        << field;
+  }
+  // ... but the verdict is, exactly.
+  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "verdict", "quasi_periodic").verdict,
+            FieldComparison::Verdict::kMismatch);
+}
+
+TEST(AttractorTolerances, AChaoticContactFractionAgreesWithinOneOverRootN) {
+  const Json expected = Chaotic();
+  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "contact_fraction", 0.5553 + 0.0099).verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "contact_fraction", 0.5553 + 0.0101).verdict,
+            FieldComparison::Verdict::kMismatch);
+}
+
+TEST(AttractorTolerances, APeriodicAttractorIsComparedAsAnOrbitToOneBillionth) {
+  Json expected = Chaotic();
+  expected["verdict"] = "periodic";
+  expected["multiplicity"] = 1;
+  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "lyapunov_max", 1134.8 * (1 + 2e-9)).verdict,
+            FieldComparison::Verdict::kMismatch);
+  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "strobe_x_m", Json::array({3.1e-05 * (1 + 2e-9)}))
+                .verdict,
+            FieldComparison::Verdict::kMismatch);
+  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "strobe_x_m", Json::array({3.1e-05 * (1 + 5e-10)}))
+                .verdict,
+            FieldComparison::Verdict::kOk);
+}
+
+TEST(BranchTolerances, AnEventPointHasEveryNumericBoundAHundredTimesWider) {
+  // value: 1e-9 |B - A| = 7e-6 Hz at an ordinary point, 7e-4 Hz at an event.
+  Json point = Json::parse(R"({"value": 5000.0, "event": null, "x_max_m": 6e-05})");
+  EXPECT_EQ(CompareOne(Kind("continue"), point, "value", 5000.0 + 1e-5).verdict,
+            FieldComparison::Verdict::kMismatch);
+  point["event"] = "fold";
+  EXPECT_EQ(CompareOne(Kind("continue"), point, "value", 5000.0 + 1e-5).verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(CompareOne(Kind("continue"), point, "value", 5000.0 + 1e-3).verdict,
+            FieldComparison::Verdict::kMismatch);
+  // The event itself is exact: a fold found elsewhere is a mismatch.
+  EXPECT_EQ(CompareOne(Kind("continue"), point, "event", nullptr).verdict,
+            FieldComparison::Verdict::kMismatch);
+}
+
+TEST(SteadyTolerances, XIsBoundedInBacklashAndAccelerationsRelatively) {
+  const Json orbit = Json::parse(R"({"x_max_m": 6.8e-05, "a_max_m_s2": 2500.0, "entries_driving": 7})");
+  // 1e-9 b = 5e-14 m.
+  EXPECT_EQ(CompareOne(Kind("steady"), orbit, "x_max_m", 6.8e-05 + 4e-14).verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(CompareOne(Kind("steady"), orbit, "x_max_m", 6.8e-05 + 6e-14).verdict,
+            FieldComparison::Verdict::kMismatch);
+  EXPECT_EQ(CompareOne(Kind("steady"), orbit, "a_max_m_s2", 2500.0 * (1 + 9e-7)).verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(CompareOne(Kind("steady"), orbit, "entries_driving", 8).verdict,
+            FieldComparison::Verdict::kMismatch);
+}
+
+TEST(SteadyTolerances, AFileToleranceReplacesTheDefaultAndTheScaleWidensIt) {
+  const Json orbit = Json::parse(R"({"x_max_m": 6.8e-05})");
+  const Json overrides = Json::parse(R"({"x_max_m": {"abs": 1e-12}})");
+  EXPECT_EQ(CompareOne(Kind("steady"), orbit, "x_max_m", 6.8e-05 + 9e-13, overrides).verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(CompareOne(Kind("steady"), orbit, "x_max_m", 6.8e-05 + 2e-12, overrides).verdict,
+            FieldComparison::Verdict::kMismatch);
+  EXPECT_EQ(CompareOne(Kind("steady"), orbit, "x_max_m", 6.8e-05 + 2e-12, overrides,
+                       {50e-6, 4e4, 0.0, 3.0})
+                .verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_THROW(CompareOne(Kind("steady"), orbit, "x_max_m", 0.0, Json::parse(R"({"x_max_m": -1})")),
+               UsageError);
+}
+
+TEST(SteadyTolerances, ArraysAreComparedByElementAndTheirLengthsExactly) {
+  const Json orbit = Json::parse(R"({"impact_velocities_driving_m_s": [0.1, 0.2]})");
+  Json got = orbit;
+  got["impact_velocities_driving_m_s"] = Json::array({0.1});
+  const std::vector<FieldComparison> rows =
+      CompareFields(orbit, got, Kind("steady").RulesFor(orbit, {50e-6, 4e4, 0.0, 1.0}, Json::object()));
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].field, "impact_velocities_driving_m_s (length)");
+  EXPECT_EQ(rows[0].verdict, FieldComparison::Verdict::kMismatch);
+}
+
+TEST(KindTable, EveryRuleOfEveryKindSaysWhy) {
+  for (const ResultKind& kind : ResultKinds()) {
+    std::vector<const std::vector<ToleranceRule>*> tables = {&kind.tolerances()};
+    if (kind.summary_tolerances != nullptr) tables.push_back(&kind.summary_tolerances());
+    for (const std::vector<ToleranceRule>* table : tables) {
+      ASSERT_FALSE(table->empty()) << kind.name;
+      EXPECT_EQ(table->back().match, ToleranceRule::Match::kAny) << kind.name << ": a last rule for other numbers";
+      for (const ToleranceRule& rule : *table) {
+        EXPECT_GT(rule.reason.size(), 20u) << kind.name << " " << rule.FieldsDescription();
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gearrattle::cli
