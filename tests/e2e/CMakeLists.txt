@@ -46,6 +46,14 @@ add_test(NAME e2e_cli
 set_tests_properties(e2e_cli PROPERTIES LABELS "e2e" TIMEOUT 300
   ENVIRONMENT "${e2e_environment}")
 
+# check and pin as a CI pipeline uses them: every result kind pinned and re-checked, the
+# JUnit report, the version warning.
+add_test(NAME e2e_reference_runs
+  COMMAND ${GEARRATTLE_TEST_PYTHON} -m pytest ${pytest_flags}
+          ${CMAKE_CURRENT_SOURCE_DIR}/test_reference_runs.py)
+set_tests_properties(e2e_reference_runs PROPERTIES LABELS "e2e" TIMEOUT 300
+  ENVIRONMENT "${e2e_environment}")
+
 if(TARGET python_stubs)
   # Python tests that need one server for the whole file: run_with_server.py starts it
   # and exports its address as GEARRATTLE_SERVER.

@@ -1,0 +1,238 @@
+"""End-to-end: reference runs as a CI pipeline makes them, through a real server and CLI.
+
+`gearrattle pin` writes a reference from a run (every result kind the CLI prints as JSON),
+with the server's versions; `gearrattle check` re-runs it: green when nothing moved, exit
+4 naming the field when something did, a JUnit report that parses as XML with the right
+counts, and a warning when the server's versions are not the pinned ones.
+"""
+
+import json
+import xml.etree.ElementTree as ElementTree
+
+import pytest
+
+# The branch of docs/dynamics.md: GSLD at alpha 5 from 2 to 9 kHz, with two folds and two
+# grazings (78 points).
+BRANCH = ["continue", "--param", "frequency_hz", "--from", "2000", "--to", "9000",
+          "--damping", "linear", "--load-ratio", "5"]
+CHAOTIC = ["lyapunov", "--frequency-hz", "1000", "--load-ratio", "0.3"]
+
+# One small run of every kind the CLI prints as JSON.
+EVERY_KIND = {
+    "steady": ["steady", "--load-ratio", "0.996", "--damping", "linear"],
+    "sweep": ["sweep", "--param", "load_ratio", "--from", "0.3", "--to", "1.2", "--steps", "4"],
+    "orbit": ["orbit", "--load-ratio", "0.5"],
+    "continue": BRANCH,
+    "lyapunov": CHAOTIC,
+    "bifurcation": ["bifurcation", "--param", "frequency_hz", "--values", "3000,3050",
+                    "--strobe-points", "6"],
+}
+
+
+def run_json(cli, server, arguments, path):
+    """Saves the --json output of `arguments` to `path`."""
+    result = cli(*arguments, "--json", server=server.address)
+    assert result.returncode == 0, result.stderr
+    path.write_text(result.stdout)
+    return path
+
+
+def pin(cli, server, source, path):
+    result = cli("pin", "--reference", source, "--output", path, server=server.address)
+    assert result.returncode == 0, result.stdout + result.stderr
+    return json.loads(path.read_text())
+
+
+def check(cli, server, reference, *flags):
+    return cli("check", "--reference", reference, *flags, server=server.address)
+
+
+def summary(result):
+    lines = [line for line in result.stdout.splitlines() if line.startswith("check: ")]
+    assert len(lines) == 1, result.stdout
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def pinned_branch(cli, server, tmp_path_factory):
+    directory = tmp_path_factory.mktemp("branch")
+    saved = run_json(cli, server, BRANCH, directory / "branch.jsonl")
+    return pin(cli, server, saved, directory / "branch.json")
+
+
+@pytest.mark.parametrize("kind", EVERY_KIND)
+def test_every_kind_pins_from_its_output_and_rechecks_green(cli, server, tmp_path, kind):
+    saved = run_json(cli, server, EVERY_KIND[kind], tmp_path / "saved.jsonl")
+    # The saved output itself is a reference ...
+    result = check(cli, server, saved)
+    assert result.returncode == 0, result.stdout + result.stderr
+    # ... and so is what pin writes from it, with every case's kind named.
+    reference = pin(cli, server, saved, tmp_path / "pinned.json")
+    assert {case["kind"] for case in reference["cases"]} == {kind}
+    result = check(cli, server, tmp_path / "pinned.json")
+    assert result.returncode == 0, result.stdout + result.stderr
+    cases = len(reference["cases"])
+    assert summary(result).startswith(f"check: {cases} case(s): {cases} passed, 0 failed")
+
+
+def test_a_pinned_branch_is_compared_point_by_point_events_included(cli, server, tmp_path,
+                                                                   pinned_branch):
+    expected = pinned_branch["cases"][0]["expected"]
+    assert len(expected) == 78
+    assert [p["event"] for p in expected if p["event"]] == ["grazing", "fold", "fold", "grazing"]
+    reference = tmp_path / "branch.json"
+    reference.write_text(json.dumps(pinned_branch))
+    result = check(cli, server, reference)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "point[77].x_max_m" in result.stdout  # every point's fields are rows of the table
+    assert "point[26].event" in result.stdout
+
+
+def test_a_perturbed_branch_point_fails_with_4_naming_the_field(cli, server, tmp_path,
+                                                               pinned_branch):
+    perturbed = json.loads(json.dumps(pinned_branch))
+    point = perturbed["cases"][0]["expected"][12]
+    point["x_max_m"] *= 1 + 1e-6  # 6e-11 m, far beyond 1e-9 b = 5e-14 m
+    reference = tmp_path / "perturbed.json"
+    reference.write_text(json.dumps(perturbed))
+    result = check(cli, server, reference, "--only-failures")
+    assert result.returncode == 4, result.stdout + result.stderr
+    mismatches = [line for line in result.stdout.splitlines() if "MISMATCH" in line]
+    assert len(mismatches) == 1 and "point[12].x_max_m" in mismatches[0], result.stdout
+    assert "0 passed, 1 failed" in summary(result)
+
+
+def test_an_event_found_at_another_point_is_a_mismatch(cli, server, tmp_path, pinned_branch):
+    moved = json.loads(json.dumps(pinned_branch))
+    points = moved["cases"][0]["expected"]
+    fold = next(i for i, p in enumerate(points) if p["event"] == "fold")
+    points[fold]["event"], points[fold + 1]["event"] = None, "fold"
+    reference = tmp_path / "moved.json"
+    reference.write_text(json.dumps(moved))
+    result = check(cli, server, reference, "--only-failures")
+    assert result.returncode == 4
+    assert f"point[{fold}].event" in result.stdout and f"point[{fold + 1}].event" in result.stdout
+
+
+def test_the_junit_report_parses_with_one_testcase_per_case_and_the_counts(cli, server,
+                                                                           tmp_path,
+                                                                           pinned_branch):
+    chaotic = pin(cli, server, run_json(cli, server, CHAOTIC, tmp_path / "chaotic.json"),
+                  tmp_path / "chaotic.pinned.json")
+    branch, perturbed = (json.loads(json.dumps(pinned_branch["cases"][0])) for _ in range(2))
+    perturbed["name"] = "perturbed branch"
+    perturbed["expected"][40]["strobe_x_m"] += 1e-9
+    unrunnable = {"name": "rejected <input> & co", "params": {"mesh_stiffness": -1},
+                  "expected": {"status": "double_sided"}}
+    reference = tmp_path / "references.json"
+    reference.write_text(json.dumps({"pinned": pinned_branch["pinned"], "cases": [
+        branch, chaotic["cases"][0], perturbed, unrunnable]}))
+    report = tmp_path / "junit.xml"
+
+    result = check(cli, server, reference, "--junit", report, "--only-failures")
+    assert result.returncode == 3, result.stdout + result.stderr  # a case not run outranks 4
+    assert summary(result).startswith("check: 4 case(s): 2 passed, 1 failed, 1 error(s);")
+
+    suites = ElementTree.parse(report).getroot()
+    assert suites.tag == "testsuites"
+    (suite,) = suites.findall("testsuite")
+    assert suite.get("name") == "references"
+    for element in (suites, suite):
+        assert (element.get("tests"), element.get("failures"), element.get("errors")) == \
+            ("4", "1", "1")
+    cases = {case.get("name"): case for case in suite.findall("testcase")}
+    assert list(cases) == ["branch", "chaotic", "perturbed branch", "rejected <input> & co"]
+    assert cases["branch"].get("classname") == "gearrattle.check.continue"
+    assert cases["chaotic"].get("classname") == "gearrattle.check.lyapunov"
+    assert not list(cases["branch"]) and not list(cases["chaotic"])
+    (failure,) = cases["perturbed branch"].findall("failure")
+    assert failure.get("message") == "1 field(s) differ: point[40].strobe_x_m"
+    assert failure.text.startswith("point[40].strobe_x_m: expected ")
+    (error,) = cases["rejected <input> & co"].findall("error")
+    assert "INVALID_ARGUMENT" in error.text and "--mesh-stiffness" in error.text
+    properties = {p.get("name"): p.get("value") for p in suite.iter("property")}
+    assert properties["pinned_model_version"] == properties["server_model_version"]
+
+
+def test_pin_records_the_server_versions_and_check_warns_when_they_differ(cli, server,
+                                                                          tmp_path,
+                                                                          pinned_branch):
+    described = json.loads(cli("describe", "--json", server=server.address).stdout)
+    for key in ("model_version", "solver_version", "sundials_version", "server_version"):
+        assert pinned_branch["pinned"][key] == described[key]
+
+    stale = json.loads(json.dumps(pinned_branch))
+    stale["pinned"]["model_version"] = "gearrattle-model-0"
+    stale["pinned"]["solver_version"] = "gearrattle-solvers-0"
+    reference = tmp_path / "stale.json"
+    reference.write_text(json.dumps(stale))
+    report = tmp_path / "junit.xml"
+    result = check(cli, server, reference, "--junit", report, "--only-failures")
+    # The results still agree: a warning, not a failure.
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert ("warning: model version differs: pinned 'gearrattle-model-0', the server runs "
+            f"'{described['model_version']}'") in result.stderr
+    assert "warning: solver version differs" in result.stderr
+    assert "the server's model version differs from the pinned one" in summary(result)
+    system_err = ElementTree.parse(report).getroot().find("testsuite/system-err").text
+    assert "model version differs" in system_err
+
+
+def test_a_lyapunov_verdict_is_exact_and_its_exponents_statistical(cli, server, tmp_path):
+    pinned = pin(cli, server, run_json(cli, server, CHAOTIC, tmp_path / "l.json"),
+                 tmp_path / "l.pinned.json")
+    expected = pinned["cases"][0]["expected"]
+    assert expected["verdict"] == "chaotic"
+    reference = tmp_path / "edited.json"
+
+    def check_with(**changes):
+        edited = json.loads(json.dumps(pinned))
+        edited["cases"][0]["expected"].update(changes)
+        reference.write_text(json.dumps(edited))
+        return check(cli, server, reference, "--only-failures")
+
+    # Within 10 |lambda_1| / sqrt(10^4): what another trajectory on the attractor gives.
+    assert check_with(lyapunov_max=expected["lyapunov_max"] * 1.05).returncode == 0
+    result = check_with(lyapunov_max=expected["lyapunov_max"] * 1.2)
+    assert result.returncode == 4 and "lyapunov_max" in result.stdout
+    result = check_with(verdict="quasi_periodic")
+    assert result.returncode == 4 and "verdict" in result.stdout
+    # A chaotic trajectory's last state is not a result: not compared, and said so.
+    result = check(cli, server, tmp_path / "l.pinned.json")
+    assert "final_state_x_m" in result.stdout and "not compared" in result.stdout
+
+
+def test_pin_runs_requests_alone_and_keeps_their_tolerances(cli, server, tmp_path):
+    requests = tmp_path / "requests.json"
+    requests.write_text(json.dumps({"cases": [
+        {"name": "alpha_0.996", "params": {"load_ratio": 0.996, "damping": "linear"},
+         "tolerances": {"x_max_m": 1e-12}},
+        {"name": "branch", "kind": "continue",
+         "params": {"damping": "linear", "load_ratio": 5, "continuation": {
+             "parameter": "frequency_hz", "start": 2000, "stop": 9000}}},
+    ]}))
+    # Without expected values there is nothing to check ...
+    assert check(cli, server, requests).returncode == 2
+    # ... until pin has run them.
+    reference = pin(cli, server, requests, tmp_path / "pinned.json")
+    assert [case["name"] for case in reference["cases"]] == ["alpha_0.996", "branch"]
+    assert reference["cases"][0]["tolerances"] == {"x_max_m": 1e-12}
+    assert len(reference["cases"][1]["expected"]) == 78
+    # The server's defaults are written in, so the reference no longer depends on them.
+    assert reference["cases"][0]["params"]["mesh_stiffness"] == 1e8
+    assert reference["cases"][1]["params"]["continuation"]["max_points"] == 200
+    result = check(cli, server, tmp_path / "pinned.json", "--only-failures")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "x_max_m" not in result.stdout  # only failures listed
+    assert "<= 1e-12 (file)" in check(cli, server, tmp_path / "pinned.json").stdout
+
+
+def test_pin_writes_nothing_when_a_case_cannot_run(cli, server, tmp_path):
+    output = tmp_path / "pinned.json"
+    output.write_text("previous")
+    requests = tmp_path / "requests.json"
+    requests.write_text(json.dumps({"cases": [{"name": "bad", "params": {"damping_ratio": 1.5}}]}))
+    result = cli("pin", "--reference", requests, "--output", output, server=server.address)
+    assert result.returncode == 3 and "--damping-ratio" in result.stderr
+    assert output.read_text() == "previous"
+
