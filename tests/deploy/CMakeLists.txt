@@ -3,6 +3,8 @@
 #                   statically: the YAML parses, paths, programs, flags and ports exist
 #                   and agree (well under a second). scripts/run-container-tests.sh runs
 #                   the containers themselves.
+#   deploy_ci_example  examples/ci (the example pipeline) checked statically; the
+#                   container tests run it.
 #   deploy_metrics  /metrics of real gearrattle-server processes scraped after known
 #                   requests (a few seconds).
 # The interpreter is the e2e tests' (tests/e2e/CMakeLists.txt, added before this folder),
@@ -35,4 +37,5 @@ function(gearrattle_deploy_test name script labels)
 endfunction()
 
 gearrattle_deploy_test(deploy_files test_deploy_files.py "deploy")
+gearrattle_deploy_test(deploy_ci_example test_ci_example_files.py "deploy")
 gearrattle_deploy_test(deploy_metrics test_metrics.py "deploy;e2e")

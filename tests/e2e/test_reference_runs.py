@@ -6,7 +6,9 @@ with the server's versions; `gearrattle check` re-runs it: green when nothing mo
 counts, and a warning when the server's versions are not the pinned ones.
 """
 
+import glob
 import json
+import os
 import xml.etree.ElementTree as ElementTree
 
 import pytest
@@ -236,3 +238,25 @@ def test_pin_writes_nothing_when_a_case_cannot_run(cli, server, tmp_path):
     assert result.returncode == 3 and "--damping-ratio" in result.stderr
     assert output.read_text() == "previous"
 
+
+# ---------------------------------------------------------------------------------
+# The pinned references of the example pipeline (examples/ci) are current: they re-check
+# green here, without a version warning, and pinning their requests again gives them back.
+
+CI_EXAMPLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples",
+                          "ci")
+CI_REFERENCES = sorted(glob.glob(os.path.join(CI_EXAMPLE, "references", "*.json")))
+
+
+@pytest.mark.parametrize("reference", CI_REFERENCES, ids=os.path.basename)
+def test_the_example_pipelines_references_are_current(cli, server, tmp_path, reference):
+    result = check(cli, server, reference, "--only-failures")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "warning" not in result.stderr
+    requests = os.path.join(CI_EXAMPLE, "requests", os.path.basename(reference))
+    again = pin(cli, server, requests, tmp_path / "again.json")
+    with open(reference, encoding="utf-8") as f:
+        committed = json.load(f)
+    assert again["cases"] == committed["cases"], (
+        f"{reference} is not what `gearrattle pin --reference {requests}` gives today; "
+        "pin it again (examples/ci/README.md)")
