@@ -60,13 +60,14 @@ void Evaluate(benchmark::State& state, const Motion& motion, double span) {
 void ContactEvaluation(benchmark::State& state) {
   const Model model = bench::PaperModel(DampingLaw::kNonlinear, 0.5);
   const internal::ContactConstants constants(model);
-  const internal::ContactMotion motion(model, constants, +1, 1.0, model.half_backlash_m, 0.05);
+  const internal::ContactMotion motion(model, constants, +1, 1.0, model.half_backlash_m, 0.05,
+                                       /*tau0=*/0.0);
   Evaluate(state, motion, 2e-4);
 }
 
 void FreeFlightEvaluation(benchmark::State& state, DampingLaw law) {
   const Model model = bench::PaperModel(law, 0.5);
-  const internal::FreeFlightMotion motion(model, 1.0, model.half_backlash_m, -0.05);
+  const internal::FreeFlightMotion motion(model, 1.0, model.half_backlash_m, -0.05, /*tau0=*/0.0);
   Evaluate(state, motion, 2e-3);
 }
 

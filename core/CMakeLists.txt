@@ -11,6 +11,8 @@ add_library(gearrattle_core
   src/free_flight_motion.cc
   src/input_error.cc
   src/model.cc
+  src/loose_gear.cc
+  src/force_cuts.cc
   src/orbit_observer.cc
   src/orbit_pass.cc
   src/periodic_orbit.cc

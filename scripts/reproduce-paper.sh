@@ -10,7 +10,9 @@
 #   3. runs `python3 -m gearrattle.reproduce --address ... --out OUT`: PNG figures and the
 #      CSV data behind each under OUT/figures/, the six paper cases and the thresholds on
 #      stdout; then `python3 -m gearrattle.dynamics_figures --out OUT/dynamics` (the
-#      frequency response with its folds, bifurcation diagrams, a basin; about 25 s);
+#      frequency response with its folds, bifurcation diagrams, a basin; about 25 s) and
+#      `python3 -m gearrattle.rattle_figures --out OUT/rattle` (a loose gear under three
+#      harmonics, a rattle map, the example gearbox; about 40 s);
 #   4. stops the server it started, whatever happens.
 #
 # usage: scripts/reproduce-paper.sh [--address HOST:PORT] [--out DIR (default <repo>/out)]
@@ -62,3 +64,6 @@ PYTHONPATH="$build_dir/python:$repo/client/python${PYTHONPATH:+:$PYTHONPATH}" MP
   "$python" -m gearrattle.reproduce --address "$address" --out "$out_dir"
 PYTHONPATH="$build_dir/python:$repo/client/python${PYTHONPATH:+:$PYTHONPATH}" MPLBACKEND=Agg \
   "$python" -m gearrattle.dynamics_figures --address "$address" --out "$out_dir/dynamics"
+PYTHONPATH="$build_dir/python:$repo/client/python${PYTHONPATH:+:$PYTHONPATH}" MPLBACKEND=Agg \
+  "$python" -m gearrattle.rattle_figures --address "$address" --out "$out_dir/rattle" \
+  --gearbox "$repo/examples/gearbox/idle_5speed.json"

@@ -87,6 +87,7 @@ int Main(int argc, char** argv) {
       AddDescribeCommand(&app, &global), AddHealthCommand(&app, &global),
       AddOrbitCommand(&app, &global),    AddContinueCommand(&app, &global),
       AddLyapunovCommand(&app, &global), AddBifurcationCommand(&app, &global),
+      AddGearboxCommand(&app, &global),
   };
 
   int code = RunCommandLine(app, commands, argc, argv);

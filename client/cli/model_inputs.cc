@@ -142,12 +142,16 @@ void ModelInputs::SetFromJson(const InputField& field, const Json& value, bool m
       Set(field, ParseChoice(field, value.get<std::string>(), given_as), given_as);
       return;
     case FieldType::CPPTYPE_MESSAGE: {
-      // A list of elements, each an object keyed by the element's field names or a list
-      // of its values in field order.
+      // A list of elements, each an object keyed by the element's field names, a list
+      // of its values in field order, or the flag's text ("2:300:0.5").
       if (!value.is_array()) throw UsageError(given_as + " must be a list, got " + value.dump());
       const gp::Descriptor* type = field.field()->message_type();
       std::vector<InputElement> elements;
       for (const Json& item : value) {
+        if (item.is_string()) {
+          elements.push_back(ParseElement(field, item.get<std::string>(), given_as));
+          continue;
+        }
         InputElement parts;
         for (int i = 0; i < type->field_count(); ++i) {
           const Json* part = item.is_object() && item.contains(type->field(i)->name())
@@ -156,7 +160,7 @@ void ModelInputs::SetFromJson(const InputField& field, const Json& value, bool m
                                                                                     : nullptr;
           if (part == nullptr || !part->is_number()) {
             throw UsageError(given_as + ": each element needs " + field.element_form +
-                             ", got " + item.dump());
+                             " (as text, a list or an object), got " + item.dump());
           }
           parts.push_back(part->get<double>());
         }

@@ -111,4 +111,14 @@ v1::ModelSpec MergeOverDefaults(const v1::ModelSpec& defaults, const v1::ModelSp
   return merged;
 }
 
+v1::ModelSpec MergeOverDefaults(const v1::DescribeResponse& server, const v1::ModelSpec& request) {
+  v1::ModelSpec merged = MergeOverDefaults(server.defaults(), request);
+  if (request.loading().has_loose_gear()) {
+    v1::LooseGear loose = server.loose_gear_defaults();
+    loose.MergeFrom(request.loading().loose_gear());  // repeated fields append: none default
+    *merged.mutable_loading()->mutable_loose_gear() = std::move(loose);
+  }
+  return merged;
+}
+
 }  // namespace gearrattle::cli

@@ -29,5 +29,9 @@ Json ParamsJsonFromSpec(const gearrattle::v1::ModelSpec& spec,
 // default's (torques replace the default forces).
 gearrattle::v1::ModelSpec MergeOverDefaults(const gearrattle::v1::ModelSpec& defaults,
                                             const gearrattle::v1::ModelSpec& request);
+// The same over a server's Describe answer, whose loose-gear defaults fill a request
+// given as a loose gear (the default model is given as forces).
+gearrattle::v1::ModelSpec MergeOverDefaults(const gearrattle::v1::DescribeResponse& server,
+                                            const gearrattle::v1::ModelSpec& request);
 
 }  // namespace gearrattle::cli

@@ -32,10 +32,10 @@ v1::DescribeResponse CallDescribe(v1::GearRattle::Stub& stub, const GlobalOption
   return response;
 }
 
-std::optional<v1::ModelSpec> FetchServerDefaults(v1::GearRattle::Stub& stub,
-                                                 const GlobalOptions& global) {
+std::optional<v1::DescribeResponse> FetchServerDefaults(v1::GearRattle::Stub& stub,
+                                                       const GlobalOptions& global) {
   try {
-    return CallDescribe(stub, global).defaults();
+    return CallDescribe(stub, global);
   } catch (const RpcFailure& failure) {
     std::cerr << "warning: could not read the server's defaults (" << failure.what() << ": "
               << DescribeRpcStatus(failure.status())
@@ -44,7 +44,7 @@ std::optional<v1::ModelSpec> FetchServerDefaults(v1::GearRattle::Stub& stub,
   }
 }
 
-Json FullParams(const std::optional<v1::ModelSpec>& defaults, const v1::ModelSpec& request,
+Json FullParams(const std::optional<v1::DescribeResponse>& defaults, const v1::ModelSpec& request,
                 const v1::SteadyOptions& options) {
   return ParamsJsonFromSpec(defaults ? MergeOverDefaults(*defaults, request) : request, options);
 }

@@ -18,13 +18,13 @@ gearrattle::v1::SteadyStateResponse CallSteadyState(gearrattle::v1::GearRattle::
 gearrattle::v1::DescribeResponse CallDescribe(gearrattle::v1::GearRattle::Stub& stub,
                                               const GlobalOptions& global);
 
-// The server's fully defaulted ModelSpec, or nullopt (with a warning on stderr) when
+// The server's Describe answer (its defaults), or nullopt (with a warning on stderr) when
 // Describe fails: the caller then reports only the inputs that were set explicitly.
-std::optional<gearrattle::v1::ModelSpec> FetchServerDefaults(gearrattle::v1::GearRattle::Stub& stub,
-                                                             const GlobalOptions& global);
+std::optional<gearrattle::v1::DescribeResponse> FetchServerDefaults(
+    gearrattle::v1::GearRattle::Stub& stub, const GlobalOptions& global);
 
 // The params object of a request: every input, defaults included when known.
-Json FullParams(const std::optional<gearrattle::v1::ModelSpec>& defaults,
+Json FullParams(const std::optional<gearrattle::v1::DescribeResponse>& defaults,
                 const gearrattle::v1::ModelSpec& request,
                 const gearrattle::v1::SteadyOptions& options);
 

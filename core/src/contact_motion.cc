@@ -30,14 +30,31 @@ ContactConstants::ContactConstants(const Model& model)
   const double wn = std::sqrt(natural_frequency_sq);
   const double zeta = sigma / wn;
   damped_frequency = wn * std::sqrt((1.0 - zeta) * (1.0 + zeta));
+  for (const ForceHarmonic& h : model.harmonics) {
+    const double w = h.order * model.omega_rad_s;
+    harmonics.push_back({w, h.phase_rad,
+                         h.amplitude_n / std::complex<double>(
+                                             model.stiffness_n_per_m - model.mass_kg * w * w,
+                                             model.damping_n_s_per_m * w)});
+  }
 }
 
 ContactMotion::ContactMotion(const Model& model, const ContactConstants& constants, int side,
-                             double theta0, double x0, double v0)
+                             double theta0, double x0, double v0, double tau0)
     : c_(&constants), offset_(side * model.half_backlash_m), side_(side), x0_(x0), v0_(v0) {
   phasor0_ = constants.gain * std::complex<double>(std::cos(theta0), std::sin(theta0));
-  const double yp0 = constants.static_deflection + phasor0_.imag();
-  const double vp0 = constants.omega * phasor0_.real();
+  double yp0 = constants.static_deflection + phasor0_.imag();
+  double vp0 = constants.omega * phasor0_.real();
+  double harmonic_amplitude[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  for (const HarmonicGain& h : constants.harmonics) {
+    const double theta = h.frequency * tau0 + h.phase;
+    const std::complex<double> p = h.gain * std::complex<double>(std::cos(theta), std::sin(theta));
+    harmonic_phasors0_.push_back(p);
+    yp0 += p.imag();
+    vp0 += h.frequency * p.real();
+    double bound = std::abs(p);
+    for (int n = 0; n < 5; ++n, bound *= h.frequency) harmonic_amplitude[n] += bound;
+  }
   const double y0 = x0 - offset_;
   h0_ = y0 - yp0;
   h1_ = (v0 - vp0 + constants.sigma * h0_) / constants.damped_frequency;
@@ -46,14 +63,15 @@ ContactMotion::ContactMotion(const Model& model, const ContactConstants& constan
   for (int n = 0; n < 5; ++n) {
     transient_[n] = {h.cosine, h.sine};
     transient_norm_[n] = std::hypot(h.cosine, h.sine);
-    forced_amplitude_[n] = forced;
+    forced_amplitude_[n] = forced + harmonic_amplitude[n];
     h = Differentiate(h, constants.sigma, constants.damped_frequency);
     forced *= constants.omega;
   }
 }
 
 double ContactMotion::ContactHorizon(const Kinematics& k) const {
-  const double forced_penetration = side_ * (c_->static_deflection + k.forced_im);
+  const double forced_penetration =
+      side_ * (c_->static_deflection + k.forced_im + k.harmonic_forced[0]);
   const double transient_bound = k.envelope * transient_norm_[0];
   const double margin = forced_penetration - transient_bound;
   if (!(margin > 0.0)) return 0.0;
@@ -73,7 +91,9 @@ double ContactMotion::QuietHorizon(const Kinematics& k) const {
   const double envelope = k.envelope;
   // Forced parts of v, a and jerk: w Re p, -w^2 Im p, -w^3 Re p; each changes at most at
   // the rate of the next derivative's amplitude, w^(n+1) |p|.
-  const double forced[3] = {w * k.forced_re, -w * w * k.forced_im, -w * w * w * k.forced_re};
+  const double forced[3] = {w * k.forced_re + k.harmonic_forced[1],
+                            -w * w * k.forced_im + k.harmonic_forced[2],
+                            -w * w * w * k.forced_re + k.harmonic_forced[3]};
   for (int n = 1; n <= 3; ++n) {
     const double margin = std::abs(forced[n - 1]) - envelope * transient_norm_[n];
     if (!(margin > 0.0)) return 0.0;
@@ -82,6 +102,28 @@ double ContactMotion::QuietHorizon(const Kinematics& k) const {
     if (rate > 0.0) horizon = std::min(horizon, 0.5 * margin / rate);
   }
   return horizon;
+}
+
+// The extra harmonics' periodic parts: q_j = Z_j e^(i (theta_j0 + j w s)), whose n-th
+// derivative is Im[(i j w)^n q_j]: x Im q, v jw Re q, a -(jw)^2 Im q, ...
+void ContactMotion::AddHarmonics(double s, Kinematics* k) const {
+  double parts[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  for (std::size_t j = 0; j < harmonic_phasors0_.size(); ++j) {
+    const double w = c_->harmonics[j].frequency;
+    const std::complex<double> q =
+        harmonic_phasors0_[j] * std::complex<double>(std::cos(w * s), std::sin(w * s));
+    parts[0] += q.imag();
+    parts[1] += w * q.real();
+    parts[2] -= w * w * q.imag();
+    parts[3] -= w * w * w * q.real();
+    parts[4] += w * w * w * w * q.imag();
+  }
+  for (int n = 0; n < 4; ++n) k->harmonic_forced[n] = parts[n];
+  k->x += parts[0];
+  k->v += parts[1];
+  k->a += parts[2];
+  k->jerk += parts[3];
+  k->snap += parts[4];
 }
 
 Kinematics ContactMotion::At(double s) const {
@@ -103,6 +145,7 @@ Kinematics ContactMotion::At(double s) const {
   k.forced_re = p.real();
   k.forced_im = p.imag();
   k.envelope = envelope;
+  if (!harmonic_phasors0_.empty()) AddHarmonics(s, &k);
   if (s == 0.0) {
     // The start state itself, not its reconstruction from the two parts (which can
     // differ in the last bit): arcs then join without a seam.

@@ -8,12 +8,15 @@
 //   y_p(s) = F_m / k + Im[Z e^(i (theta_0 + w s))],  Z = F_p / (k - m w^2 + i c w),
 //   y_h(s) = e^(-sigma s) (C cos(w_d s) + D sin(w_d s)),
 //
-// sigma = zeta w_n, w_d = w_n sqrt(1 - zeta^2). Both parts are of the size of the mesh
-// deflection, so nothing cancels. Derivatives come from the closed forms (not from the
+// sigma = zeta w_n, w_d = w_n sqrt(1 - zeta^2). Engine-order harmonics F_j sin(j w t +
+// phi_j) add their own periodic parts Im[Z_j e^(i (theta_j0 + j w s))], Z_j = F_j /
+// (k - m (j w)^2 + i c j w), to y_p (the region is linear). Both parts are of the size
+// of the mesh deflection, so nothing cancels. Derivatives come from the closed forms (not from the
 // force balance, which would subtract forces of 1e3 N to get accelerations of 1 m/s^2).
 #pragma once
 
 #include <complex>
+#include <vector>
 
 #include "gearrattle/model.h"
 #include "kinematics.h"
@@ -26,19 +29,28 @@ struct TransientCoefficients {
   double cosine, sine;
 };
 
+// One extra harmonic's part of the contact solution.
+struct HarmonicGain {
+  double frequency;            // j w
+  double phase;                // phi_j
+  std::complex<double> gain;   // Z_j
+};
+
 // Per-model constants of the contact solution, computed once.
 struct ContactConstants {
   explicit ContactConstants(const Model& model);
   double static_deflection;   // F_m / k
   std::complex<double> gain;  // Z
   double omega, sigma, damped_frequency, natural_frequency_sq;
+  std::vector<HarmonicGain> harmonics;  // the model's orders >= 2
 };
 
 class ContactMotion {
  public:
-  // side = +1 (driving, x >= b) or -1 (driven, x <= -b); theta0 = forcing phase at s = 0.
+  // side = +1 (driving, x >= b) or -1 (driven, x <= -b); theta0 = forcing phase at s = 0,
+  // tau0 the time in the period there (the harmonics' phases are j w tau0 + phi_j).
   ContactMotion(const Model& model, const ContactConstants& constants, int side,
-                double theta0, double x0, double v0);
+                double theta0, double x0, double v0, double tau0);
 
   Kinematics At(double s) const;
 
@@ -59,6 +71,8 @@ class ContactMotion {
   double DerivativeBound(int n, const Kinematics& at_s) const;
 
  private:
+  void AddHarmonics(double s, Kinematics* k) const;
+
   const ContactConstants* c_;
   double offset_;                // side * b
   std::complex<double> phasor0_; // Z e^(i theta0)
@@ -71,6 +85,8 @@ class ContactMotion {
   // evaluated in the search's inner loop, and only their decay factor varies there.
   double transient_norm_[5];
   double forced_amplitude_[5];
+  // Z_j e^(i theta_j0) of the extra harmonics (empty for the paper's model).
+  std::vector<std::complex<double>> harmonic_phasors0_;
 };
 
 }  // namespace gearrattle::core::internal

@@ -63,13 +63,8 @@ void ContinuationSpec::CheckInto(ViolationCollector* v) const {
     v->Add("continuation.parameter", std::string(ToString(parameter)),
            "a continuous model input (not a number of teeth, not the initial state)");
   }
-  if (GroupOf(parameter) == ParameterGroup::kForces && loading.torques.has_value()) {
-    v->Add("continuation.parameter", std::string(ToString(parameter)),
-           "a parameter other than a force when the loading is given as torques");
-  }
-  if (GroupOf(parameter) == ParameterGroup::kTorques && !loading.torques.has_value()) {
-    v->Add("continuation.parameter", std::string(ToString(parameter)),
-           "a parameter other than a torque when the loading is given as forces");
+  if (const std::optional<std::string> conflict = FormConflict(parameter, loading)) {
+    v->Add("continuation.parameter", std::string(ToString(parameter)), *conflict);
   }
   v->RequireFinite("continuation.start", start);
   if (v->RequireFinite("continuation.stop", stop) && std::isfinite(start) && !(stop != start)) {

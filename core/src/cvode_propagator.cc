@@ -181,6 +181,7 @@ class CvodePropagator final : public Propagator {
                     CvodeIntegrator::StepResult result, std::optional<CvodeSwitch>* event,
                     std::array<int, kAllRootCount>* critical_found);
   bool DeliverSamples(const Stretch& stretch, double window_start, double bound);
+  bool DeliverQuadrature(const Stretch& stretch, double window_start, double bound);
   void ReportCriticalRoots(const Stretch& stretch, const CvodePoint& reached,
                            const std::array<int, kAllRootCount>& critical_found) const;
   // Closes the arc at the switch, changes the region and restarts (or ends the stretch).
@@ -332,7 +333,8 @@ CvodePropagator::StepOutcome CvodePropagator::TakeStep(Stretch* stretch) {
     return Fail(active_->failure() + Where(*stretch, reached.tau));
   }
   const double arc_bound = event.has_value() ? event->at.tau : reached.tau;
-  if (!DeliverSamples(*stretch, stretch->previous.tau, arc_bound)) {
+  if (!DeliverSamples(*stretch, stretch->previous.tau, arc_bound) ||
+      !DeliverQuadrature(*stretch, stretch->previous.tau, arc_bound)) {
     return Fail(active_->failure() + Where(*stretch, arc_bound));
   }
   if (stretch->want_critical) ReportCriticalRoots(*stretch, reached, critical_found);
@@ -394,6 +396,21 @@ bool CvodePropagator::DeliverSamples(const Stretch& stretch, double window_start
     observer->OnSample(
         MakeSample(model_, t, region, y[0], y[1], dynamics_.Acceleration(at, y[0], y[1], region)));
   }
+}
+
+// The quadrature nodes of [window_start, bound], one step of the current region, from
+// the step's dense output (accurate to the integrator's tolerances).
+bool CvodePropagator::DeliverQuadrature(const Stretch& stretch, double window_start, double bound) {
+  PropagationObserver* observer = stretch.observer;
+  if (observer == nullptr || !observer->WantsQuadrature()) return true;
+  bool ok = true;
+  const Region region = system_->region();
+  ForEachQuadratureNode(window_start, bound, QuadraturePiece(model_), [&](double tau, double w) {
+    StateBuffer y{};
+    if (!ok || !(ok = active_->Interpolate(tau, y.data()))) return;
+    observer->OnQuadratureNode(region, tau, w, y[0], y[1]);
+  });
+  return ok;
 }
 
 void CvodePropagator::ReportCriticalRoots(const Stretch& stretch, const CvodePoint& reached,

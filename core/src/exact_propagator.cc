@@ -7,7 +7,9 @@
 // rigorous: v' = -(c_f/m) v + F/m, so at each zero of v the sign of v' is that of F and
 // all zeros of v between two zeros of F cross the same way: there is at most one. The
 // same argument with F' and F'' bounds the zeros of a and of the jerk, so the cuts are
-// the zeros of F, F' and F'' (known in closed form). In contact the motion is a damped
+// the zeros of F, F' and F'' (known in closed form for the paper's single harmonic,
+// isolated with certified bounds for engine-order harmonics: force_cuts.h). In contact
+// the motion is a damped
 // oscillation at w_d riding on the slow forced response; the cuts are spaced
 // pi / (8 w_d), an eighth of the time between successive turning points of the
 // oscillation, and the scanner halves a piece until a chord bound proves it simple.
@@ -17,9 +19,11 @@
 #include <numbers>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "arc_scanner.h"
 #include "contact_motion.h"
+#include "force_cuts.h"
 #include "free_flight_motion.h"
 #include "propagator.h"
 #include "tangent.h"
@@ -56,8 +60,11 @@ class ExactPropagator final : public Propagator {
         contact_(model),
         period_(model.Period()),
         contact_step_(std::min(std::numbers::pi / (8.0 * contact_.damped_frequency),
-                               model.Period() / 64.0)),
-        free_flight_decay_rate_(-model.DampingIn(Region::kFreeFlight) / model.mass_kg) {}
+                               model.Period() / (64.0 * model.HighestOrder()))),
+        free_flight_decay_rate_(-model.DampingIn(Region::kFreeFlight) / model.mass_kg),
+        quadrature_piece_(QuadraturePiece(model)) {
+    if (!model.harmonics.empty()) harmonic_cuts_ = ForceSignChanges(model);
+  }
 
   RunOutcome Advance(std::int64_t period_index, double tau_begin, double tau_end,
                      PhaseState* phase_state, PropagationObserver* observer,
@@ -74,7 +81,15 @@ class ExactPropagator final : public Propagator {
     ArcEnd end = ArcScanner<Motion, Cuts>(model_, motion, region, tau0, s_max, next_cut,
                                           time_origin, observer)
                      .Scan();
-    if (observer != nullptr) EmitSamples(model_, motion, region, tau0, end.s, time_origin, observer);
+    if (observer != nullptr) {
+      EmitSamples(model_, motion, region, tau0, end.s, time_origin, observer);
+      if (observer->WantsQuadrature()) {
+        ForEachQuadratureNode(0.0, end.s, quadrature_piece_, [&](double s, double weight) {
+          const Kinematics k = motion.At(s);
+          observer->OnQuadratureNode(region, tau0 + s, weight, k.x, k.v);
+        });
+      }
+    }
     return end;
   }
   // The closed-form state-transition matrix of an arc of `duration` in `region`.
@@ -88,13 +103,17 @@ class ExactPropagator final : public Propagator {
                  PropagationObserver* observer) const;
 
   // Next cut after s in free flight: the next zero of F, F' or F'' (see file comment).
-  double NextFreeFlightCut(double theta0, double s, double s_max) const;
+  double NextFreeFlightCut(double theta0, double tau0, double s, double s_max) const;
+  // The same from the precomputed sign changes of a multi-harmonic force.
+  double NextHarmonicCut(double tau0, double s, double s_max) const;
 
   Model model_;
   ContactConstants contact_;
   double period_;
   double contact_step_;
   double free_flight_decay_rate_;  // -c_f / m
+  double quadrature_piece_;
+  std::vector<double> harmonic_cuts_;  // sign changes of F, F', F'' in [0, T) (harmonics)
   SolverStatistics statistics_;
   std::string failure_;
 };
@@ -118,7 +137,18 @@ std::array<double, 6> CutPhases(const Model& m, int* count) {
   return phases;
 }
 
-double ExactPropagator::NextFreeFlightCut(double theta0, double s, double s_max) const {
+double ExactPropagator::NextHarmonicCut(double tau0, double s, double s_max) const {
+  const double tau = tau0 + s;
+  auto next = std::upper_bound(harmonic_cuts_.begin(), harmonic_cuts_.end(), tau);
+  const double cut = next != harmonic_cuts_.end() ? *next
+                     : harmonic_cuts_.empty()     ? tau + period_
+                                                  : harmonic_cuts_.front() + period_;
+  return std::min(std::max(cut - tau0, std::nextafter(s, s_max)), s_max);
+}
+
+double ExactPropagator::NextFreeFlightCut(double theta0, double tau0, double s,
+                                          double s_max) const {
+  if (!model_.harmonics.empty()) return NextHarmonicCut(tau0, s, s_max);
   int count = 0;
   const std::array<double, 6> phases = CutPhases(model_, &count);
   const double w = model_.omega_rad_s;
@@ -152,12 +182,12 @@ RunOutcome ExactPropagator::Advance(std::int64_t period_index, double tau_begin,
 
     ArcEnd end;
     if (region == Region::kFreeFlight) {
-      const FreeFlightMotion motion(model_, theta0, start.x_m, start.v_m_s);
-      auto cuts = [&](double s) { return NextFreeFlightCut(theta0, s, s_max); };
+      const FreeFlightMotion motion(model_, theta0, start.x_m, start.v_m_s, tau);
+      auto cuts = [&](double s) { return NextFreeFlightCut(theta0, tau, s, s_max); };
       end = ScanArc(motion, region, tau, s_max, cuts, time_origin, observer);
     } else {
       const ContactMotion motion(model_, contact_, SideSign(region), theta0, start.x_m,
-                                 start.v_m_s);
+                                 start.v_m_s, tau);
       auto cuts = [&](double s) { return s + contact_step_; };
       end = ScanArc(motion, region, tau, s_max, cuts, time_origin, observer);
     }

@@ -6,7 +6,8 @@
 
 namespace gearrattle::core::internal {
 
-FreeFlightMotion::FreeFlightMotion(const Model& model, double theta0, double x0, double v0)
+FreeFlightMotion::FreeFlightMotion(const Model& model, double theta0, double x0, double v0,
+                                   double tau0)
     : inverse_mass_(1.0 / model.mass_kg),
       damping_(model.DampingIn(Region::kFreeFlight)),
       decay_rate_(-damping_ / model.mass_kg),
@@ -18,7 +19,34 @@ FreeFlightMotion::FreeFlightMotion(const Model& model, double theta0, double x0,
       phase0_(std::cos(theta0), std::sin(theta0)),
       force0_(model.mean_force_n + model.force_amplitude_n * std::sin(theta0)),
       x0_(x0),
-      v0_(v0) {}
+      v0_(v0) {
+  for (const ForceHarmonic& h : model.harmonics) {
+    const double w = h.order * omega_;
+    const double theta = w * tau0 + h.phase_rad;
+    harmonics_.push_back({w, h.amplitude_n,
+                          std::complex<double>(0.0, w) / std::complex<double>(-decay_rate_, w),
+                          std::complex<double>(std::cos(theta), std::sin(theta))});
+    force0_ += h.amplitude_n * std::sin(theta);
+  }
+}
+
+void FreeFlightMotion::AddHarmonics(double s, double real_phi2, double real_phi3, Kinematics* k,
+                                    double force[3]) const {
+  using Complex = std::complex<double>;
+  for (const Harmonic& h : harmonics_) {
+    const Complex b(0.0, h.frequency);
+    const PhiAndExponential<Complex> phi = EvaluatePhiAndExponentialImaginary(h.frequency * s);
+    const Complex k1 = s * s * h.scale * (b * phi.phi2 - decay_rate_ * real_phi2);
+    const Complex k2 = s * s * s * h.scale * (b * phi.phi3 - decay_rate_ * real_phi3);
+    const double fj_over_m = h.amplitude * inverse_mass_;
+    k->v += fj_over_m * std::imag(h.phase0 * k1);
+    k->x += fj_over_m * std::imag(h.phase0 * k2);
+    const Complex phasor = h.phase0 * phi.exponential;
+    force[0] += h.amplitude * phasor.imag();
+    force[1] += h.amplitude * h.frequency * phasor.real();
+    force[2] -= h.amplitude * h.frequency * h.frequency * phasor.imag();
+  }
+}
 
 Kinematics FreeFlightMotion::At(double s) const {
   using Complex = std::complex<double>;
@@ -44,12 +72,13 @@ Kinematics FreeFlightMotion::At(double s) const {
 
   // Forcing at s from the rotated phasor: e^(i theta) = e^(i theta0) e^(i w s).
   const Complex phasor = phase0_ * imag_phi.exponential;
-  const double force = mean_force_ + force_amplitude_ * phasor.imag();
-  const double force_rate = force_amplitude_ * omega_ * phasor.real();
-  k.a = (force - damping_ * k.v) * inverse_mass_;
-  k.jerk = (force_rate - damping_ * k.a) * inverse_mass_;
-  const double force_curvature = -force_amplitude_ * omega_ * omega_ * phasor.imag();
-  k.snap = (force_curvature - damping_ * k.jerk) * inverse_mass_;
+  double force[3] = {mean_force_ + force_amplitude_ * phasor.imag(),
+                     force_amplitude_ * omega_ * phasor.real(),
+                     -force_amplitude_ * omega_ * omega_ * phasor.imag()};
+  if (!harmonics_.empty()) AddHarmonics(s, real_phi.phi2, real_phi.phi3, &k, force);
+  k.a = (force[0] - damping_ * k.v) * inverse_mass_;
+  k.jerk = (force[1] - damping_ * k.a) * inverse_mass_;
+  k.snap = (force[2] - damping_ * k.jerk) * inverse_mass_;
   return k;
 }
 

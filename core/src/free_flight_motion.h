@@ -13,10 +13,13 @@
 // the two are orthogonal in the complex plane, so |b - a| >= max(|a|, |b|) and the
 // difference never cancels. For a = 0 it reduces to the undamped forms
 // x = x_0 + v_0 s + F_0 s^2 / 2m + (F_p / m w^2)(cos theta_0 (phi - sin phi)
-// - sin theta_0 (cos phi - 1 + phi^2/2)), phi = w s.
+// - sin theta_0 (cos phi - 1 + phi^2/2)), phi = w s. Each extra harmonic F_j sin(j w t +
+// phi_j) adds its own (F_j / m) Im[e^(i theta_j0) K_n] with b = i j w (the region is
+// linear), and F_0 is the whole force at the start.
 #pragma once
 
 #include <complex>
+#include <vector>
 
 #include "gearrattle/model.h"
 #include "kinematics.h"
@@ -25,8 +28,9 @@ namespace gearrattle::core::internal {
 
 class FreeFlightMotion {
  public:
-  // theta0 = w tau0 + phi_0 is the forcing phase at the segment start.
-  FreeFlightMotion(const Model& model, double theta0, double x0, double v0);
+  // theta0 = w tau0 + phi_0 is the forcing phase at the segment start, tau0 the time in
+  // the period there (the extra harmonics' phases are j w tau0 + phi_j).
+  FreeFlightMotion(const Model& model, double theta0, double x0, double v0, double tau0);
 
   Kinematics At(double s) const;
   // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
@@ -36,6 +40,17 @@ class FreeFlightMotion {
   double DerivativeBound(int /*n*/, const Kinematics& /*at_s*/) const { return 0.0; }
 
  private:
+  // One extra harmonic's constants for this segment.
+  struct Harmonic {
+    double frequency;              // j w
+    double amplitude;              // F_j
+    std::complex<double> scale;    // b_j / (b_j - a)
+    std::complex<double> phase0;   // e^(i theta_j0)
+  };
+  // Adds the harmonics' parts to v, x and the force, its rate and curvature at s.
+  void AddHarmonics(double s, double real_phi2, double real_phi3, Kinematics* k,
+                    double force[3]) const;
+
   double inverse_mass_;
   double damping_;        // c_f
   double decay_rate_;     // a = -c_f / m
@@ -47,6 +62,7 @@ class FreeFlightMotion {
   std::complex<double> phase0_;  // e^(i theta0)
   double force0_;                // F(t0)
   double x0_, v0_;
+  std::vector<Harmonic> harmonics_;
 };
 
 }  // namespace gearrattle::core::internal

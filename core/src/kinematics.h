@@ -11,8 +11,10 @@ struct Kinematics {
   double jerk = 0.0;  // m/s^3
   double snap = 0.0;  // m/s^4
   // Contact only, for the horizons and bounds of ContactMotion without transcendental
-  // calls of their own: the forced phasor Z e^(i theta) and e^(-sigma s).
+  // calls of their own: the forced phasor Z e^(i theta), e^(-sigma s), and the extra
+  // harmonics' share of the forced x, v, a and jerk (0 for the paper's model).
   double forced_re = 0.0, forced_im = 0.0, envelope = 0.0;
+  double harmonic_forced[4] = {0.0, 0.0, 0.0, 0.0};
 };
 
 }  // namespace gearrattle::core::internal

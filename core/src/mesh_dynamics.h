@@ -1,7 +1,8 @@
 // Internal: the equation of motion as a right-hand side, region by region, for the
 // numerical (CVODE) solver:
 //
-//   x'' = (F(tau) - c_region x' - k f_k(x)) / m,   F(tau) = F_m + F_p sin(w tau + phi_0).
+//   x'' = (F(tau) - c_region x' - k f_k(x)) / m,   F(tau) = F_m + F_p sin(w tau + phi_0)
+//   plus the engine-order harmonics sum_j F_j sin(j w tau + phi_j).
 //
 // This is the extension point of the numerical path. A time-varying mesh stiffness
 // k(tau), a static transmission error e(tau) (f_k(x - e) in place of f_k(x)) or any
@@ -32,10 +33,7 @@ class MeshDynamics {
 
   // Excitation F(tau) and its rate dF/dtau; tau is the time inside the forcing period.
   double Force(double tau) const { return model_.Force(tau); }
-  double ForceRate(double tau) const {
-    return model_.force_amplitude_n * model_.omega_rad_s *
-           std::cos(model_.omega_rad_s * tau + model_.phase_rad);
-  }
+  double ForceRate(double tau) const { return model_.ForceRate(tau); }
 
   // Dead-zone spring displacement f_k, evaluated for the region the motion is in:
   // zero in free flight, x -+ b in contact on the driving / driven side.

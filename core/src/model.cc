@@ -1,10 +1,12 @@
 #include "gearrattle/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
 
 #include "gearrattle/input_error.h"
+#include "loose_gear.h"
 
 namespace gearrattle::core {
 namespace {
@@ -17,6 +19,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kMinFrequencyRatio = 1e-6;
 constexpr double kMaxFrequencyRatio = 1e3;
 constexpr double kCriticalDampingMargin = 1e-12;
+// Engine orders beyond this are far past any gearbox excitation, and each costs the
+// closed forms one more phasor per evaluation.
+constexpr int kMaxHarmonicOrder = 64;
 
 double BaseRadius(double module_mm, int teeth, double pressure_angle_deg) {
   return module_mm * 1e-3 * teeth * std::cos(pressure_angle_deg * kPi / 180.0) / 2.0;
@@ -110,7 +115,58 @@ void ResolveForces(const LoadingSpec& l, double pinion_inertia, double gear_iner
   model->force_amplitude_n = std::abs(l.mean_force_n / alpha);
 }
 
+// A harmonic of order 1 replaces F_p sin(w t + phi_0) by A sin(w t + P): true when one is
+// given (and then sets F_p and phi_0), with the conflicts it has recorded in `v`.
+bool ResolvesAmplitudeFromHarmonic(const LoadingSpec& l, ViolationCollector* v, Model* model) {
+  for (std::size_t i = 0; i < l.harmonics.size(); ++i) {
+    const HarmonicSpec& h = l.harmonics[i];
+    if (h.order != 1) continue;
+    const std::string field = "model.loading.harmonics[" + std::to_string(i) + "]";
+    if (l.load_ratio || l.force_amplitude_n) {
+      v->Add(field + ".order", "1",
+             "above 1 when load_ratio or force_amplitude_n gives F_p (order 1 replaces it)");
+    }
+    if (l.phase_rad != 0.0) {
+      v->Add("model.loading.phase_rad", FormatDouble(l.phase_rad),
+             "0 when a harmonic of order 1 gives the phase");
+    }
+    if (v->RequirePositive(field + ".amplitude", h.amplitude) &&
+        v->RequireFinite(field + ".phase_rad", h.phase_rad)) {
+      model->force_amplitude_n = h.amplitude;
+      model->phase_rad = std::remainder(h.phase_rad, 2.0 * kPi);
+    }
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+namespace internal {
+
+void AddHarmonics(const std::vector<HarmonicSpec>& harmonics, const std::string& path,
+                  double newtons_per_unit, ViolationCollector* v, Model* model) {
+  for (std::size_t i = 0; i < harmonics.size(); ++i) {
+    const HarmonicSpec& h = harmonics[i];
+    if (h.order == 1) continue;  // F_p, resolved by the caller
+    const std::string field = path + "[" + std::to_string(i) + "]";
+    bool ok = v->RequireIntInRange(field + ".order", h.order, 1, kMaxHarmonicOrder);
+    ok &= v->RequireFinite(field + ".amplitude", h.amplitude);
+    ok &= v->RequireFinite(field + ".phase_rad", h.phase_rad);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (harmonics[j].order == h.order) {
+        v->Add(field + ".order", std::to_string(h.order), "distinct from the other harmonics'");
+        ok = false;
+      }
+    }
+    if (ok) {
+      model->harmonics.push_back({h.order, h.amplitude * newtons_per_unit,
+                                  std::remainder(h.phase_rad, 2.0 * kPi)});
+    }
+  }
+}
+
+}  // namespace internal
 
 double Model::Period() const { return 2.0 * kPi / omega_rad_s; }
 double Model::NaturalFrequency() const { return std::sqrt(stiffness_n_per_m / mass_kg); }
@@ -125,11 +181,38 @@ double Model::LinearAmplification() const {
   return 1.0 / std::hypot(1.0 - r * r, 2.0 * zeta * r);
 }
 double Model::Force(double t) const {
-  return mean_force_n + force_amplitude_n * std::sin(omega_rad_s * t + phase_rad);
+  double force = mean_force_n + force_amplitude_n * std::sin(omega_rad_s * t + phase_rad);
+  for (const ForceHarmonic& h : harmonics) {
+    force += h.amplitude_n * std::sin(h.order * omega_rad_s * t + h.phase_rad);
+  }
+  return force;
+}
+double Model::ForceRate(double t) const {
+  double rate = force_amplitude_n * omega_rad_s * std::cos(omega_rad_s * t + phase_rad);
+  for (const ForceHarmonic& h : harmonics) {
+    const double w = h.order * omega_rad_s;
+    rate += h.amplitude_n * w * std::cos(w * t + h.phase_rad);
+  }
+  return rate;
+}
+double Model::ForceCurvature(double t) const {
+  double curvature =
+      -force_amplitude_n * omega_rad_s * omega_rad_s * std::sin(omega_rad_s * t + phase_rad);
+  for (const ForceHarmonic& h : harmonics) {
+    const double w = h.order * omega_rad_s;
+    curvature -= h.amplitude_n * w * w * std::sin(w * t + h.phase_rad);
+  }
+  return curvature;
+}
+int Model::HighestOrder() const {
+  int highest = 1;
+  for (const ForceHarmonic& h : harmonics) highest = std::max(highest, h.order);
+  return highest;
 }
 double Model::DampingIn(Region region) const {
-  if (region == Region::kFreeFlight && damping_law == DampingLaw::kNonlinear) return 0.0;
-  return damping_n_s_per_m;
+  if (region != Region::kFreeFlight) return damping_n_s_per_m;
+  if (free_flight_damping_n_s_per_m) return *free_flight_damping_n_s_per_m;
+  return damping_law == DampingLaw::kNonlinear ? 0.0 : damping_n_s_per_m;
 }
 void ValidateModel(const Model& m) {
   ViolationCollector v;
@@ -141,6 +224,21 @@ void ValidateModel(const Model& m) {
   v.RequirePositive("resolved.force_amplitude_n", m.force_amplitude_n);
   v.RequirePositive("resolved.omega_rad_s", m.omega_rad_s);
   v.RequireFinite("resolved.phase_rad", m.phase_rad);
+  for (std::size_t i = 0; i < m.harmonics.size(); ++i) {
+    const std::string field = "resolved.harmonics[" + std::to_string(i) + "]";
+    const ForceHarmonic& h = m.harmonics[i];
+    v.RequireIntInRange(field + ".order", h.order, 2, kMaxHarmonicOrder);
+    v.RequireFinite(field + ".amplitude_n", h.amplitude_n);
+    v.RequireFinite(field + ".phase_rad", h.phase_rad);
+    for (std::size_t j = 0; j < i; ++j) {
+      if (m.harmonics[j].order == h.order) {
+        v.Add(field + ".order", std::to_string(h.order), "distinct from the other harmonics'");
+      }
+    }
+  }
+  if (m.free_flight_damping_n_s_per_m) {
+    v.RequireNonNegative("resolved.free_flight_damping_n_s_per_m", *m.free_flight_damping_n_s_per_m);
+  }
   if (!v.empty()) v.ThrowIfAny();
 
   // Strictly underdamped, with a margin for the rounding of c = 2 zeta sqrt(k m): at
@@ -172,8 +270,12 @@ ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loa
                            DampingLaw damping_law) {
   ViolationCollector v;
   CheckGearPair(gear_pair, &v);
-  v.RequirePositive("model.loading.frequency_hz", loading.frequency_hz);
+  if (!loading.loose_gear) v.RequirePositive("model.loading.frequency_hz", loading.frequency_hz);
   v.RequireFinite("model.loading.phase_rad", loading.phase_rad);
+  if (gear_pair.free_flight_damping_n_s_per_m) {
+    v.RequireNonNegative("model.gear_pair.free_flight_damping_n_s_per_m",
+                         *gear_pair.free_flight_damping_n_s_per_m);
+  }
   if (!v.empty()) v.ThrowIfAny();
 
   ResolvedModel resolved;
@@ -187,16 +289,34 @@ ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loa
   const double ig = gear_pair.gear_inertia_kg_m2;
 
   Model& m = resolved.model;
-  m.mass_kg = ip * ig / (ig * rp * rp + ip * rg * rg);
   m.half_backlash_m = gear_pair.half_backlash_m;
   m.stiffness_n_per_m = gear_pair.mesh_stiffness_n_per_m;
-  m.damping_n_s_per_m = 2.0 * gear_pair.damping_ratio * std::sqrt(m.stiffness_n_per_m * m.mass_kg);
-  m.omega_rad_s = 2.0 * kPi * loading.frequency_hz;
-  // Reduced to (-pi, pi]: w t + phi_0 with a huge phi_0 would lose the forcing's phase
-  // to rounding (phi_0 = 1e16 changed the answer). Equivalent phases share a cache key.
-  m.phase_rad = std::remainder(loading.phase_rad, 2.0 * kPi);
   m.damping_law = damping_law;
-  ResolveForces(loading, ip, ig, rp, rg, &v, &m);
+  if (loading.loose_gear) {
+    internal::ResolveLooseGear(gear_pair, *loading.loose_gear, rp, rg, &v, &m);
+  } else {
+    m.mass_kg = ip * ig / (ig * rp * rp + ip * rg * rg);
+    m.damping_n_s_per_m =
+        2.0 * gear_pair.damping_ratio * std::sqrt(m.stiffness_n_per_m * m.mass_kg);
+    m.omega_rad_s = 2.0 * kPi * loading.frequency_hz;
+    // Reduced to (-pi, pi]: w t + phi_0 with a huge phi_0 would lose the forcing's phase
+    // to rounding (phi_0 = 1e16 changed the answer). Equivalent phases share a cache key.
+    m.phase_rad = std::remainder(loading.phase_rad, 2.0 * kPi);
+    if (ResolvesAmplitudeFromHarmonic(loading, &v, &m)) {
+      if (loading.torques) {
+        v.Add("model.loading.torques", "given",
+              "unset when a harmonic of order 1 gives F_p (the torques fix it)");
+      } else if (v.RequireFinite("model.loading.forces.mean_force_n", loading.mean_force_n)) {
+        m.mean_force_n = loading.mean_force_n;
+      }
+    } else {
+      ResolveForces(loading, ip, ig, rp, rg, &v, &m);
+    }
+    internal::AddHarmonics(loading.harmonics, "model.loading.harmonics", 1.0, &v, &m);
+  }
+  if (gear_pair.free_flight_damping_n_s_per_m) {
+    m.free_flight_damping_n_s_per_m = gear_pair.free_flight_damping_n_s_per_m;
+  }
   v.ThrowIfAny();
 
   // Range checks that need the derived values, reported against the inputs they come

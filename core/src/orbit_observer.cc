@@ -1,7 +1,19 @@
 #include "orbit_observer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+namespace gearrattle::core {
+
+double RattleIndex(double impact_energy_rate_w) {
+  // The reference: 1 pW, that of sound power levels (the index is a level of the impact
+  // energy rate, not a sound power; docs/rattle.md).
+  constexpr double kRattleReferencePower = 1e-12;
+  return 10.0 * std::log10(1.0 + impact_energy_rate_w / kRattleReferencePower);
+}
+
+}  // namespace gearrattle::core
 
 namespace gearrattle::core::internal {
 
@@ -108,6 +120,33 @@ void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, boo
   }
 }
 
+void OrbitObserver::OnQuadratureNode(Region region, double tau, double weight, double /*x*/,
+                                     double v) {
+  input_work_ += weight * model_.Force(tau) * v;
+  dissipated_ += weight * model_.DampingIn(region) * v * v;
+}
+
+void OrbitObserver::FinishRattle() {
+  OrbitMetrics& m = metrics_;
+  if (!(duration_ > 0.0)) return;
+  m.impact_rate_driving_hz = m.entries_driving / duration_;
+  m.impact_rate_driven_hz = m.entries_driven / duration_;
+  double sum_v2 = 0.0;
+  int impacts = 0;
+  for (const auto* velocities : {&m.impact_velocities_driving_m_s, &m.impact_velocities_driven_m_s}) {
+    for (double v : *velocities) {
+      sum_v2 += v * v;
+      m.impact_velocity_max_m_s = std::max(m.impact_velocity_max_m_s, std::abs(v));
+      ++impacts;
+    }
+  }
+  if (impacts > 0) m.impact_velocity_rms_m_s = std::sqrt(sum_v2 / impacts);
+  m.impact_energy_rate_w = 0.5 * model_.mass_kg * sum_v2 / duration_;
+  m.input_power_w = input_work_ / duration_;
+  m.dissipated_power_w = dissipated_ / duration_;
+  m.rattle_index = RattleIndex(m.impact_energy_rate_w);
+}
+
 OrbitMetrics OrbitObserver::Finish() {
   OrbitMetrics& m = metrics_;
   const double total = time_in_[0] + time_in_[1] + time_in_[2];
@@ -120,6 +159,7 @@ OrbitMetrics OrbitObserver::Finish() {
     m.x_rms_m = std::sqrt(sum_x2_ / rms_count_);
     m.a_rms_m_s2 = std::sqrt(sum_a2_ / rms_count_);
   }
+  FinishRattle();
   const bool touched_driving = time_in_[2] > 0.0 || m.entries_driving > 0;
   const bool touched_driven = time_in_[0] > 0.0 || m.entries_driven > 0;
   const bool left_contact = time_in_[1] > 0.0 || m.entries_driving + m.entries_driven > 0;

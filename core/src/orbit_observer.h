@@ -29,6 +29,9 @@ class OrbitObserver final : public PropagationObserver {
     tangent_.OnArcTransition(transition);
   }
   void OnSaltation(const Matrix2& saltation) override { tangent_.OnSaltation(saltation); }
+  // The power integrals of the rattle metrics.
+  bool WantsQuadrature() const override { return true; }
+  void OnQuadratureNode(Region region, double tau, double weight, double x, double v) override;
   const ScaledMatrix2& monodromy() const { return tangent_.monodromy(); }
 
   void AddClosingSample(const Sample& sample);
@@ -40,6 +43,7 @@ class OrbitObserver final : public PropagationObserver {
  private:
   void Consider(const Sample& sample);
   void ConsiderGrazing(const Sample& extremum);
+  void FinishRattle();
 
   const Model& model_;
   double duration_;
@@ -52,6 +56,8 @@ class OrbitObserver final : public PropagationObserver {
   double sum_x2_ = 0.0, sum_a2_ = 0.0;
   int rms_count_ = 0;
   double time_in_[3] = {0.0, 0.0, 0.0};  // driven, free, driving
+  double input_work_ = 0.0;    // int F x' dt
+  double dissipated_ = 0.0;    // int c x'^2 dt
   std::optional<Sample> pending_arc_end_;  // to pair one-sided limits at a switch
 
   SampleBlock samples_;

@@ -60,3 +60,12 @@ std::unique_ptr<Propagator> MakePropagator(const Model& model, const SolverOptio
 }
 
 }  // namespace gearrattle::core::internal
+
+namespace gearrattle::core::internal {
+
+double QuadraturePiece(const Model& model) {
+  const double fastest = std::max(model.omega_rad_s * model.HighestOrder(), model.NaturalFrequency());
+  return 1.0 / (kQuadraturePiecesPerRadian * fastest);
+}
+
+}  // namespace gearrattle::core::internal

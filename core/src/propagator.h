@@ -4,6 +4,8 @@
 // are written once on top of it.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -60,7 +62,48 @@ class PropagationObserver {
   virtual bool WantsTangent() const { return false; }
   virtual void OnArcTransition(const ScaledMatrix2& /*transition*/) {}
   virtual void OnSaltation(const Matrix2& /*saltation*/) {}
+  // Quadrature of integrals over the motion, only when WantsQuadrature(): the nodes and
+  // weights of a Gauss-Legendre rule on pieces of every arc (kQuadrature below), with the
+  // state there; tau is the time inside the forcing period. Sum w f(tau, x, v) over them
+  // is the integral of f over the stretch advanced, to round-off for smooth f.
+  virtual bool WantsQuadrature() const { return false; }
+  virtual void OnQuadratureNode(Region /*region*/, double /*tau*/, double /*weight*/,
+                                double /*x*/, double /*v*/) {}
 };
+
+// The Gauss-Legendre rule the propagators apply on each piece of an arc: pieces no longer
+// than kQuadraturePieces^-1 of the fastest oscillation there (the forcing's highest
+// harmonic, the contact's w_d), so that the 8-point rule (exact for polynomials of
+// degree 15) integrates the arcs' exponentials and sinusoids to round-off.
+struct GaussLegendre8 {
+  static constexpr int kNodes = 8;
+  static constexpr double kNode[kNodes] = {
+      -0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+      0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
+  static constexpr double kWeight[kNodes] = {
+      0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+      0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+};
+inline constexpr double kQuadraturePiecesPerRadian = 2.0;  // pieces of at most 1/2 rad
+
+// Calls eval(tau, weight) at the rule's nodes over [tau_begin, tau_end], in pieces of at
+// most max_piece.
+template <typename Eval>
+void ForEachQuadratureNode(double tau_begin, double tau_end, double max_piece, Eval&& eval) {
+  const double span = tau_end - tau_begin;
+  if (!(span > 0.0)) return;
+  const int pieces = std::max(1, static_cast<int>(std::ceil(span / max_piece)));
+  const double h = span / pieces;
+  for (int p = 0; p < pieces; ++p) {
+    const double mid = tau_begin + (p + 0.5) * h;
+    for (int i = 0; i < GaussLegendre8::kNodes; ++i) {
+      eval(mid + 0.5 * h * GaussLegendre8::kNode[i], 0.5 * h * GaussLegendre8::kWeight[i]);
+    }
+  }
+}
+
+// The longest quadrature piece for a model: half a radian of its fastest oscillation.
+double QuadraturePiece(const Model& model);
 
 class Propagator {
  public:

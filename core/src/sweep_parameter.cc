@@ -7,7 +7,7 @@
 namespace gearrattle::core {
 namespace {
 
-constexpr std::array<std::pair<std::string_view, SweepParameter>, 20> kParameters{{
+constexpr std::array<std::pair<std::string_view, SweepParameter>, 25> kParameters{{
     {"load_ratio", SweepParameter::kLoadRatio},
     {"mean_force_n", SweepParameter::kMeanForce},
     {"force_amplitude_n", SweepParameter::kForceAmplitude},
@@ -28,6 +28,11 @@ constexpr std::array<std::pair<std::string_view, SweepParameter>, 20> kParameter
     {"driving_amplitude_nm", SweepParameter::kDrivingTorqueAmplitude},
     {"load_mean_nm", SweepParameter::kLoadMeanTorque},
     {"load_amplitude_nm", SweepParameter::kLoadTorqueAmplitude},
+    {"free_flight_damping_n_s_per_m", SweepParameter::kFreeFlightDamping},
+    {"shaft_speed_rpm", SweepParameter::kShaftSpeed},
+    {"excitation_scale", SweepParameter::kExcitationScale},
+    {"drag_torque_nm", SweepParameter::kDragTorque},
+    {"viscous_drag_nm_s", SweepParameter::kViscousDrag},
 }};
 
 constexpr std::array<SweepParameter, kParameters.size()> AllInOrder() {
@@ -40,6 +45,11 @@ constexpr std::array<SweepParameter, kParameters.size()> kAll = AllInOrder();
 TorqueLoading& Torques(LoadingSpec* loading) {
   if (!loading->torques) loading->torques = TorqueLoading{};
   return *loading->torques;
+}
+
+LooseGearSpec& LooseGear(LoadingSpec* loading) {
+  if (!loading->loose_gear) loading->loose_gear = LooseGearSpec{};
+  return *loading->loose_gear;
 }
 
 int RoundedTeeth(double value) { return static_cast<int>(std::lround(value)); }
@@ -73,8 +83,34 @@ ParameterGroup GroupOf(SweepParameter p) {
     case SweepParameter::kLoadTorqueAmplitude: return ParameterGroup::kTorques;
     case SweepParameter::kInitialX:
     case SweepParameter::kInitialV: return ParameterGroup::kInitialState;
+    case SweepParameter::kShaftSpeed:
+    case SweepParameter::kExcitationScale:
+    case SweepParameter::kDragTorque:
+    case SweepParameter::kViscousDrag: return ParameterGroup::kLooseGear;
     default: return ParameterGroup::kOther;
   }
+}
+
+std::optional<std::string> FormConflict(SweepParameter p, const LoadingSpec& l) {
+  const ParameterGroup group = GroupOf(p);
+  const bool torques = l.torques.has_value(), loose = l.loose_gear.has_value();
+  if (group == ParameterGroup::kForces && (torques || loose)) {
+    return std::string("a parameter other than a force when the loading is given as ") +
+           (torques ? "torques" : "a loose gear");
+  }
+  if (group == ParameterGroup::kTorques && !torques) {
+    return std::string("a parameter other than a torque when the loading is given as ") +
+           (loose ? "a loose gear" : "forces");
+  }
+  if (group == ParameterGroup::kLooseGear && !loose) {
+    return std::string("a parameter of the loose gear only when the loading is one (it is "
+                       "given as ") + (torques ? "torques)" : "forces)");
+  }
+  if (loose && (p == SweepParameter::kFrequencyHz || p == SweepParameter::kPhase)) {
+    return std::string("shaft_speed_rpm for a loose gear (its frequency and phases come from "
+                       "the shaft speed and the harmonics)");
+  }
+  return std::nullopt;
 }
 
 bool IsIntegerParameter(SweepParameter p) {
@@ -111,6 +147,11 @@ void ApplySweepValue(SweepParameter parameter, double value, ModelInputSpecs* sp
     case SweepParameter::kDrivingTorqueAmplitude: Torques(&l).driving_amplitude_nm = value; break;
     case SweepParameter::kLoadMeanTorque: Torques(&l).load_mean_nm = value; break;
     case SweepParameter::kLoadTorqueAmplitude: Torques(&l).load_amplitude_nm = value; break;
+    case SweepParameter::kFreeFlightDamping: g.free_flight_damping_n_s_per_m = value; break;
+    case SweepParameter::kShaftSpeed: LooseGear(&l).shaft_speed_rpm = value; break;
+    case SweepParameter::kExcitationScale: LooseGear(&l).excitation_scale = value; break;
+    case SweepParameter::kDragTorque: LooseGear(&l).drag_torque_nm = value; break;
+    case SweepParameter::kViscousDrag: LooseGear(&l).viscous_drag_nm_s = value; break;
   }
 }
 

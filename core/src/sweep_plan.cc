@@ -26,14 +26,8 @@ std::string Quoted(SweepParameter p) { return std::string(ToString(p)); }
 // that exists in the loading form of the base model.
 void CheckAxis(const SweepAxis& axis, const std::string& path, const LoadingSpec& loading,
                ViolationCollector* v) {
-  const ParameterGroup group = GroupOf(axis.parameter);
-  if (group == ParameterGroup::kForces && loading.torques.has_value()) {
-    v->Add(path + ".parameter", Quoted(axis.parameter),
-           "a parameter other than a force when the loading is given as torques");
-  }
-  if (group == ParameterGroup::kTorques && !loading.torques.has_value()) {
-    v->Add(path + ".parameter", Quoted(axis.parameter),
-           "a parameter other than a torque when the loading is given as forces");
+  if (const std::optional<std::string> conflict = FormConflict(axis.parameter, loading)) {
+    v->Add(path + ".parameter", Quoted(axis.parameter), *conflict);
   }
   if (axis.range.has_value()) {
     if (!axis.values.empty()) {

@@ -69,6 +69,17 @@ void AppendModel(const core::Model& m, CanonicalEncoder* out) {
   out->AppendDouble("model.omega_rad_s", m.omega_rad_s);
   out->AppendDouble("model.phase_rad", m.phase_rad);
   out->AppendUint64(CodeOf(m.damping_law));
+  // The damping in free flight as it acts (the law's or the override), so that an
+  // override equal to the law's value cannot split a key (schema 2).
+  out->AppendDouble("model.free_flight_damping", m.DampingIn(core::Region::kFreeFlight));
+  // The harmonics in the order given: the sum does not depend on it, but sorting here
+  // would only save a recomputation for a client that reorders them.
+  out->AppendUint64(m.harmonics.size());
+  for (const core::ForceHarmonic& h : m.harmonics) {
+    out->AppendInt64(h.order);
+    out->AppendDouble("model.harmonics.amplitude_n", h.amplitude_n);
+    out->AppendDouble("model.harmonics.phase_rad", h.phase_rad);
+  }
 }
 
 void AppendInitialState(const core::State& state, CanonicalEncoder* out) {

@@ -14,7 +14,7 @@
 namespace gearrattle::server {
 
 // Version of the encoding below; bump on any change to it.
-inline constexpr int kCacheKeySchemaVersion = 1;
+inline constexpr int kCacheKeySchemaVersion = 2;  // 2: harmonics, free-flight damping
 
 // Key of a steady-state computation: the resolved SI model (so that requests that differ
 // only in how they were expressed share a key), the initial state, the solver and
@@ -26,7 +26,9 @@ inline constexpr int kCacheKeySchemaVersion = 1;
 // little-endian IEEE-754 bit pattern, strings as their length then their bytes):
 //   "gearrattle-steady-key", kCacheKeySchemaVersion, core::kModelVersion,
 //   core::kSolverVersion, salt;
-//   the model: mass, b, k, c, F_m, F_p, omega, phase, damping law (a fixed code);
+//   the model: mass, b, k, c, F_m, F_p, omega, phase, damping law (a fixed code),
+//   the free-flight damping as it acts, the number of harmonics and each one's order,
+//   amplitude and phase;
 //   the initial state x, v;
 //   the solver kind (a fixed code) and, for CVODE only, its method, relative and
 //   absolute tolerances, max steps per period and the SUNDIALS version;

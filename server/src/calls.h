@@ -34,4 +34,7 @@ grpc::ServerUnaryReactor* StartLyapunovCall(ServiceContext* service,
 grpc::ServerWriteReactor<v1::DiagramPoint>* StartBifurcationCall(
     ServiceContext* service, const v1::BifurcationRequest& request);
 
+grpc::ServerWriteReactor<v1::GearboxResponse>* StartGearboxCall(
+    ServiceContext* service, const v1::GearboxRequest& request);
+
 }  // namespace gearrattle::server

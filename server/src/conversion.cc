@@ -27,6 +27,38 @@ core::GearPairSpec FromProto(const v1::GearPair& g) {
   if (g.has_half_backlash_m()) out.half_backlash_m = g.half_backlash_m();
   if (g.has_mesh_stiffness_n_per_m()) out.mesh_stiffness_n_per_m = g.mesh_stiffness_n_per_m();
   if (g.has_damping_ratio()) out.damping_ratio = g.damping_ratio();
+  if (g.has_free_flight_damping_n_s_per_m()) {
+    out.free_flight_damping_n_s_per_m = g.free_flight_damping_n_s_per_m();
+  }
+  return out;
+}
+
+std::vector<core::HarmonicSpec> FromProto(
+    const google::protobuf::RepeatedPtrField<v1::Harmonic>& harmonics) {
+  std::vector<core::HarmonicSpec> out;
+  out.reserve(static_cast<std::size_t>(harmonics.size()));
+  for (const v1::Harmonic& h : harmonics) out.push_back({h.order(), h.amplitude(), h.phase_rad()});
+  return out;
+}
+
+void ToProto(const std::vector<core::HarmonicSpec>& in,
+             google::protobuf::RepeatedPtrField<v1::Harmonic>* out) {
+  for (const core::HarmonicSpec& h : in) {
+    v1::Harmonic* x = out->Add();
+    x->set_order(h.order);
+    x->set_amplitude(h.amplitude);
+    x->set_phase_rad(h.phase_rad);
+  }
+}
+
+core::LooseGearSpec FromProto(const v1::LooseGear& g) {
+  core::LooseGearSpec out;
+  if (g.has_shaft_speed_rpm()) out.shaft_speed_rpm = g.shaft_speed_rpm();
+  if (g.has_firing_order()) out.firing_order = g.firing_order();
+  out.acceleration_harmonics = FromProto(g.acceleration_harmonics());
+  if (g.has_excitation_scale()) out.excitation_scale = g.excitation_scale();
+  if (g.has_drag_torque_nm()) out.drag_torque_nm = g.drag_torque_nm();
+  if (g.has_viscous_drag_nm_s()) out.viscous_drag_nm_s = g.viscous_drag_nm_s();
   return out;
 }
 
@@ -48,10 +80,12 @@ core::LoadingSpec FromProto(const v1::Loading& l) {
                                         t.load_mean_nm(), t.load_amplitude_nm()};
       break;
     }
+    case v1::Loading::kLooseGear: out.loose_gear = FromProto(l.loose_gear()); break;
     case v1::Loading::FORM_NOT_SET: break;  // the default forces
   }
   if (l.has_frequency_hz()) out.frequency_hz = l.frequency_hz();
   if (l.has_phase_rad()) out.phase_rad = l.phase_rad();
+  out.harmonics = FromProto(l.harmonics());
   return out;
 }
 
@@ -317,6 +351,13 @@ void ToProto(const ResolvedInputs& r, v1::ResolvedModel* out) {
   out->mutable_initial_state()->set_x_m(r.inputs.initial_state.x_m);
   out->mutable_initial_state()->set_v_m_s(r.inputs.initial_state.v_m_s);
   out->set_solver(ToProto(r.inputs.solver.kind));
+  for (const core::ForceHarmonic& h : m.harmonics) {
+    v1::Harmonic* x = out->add_harmonics();
+    x->set_order(h.order);
+    x->set_amplitude(h.amplitude_n);
+    x->set_phase_rad(h.phase_rad);
+  }
+  out->set_free_flight_damping_n_s_per_m(m.DampingIn(core::Region::kFreeFlight));
 }
 
 void ToProto(const core::OrbitMetrics& m, v1::OrbitMetrics* out) {
@@ -340,6 +381,14 @@ void ToProto(const core::OrbitMetrics& m, v1::OrbitMetrics* out) {
   out->set_peak_damping_force_n(m.peak_damping_force_n);
   out->set_peak_stiffness_force_n(m.peak_stiffness_force_n);
   out->set_grazing_margin_m(m.grazing_margin_m);
+  out->set_impact_rate_driving_hz(m.impact_rate_driving_hz);
+  out->set_impact_rate_driven_hz(m.impact_rate_driven_hz);
+  out->set_impact_velocity_rms_m_s(m.impact_velocity_rms_m_s);
+  out->set_impact_velocity_max_m_s(m.impact_velocity_max_m_s);
+  out->set_impact_energy_rate_w(m.impact_energy_rate_w);
+  out->set_input_power_w(m.input_power_w);
+  out->set_dissipated_power_w(m.dissipated_power_w);
+  out->set_rattle_index(m.rattle_index);
 }
 
 void ToProto(const core::ContactEvent& event, v1::ContactEvent* out) {
@@ -441,8 +490,19 @@ v1::ModelSpec ToProto(const ModelInputs& inputs) {
   gear_pair->set_half_backlash_m(g.half_backlash_m);
   gear_pair->set_mesh_stiffness_n_per_m(g.mesh_stiffness_n_per_m);
   gear_pair->set_damping_ratio(g.damping_ratio);
+  if (g.free_flight_damping_n_s_per_m) {
+    gear_pair->set_free_flight_damping_n_s_per_m(*g.free_flight_damping_n_s_per_m);
+  }
   v1::Loading* loading = spec.mutable_loading();
-  if (l.torques) {
+  if (l.loose_gear) {
+    v1::LooseGear* x = loading->mutable_loose_gear();
+    x->set_shaft_speed_rpm(l.loose_gear->shaft_speed_rpm);
+    x->set_firing_order(l.loose_gear->firing_order);
+    ToProto(l.loose_gear->acceleration_harmonics, x->mutable_acceleration_harmonics());
+    x->set_excitation_scale(l.loose_gear->excitation_scale);
+    x->set_drag_torque_nm(l.loose_gear->drag_torque_nm);
+    x->set_viscous_drag_nm_s(l.loose_gear->viscous_drag_nm_s);
+  } else if (l.torques) {
     v1::Torques* t = loading->mutable_torques();
     t->set_driving_mean_nm(l.torques->driving_mean_nm);
     t->set_driving_amplitude_nm(l.torques->driving_amplitude_nm);
@@ -459,6 +519,7 @@ v1::ModelSpec ToProto(const ModelInputs& inputs) {
   }
   loading->set_frequency_hz(l.frequency_hz);
   loading->set_phase_rad(l.phase_rad);
+  ToProto(l.harmonics, loading->mutable_harmonics());
   spec.set_damping(ToProto(inputs.damping_law));
   spec.mutable_initial_state()->set_x_m(inputs.initial_state.x_m);
   spec.mutable_initial_state()->set_v_m_s(inputs.initial_state.v_m_s);
@@ -473,6 +534,12 @@ v1::ModelSpec ToProto(const ModelInputs& inputs) {
 }
 
 v1::ModelSpec DefaultModelSpec() { return ToProto(ModelInputs{}); }
+
+v1::LooseGear DefaultLooseGear() {
+  ModelInputs inputs;
+  inputs.loading.loose_gear = core::LooseGearSpec{};
+  return ToProto(inputs).loading().loose_gear();
+}
 
 v1::SteadyOptions DefaultSteadyOptions() {
   const core::SteadyStateOptions o;

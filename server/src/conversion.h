@@ -129,6 +129,7 @@ v1::ModelSpec ToProto(const ModelInputs& inputs);
 // ModelSpec and SteadyOptions with every optional field set to its core default, for
 // Describe.
 v1::ModelSpec DefaultModelSpec();
+v1::LooseGear DefaultLooseGear();
 v1::SteadyOptions DefaultSteadyOptions();
 v1::ShootingOptions DefaultShootingOptions();
 v1::ContinuationOptions DefaultContinuationOptions();  // the optional fields

@@ -132,4 +132,11 @@ void CheckDiagramLimits(const core::BifurcationSpec& spec, const ServiceLimits& 
   }
 }
 
+void CheckGearboxLimits(std::uint64_t gears, const ServiceLimits& limits) {
+  if (gears > limits.max_gearbox_gears) {
+    Exceeded("gears", "gears", std::to_string(gears),
+             std::to_string(limits.max_gearbox_gears) + " gears per gearbox");
+  }
+}
+
 }  // namespace gearrattle::server

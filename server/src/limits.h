@@ -55,6 +55,9 @@ struct ServiceLimits {
   std::uint64_t max_diagram_values = 10'000;
   // LyapunovOptions.strobe_points: 16 bytes each in one message (1.6 MB at the limit).
   int max_strobe_points = 100'000;
+  // Gears of one Gearbox request: a manual transmission has up to a dozen loose gears;
+  // each is one steady state, solved in parallel.
+  std::uint64_t max_gearbox_gears = 15;
 };
 
 // Throw ServiceError(kLimit) naming the field, its value and the limit.
@@ -68,5 +71,6 @@ void CheckContinuationLimits(const core::ContinuationSpec& spec, const ServiceLi
 void CheckLyapunovLimits(const core::LyapunovOptions& options, const ServiceLimits& limits);
 // Counts the axis without building it.
 void CheckDiagramLimits(const core::BifurcationSpec& spec, const ServiceLimits& limits);
+void CheckGearboxLimits(std::uint64_t gears, const ServiceLimits& limits);
 
 }  // namespace gearrattle::server

@@ -41,6 +41,7 @@ void FillLimits(const ServiceLimits& limits, v1::Limits* out) {
   out->set_max_diagram_periods(limits.max_diagram_periods);
   out->set_max_diagram_values(limits.max_diagram_values);
   out->set_max_strobe_points(limits.max_strobe_points);
+  out->set_max_gearbox_gears(limits.max_gearbox_gears);
 }
 
 }  // namespace
@@ -101,6 +102,11 @@ grpc::ServerWriteReactor<v1::DiagramPoint>* GearRattleService::Bifurcation(
   return StartBifurcationCall(context_.get(), *request);
 }
 
+grpc::ServerWriteReactor<v1::GearboxResponse>* GearRattleService::Gearbox(
+    grpc::CallbackServerContext* /*context*/, const v1::GearboxRequest* request) {
+  return StartGearboxCall(context_.get(), *request);
+}
+
 grpc::ServerUnaryReactor* GearRattleService::Describe(grpc::CallbackServerContext* context,
                                                       const v1::DescribeRequest* /*request*/,
                                                       v1::DescribeResponse* response) {
@@ -121,6 +127,7 @@ grpc::ServerUnaryReactor* GearRattleService::Describe(grpc::CallbackServerContex
   response->set_build(GEARRATTLE_BUILD_INFO);
   FillLimits(config_.limits, response->mutable_limits());
   *response->mutable_defaults() = DefaultModelSpec();
+  *response->mutable_loose_gear_defaults() = DefaultLooseGear();
   *response->mutable_steady_defaults() = DefaultSteadyOptions();
   *response->mutable_shooting_defaults() = DefaultShootingOptions();
   *response->mutable_continuation_defaults() = DefaultContinuationOptions();

@@ -62,6 +62,8 @@ class GearRattleService final : public gearrattle::v1::GearRattle::CallbackServi
                                      v1::LyapunovResponse* response) override;
   grpc::ServerWriteReactor<v1::DiagramPoint>* Bifurcation(
       grpc::CallbackServerContext* context, const v1::BifurcationRequest* request) override;
+  grpc::ServerWriteReactor<v1::GearboxResponse>* Gearbox(
+      grpc::CallbackServerContext* context, const v1::GearboxRequest* request) override;
 
   // Shutdown, in this order: StartDraining (new calls get UNAVAILABLE),
   // WaitUntilIdle(grace), CancelAll (the rest finish CANCELLED within milliseconds).

@@ -117,7 +117,8 @@ TEST(SteadyStateCacheKey, IsTheSameForTheSameInputs) {
 // key was reproduced independently (Python struct + hashlib) from the layout written
 // out in cache_key.h. If this fails, the encoding or a version in the header changed:
 // bump kCacheKeySchemaVersion (or the version that moved) and update the expected key
-// in the same change.
+// in the same change. (Schema 2 appended the free-flight damping as it acts and the
+// harmonics; the key below was recomputed the same independent way.)
 TEST(SteadyStateCacheKey, OfAFixedModelIsPinned) {
   core::Model model;
   model.mass_kg = 0.125;
@@ -129,7 +130,7 @@ TEST(SteadyStateCacheKey, OfAFixedModelIsPinned) {
   model.omega_rad_s = 125.0;
   model.phase_rad = 0.0;
   EXPECT_EQ(SteadyKey(model, {}, "pinned"),
-            "fe6fdb0824dd988d7cef36ab34d89736bb8e57cca5a565b7b8819ae0601c4e06");
+            "cb52b939300a8dee499289d8ce464a6f9bc468aeb926470a13255a1746e80f39");
 }
 
 TEST(SteadyStateCacheKey, FoldsNegativeZeroToPositiveZero) {
@@ -214,6 +215,30 @@ TEST(SteadyStateCacheKey, DiffersForEachModelValue) {
   core::Model linear = DefaultModel();
   linear.damping_law = core::DampingLaw::kLinear;
   EXPECT_NE(SteadyKey(linear), base);
+}
+
+TEST(SteadyStateCacheKey, DiffersForEachHarmonicValueAndTheFreeFlightDamping) {
+  const std::string base = SteadyKey(DefaultModel());
+  core::Model harmonic = DefaultModel();
+  harmonic.harmonics = {{2, 100.0, 0.5}};
+  const std::string with_harmonic = SteadyKey(harmonic);
+  EXPECT_NE(with_harmonic, base);
+  core::Model changed = harmonic;
+  changed.harmonics[0].order = 3;
+  EXPECT_NE(SteadyKey(changed), with_harmonic);
+  changed = harmonic;
+  changed.harmonics[0].amplitude_n = 101.0;
+  EXPECT_NE(SteadyKey(changed), with_harmonic);
+  changed = harmonic;
+  changed.harmonics[0].phase_rad = 0.6;
+  EXPECT_NE(SteadyKey(changed), with_harmonic);
+  core::Model damped = DefaultModel();
+  damped.free_flight_damping_n_s_per_m = 10.0;
+  EXPECT_NE(SteadyKey(damped), base);
+  // The law's own value spelled out is the same computation: the same key.
+  core::Model spelled_out = DefaultModel();
+  spelled_out.free_flight_damping_n_s_per_m = 0.0;  // GSND's
+  EXPECT_EQ(SteadyKey(spelled_out), base);
 }
 
 TEST(SteadyStateCacheKey, DiffersForADifferentInitialState) {

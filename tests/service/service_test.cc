@@ -856,7 +856,10 @@ TEST(DescribeRpc, ReportsVersionsLimitsDefaultsAndSweepParameters) {
   EXPECT_EQ(response.defaults().gear_pair().pinion_teeth(), 25);
   EXPECT_EQ(response.defaults().loading().forces().load_ratio(), 0.5);
   EXPECT_EQ(response.steady_defaults().max_periods(), 2000);
-  EXPECT_EQ(response.sweep_parameters_size(), 20);
+  EXPECT_EQ(response.sweep_parameters_size(), 25);
+  EXPECT_THAT(response.sweep_parameters(), Contains("excitation_scale"));
+  EXPECT_EQ(response.limits().max_gearbox_gears(), 15u);
+  EXPECT_EQ(response.loose_gear_defaults().firing_order(), 2.0);
   EXPECT_THAT(response.sweep_parameters(), Contains("mesh_stiffness_n_per_m"));
   EXPECT_THAT(response.cache_backend(), HasSubstr("memory"));
   EXPECT_EQ(response.workers(), 2);

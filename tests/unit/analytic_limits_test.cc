@@ -108,7 +108,7 @@ Model UnforcedModel(DampingLaw law) {
 
 TEST(FreeFlight, WithoutForceIsUniformMotionUnderNonlinearDamping) {
   const Model model = UnforcedModel(DampingLaw::kNonlinear);
-  const internal::FreeFlightMotion motion(model, 0.3, -1e-5, 0.25);
+  const internal::FreeFlightMotion motion(model, 0.3, -1e-5, 0.25, /*tau0=*/0.0);
   for (double s : {0.0, 1e-9, 1e-6, 1e-4, 3e-3}) {
     const internal::Kinematics k = motion.At(s);
     // x = x0 + v0 s: one multiply-add in exact arithmetic; allow an ulp of the result.
@@ -121,7 +121,7 @@ TEST(FreeFlight, WithoutForceIsUniformMotionUnderNonlinearDamping) {
 TEST(FreeFlight, WithoutForceDecaysExponentiallyUnderLinearDamping) {
   const Model model = UnforcedModel(DampingLaw::kLinear);
   const double gamma = model.damping_n_s_per_m / model.mass_kg;
-  const internal::FreeFlightMotion motion(model, 0.0, 2e-5, -0.1);
+  const internal::FreeFlightMotion motion(model, 0.0, 2e-5, -0.1, /*tau0=*/0.0);
   for (double s : {1e-8, 1e-5, 2e-4, 1e-3}) {
     const internal::Kinematics k = motion.At(s);
     const double decay = std::exp(-gamma * s);
@@ -136,7 +136,7 @@ TEST(FreeFlight, WithoutForceDecaysExponentiallyUnderLinearDamping) {
 TEST(FreeFlight, MatchesTaylorExpansionOfTheForcingForShortTimes) {
   const Model model = PaperModel(0.5, DampingLaw::kNonlinear);
   const double theta0 = 1.1;
-  const internal::FreeFlightMotion motion(model, theta0, 0.0, 0.0);
+  const internal::FreeFlightMotion motion(model, theta0, 0.0, 0.0, /*tau0=*/0.0);
   const double s = 1e-4;
   const double w = model.omega_rad_s;
   const double m = model.mass_kg;

@@ -324,13 +324,13 @@ TEST(ExactSolverReview, FindsEveryCrossingOfAShortBounceInsideOneSearchStep) {
   const double step = M_PI / (8.0 * constants.damped_frequency);
   for (double eps : {1e-7, 1e-6}) {
     for (double fraction : {0.5, 0.7, 0.99}) {
-      const internal::ContactMotion anchor(model, constants, +1, w * tau_star, b, eps);
+      const internal::ContactMotion anchor(model, constants, +1, w * tau_star, b, eps, tau_star);
       const double back = fraction * step;
       const internal::Kinematics start = anchor.At(-back);
       ASSERT_GE(start.x, b);
       // Brute force on the closed form: sign changes of x - b on a fine grid.
       const internal::ContactMotion motion(model, constants, +1, w * (tau_star - back),
-                                           start.x, start.v);
+                                           start.x, start.v, tau_star - back);
       int crossings = 0;
       double previous = start.x - b;
       for (int i = 1; i <= 30000; ++i) {

@@ -25,5 +25,6 @@ Command AddOrbitCommand(CLI::App* app, const GlobalOptions* global);
 Command AddContinueCommand(CLI::App* app, const GlobalOptions* global);
 Command AddLyapunovCommand(CLI::App* app, const GlobalOptions* global);
 Command AddBifurcationCommand(CLI::App* app, const GlobalOptions* global);
+Command AddGearboxCommand(CLI::App* app, const GlobalOptions* global);
 
 }  // namespace gearrattle::cli

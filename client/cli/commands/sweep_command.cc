@@ -56,7 +56,7 @@ v1::Continuation ParseContinuation(const std::string& name) {
 class OrderedSweepPrinter {
  public:
   OrderedSweepPrinter(const v1::SweepRequest& request, bool json,
-                      std::optional<v1::ModelSpec> defaults)
+                      std::optional<v1::DescribeResponse> defaults)
       : request_(request), json_(json), defaults_(std::move(defaults)) {}
 
   // Buffers `point`, then prints every point whose turn has come.
@@ -154,7 +154,7 @@ class OrderedSweepPrinter {
 
   const v1::SweepRequest& request_;
   const bool json_;
-  const std::optional<v1::ModelSpec> defaults_;
+  const std::optional<v1::DescribeResponse> defaults_;
   std::map<std::uint64_t, v1::SweepPoint> pending_;
   std::uint64_t next_index_ = 0;
   std::vector<std::uint64_t> invalid_points_;
@@ -204,7 +204,7 @@ int RunSweep(const SweepCommandOptions& options, const GlobalOptions& global) {
                     kReplicaConnectTimeout);
   }
   auto stub = v1::GearRattle::NewStub(channel);
-  std::optional<v1::ModelSpec> defaults;
+  std::optional<v1::DescribeResponse> defaults;
   if (options.json) defaults = FetchServerDefaults(*stub, global);
   OrderedSweepPrinter printer(request, options.json, std::move(defaults));
   ProgressBar progress;

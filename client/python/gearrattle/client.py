@@ -54,6 +54,7 @@ class Client(DynamicsCalls):
             request_serializer=health_pb2.HealthCheckRequest.SerializeToString,
             response_deserializer=health_pb2.HealthCheckResponse.FromString)
         self._defaults = None
+        self._loose_gear_defaults = None
 
     def close(self):
         self._channel.close()
@@ -72,6 +73,7 @@ class Client(DynamicsCalls):
         response = raise_as_gearrattle_error(
             lambda: self._stub.Describe(pb.DescribeRequest(), timeout=self.timeout_s))
         self._defaults = response.defaults
+        self._loose_gear_defaults = response.loose_gear_defaults
         return {
             "server_version": response.server_version,
             "model_version": response.model_version,
@@ -101,7 +103,8 @@ class Client(DynamicsCalls):
         return self._defaults
 
     def _params(self, spec, options):
-        merged = model_inputs.merged_over_defaults(self._server_defaults(), spec)
+        merged = model_inputs.merged_over_defaults(self._server_defaults(), spec,
+                                                   self._loose_gear_defaults)
         return model_inputs.params_from_spec(merged, options)
 
     # -- SteadyState ---------------------------------------------------------------
@@ -237,7 +240,7 @@ class Client(DynamicsCalls):
         stream = raise_as_gearrattle_error(lambda: self._stub.Sweep(request, timeout=timeout_s))
         try:
             for point in stream:
-                yield sweep_point(point, request, defaults)
+                yield sweep_point(point, request, defaults, self._loose_gear_defaults)
         except grpc.RpcError as error:
             raise error_from_rpc(error) from error
         finally:
@@ -246,6 +249,57 @@ class Client(DynamicsCalls):
     def sweep_arrays(self, *args, **kwargs):
         """sweep(...) collected into one dict of numpy arrays in index order."""
         return results.collect_sweep(self.sweep(*args, **kwargs))
+
+    # -- Gearbox -------------------------------------------------------------------
+
+    def gearbox(self, gears, common=None, timeout_s=None):
+        """Loose gears on one excited shaft: yields one dict per gear as the server finishes
+        it (the keys of a `gearrattle gearbox --json` line: "index", "name", "valid", the
+        steady keys, "params"), then the totals with "total": True.
+
+        gears: a list of dicts, each a "name" and the gear's inputs (flag-named, as
+        steady()'s keyword arguments); common: inputs every gear shares (the shaft, its
+        acceleration harmonics) and the steady options, which hold for all gears. The
+        same layout as the CLI's --file (examples/gearbox/).
+        """
+        common = dict(common or {})
+        model_common, options_common = model_inputs.split_inputs(common)
+        request = pb.GearboxRequest(options=model_inputs.steady_options(**options_common))
+        for i, gear in enumerate(gears):
+            own = {k: v for k, v in gear.items() if k != "name"}
+            _, own_options = model_inputs.split_inputs(own)
+            if own_options:
+                raise TypeError(f"gears[{i}]: steady options ({', '.join(own_options)}) hold "
+                                "for the whole gearbox; give them in common")
+            request.gears.add(name=gear.get("name", ""),
+                              model=model_inputs.model_spec(**{**model_common, **own}))
+        self._server_defaults()
+        stream = raise_as_gearrattle_error(lambda: self._stub.Gearbox(request, timeout=timeout_s))
+        try:
+            for message in stream:
+                if message.HasField("total"):
+                    yield {"total": True, **flat_fields(message.total)}
+                    continue
+                yield self._gear_result(message.gear, request)
+        except grpc.RpcError as error:
+            raise error_from_rpc(error) from error
+        finally:
+            stream.cancel()
+
+    def gearbox_file(self, path, timeout_s=None):
+        """gearbox() from a JSON file laid out as the CLI's --file."""
+        import json
+        with open(path, encoding="utf-8") as f:
+            layout = json.load(f)
+        return self.gearbox(layout["gears"], layout.get("common"), timeout_s=timeout_s)
+
+    def _gear_result(self, gear, request):
+        result = {"index": gear.index, "name": gear.name}
+        add_answer(gear, result)
+        if not gear.HasField("invalid"):
+            result["resolved"] = flat_fields(gear.model)
+        result["params"] = self._params(request.gears[gear.index].model, request.options)
+        return result
 
 
 def _fill_axis(axis, name, values, from_, to, steps, values_name):
@@ -269,7 +323,19 @@ def _has_outer_axis(request):
     return outer.parameter != 0 or len(outer.values) > 0 or outer.HasField("range")
 
 
-def sweep_point(point, request, defaults):
+def add_answer(message, result):
+    """A streamed steady answer (a SweepPoint, a GearResult) into result: "valid", then
+    the result's keys with cache_key and cache_hit, or the "violations"."""
+    result["valid"] = not message.HasField("invalid")
+    if message.HasField("invalid"):
+        result["violations"] = [flat_fields(v) for v in message.invalid.violations]
+        return
+    add_flat_fields(message.result, result)
+    result["cache_key"] = message.cache_key
+    result["cache_hit"] = message.cache_hit
+
+
+def sweep_point(point, request, defaults, loose_gear_defaults=None):
     """A SweepPoint as the dict of its `gearrattle sweep --json` line (the CLI's
     json_output.cc SweepPointToJson builds the same)."""
     inner_name = schema.sweep_parameter_name(request.inner.parameter)
@@ -281,19 +347,13 @@ def sweep_point(point, request, defaults):
         outer_name = schema.sweep_parameter_name(request.outer.parameter)
         result.update({"outer_parameter": outer_name, outer_name: point.outer_value,
                        "outer_value": point.outer_value})
-    result["valid"] = not point.HasField("invalid")
-    if point.HasField("invalid"):
-        result["violations"] = [flat_fields(v) for v in point.invalid.violations]
-    else:
-        add_flat_fields(point.result, result)
-        result["cache_key"] = point.cache_key
-        result["cache_hit"] = point.cache_hit
+    add_answer(point, result)
     spec = model_inputs.with_sweep_value(request.model, request.inner.parameter,
                                          point.inner_value)
     if two_d:
         spec = model_inputs.with_sweep_value(spec, request.outer.parameter, point.outer_value)
     result["params"] = model_inputs.params_from_spec(
-        model_inputs.merged_over_defaults(defaults, spec), request.options)
+        model_inputs.merged_over_defaults(defaults, spec, loose_gear_defaults), request.options)
     if request.continuation != pb.CONTINUATION_NONE:
         result["continuation"] = ("forward" if request.continuation ==
                                   pb.CONTINUATION_FORWARD else "backward")

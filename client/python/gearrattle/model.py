@@ -30,6 +30,8 @@ def _set(root, item, value, micrometres, given_as):
     if f.label == FieldDescriptor.LABEL_REPEATED:
         element_type = f.message_type
         for element in value:
+            if isinstance(element, str):  # the flag's text, "2:300:0.5"
+                element = [float(part) for part in element.split(":")]
             parts = ([element[p.name] for p in element_type.fields] if isinstance(element, dict)
                      else list(element))
             if len(parts) != len(element_type.fields):
@@ -141,12 +143,18 @@ def with_sweep_value(spec, parameter, value):
     return copy
 
 
-def merged_over_defaults(defaults, spec):
+def merged_over_defaults(defaults, spec, loose_gear_defaults=None):
     """spec with every unset field taken from the server's defaults (Describe), by
-    protobuf's merge: a oneof member set in spec replaces the default's."""
+    protobuf's merge: a oneof member set in spec replaces the default's; a loose gear
+    is filled from loose_gear_defaults (Describe's), as the default model has forces."""
     merged = pb.ModelSpec()
     merged.CopyFrom(defaults)
     merged.MergeFrom(spec)
+    if loose_gear_defaults is not None and spec.loading.HasField("loose_gear"):
+        loose = pb.LooseGear()
+        loose.CopyFrom(loose_gear_defaults)
+        loose.MergeFrom(spec.loading.loose_gear)
+        merged.loading.loose_gear.CopyFrom(loose)
     return merged
 
 

@@ -1,14 +1,25 @@
-// The resolved single-degree-of-freedom model in SI units (paper, eq. 4):
+// The resolved single-degree-of-freedom model in SI units (paper, eq. 4, with the
+// engine-order harmonics of docs/rattle.md):
 //
-//   m x'' + f_c(x) x' + k f_k(x) = F_m + F_p sin(w t + phi_0)
+//   m x'' + f_c(x) x' + k f_k(x) = F_m + F_p sin(w t + phi_0) + sum_j F_j sin(j w t + phi_j)
 //
 // with the dead-zone spring f_k and the damping law f_c described in docs/model.md.
 #pragma once
+
+#include <optional>
+#include <vector>
 
 #include "gearrattle/gear_pair.h"
 #include "gearrattle/types.h"
 
 namespace gearrattle::core {
+
+// F_j sin(j w t + phi_j), j >= 2 (the paper's F_p term is j = 1).
+struct ForceHarmonic {
+  int order = 2;
+  double amplitude_n = 0.0;
+  double phase_rad = 0.0;
+};
 
 struct Model {
   double mass_kg = 0.0;               // m_e, equivalent mass
@@ -20,6 +31,10 @@ struct Model {
   double omega_rad_s = 0.0;           // w
   double phase_rad = 0.0;             // phi_0
   DampingLaw damping_law = DampingLaw::kNonlinear;
+  // Engine orders j >= 2 (distinct, any order of listing); empty for the paper's model.
+  std::vector<ForceHarmonic> harmonics;
+  // Free-flight damping replacing the law's (0 under GSND, c_m under GSLD).
+  std::optional<double> free_flight_damping_n_s_per_m;
 
   double Period() const;            // T = 2 pi / w
   double NaturalFrequency() const;  // w_n = sqrt(k / m), rad/s
@@ -30,8 +45,12 @@ struct Model {
   // linear theory contact is never lost iff F_m / F_p > H(r) (non-impact threshold).
   double LinearAmplification() const;
 
-  // Excitation F(t) = F_m + F_p sin(w t + phi_0) and its time derivatives.
+  // Excitation F(t) and its first two time derivatives.
   double Force(double t) const;
+  double ForceRate(double t) const;
+  double ForceCurvature(double t) const;
+  // The highest harmonic order (1 without extra harmonics).
+  int HighestOrder() const;
   // Damping coefficient that acts in a region under this model's law.
   double DampingIn(Region region) const;
 };

@@ -41,9 +41,24 @@ struct OrbitMetrics {
   double x_rms_m = 0.0;
   double a_rms_m_s2 = 0.0;
 
+  // Rattle (docs/rattle.md): contact entries per second on each side; the RMS and the
+  // largest |v| at entry over both sides; the kinetic energy of relative motion brought
+  // into the contacts per second, sum 1/2 m v^2 / duration (W); the mean power the
+  // forcing puts in, (1/D) int F(t) x' dt, and the mean power the damping takes out,
+  // (1/D) int c x'^2 dt (equal on a periodic orbit: the spring is conservative); and the
+  // rattle index, the impact energy rate as a level, 10 log10(1 + P / 1 pW) dB.
+  double impact_rate_driving_hz = 0.0;
+  double impact_rate_driven_hz = 0.0;
+  double impact_velocity_rms_m_s = 0.0;
+  double impact_velocity_max_m_s = 0.0;
+  double impact_energy_rate_w = 0.0;
+  double input_power_w = 0.0;
+  double dissipated_power_w = 0.0;
+  double rattle_index = 0.0;  // RattleIndex(impact_energy_rate_w)
+
   // How close the orbit comes to changing its sequence of arcs: the smallest distance
-  // from a turning point of x to the boundary of its region that it faces (a free flight
-  // that almost touches, a contact that almost separates); b when it is at least that.
+  // from a turning point of x to the boundary |x| = b nearest to it (a free flight that
+  // almost touches, a contact that almost separates); b when it is at least that.
   // Below kGrazingTolerance b (floquet.h) the orbit is grazing.
   double grazing_margin_m = 0.0;
 
@@ -56,5 +71,10 @@ struct OrbitMetrics {
   std::vector<Extremum> x_envelope;
   std::vector<Extremum> a_envelope;
 };
+
+// The rattle index of an impact energy rate P (W): 10 log10(1 + P / 1 pW) dB, a level
+// of the kinetic energy brought into the contacts per second (docs/rattle.md). 0 for an
+// orbit without impacts; sums of gears take the index of their summed P.
+double RattleIndex(double impact_energy_rate_w);
 
 }  // namespace gearrattle::core

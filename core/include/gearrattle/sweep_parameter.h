@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <span>
 #include <string_view>
 
@@ -33,6 +34,11 @@ enum class SweepParameter {
   kDrivingTorqueAmplitude,  // T_ep
   kLoadMeanTorque,          // T_dm
   kLoadTorqueAmplitude,     // T_dp
+  kFreeFlightDamping,       // c_f
+  kShaftSpeed,              // the loose gear's: rpm of the pinion shaft
+  kExcitationScale,         //   a factor on every acceleration harmonic
+  kDragTorque,              //   T_drag
+  kViscousDrag,             //   c_d
 };
 
 // Every parameter, in the order above.
@@ -43,8 +49,12 @@ std::optional<SweepParameter> SweepParameterFromString(std::string_view text);
 // Which part of the inputs a parameter belongs to: the mean force and the amplitude
 // exist only when the loading is given as forces, the torques only when it is given as
 // torques, and the initial state is what continuation replaces.
-enum class ParameterGroup { kForces, kTorques, kInitialState, kOther };
+enum class ParameterGroup { kForces, kTorques, kLooseGear, kInitialState, kOther };
 ParameterGroup GroupOf(SweepParameter parameter);
+// Why `parameter` does not apply to the loading's form (a force with torques, a torque
+// or the frequency with a loose gear, ...), as a requirement to report; nullopt when it
+// does.
+std::optional<std::string> FormConflict(SweepParameter parameter, const LoadingSpec& loading);
 bool IsIntegerParameter(SweepParameter parameter);  // the numbers of teeth
 
 // The inputs one point of a sweep is computed from.
