@@ -63,15 +63,12 @@ std::optional<v1::DescribeResponse> FetchDescribe(v1::GearRattle::Stub& stub,
   }
 }
 
-std::optional<v1::ModelSpec> FetchServerDefaults(v1::GearRattle::Stub& stub,
-                                                 const GlobalOptions& global) {
-  const std::optional<v1::DescribeResponse> describe =
-      FetchDescribe(stub, global, kParamsWithoutDefaults);
-  if (!describe) return std::nullopt;
-  return describe->defaults();
+std::optional<v1::DescribeResponse> FetchServerDefaults(v1::GearRattle::Stub& stub,
+                                                       const GlobalOptions& global) {
+  return FetchDescribe(stub, global, kParamsWithoutDefaults);
 }
 
-Json FullParams(const std::optional<v1::ModelSpec>& defaults, const v1::ModelSpec& request,
+Json FullParams(const std::optional<v1::DescribeResponse>& defaults, const v1::ModelSpec& request,
                 const v1::SteadyOptions& options) {
   return ParamsJsonFromSpec(defaults ? MergeOverDefaults(*defaults, request) : request, options);
 }
