@@ -64,9 +64,7 @@ Json DiagramPointToJson(const v1::DiagramPoint& point, const std::string& name, 
   json["direction"] = Name(v1::DiagramDirection_descriptor(), point.direction());
   json["valid"] = !point.has_invalid();
   if (point.has_invalid()) {
-    Json violations = Json::array();
-    for (const v1::FieldViolation& v : point.invalid().violations()) violations.push_back(FlatJson(v));
-    json["violations"] = std::move(violations);
+    json["violations"] = ViolationsJson(point.invalid());
   } else {
     AddAttractor(point.result(), &json);
     json["cache_key"] = point.cache_key();

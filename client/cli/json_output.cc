@@ -27,6 +27,12 @@ Json SteadyResponseToJson(const v1::SteadyStateResponse& response, Json params) 
   return json;
 }
 
+Json ViolationsJson(const v1::InvalidPoint& invalid) {
+  Json violations = Json::array();
+  for (const v1::FieldViolation& v : invalid.violations()) violations.push_back(FlatJson(v));
+  return violations;
+}
+
 Json SweepPointToJson(const v1::SweepPoint& point, const std::string& inner_name,
                       const std::string& outer_name, Json params) {
   Json json = Json::object();
@@ -43,11 +49,7 @@ Json SweepPointToJson(const v1::SweepPoint& point, const std::string& inner_name
   }
   json["valid"] = !point.has_invalid();
   if (point.has_invalid()) {
-    Json violations = Json::array();
-    for (const v1::FieldViolation& v : point.invalid().violations()) {
-      violations.push_back(FlatJson(v));
-    }
-    json["violations"] = std::move(violations);
+    json["violations"] = ViolationsJson(point.invalid());
   } else {
     AddFlatFields(point.result(), &json);
     json["cache_key"] = point.cache_key();

@@ -17,6 +17,10 @@ std::string SteadyOutcomeName(gearrattle::v1::SteadyOutcome outcome);
 std::string RunOutcomeName(gearrattle::v1::RunOutcome outcome);
 std::string ContactSideName(gearrattle::v1::ContactSide side);
 
+// The "violations" of a point whose inputs the server rejected: a list of {field,
+// description, derived} (a sweep point, a diagram row, a gear).
+Json ViolationsJson(const gearrattle::v1::InvalidPoint& invalid);
+
 // The whole `steady --json` object: the result's keys, then message, cache_key,
 // cache_hit, "resolved" and `params` (the inputs, see params_json.h) last.
 Json SteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& response, Json params);

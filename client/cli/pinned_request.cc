@@ -16,7 +16,7 @@ Message Merged(const Message& defaults, const Message& given) {
 
 template <typename Request>
 void MergeModel(const v1::DescribeResponse& d, Request* request) {
-  *request->mutable_model() = MergeOverDefaults(d.defaults(), request->model());
+  *request->mutable_model() = MergeOverDefaults(d, request->model());
 }
 
 }  // namespace

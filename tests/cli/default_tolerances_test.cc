@@ -155,6 +155,41 @@ TEST(SteadyTolerances, ArraysAreComparedByElementAndTheirLengthsExactly) {
   EXPECT_EQ(rows[0].verdict, FieldComparison::Verdict::kMismatch);
 }
 
+TEST(SteadyTolerances, ATrajectoryThatDidNotSettleIsComparedByItsOutcomeAlone) {
+  const Json unsettled = Json::parse(R"({"outcome": "not_converged", "converged": false,
+      "status": "double_sided", "entries_driving": 6, "x_max_m": 6.8e-05})");
+  EXPECT_EQ(CompareOne(Kind("steady"), unsettled, "outcome", "converged").verdict,
+            FieldComparison::Verdict::kMismatch);
+  for (const char* field : {"status", "entries_driving", "x_max_m"}) {
+    EXPECT_EQ(CompareOne(Kind("steady"), unsettled, field, 7).verdict,
+              FieldComparison::Verdict::kNotComparable)
+        << field;
+  }
+}
+
+TEST(GearboxTotalTolerances, SumsWithAGearThatDidNotSettleAreNotComparedButTheCountsAre) {
+  const ResultKind& gearbox = Kind("gearbox");
+  const auto compare = [&](const Json& total, const char* field, const Json& value) {
+    ComparisonRules rules = gearbox.RulesFor(total, {50e-6, 4e4, 0.0, 1.0}, Json::object());
+    rules.defaults = &GearboxTotalTolerances();
+    Json got = total;
+    got[field] = value;
+    for (const FieldComparison& row : CompareFields(total, got, rules)) {
+      if (row.field == field) return row.verdict;
+    }
+    return FieldComparison::Verdict::kSkipped;
+  };
+  Json total = Json::parse(R"({"total": true, "gears": 5, "included": 5, "converged": 4,
+      "impact_energy_rate_w": 0.1334, "rattle_index": 111.25, "loudest_gear": "1st"})");
+  EXPECT_EQ(compare(total, "impact_energy_rate_w", 0.1322), FieldComparison::Verdict::kNotComparable);
+  EXPECT_EQ(compare(total, "loudest_gear", "2nd"), FieldComparison::Verdict::kNotComparable);
+  EXPECT_EQ(compare(total, "converged", 3), FieldComparison::Verdict::kMismatch);
+  total["converged"] = 5;  // every gear settled: the sums are compared
+  EXPECT_EQ(compare(total, "impact_energy_rate_w", 0.1334 * (1 + 2e-6)),
+            FieldComparison::Verdict::kMismatch);
+  EXPECT_EQ(compare(total, "loudest_gear", "2nd"), FieldComparison::Verdict::kMismatch);
+}
+
 TEST(KindTable, EveryRuleOfEveryKindSaysWhy) {
   for (const ResultKind& kind : ResultKinds()) {
     std::vector<const std::vector<ToleranceRule>*> tables = {&kind.tolerances()};

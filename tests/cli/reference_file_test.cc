@@ -13,6 +13,7 @@
 namespace gearrattle::cli {
 namespace {
 
+namespace v1 = gearrattle::v1;
 using testing::LoadText;
 
 // Two continue --json lines of one branch, then a line of another (other params).
@@ -38,13 +39,14 @@ TEST(ReferenceFile, BranchLinesSharingParamsAreOneCaseOfPoints) {
   EXPECT_EQ(file.cases[1].expected.size(), 1u);
 }
 
-// A gearbox run: a line per gear, then the totals; the next gearbox starts after them.
+// A gearbox run: a line per gear (each with its whole request), then the totals; the next
+// gearbox starts after them.
 constexpr const char* kTwoGearboxes =
-    R"({"name":"first","x_max_m":5e-05,"cache_key":"a","params":{"gears":[]}}
-{"name":"second","x_max_m":4e-05,"cache_key":"b","params":{"gears":[]}}
-{"total":true,"gears":2,"rattle_index":80.0,"params":{"gears":[]}}
-{"name":"first","x_max_m":5e-05,"params":{"gears":[]}}
-{"total":true,"gears":1,"rattle_index":70.0,"params":{"gears":[]}}
+    R"({"index":0,"name":"first","x_max_m":5e-05,"cache_key":"a","params":{"load_ratio":0.5,"half_backlash_m":6e-05,"max_periods":500}}
+{"index":1,"name":"second","x_max_m":4e-05,"cache_key":"b","params":{"load_ratio":0.7,"half_backlash_m":5e-05,"max_periods":500}}
+{"total":true,"gears":2,"rattle_index":80.0}
+{"index":0,"name":"first","x_max_m":5e-05,"params":{"load_ratio":0.5}}
+{"total":true,"gears":1,"rattle_index":70.0}
 )";
 
 TEST(ReferenceFile, GearboxLinesUpToTheTotalAreOneCaseKeepingTheGearNames) {
@@ -55,20 +57,24 @@ TEST(ReferenceFile, GearboxLinesUpToTheTotalAreOneCaseKeepingTheGearNames) {
   ASSERT_EQ(file.cases[0].expected.size(), 3u);
   EXPECT_EQ(file.cases[0].expected[0]["name"], "first");  // the key of the part
   EXPECT_FALSE(file.cases[0].expected[0].contains("cache_key"));
+  EXPECT_FALSE(file.cases[0].expected[0].contains("index"));
   EXPECT_EQ(file.cases[0].expected[2]["total"], true);
+  EXPECT_EQ(file.cases[1].name, "idle#2");
   EXPECT_EQ(file.cases[1].expected.size(), 2u);
 }
 
-TEST(ReferenceFile, AGearboxCannotBeRerunBeforeItsCommandExistsAndSaysSoBeforeSending) {
+TEST(ReferenceFile, SavedGearboxLinesPinTheirGearboxFile) {
   const ReferenceFile file = LoadText(kTwoGearboxes, "idle.jsonl");
-  try {
-    static_cast<void>(ReadRequest(file.cases[0]));
-    FAIL() << "a gearbox request was read";
-  } catch (const UsageError& error) {
-    EXPECT_NE(std::string(error.what()).find("gearbox results cannot be re-run yet"),
-              std::string::npos)
-        << error.what();
-  }
+  // The gears' own requests, the steady options (one set for the call) in "common".
+  EXPECT_EQ(file.cases[0].params, Json::parse(R"({"common": {"max_periods": 500}, "gears": [
+      {"name": "first", "load_ratio": 0.5, "half_backlash_m": 6e-05},
+      {"name": "second", "load_ratio": 0.7, "half_backlash_m": 5e-05}]})"));
+  const Request request = ReadRequest(file.cases[0]);
+  const auto& gearbox = static_cast<const v1::GearboxRequest&>(*request);
+  ASSERT_EQ(gearbox.gears_size(), 2);
+  EXPECT_EQ(gearbox.gears(1).name(), "second");
+  EXPECT_EQ(gearbox.gears(1).model().gear_pair().half_backlash_m(), 5e-05);
+  EXPECT_EQ(gearbox.options().max_periods(), 500);
 }
 
 TEST(ReferenceFile, SteadyAndSweepOutputsWithoutAKindAreToldApartByShape) {

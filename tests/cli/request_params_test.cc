@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/errors.h"
+#include "cli/gearbox_file.h"
 #include "cli/params_json.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 
@@ -53,6 +54,21 @@ TEST(RequestParams, ADiagramAndALyapunovRunKeepTheirOptionsAndArguments) {
       "load_ratio": 0.3, "frequency_hz": 1000, "periods": 10000, "transient_periods": 1000})"));
   ExpectRoundTrip<v1::PeriodicOrbitRequest>(Json::parse(R"({
       "load_ratio": 0.5, "x0_m": 5.6e-05, "shooting_tolerance": 1e-12})"));
+}
+
+TEST(RequestParams, AGearboxFileReadsBackAsTheSameRequest) {
+  const v1::GearboxRequest request = GearboxRequestFromJson(Json::parse(R"({
+      "common": {"shaft_speed_rpm": 800, "firing_order": 2,
+                 "acceleration_harmonic": ["1:500:0", "2:120:0.6"], "max_periods": 400},
+      "gears": [{"name": "1st", "gear_inertia": 1.2e-3, "drag_torque": 0.1},
+                {"name": "reverse idler", "gear_inertia": 1.5e-4, "half_backlash_m": 8e-5}]})"),
+                                                            "gearbox");
+  const Json file = GearboxFileJson(request);
+  EXPECT_EQ(file["common"], Json::parse(R"({"max_periods": 400})"));
+  EXPECT_EQ(file["gears"][1]["name"], "reverse idler");
+  const v1::GearboxRequest again = GearboxRequestFromJson(file, "again");
+  EXPECT_TRUE(MessageDifferencer::Equals(request, again))
+      << request.DebugString() << "\nagainst\n" << again.DebugString();
 }
 
 // The message of the UsageError reading `params` as a `Request` throws.

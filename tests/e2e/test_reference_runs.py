@@ -240,6 +240,96 @@ def test_pin_writes_nothing_when_a_case_cannot_run(cli, server, tmp_path):
 
 
 # ---------------------------------------------------------------------------------
+# A gearbox: one run, reported as a case per gear and one for the totals.
+
+GEARBOX = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples",
+                       "gearbox", "idle_5speed.json")
+GEAR_NAMES = ["1st", "2nd", "3rd", "5th", "reverse idler"]
+
+
+@pytest.fixture(scope="module")
+def pinned_gearbox(cli, server, tmp_path_factory):
+    directory = tmp_path_factory.mktemp("gearbox")
+    saved = run_json(cli, server, ["gearbox", "--file", GEARBOX], directory / "idle.jsonl")
+    return pin(cli, server, saved, directory / "idle.json")
+
+
+def test_a_saved_gearbox_rechecks_green_a_case_per_gear_and_the_total(cli, server, tmp_path):
+    saved = run_json(cli, server, ["gearbox", "--file", GEARBOX], tmp_path / "idle.jsonl")
+    report = tmp_path / "junit.xml"
+    result = check(cli, server, saved, "--junit", report)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert summary(result).startswith("check: 6 case(s): 6 passed, 0 failed, 0 error(s);")
+    suite = ElementTree.parse(report).getroot().find("testsuite")
+    assert (suite.get("tests"), suite.get("failures"), suite.get("errors")) == ("6", "0", "0")
+    names = [case.get("name") for case in suite.findall("testcase")]
+    # In the order the server finished the gears, then the total.
+    assert sorted(names[:-1]) == sorted(f"idle/{name}" for name in GEAR_NAMES)
+    assert names[-1] == "idle/total"
+    assert {case.get("classname") for case in suite.findall("testcase")} == \
+        {"gearrattle.check.gearbox"}
+
+
+def test_a_pinned_gearbox_keeps_its_file_and_rechecks_green(cli, server, tmp_path,
+                                                            pinned_gearbox):
+    (case,) = pinned_gearbox["cases"]
+    assert case["kind"] == "gearbox"
+    # The request is a gearbox file again, every gear's model with the server's defaults.
+    assert [gear["name"] for gear in case["params"]["gears"]] == GEAR_NAMES
+    assert all(gear["shaft_speed_rpm"] == 800.0 for gear in case["params"]["gears"])
+    assert [line.get("name", "total") for line in case["expected"]][-1] == "total"
+    reference = tmp_path / "idle.json"
+    reference.write_text(json.dumps(pinned_gearbox))
+    result = check(cli, server, reference, "--only-failures")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert summary(result).startswith("check: 6 case(s): 6 passed")
+    # The pinned file runs as a gearbox file of its own.
+    gearbox_file = tmp_path / "gearbox.json"
+    gearbox_file.write_text(json.dumps(case["params"]))
+    assert cli("gearbox", "--file", gearbox_file, server=server.address).returncode == 0
+
+
+def test_a_perturbed_gear_fails_with_4_naming_the_gear_and_the_field(cli, server, tmp_path,
+                                                                    pinned_gearbox):
+    perturbed = json.loads(json.dumps(pinned_gearbox))
+    lines = perturbed["cases"][0]["expected"]
+    third = next(line for line in lines if line.get("name") == "3rd")
+    third["impact_velocity_rms_m_s"] *= 1 + 1e-6
+    total = next(line for line in lines if line.get("total"))
+    # The reverse idler does not settle: the totals' sums are not compared, their counts are.
+    assert total["included"] > total["converged"]
+    total["converged"] -= 1
+    reference = tmp_path / "perturbed.json"
+    reference.write_text(json.dumps(perturbed))
+    report = tmp_path / "junit.xml"
+    result = check(cli, server, reference, "--only-failures", "--junit", report)
+    assert result.returncode == 4, result.stdout + result.stderr
+    mismatches = [line.split() for line in result.stdout.splitlines() if "MISMATCH" in line]
+    assert [(row[0], row[1]) for row in mismatches] == [
+        ("idle/3rd", "impact_velocity_rms_m_s"), ("idle/total", "converged")]
+    assert "4 passed, 2 failed" in summary(result)
+    suite = ElementTree.parse(report).getroot().find("testsuite")
+    assert (suite.get("tests"), suite.get("failures")) == ("6", "2")
+    failures = {case.get("name"): case.find("failure").get("message")
+                for case in suite.findall("testcase") if case.find("failure") is not None}
+    assert failures == {"idle/3rd": "1 field(s) differ: impact_velocity_rms_m_s",
+                        "idle/total": "1 field(s) differ: converged"}
+
+
+def test_a_gear_missing_from_the_rerun_is_a_failing_case_of_its_own(cli, server, tmp_path,
+                                                                   pinned_gearbox):
+    fewer = json.loads(json.dumps(pinned_gearbox))
+    fewer["cases"][0]["params"]["gears"] = [
+        gear for gear in fewer["cases"][0]["params"]["gears"] if gear["name"] != "5th"]
+    reference = tmp_path / "fewer.json"
+    reference.write_text(json.dumps(fewer))
+    result = check(cli, server, reference, "--only-failures")
+    assert result.returncode == 4
+    assert any(line.startswith("idle/5th") and "(not in the re-run)" in line
+               for line in result.stdout.splitlines()), result.stdout
+
+
+# ---------------------------------------------------------------------------------
 # The pinned references of the example pipeline (examples/ci) are current: they re-check
 # green here, without a version warning, and pinning their requests again gives them back.
 

@@ -32,7 +32,21 @@ void AddEnergyRules(std::vector<ToleranceRule>* rules) {
 
 // The rules every steady orbit shares, in the order they are tried.
 std::vector<ToleranceRule> SteadyRules() {
-  std::vector<ToleranceRule> rules;
+  // A trajectory that did not settle within max_periods (chaotic rattle, a long
+  // transient) has no orbit: what it reports is its last forcing period, one sample of a
+  // trajectory that any change of the solver moves elsewhere. Measured: the reverse idler
+  // of examples/gearbox/idle_5speed.json, started 1e-12 m away, had another strobe point
+  // (2.3e-05 against 3.6e-05 m) and another number of entries (6 against 7). Its outcome
+  // is compared; the statistics of such a trajectory are Lyapunov's (lyapunov).
+  std::vector<ToleranceRule> rules = {
+      {Match::kName, "outcome", Unit::kExact, 0.0, kDiscrete, When::kNotConverged},
+      {Match::kName, "converged", Unit::kExact, 0.0, kDiscrete, When::kNotConverged},
+      {Match::kAny, "", Unit::kNotCompared, 0.0,
+       "the last forcing period of a trajectory that did not settle: one sample, which any "
+       "change of the solver moves (runs started 1e-12 m apart differed in their contact "
+       "entries); pin a lyapunov run for its statistics",
+       When::kNotConverged},
+  };
   for (const char* name : {"status", "outcome", "converged", "periods_to_converge",
                            "multiplicity", "stable", "grazing"}) {
     rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
@@ -63,9 +77,12 @@ std::vector<ToleranceRule> SteadyRules() {
                             "digits checked in floquet_log_moduli"};
   multipliers.sources = {"floquet_multipliers"};
   rules.push_back(multipliers);
-  rules.push_back({Match::kName, "floquet_log_moduli", Unit::kAbsolute, 1e-9,
-                   "1e-9 in ln|mu| is 1e-9 relative in |mu|, also where |mu| = 1 and "
-                   "ln|mu| = 0 (at a fold)"});
+  rules.push_back({Match::kName, "floquet_log_moduli", Unit::kLogModulus, 1e-9,
+                   "ln|mu_i| of a multiplier good to 1e-9 |mu_max| (above): 1e-9 relative in "
+                   "the largest, also where ln|mu| = 0 at a fold; a multiplier far smaller "
+                   "than the largest keeps few digits (its determinant cancels): measured, "
+                   "ln|mu_2| = -31.07 beside |mu_1| = 0.48 moved by 2e-4 between runs started "
+                   "1e-12 m apart"});
   rules.push_back({Match::kPrefix, "impact_velocity_", Unit::kBacklashNaturalFrequency, 1e-9,
                    "contact-entry velocities (RMS, largest), bounded as impact_velocities_*"});
   AddEnergyRules(&rules);
@@ -77,9 +94,20 @@ std::vector<ToleranceRule> SteadyRules() {
 // powers, each of one sign, so that the summands' relative bounds carry over.
 std::vector<ToleranceRule> GearboxTotalRules() {
   std::vector<ToleranceRule> rules;
-  for (const char* name : {"gears", "converged", "loudest_gear"}) {
+  for (const char* name : {"gears", "included", "converged"}) {
     rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
   }
+  // A gear that did not settle adds its last forcing period to the sums (measured on
+  // examples/gearbox/idle_5speed.json, whose reverse idler does not settle, between runs
+  // started 1e-12 m apart: the total impact energy rate moved by 1 %, the impact rate by
+  // 1.6 %); its own case compares its outcome, the gears that settled theirs.
+  rules.push_back({Match::kAny, "", Unit::kNotCompared, 0.0,
+                   "a sum with the last forcing period of a gear that did not settle, which "
+                   "any change of the solver moves (1 % of the impact energy rate between "
+                   "runs started 1e-12 m apart); the gears that settled are compared in their "
+                   "own cases",
+                   When::kPartlyConverged});
+  rules.push_back({Match::kName, "loudest_gear", Unit::kExact, 0.0, kDiscrete});
   AddEnergyRules(&rules);
   rules.push_back({Match::kAny, "", Unit::kRelative, 1e-9,
                    "a sum of per-gear values of one sign, each good to 1e-9 relative"});

@@ -4,14 +4,21 @@
 // ("<case>/<gear>", "<case>/total"): a CI report then says which gear moved. Gears are
 // matched by name, not by place (the server streams them as they finish); a gear that
 // one side lacks is a mismatch of its own.
+#include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "../errors.h"
+#include "../gearbox_file.h"
+#include "../gearbox_json.h"
+#include "../params_json.h"
 #include "kind_support.h"
 
 namespace gearrattle::cli::kinds {
+namespace v1 = gearrattle::v1;
 namespace {
 
 constexpr const char* kTotalPart = "total";
@@ -28,8 +35,9 @@ bool IsGearboxLine(const Json& output) {
 }
 
 // The name and the total flag stay in the expected lines: they say which part a line is.
+// A gear's index is its place in the request, which the name stands for.
 bool DescribesGearboxLine(const std::string& key, const Json&) {
-  return key != "name" && DescribesAnyRun(key);
+  return key == "index" || (key != "name" && DescribesAnyRun(key));
 }
 
 // A gearbox's lines end with its total.
@@ -103,22 +111,74 @@ std::vector<ResultPart> GearboxParts(const ResultKind& kind, const Json& expecte
   return parts;
 }
 
+Request ReadGearbox(const Json& params, const std::string& context) {
+  return std::make_shared<v1::GearboxRequest>(GearboxRequestFromJson(params, context));
+}
+
+Json GearboxParams(const google::protobuf::Message& request) {
+  return GearboxFileJson(static_cast<const v1::GearboxRequest&>(request));
+}
+
+// Each gear's model over the server's defaults; the steady options stay as given (as for
+// a steady state, pinned_request.h).
+Request GearboxWithDefaults(const v1::DescribeResponse& describe,
+                            const google::protobuf::Message& message) {
+  auto request = std::make_shared<v1::GearboxRequest>(static_cast<const v1::GearboxRequest&>(message));
+  for (v1::GearboxGear& gear : *request->mutable_gears()) {
+    *gear.mutable_model() = MergeOverDefaults(describe, gear.model());
+  }
+  return request;
+}
+
+// The gearbox file of saved lines: each gear's line carries its whole request.
+Json GearboxParamsOfLines(const std::vector<Json>& lines) {
+  std::vector<std::pair<std::string, Json>> gears;
+  for (const Json& line : lines) {
+    if (!IsTotal(line) && line.contains("params")) gears.emplace_back(PartName(line), line["params"]);
+  }
+  return GearboxFileOfGears(gears);
+}
+
+KindRun RunGearbox(const google::protobuf::Message& message, v1::GearRattle::Stub& stub,
+                   const GlobalOptions& global) {
+  const auto& request = static_cast<const v1::GearboxRequest&>(message);
+  grpc::ClientContext context;
+  ApplyDeadline(global, kDefaultUnaryTimeoutS, &context);
+  auto reader = stub.Gearbox(&context, request);
+  // Each gear's scales come from its own line (GearContext); these are the fallback.
+  KindRun run{Json::array(), ContextOf(v1::ResolvedModel())};
+  // The gears arrive as they finish; in the request's order, a pinned gearbox is the
+  // same file from one pin to the next.
+  std::map<std::uint64_t, Json> gears;
+  Json total;
+  v1::GearboxResponse response;
+  while (reader->Read(&response)) {
+    if (response.has_gear()) gears[response.gear().index()] = GearLineJson(response.gear(), Json());
+    if (response.has_total()) total = GearboxTotalJson(response.total());
+  }
+  const grpc::Status status = reader->Finish();
+  if (!status.ok()) throw RpcFailure("Gearbox on " + global.server, status);
+  for (auto& [index, line] : gears) run.printed.push_back(std::move(line));
+  if (!total.is_null()) run.printed.push_back(std::move(total));
+  return run;
+}
+
 }  // namespace
 
-// TODO(issue 13): read_request, with_defaults and run arrive with the Gearbox RPC: the
-// request is the gearbox file the command reads (its "params"), the run prints each
-// GearboxResponse through the command's own JSON function, as RunBranch does.
 ResultKind GearboxKind() {
   return {.name = "gearbox",
           .row_noun = "gear",
           .recognises = &IsGearboxLine,
           .describes = &DescribesGearboxLine,
           .continues = &ContinuesGearbox,
+          .read_request = &ReadGearbox,
+          .params_of = &GearboxParams,
+          .params_of_lines = &GearboxParamsOfLines,
+          .with_defaults = &GearboxWithDefaults,
+          .run = &RunGearbox,
           .tolerances = &SteadyResultTolerances,
           .parts = &GearboxParts,
-          .summary_tolerances = &GearboxTotalTolerances,
-          .not_yet = "the gearbox command arrives with issue 13 (client/cli/check/gearbox_kind.cc "
-                     "has the comparison)"};
+          .summary_tolerances = &GearboxTotalTolerances};
 }
 
 }  // namespace gearrattle::cli::kinds

@@ -94,26 +94,33 @@ std::vector<ReferenceCase> CasesFromOutputs(const std::vector<Json>& outputs,
                                             const std::vector<std::string>& names,
                                             const std::string& stem, bool requests_allowed) {
   std::vector<ReferenceCase> cases;
-  const Json* last = nullptr;  // the last line of the case being grouped, if any
+  std::vector<Json> lines;  // the printed lines of the last case, when it has rows
   int groups = 0;
+  const auto close_group = [&] {
+    const ResultKind& kind = *cases.back().kind;
+    if (kind.params_of_lines != nullptr) cases.back().params = kind.params_of_lines(lines);
+    lines.clear();
+  };
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const Json& output = outputs[i];
     if (!output.is_object()) throw UsageError(names[i] + ": expected a JSON object");
     const ResultKind& kind = KindOf(output, names[i]);
-    if (last != nullptr && Continues(cases.back(), *last, kind, output)) {
+    if (!lines.empty() && Continues(cases.back(), lines.back(), kind, output)) {
       cases.back().expected.push_back(ExpectedFromOutput(kind, output));
-      last = &output;
+      lines.push_back(output);
       continue;
     }
-    last = kind.has_rows() ? &output : nullptr;
+    if (!lines.empty()) close_group();
     // A case written by hand may carry its name; a gearbox line's "name" is its gear's.
     std::string name = NameOr(output, names[i]);
     if (kind.has_rows()) {
       name = stem;
       if (++groups > 1) name += '#' + std::to_string(groups);
+      lines.push_back(output);
     }
     cases.push_back(CaseFromObject(output, kind, name, Json::object(), requests_allowed));
   }
+  if (!lines.empty()) close_group();
   return cases;
 }
 

@@ -14,6 +14,7 @@
 
 #include "../cli_json.h"
 #include "../connection.h"
+#include "../params_json.h"
 #include "comparison.h"
 #include "default_tolerances.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -55,6 +56,11 @@ struct ResultKind {
   bool (*continues)(const Json& last, const Json& output) = nullptr;
   // The request a params object pins; throws UsageError naming `context`.
   Request (*read_request)(const Json& params, const std::string& context) = nullptr;
+  // The params object of a request, which read_request reads back to the same request.
+  Json (*params_of)(const google::protobuf::Message& request) = &RequestParamsJson;
+  // For a kind with rows: the params of a result from its printed lines (a gearbox
+  // prints each gear's own). nullptr: the first line's "params".
+  Json (*params_of_lines)(const std::vector<Json>& lines) = nullptr;
   // The same request with the server's defaults written in (pinned_request.h).
   Request (*with_defaults)(const gearrattle::v1::DescribeResponse& describe,
                            const google::protobuf::Message& request) = nullptr;

@@ -22,6 +22,28 @@ double LargestMagnitude(const Json& value) {
 
 std::string Number(double value) { return FormatForReading(value, 3); }
 
+bool AppliesTo(ToleranceRule::When when, const Json& row) {
+  using When = ToleranceRule::When;
+  switch (when) {
+    case When::kAlways: return true;
+    case When::kNotPeriodic: {
+      const auto verdict = row.find("verdict");
+      return verdict != row.end() && *verdict != "periodic";
+    }
+    case When::kNotConverged: {
+      const auto outcome = row.find("outcome");
+      return outcome != row.end() && *outcome == "not_converged";
+    }
+    case When::kPartlyConverged: {
+      const auto included = row.find("included");
+      const auto converged = row.find("converged");
+      return included != row.end() && converged != row.end() && included->is_number() &&
+             converged->is_number() && included->get<double>() > converged->get<double>();
+    }
+  }
+  return false;
+}
+
 // |lambda_1| of an attractor's row: its exponents[0], or lyapunov_max (its copy) in a
 // row written without the exponents; 0 for neither.
 double LargestExponent(const Json& row) {
@@ -43,10 +65,7 @@ double RootPeriods(const Json& row) {
 }  // namespace
 
 bool ToleranceRule::Matches(const std::string& field, const Json& expected_row) const {
-  if (when == When::kNotPeriodic) {
-    const auto verdict = expected_row.find("verdict");
-    if (verdict == expected_row.end() || *verdict == "periodic") return false;
-  }
+  if (!AppliesTo(when, expected_row)) return false;
   switch (match) {
     case Match::kName: return field == pattern;
     case Match::kPrefix: return field.rfind(pattern, 0) == 0;
@@ -85,6 +104,18 @@ Tolerance ToleranceRule::Resolve(const ToleranceContext& context, const Json& ex
     }
     case Unit::kAveragedFraction:
       return {Tolerance::Form::kBound, factor / RootPeriods(expected_row), 0.0, basis};
+    case Unit::kLogModulus: {
+      const Json moduli = expected_row.value("floquet_log_moduli", Json());
+      if (!moduli.is_array() || element >= moduli.size() || !moduli[element].is_number()) {
+        return {Tolerance::Form::kBound, factor, 0.0, basis};
+      }
+      double largest = moduli[element].get<double>();
+      for (const Json& modulus : moduli) {
+        if (modulus.is_number()) largest = std::max(largest, modulus.get<double>());
+      }
+      const double ratio = std::exp(largest - moduli[element].get<double>());  // |mu_max| / |mu_i|
+      return {Tolerance::Form::kBound, factor * (1.0 + ratio), 0.0, basis};
+    }
     case Unit::kLargestOf: {
       double largest = 0.0;
       for (const std::string& name : sources) {
@@ -109,6 +140,7 @@ std::string ToleranceRule::Description() const {
     case Unit::kAveragedExponent:
       return f + " exponent_uncertainty[i], >= " + Number(spread) + " |lambda_1| / sqrt(N)";
     case Unit::kAveragedFraction: return f + " / sqrt(N)";
+    case Unit::kLogModulus: return f + " (1 + |mu_max| / |mu_i|)";
     case Unit::kLargestOf: {
       std::string names;
       for (const std::string& name : sources) names += (names.empty() ? "" : ", ") + name;
@@ -126,7 +158,13 @@ std::string ToleranceRule::FieldsDescription() const {
     case Match::kSuffix: fields = "*" + pattern; break;
     case Match::kAny: fields = "other numbers"; break;
   }
-  return when == When::kNotPeriodic ? fields + " (verdict not periodic)" : fields;
+  switch (when) {
+    case When::kAlways: return fields;
+    case When::kNotPeriodic: return fields + " (verdict not periodic)";
+    case When::kNotConverged: return fields + " (outcome not_converged)";
+    case When::kPartlyConverged: return fields + " (some gears not converged)";
+  }
+  return fields;
 }
 
 Tolerance ToleranceFromJson(const Json& spec, const std::string& field) {

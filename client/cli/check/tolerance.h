@@ -31,7 +31,10 @@ struct Tolerance {
 // A default tolerance: which fields, in which rows, how, and why.
 struct ToleranceRule {
   enum class Match { kName, kPrefix, kSuffix, kAny };
-  enum class When { kAlways, kNotPeriodic };  // kNotPeriodic: a verdict other than periodic
+  // Which rows a rule is for: all; an attractor whose verdict is not periodic; a steady
+  // orbit whose outcome is not_converged; a gearbox total that includes gears that did
+  // not converge (included > converged).
+  enum class When { kAlways, kNotPeriodic, kNotConverged, kPartlyConverged };
   enum class Unit {
     kExact,
     kAbsolute,                  // factor
@@ -40,6 +43,9 @@ struct ToleranceRule {
     kBacklashNaturalFrequency,  // factor b w_n
     kParameterSpan,             // factor |stop - start|
     kLargestOf,                 // factor x the largest magnitude among the row's `sources`
+    // ln|mu_i| of the row's floquet_log_moduli, whose multiplier mu_i is good to `factor`
+    // of the largest |mu|: factor (1 + |mu_max| / |mu_i|)
+    kLogModulus,
     // A time average over the row's periods_averaged = N periods of an attractor that
     // does not repeat, whose error shrinks like 1/sqrt(N):
     kAveragedExponent,  // the larger of factor x exponent_uncertainty[i] (i the element, 0

@@ -3,12 +3,7 @@
 // JSON Lines (a gear's line carries the steady keys, its "name" and its full "params";
 // the last line has "total": true).
 //
-// The file (docs/cli.md, examples/gearbox/):
-//   {"common": {params every gear shares: the shaft, its harmonics, steady options},
-//    "gears": [{"name": "1st", params of this gear}, ...]}
-// with the params keys of `steady --json` ("params"); a gear's own keys win over the
-// common ones. Steady options (max_periods, ...) hold for the whole call, so they go in
-// "common" only.
+// The file: gearbox_file.h (docs/cli.md, examples/gearbox/); the lines: gearbox_json.h.
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -17,7 +12,8 @@
 
 #include "../errors.h"
 #include "../exit_codes.h"
-#include "../input_schema.h"
+#include "../gearbox_file.h"
+#include "../gearbox_json.h"
 #include "../json_output.h"
 #include "../output_stream.h"
 #include "../params_json.h"
@@ -44,80 +40,15 @@ Json ReadJsonFile(const std::string& path) {
   return json;
 }
 
-bool IsSteadyOption(const std::string& key) {
-  const InputField* field = InputSchema::Get().Find(key, nullptr);
-  return field != nullptr && field->root == InputRoot::kSteady;
-}
-
-v1::GearboxRequest ParseGearboxFile(const Json& file, const std::string& path) {
-  if (!file.is_object()) throw UsageError(path + ": must be a JSON object");
-  for (const auto& [key, value] : file.items()) {
-    if (key != "common" && key != "gears") {
-      throw UsageError(path + ": unknown key '" + key + "' (known: common, gears)");
-    }
-  }
-  const Json common = file.value("common", Json::object());
-  if (!common.is_object()) throw UsageError(path + ": \"common\" must be an object of params");
-  if (!file.contains("gears") || !file["gears"].is_array() || file["gears"].empty()) {
-    throw UsageError(path + ": \"gears\" must be a non-empty list of gears");
-  }
-  v1::GearboxRequest out;
-  const ModelInputs shared = ModelInputsFromJson(common, path + ": common");
-  *out.mutable_options() = ToSteadyOptions(shared);
-  const Json& gears = file["gears"];
-  for (std::size_t i = 0; i < gears.size(); ++i) {
-    const std::string where = path + ": gears[" + std::to_string(i) + "]";
-    const Json& gear = gears[i];
-    if (!gear.is_object()) throw UsageError(where + " must be an object");
-    Json params = common;
-    std::string name;
-    for (const auto& [key, value] : gear.items()) {
-      if (key == "name") {
-        if (!value.is_string()) throw UsageError(where + ".name must be a string");
-        name = value.get<std::string>();
-        continue;
-      }
-      if (IsSteadyOption(key)) {
-        throw UsageError(where + "." + key +
-                         ": steady options hold for the whole gearbox; put them in \"common\"");
-      }
-      params[key] = value;  // the gear's own value wins
-    }
-    v1::GearboxGear* out_gear = out.add_gears();
-    out_gear->set_name(name);
-    *out_gear->mutable_model() = ToModelSpec(ModelInputsFromJson(params, where));
-  }
-  return out;
-}
-
+// The gear's line, with its whole request as "params" (the server's defaults written in
+// when Describe answered).
 Json GearJson(const v1::GearResult& gear, const std::optional<v1::DescribeResponse>& defaults,
               const v1::GearboxRequest& request) {
-  Json json = Json::object();
-  json["index"] = gear.index();
-  json["name"] = gear.name();
-  json["valid"] = !gear.has_invalid();
-  if (gear.has_invalid()) {
-    Json violations = Json::array();
-    for (const v1::FieldViolation& v : gear.invalid().violations()) violations.push_back(FlatJson(v));
-    json["violations"] = std::move(violations);
-  } else {
-    AddFlatFields(gear.result(), &json);
-    json["cache_key"] = gear.cache_key();
-    json["cache_hit"] = gear.cache_hit();
-    json["resolved"] = FlatJson(gear.model());
-  }
   const auto index = static_cast<int>(gear.index());
-  if (index < request.gears_size()) {
-    json["params"] = FullParams(defaults, request.gears(index).model(), request.options());
-  }
-  return json;
-}
-
-Json TotalJson(const v1::GearboxTotal& total) {
-  Json json = Json::object();
-  json["total"] = true;
-  AddFlatFields(total, &json);
-  return json;
+  return GearLineJson(gear, index < request.gears_size()
+                                ? FullParams(defaults, request.gears(index).model(),
+                                             request.options())
+                                : Json());
 }
 
 std::vector<std::string> GearRow(const v1::GearResult& gear) {
@@ -139,7 +70,8 @@ std::vector<std::string> GearRow(const v1::GearResult& gear) {
 }
 
 int RunGearbox(const GearboxCommandOptions& options, const GlobalOptions& global) {
-  const v1::GearboxRequest request = ParseGearboxFile(ReadJsonFile(options.file), options.file);
+  const v1::GearboxRequest request =
+      GearboxRequestFromJson(ReadJsonFile(options.file), options.file);
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   std::optional<v1::DescribeResponse> defaults;
   if (options.json) defaults = FetchServerDefaults(*stub, global);
@@ -169,7 +101,7 @@ int RunGearbox(const GearboxCommandOptions& options, const GlobalOptions& global
       } else if (message.has_total()) {
         const v1::GearboxTotal& t = message.total();
         if (options.json) {
-          std::cout << TotalJson(t).dump() << '\n';
+          std::cout << GearboxTotalJson(t).dump() << '\n';
         } else {
           table.AddRow({"total (" + std::to_string(t.included()) + " of " +
                             std::to_string(t.gears()) + ", " + std::to_string(t.converged()) +

@@ -22,7 +22,6 @@
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../output_stream.h"
-#include "../params_json.h"
 #include "../server_calls.h"
 #include "command.h"
 
@@ -64,7 +63,7 @@ std::optional<Json> PinCase(const ReferenceCase& reference, const v1::DescribeRe
   Json pinned = Json::object();
   pinned["name"] = reference.name;
   pinned["kind"] = kind.name;
-  pinned["params"] = RequestParamsJson(*request);
+  pinned["params"] = kind.params_of(*request);
   pinned["expected"] = std::move(expected);
   if (!reference.own_tolerances.empty()) pinned["tolerances"] = reference.own_tolerances;
   return pinned;
