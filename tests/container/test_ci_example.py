@@ -91,7 +91,7 @@ def test_the_check_step_passes_and_writes_a_report_per_reference(pipeline):
     assert result.returncode == 0, result.stdout + result.stderr
     references = sorted(glob.glob(os.path.join(REFERENCES, "*.json")))
     assert {os.path.basename(p) for p in references} >= {"steady.json", "branch.json",
-                                                          "lyapunov.json"}
+                                                          "lyapunov.json", "gearbox.json"}
     reports = sorted(glob.glob(os.path.join(pipeline["REPORTS"], "*.xml")))
     assert [os.path.basename(p)[:-4] for p in reports] == \
         [os.path.basename(p)[:-5] for p in references]

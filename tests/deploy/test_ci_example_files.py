@@ -73,4 +73,4 @@ def test_every_pinned_reference_has_the_request_it_was_pinned_from():
     references = {os.path.basename(p) for p in glob.glob(os.path.join(CI, "references", "*.json"))}
     requests = {os.path.basename(p) for p in glob.glob(os.path.join(CI, "requests", "*.json"))}
     assert references == requests
-    assert {"steady.json", "branch.json", "lyapunov.json"} <= references
+    assert {"steady.json", "branch.json", "lyapunov.json", "gearbox.json"} <= references
