@@ -76,18 +76,21 @@ void SetScalar(const Json& value, const gp::FieldDescriptor* f, gp::Message* m,
       return;
     }
     case FieldType::CPPTYPE_BOOL:
-      if (!value.is_boolean()) throw UsageError(where + " must be true or false, got " + value.dump());
+      if (!value.is_boolean())
+        throw UsageError(where + " must be true or false, got " + value.dump());
       add ? r->AddBool(m, f, value.get<bool>()) : r->SetBool(m, f, value.get<bool>());
       return;
     case FieldType::CPPTYPE_STRING:
       if (!value.is_string()) throw UsageError(where + " must be a string, got " + value.dump());
-      add ? r->AddString(m, f, value.get<std::string>()) : r->SetString(m, f, value.get<std::string>());
+      add ? r->AddString(m, f, value.get<std::string>())
+          : r->SetString(m, f, value.get<std::string>());
       return;
     case FieldType::CPPTYPE_ENUM: {
       const gp::EnumValueDescriptor* choice =
           value.is_string() ? FindChoice(f->enum_type(), value.get<std::string>()) : nullptr;
       if (choice == nullptr) {
-        throw UsageError(where + " = " + value.dump() + " is not a value of " + f->enum_type()->name());
+        throw UsageError(where + " = " + value.dump() + " is not a value of " +
+                         f->enum_type()->name());
       }
       add ? r->AddEnum(m, f, choice) : r->SetEnum(m, f, choice);
       return;

@@ -110,7 +110,8 @@ ModelInputs ReadInputs(const Json& params, InputRoot options_root, gp::Message* 
   if (!params.is_object()) {
     throw UsageError(context + " must be a JSON object, got " + params.dump());
   }
-  const RequestParts parts = request != nullptr ? PartsOf(request->GetDescriptor()) : RequestParts();
+  const RequestParts parts =
+      request != nullptr ? PartsOf(request->GetDescriptor()) : RequestParts();
   ModelInputs inputs;
   for (const auto& [key, value] : params.items()) {
     const std::string where = context + "." + key;
@@ -125,8 +126,9 @@ ModelInputs ReadInputs(const Json& params, InputRoot options_root, gp::Message* 
     bool micrometres = false;
     const InputField* field = InputSchema::Get().Find(key, options_root, &micrometres);
     if (field == nullptr) {
-      throw UsageError(where + ": unknown parameter; known:" +
-                       KnownKeys(options_root, request != nullptr ? request->GetDescriptor() : nullptr));
+      throw UsageError(
+          where + ": unknown parameter; known:" +
+          KnownKeys(options_root, request != nullptr ? request->GetDescriptor() : nullptr));
     }
     inputs.SetFromJson(*field, value, micrometres, where);
   }
@@ -164,7 +166,8 @@ Json RequestParamsJson(const gp::Message& request) {
   const RequestParts parts = PartsOf(request.GetDescriptor());
   const gp::Reflection* r = request.GetReflection();
   Json params = Json::object();
-  if (parts.model != nullptr) AddInputs(InputRoot::kModel, r->GetMessage(request, parts.model), &params);
+  if (parts.model != nullptr)
+    AddInputs(InputRoot::kModel, r->GetMessage(request, parts.model), &params);
   if (parts.options != nullptr) {
     AddInputs(parts.options_root, r->GetMessage(request, parts.options), &params);
   }
@@ -183,7 +186,8 @@ void RequestFromParamsJson(const Json& params, gp::Message* request, const std::
   const ModelInputs inputs = ReadInputs(params, parts.options_root, request, context);
   const gp::Reflection* r = request->GetReflection();
   try {
-    if (parts.model != nullptr) r->MutableMessage(request, parts.model)->CopyFrom(inputs.ToModelSpec());
+    if (parts.model != nullptr)
+      r->MutableMessage(request, parts.model)->CopyFrom(inputs.ToModelSpec());
     if (parts.options != nullptr) {
       inputs.FillOptions(parts.options_root, r->MutableMessage(request, parts.options));
     }

@@ -58,7 +58,8 @@ Json PinnedParams(const std::optional<v1::DescribeResponse>& describe, const Req
   return RequestParamsJson(describe ? WithServerDefaults(*describe, request) : request);
 }
 
-template Json PinnedParams(const std::optional<v1::DescribeResponse>&, const v1::SteadyStateRequest&);
+template Json PinnedParams(const std::optional<v1::DescribeResponse>&,
+                           const v1::SteadyStateRequest&);
 template Json PinnedParams(const std::optional<v1::DescribeResponse>&,
                            const v1::PeriodicOrbitRequest&);
 template Json PinnedParams(const std::optional<v1::DescribeResponse>&, const v1::ContinueRequest&);

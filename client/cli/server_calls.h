@@ -33,9 +33,9 @@ inline constexpr const char* kParamsWithoutDefaults =
 
 // Describe, or nullopt with a warning on stderr saying what goes without it (`without`,
 // e.g. "\"params\" lists only the inputs given explicitly").
-std::optional<gearrattle::v1::DescribeResponse> FetchDescribe(gearrattle::v1::GearRattle::Stub& stub,
-                                                              const GlobalOptions& global,
-                                                              const std::string& without);
+std::optional<gearrattle::v1::DescribeResponse> FetchDescribe(
+    gearrattle::v1::GearRattle::Stub& stub, const GlobalOptions& global,
+    const std::string& without);
 
 // The server's Describe answer (its defaults), or nullopt (with a warning on stderr) when
 // Describe fails: the caller then reports only the inputs that were set explicitly.

@@ -42,12 +42,14 @@ Json Chaotic() {
 TEST(AttractorTolerances, ChaoticExponentsAgreeWithinTenLambdaOverRootNOfAveraging) {
   // 10 |lambda_1| / sqrt(10^4) = 113.48 1/s, wider than 3 uncertainties (12.15).
   const Json expected = Chaotic();
-  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "exponents", Json::array({1134.8 + 113.0, -3316.3}))
-                .verdict,
-            FieldComparison::Verdict::kOk);
-  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "exponents", Json::array({1134.8 + 114.0, -3316.3}))
-                .verdict,
-            FieldComparison::Verdict::kMismatch);
+  EXPECT_EQ(
+      CompareOne(Kind("lyapunov"), expected, "exponents", Json::array({1134.8 + 113.0, -3316.3}))
+          .verdict,
+      FieldComparison::Verdict::kOk);
+  EXPECT_EQ(
+      CompareOne(Kind("lyapunov"), expected, "exponents", Json::array({1134.8 + 114.0, -3316.3}))
+          .verdict,
+      FieldComparison::Verdict::kMismatch);
 }
 
 TEST(AttractorTolerances, ChaoticExponentsUseThreeUncertaintiesWhereTheyAreWider) {
@@ -93,12 +95,14 @@ TEST(AttractorTolerances, APeriodicAttractorIsComparedAsAnOrbitToOneBillionth) {
   expected["multiplicity"] = 1;
   EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "lyapunov_max", 1134.8 * (1 + 2e-9)).verdict,
             FieldComparison::Verdict::kMismatch);
-  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "strobe_x_m", Json::array({3.1e-05 * (1 + 2e-9)}))
-                .verdict,
-            FieldComparison::Verdict::kMismatch);
-  EXPECT_EQ(CompareOne(Kind("lyapunov"), expected, "strobe_x_m", Json::array({3.1e-05 * (1 + 5e-10)}))
-                .verdict,
-            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(
+      CompareOne(Kind("lyapunov"), expected, "strobe_x_m", Json::array({3.1e-05 * (1 + 2e-9)}))
+          .verdict,
+      FieldComparison::Verdict::kMismatch);
+  EXPECT_EQ(
+      CompareOne(Kind("lyapunov"), expected, "strobe_x_m", Json::array({3.1e-05 * (1 + 5e-10)}))
+          .verdict,
+      FieldComparison::Verdict::kOk);
 }
 
 TEST(BranchTolerances, AnEventPointHasEveryNumericBoundAHundredTimesWider) {
@@ -117,7 +121,8 @@ TEST(BranchTolerances, AnEventPointHasEveryNumericBoundAHundredTimesWider) {
 }
 
 TEST(SteadyTolerances, XIsBoundedInBacklashAndAccelerationsRelatively) {
-  const Json orbit = Json::parse(R"({"x_max_m": 6.8e-05, "a_max_m_s2": 2500.0, "entries_driving": 7})");
+  const Json orbit =
+      Json::parse(R"({"x_max_m": 6.8e-05, "a_max_m_s2": 2500.0, "entries_driving": 7})");
   // 1e-9 b = 5e-14 m.
   EXPECT_EQ(CompareOne(Kind("steady"), orbit, "x_max_m", 6.8e-05 + 4e-14).verdict,
             FieldComparison::Verdict::kOk);
@@ -148,11 +153,28 @@ TEST(SteadyTolerances, ArraysAreComparedByElementAndTheirLengthsExactly) {
   const Json orbit = Json::parse(R"({"impact_velocities_driving_m_s": [0.1, 0.2]})");
   Json got = orbit;
   got["impact_velocities_driving_m_s"] = Json::array({0.1});
-  const std::vector<FieldComparison> rows =
-      CompareFields(orbit, got, Kind("steady").RulesFor(orbit, {50e-6, 4e4, 0.0, 1.0}, Json::object()));
+  const std::vector<FieldComparison> rows = CompareFields(
+      orbit, got, Kind("steady").RulesFor(orbit, {50e-6, 4e4, 0.0, 1.0}, Json::object()));
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].field, "impact_velocities_driving_m_s (length)");
   EXPECT_EQ(rows[0].verdict, FieldComparison::Verdict::kMismatch);
+}
+
+TEST(SteadyTolerances, ALogModulusIsAsGoodAsItsMultiplierBesideTheLargest) {
+  // |mu_1| = 0.48, |mu_2| = 3.2e-14 (the second gear of examples/gearbox/idle_5speed.json):
+  // ln|mu_1| to 1e-9 (1 + 1) = 2e-9; ln|mu_2| to 1e-9 (1 + 1.5e13), no digit at all.
+  const Json orbit =
+      Json::parse(R"({"floquet_log_moduli": [-0.7292963829168242, -31.06897451857155]})");
+  Json got = orbit;
+  got["floquet_log_moduli"][1] = -31.06917429881945;  // measured from a start 1e-12 m away
+  const ComparisonRules rules =
+      Kind("steady").RulesFor(orbit, {50e-6, 4e4, 0.0, 1.0}, Json::object());
+  std::vector<FieldComparison> rows = CompareFields(orbit, got, rules);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].verdict, FieldComparison::Verdict::kOk) << rows[1].tolerance;
+  got["floquet_log_moduli"][0] = -0.7292963829168242 + 3e-9;
+  rows = CompareFields(orbit, got, rules);
+  EXPECT_EQ(rows[0].verdict, FieldComparison::Verdict::kMismatch) << rows[0].tolerance;
 }
 
 TEST(SteadyTolerances, ATrajectoryThatDidNotSettleIsComparedByItsOutcomeAlone) {
@@ -181,7 +203,8 @@ TEST(GearboxTotalTolerances, SumsWithAGearThatDidNotSettleAreNotComparedButTheCo
   };
   Json total = Json::parse(R"({"total": true, "gears": 5, "included": 5, "converged": 4,
       "impact_energy_rate_w": 0.1334, "rattle_index": 111.25, "loudest_gear": "1st"})");
-  EXPECT_EQ(compare(total, "impact_energy_rate_w", 0.1322), FieldComparison::Verdict::kNotComparable);
+  EXPECT_EQ(compare(total, "impact_energy_rate_w", 0.1322),
+            FieldComparison::Verdict::kNotComparable);
   EXPECT_EQ(compare(total, "loudest_gear", "2nd"), FieldComparison::Verdict::kNotComparable);
   EXPECT_EQ(compare(total, "converged", 3), FieldComparison::Verdict::kMismatch);
   total["converged"] = 5;  // every gear settled: the sums are compared
@@ -196,7 +219,8 @@ TEST(KindTable, EveryRuleOfEveryKindSaysWhy) {
     if (kind.summary_tolerances != nullptr) tables.push_back(&kind.summary_tolerances());
     for (const std::vector<ToleranceRule>* table : tables) {
       ASSERT_FALSE(table->empty()) << kind.name;
-      EXPECT_EQ(table->back().match, ToleranceRule::Match::kAny) << kind.name << ": a last rule for other numbers";
+      EXPECT_EQ(table->back().match, ToleranceRule::Match::kAny)
+          << kind.name << ": a last rule for other numbers";
       for (const ToleranceRule& rule : *table) {
         EXPECT_GT(rule.reason.size(), 20u) << kind.name << " " << rule.FieldsDescription();
       }

@@ -46,8 +46,10 @@ std::size_t Count(const std::string& text, const std::string& what) {
 }
 
 TEST(JUnitReport, CountsEveryCaseAndNamesTheFailingFields) {
-  const std::string xml = JUnitXml(
-      {"references", {Passed("a"), Failed("b"), Errored("c"), Passed("d")}, {{"server", "h:1"}}, {}});
+  const std::string xml = JUnitXml({"references",
+                                    {Passed("a"), Failed("b"), Errored("c"), Passed("d")},
+                                    {{"server", "h:1"}},
+                                    {}});
   EXPECT_EQ(Count(xml, R"(tests="4" failures="1" errors="1" skipped="0")"), 2u)  // suites, suite
       << xml;
   EXPECT_EQ(Count(xml, "<testcase "), 4u);

@@ -39,8 +39,8 @@ TEST(RequestParams, AContinuationReadsBackAsTheSameRequest) {
       "damping": "linear", "alpha": 5, "half-backlash-um": 50,
       "continuation": {"parameter": "frequency_hz", "start": 2000, "stop": 9000,
                        "max_points": 50, "initial_step": 0.01}})"));
-  const Json written = RequestParamsJson(Read<v1::ContinueRequest>(Json::parse(
-      R"({"alpha": 5, "continuation": {"parameter": "frequency_hz", "start": 2000, "stop": 9000}})")));
+  const Json written = RequestParamsJson(Read<v1::ContinueRequest>(Json::parse(R"({"alpha": 5,
+      "continuation": {"parameter": "frequency_hz", "start": 2000, "stop": 9000}})")));
   EXPECT_EQ(written["load_ratio"], 5.0);  // the canonical key, whatever name was given
   EXPECT_EQ(written["continuation"],
             Json::parse(R"({"parameter": "frequency_hz", "start": 2000.0, "stop": 9000.0})"));

@@ -71,7 +71,8 @@ FieldComparison LengthMismatch(const std::string& field, const Json& expected, c
 void CompareNumber(FieldComparison row, double expected, double got, const Tolerance& tolerance,
                    double scale, std::vector<FieldComparison>* results) {
   const double difference = std::abs(got - expected);
-  const double allowed = scale * std::max(tolerance.absolute, tolerance.relative * std::abs(expected));
+  const double allowed =
+      scale * std::max(tolerance.absolute, tolerance.relative * std::abs(expected));
   row.difference = FormatForReading(difference, 3);
   row.tolerance = "<= " + FormatForReading(allowed, 3) + " (" + tolerance.basis +
                   (scale != 1.0 ? " x" + FormatForReading(scale, 3) : "") + ")";

@@ -73,8 +73,8 @@ std::vector<ToleranceRule> SteadyRules() {
                    "time fractions in [0, 1], from switch times good to ~1e-12 of the period"});
   ToleranceRule multipliers{Match::kName, "floquet_multipliers", Unit::kLargestOf, 1e-9,
                             "both are eigenvalues of one 2x2 monodromy, whose rounding is "
-                            "relative to its largest entry; a multiplier near 0 has its own "
-                            "digits checked in floquet_log_moduli"};
+                            "relative to its largest entry: 1e-9 of the largest modulus bounds "
+                            "each, the smaller one included"};
   multipliers.sources = {"floquet_multipliers"};
   rules.push_back(multipliers);
   rules.push_back({Match::kName, "floquet_log_moduli", Unit::kLogModulus, 1e-9,

@@ -123,7 +123,8 @@ Json GearboxParams(const google::protobuf::Message& request) {
 // a steady state, pinned_request.h).
 Request GearboxWithDefaults(const v1::DescribeResponse& describe,
                             const google::protobuf::Message& message) {
-  auto request = std::make_shared<v1::GearboxRequest>(static_cast<const v1::GearboxRequest&>(message));
+  auto request =
+      std::make_shared<v1::GearboxRequest>(static_cast<const v1::GearboxRequest&>(message));
   for (v1::GearboxGear& gear : *request->mutable_gears()) {
     *gear.mutable_model() = MergeOverDefaults(describe, gear.model());
   }
@@ -134,7 +135,8 @@ Request GearboxWithDefaults(const v1::DescribeResponse& describe,
 Json GearboxParamsOfLines(const std::vector<Json>& lines) {
   std::vector<std::pair<std::string, Json>> gears;
   for (const Json& line : lines) {
-    if (!IsTotal(line) && line.contains("params")) gears.emplace_back(PartName(line), line["params"]);
+    if (!IsTotal(line) && line.contains("params"))
+      gears.emplace_back(PartName(line), line["params"]);
   }
   return GearboxFileOfGears(gears);
 }

@@ -29,7 +29,9 @@ ServerVersions VersionsFromJson(const Json& pinned) {
 std::vector<VersionDifference> CompareVersions(const ServerVersions& pinned,
                                                const ServerVersions& server) {
   std::vector<VersionDifference> differences;
-  const auto differ = [](const std::string& a, const std::string& b) { return !a.empty() && a != b; };
+  const auto differ = [](const std::string& a, const std::string& b) {
+    return !a.empty() && a != b;
+  };
   const auto text = [](const char* what, const std::string& a, const std::string& b,
                        const char* meaning) {
     return std::string(what) + " version differs: pinned '" + a + "', the server runs '" + b +

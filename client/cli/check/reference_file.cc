@@ -150,7 +150,8 @@ ReferenceFile FileFromDocument(const Json& document, const std::string& stem,
   } else if (document.is_array()) {
     std::vector<Json> outputs(document.begin(), document.end());
     std::vector<std::string> names;
-    for (std::size_t i = 0; i < outputs.size(); ++i) names.push_back(stem + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+      names.push_back(stem + "[" + std::to_string(i) + "]");
     file.cases = CasesFromOutputs(outputs, names, stem, requests_allowed);
   } else {
     throw UsageError("expected a JSON object or array at the top level");

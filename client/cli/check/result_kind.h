@@ -44,7 +44,8 @@ struct ResultPart {
 
 struct ResultKind {
   const char* name = nullptr;      // the "kind" key the command prints, and the command's name
-  const char* row_noun = nullptr;  // "point": a result of several printed lines; nullptr: one object
+  // "point": a result of several printed lines, each one such row; nullptr: one object.
+  const char* row_noun = nullptr;
   // Whether a printed object without a "kind" key has this kind's shape (the outputs
   // that predate the key). A steady state is what is left.
   bool (*recognises)(const Json& output) = nullptr;

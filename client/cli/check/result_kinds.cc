@@ -10,13 +10,15 @@ namespace gearrattle::cli {
 namespace {
 
 std::vector<ResultKind> Table() {
-  return {kinds::SteadyKind(),   kinds::SweepKind(),       kinds::OrbitKind(), kinds::ContinueKind(),
-          kinds::LyapunovKind(), kinds::BifurcationKind(), kinds::GearboxKind()};
+  return {kinds::SteadyKind(),   kinds::SweepKind(),       kinds::OrbitKind(),
+          kinds::ContinueKind(), kinds::LyapunovKind(),    kinds::BifurcationKind(),
+          kinds::GearboxKind()};
 }
 
 std::string KindNames() {
   std::string names;
-  for (const ResultKind& kind : ResultKinds()) names += (names.empty() ? "" : ", ") + std::string(kind.name);
+  for (const ResultKind& kind : ResultKinds())
+    names += (names.empty() ? "" : ", ") + std::string(kind.name);
   return names;
 }
 

@@ -156,7 +156,9 @@ std::string ToleranceRule::FieldsDescription() const {
     case Match::kName: fields = pattern; break;
     case Match::kPrefix: fields = pattern + "*"; break;
     case Match::kSuffix: fields = "*" + pattern; break;
-    case Match::kAny: fields = "other numbers"; break;
+    case Match::kAny:
+      fields = unit == Unit::kNotCompared ? "every other field" : "other numbers";
+      break;
   }
   switch (when) {
     case When::kAlways: return fields;

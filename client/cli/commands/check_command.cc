@@ -144,7 +144,8 @@ std::pair<ReferenceFile, std::vector<Request>> ReadReference(const CheckCommandO
     return {std::move(file), std::move(requests)};
   } catch (const UsageError& error) {
     if (junit->is_open()) {
-      const CaseResult unusable{.name = "reference file", .kind = "reference", .error = error.what()};
+      const CaseResult unusable{
+          .name = "reference file", .kind = "reference", .error = error.what()};
       WriteJUnit(*junit, options.junit_path,
                  {SuiteName(options.reference_path), {unusable}, {}, {}});
     }
@@ -168,7 +169,8 @@ int RunCheck(const CheckCommandOptions& options, const GlobalOptions& global) {
 
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   const VersionNotes notes = CompareWithPinned(
-      file, FetchDescribe(*stub, global, "the server's versions are not compared with the pinned ones"),
+      file,
+      FetchDescribe(*stub, global, "the server's versions are not compared with the pinned ones"),
       global);
   for (const std::string& warning : notes.warnings) std::cerr << warning << '\n';
   std::vector<CaseResult> results;
