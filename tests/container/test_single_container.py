@@ -9,6 +9,7 @@ restart, drain and exit 0 on SIGTERM, and refuse bad flags with a clear message.
 """
 
 import datetime
+import re
 import subprocess
 import threading
 import time
@@ -131,6 +132,21 @@ def logged_at(container, text):
     raise AssertionError(f"{text!r} not in the log of {container}:\n{podman.logs(container)}")
 
 
+def server_stamped_at(container, text):
+    """The server's own timestamp (spdlog's "[YYYY-mm-dd HH:MM:SS.mmm]", UTC in the
+    container) of the first log line containing text, as a Unix time: unlike the engine's
+    stamp, it does not move when the engine reads the log late on a loaded machine."""
+    logs = podman.podman("logs", container)
+    for line in (logs.stdout + logs.stderr).splitlines():
+        if text in line:
+            match = re.search(r"\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d)\.(\d{3})\]", line)
+            assert match, f"no server timestamp in {line!r}"
+            moment = datetime.datetime.strptime(match.group(1), "%Y-%m-%d %H:%M:%S")
+            return (moment.replace(tzinfo=datetime.timezone.utc).timestamp()
+                    + int(match.group(2)) / 1000)
+    raise AssertionError(f"{text!r} not in the log of {container}:\n{podman.logs(container)}")
+
+
 def test_sigterm_drains_and_exits_0_within_the_drain_time(server_container, cli, figures):
     drain_s = 2.0
     started = server_container("drain", options=["-e", f"GEARRATTLE_DRAIN_SECONDS={drain_s}"])
@@ -163,11 +179,15 @@ def test_sigterm_drains_and_exits_0_within_the_drain_time(server_container, cli,
     # From the server's receipt of SIGTERM (its log line) to the process's exit, both
     # on the engine's clock: what the server controls, without podman's own latency.
     received = logged_at(started.name, "received Terminated")
-    cancelled = logged_at(started.name, "cancelling them")
     stop_s = engine_time(podman.state(started.name)["FinishedAt"]) - received
     figures["sigterm_to_exit_s"] = round(stop_s, 3)
-    # 10 ms: the log line is stamped by the engine when it reads it, not by the server.
-    assert cancelled - received >= drain_s - 0.01, "cancelled before the drain ended"
+    # The drain itself on the server's clock: the engine stamps a line when it reads it,
+    # which on a loaded machine came 26 ms late for the first line and not for the
+    # second (a CI run measured 1.974 s between the engine's stamps). 1 ms: the stamps'
+    # resolution.
+    drained_s = (server_stamped_at(started.name, "cancelling them")
+                 - server_stamped_at(started.name, "received Terminated"))
+    assert drained_s >= drain_s - 0.001, ("cancelled before the drain ended", drained_s)
     assert stop_s <= drain_s + SHUTDOWN_GRACE_S, (stop_s, log)
     assert f"draining for up to {drain_s:g} s" in log, log
     assert "rpc=Sweep" in log and "status=CANCELLED" in log, log
