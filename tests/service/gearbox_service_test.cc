@@ -112,11 +112,14 @@ TEST(GearboxRpc, StreamsEveryGearWithCoresSteadyStateThenTheTotals) {
   EXPECT_NEAR(total.impact_rate_hz(), rate, 1e-12 * rate);
   EXPECT_NEAR(total.input_power_w(), input, 1e-15 * input);
   EXPECT_DOUBLE_EQ(total.rattle_index(), core::RattleIndex(total.impact_energy_rate_w()));
-  EXPECT_EQ(stream.gears[0].result().metrics().rattle_index() > 0.0, true);
-  // The held gear (50 rad/s^2 against 0.2 N m) does not rattle; the louder of the two
-  // others is named.
+  // The held gear (50 rad/s^2 against 0.2 N m) does not rattle, the others do; the louder
+  // of those two is named.
   for (const v1::GearResult& gear : stream.gears) {
-    if (gear.name() == "held") EXPECT_EQ(gear.result().metrics().rattle_index(), 0.0);
+    if (gear.name() == "held") {
+      EXPECT_EQ(gear.result().metrics().rattle_index(), 0.0);
+    } else {
+      EXPECT_GT(gear.result().metrics().rattle_index(), 0.0) << gear.name();
+    }
   }
   EXPECT_TRUE(total.loudest_gear() == "first" || total.loudest_gear() == "second");
 }
