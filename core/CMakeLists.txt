@@ -11,6 +11,8 @@ add_library(gearrattle_core
   src/free_flight_motion.cc
   src/input_error.cc
   src/model.cc
+  src/mesh_cycle.cc
+  src/mesh_stiffness.cc
   src/loose_gear.cc
   src/force_cuts.cc
   src/orbit_observer.cc

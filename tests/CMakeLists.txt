@@ -15,6 +15,8 @@ foreach(source ${unit_sources})
   get_filename_component(name ${source} NAME_WE)
   gearrattle_unit_test(${name})
 endforeach()
+# Meissner's monodromy from Eigen's matrix exponential, independent of our closed forms.
+target_link_libraries(mesh_stiffness_test PRIVATE Eigen3::Eigen)
 
 if(TARGET gearrattle::server)
   # Service and cache tests: an in-process server, real SQLite files in a temp dir.

@@ -16,25 +16,26 @@ Coefficients Differentiate(Coefficients c, double sigma, double wd) {
 }  // namespace
 
 ContactConstants::ContactConstants(const Model& model)
-    : static_deflection(model.mean_force_n / model.stiffness_n_per_m),
+    : ContactConstants(model, model.stiffness_n_per_m) {}
+
+ContactConstants::ContactConstants(const Model& model, double stiffness)
+    : static_deflection(model.mean_force_n / stiffness),
       gain(model.force_amplitude_n /
-           std::complex<double>(model.stiffness_n_per_m -
-                                    model.mass_kg * model.omega_rad_s * model.omega_rad_s,
+           std::complex<double>(stiffness - model.mass_kg * model.omega_rad_s * model.omega_rad_s,
                                 model.damping_n_s_per_m * model.omega_rad_s)),
       omega(model.omega_rad_s),
       sigma(model.damping_n_s_per_m / (2.0 * model.mass_kg)),
       damped_frequency(0.0),
-      natural_frequency_sq(model.stiffness_n_per_m / model.mass_kg) {
+      natural_frequency_sq(stiffness / model.mass_kg) {
   // w_d = w_n sqrt((1 - zeta)(1 + zeta)): the product form keeps w_d > 0 for zeta just
   // below 1, where w_n^2 - sigma^2 cancels to 0.
   const double wn = std::sqrt(natural_frequency_sq);
   const double zeta = sigma / wn;
   damped_frequency = wn * std::sqrt((1.0 - zeta) * (1.0 + zeta));
   for (const ForceHarmonic& h : model.harmonics) {
-    const double w = h.order * model.omega_rad_s;
+    const double w = h.order * model.BaseFrequency();
     harmonics.push_back({w, h.phase_rad,
-                         h.amplitude_n / std::complex<double>(
-                                             model.stiffness_n_per_m - model.mass_kg * w * w,
+                         h.amplitude_n / std::complex<double>(stiffness - model.mass_kg * w * w,
                                              model.damping_n_s_per_m * w)});
   }
 }

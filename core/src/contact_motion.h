@@ -39,6 +39,9 @@ struct HarmonicGain {
 // Per-model constants of the contact solution, computed once.
 struct ContactConstants {
   explicit ContactConstants(const Model& model);
+  // With the mesh stiffness `stiffness` in place of the model's (one level of a
+  // time-varying stiffness; the damping stays the model's).
+  ContactConstants(const Model& model, double stiffness);
   double static_deflection;   // F_m / k
   std::complex<double> gain;  // Z
   double omega, sigma, damped_frequency, natural_frequency_sq;

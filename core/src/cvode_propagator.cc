@@ -27,6 +27,7 @@
 #include "cvode_grazing.h"
 #include "cvode_integrator.h"
 #include "mesh_dynamics.h"
+#include "mesh_schedule.h"
 #include "propagator.h"
 #include "tangent.h"
 
@@ -142,7 +143,8 @@ Matrix2 TransitionOf(const StateBuffer& y) { return {y[2], y[4], y[3], y[5]}; }
 class CvodePropagator final : public Propagator {
  public:
   CvodePropagator(const Model& model, const CvodeOptions& options)
-      : model_(model), dynamics_(model), options_(options), period_(model.Period()),
+      : model_(model), dynamics_(model), schedule_(model), options_(options),
+        period_(model.Period()),
         systems_{MeshSystem(&dynamics_, false), MeshSystem(&dynamics_, true)} {
     integrators_[0] = std::make_unique<CvodeIntegrator>(&systems_[0], 2, options,
                                                         AbsoluteTolerance(model, options, false));
@@ -152,13 +154,33 @@ class CvodePropagator final : public Propagator {
     statistics_.root_returns = 0;
   }
 
+  // A rectangular-wave stiffness jumps in time: the stretch is integrated piece by piece
+  // between its switches, CVODE restarted at each with the new levels.
   RunOutcome Advance(std::int64_t period_index, double tau_begin, double tau_end,
                      PhaseState* phase_state, PropagationObserver* observer,
-                     const CancellationToken* cancel) override;
+                     const CancellationToken* cancel) override {
+    if (!schedule_.active()) {
+      return AdvancePiece(period_index, tau_begin, tau_end, phase_state, observer, cancel);
+    }
+    double begin = tau_begin;
+    std::vector<double> ends = schedule_.SwitchesIn(tau_begin, tau_end);
+    ends.push_back(tau_end);
+    for (const double end : ends) {
+      dynamics_.FreezeStiffness(schedule_.LevelAt(+1, begin), schedule_.LevelAt(-1, begin));
+      const RunOutcome outcome =
+          AdvancePiece(period_index, begin, end, phase_state, observer, cancel);
+      if (outcome != RunOutcome::kCompleted) return outcome;
+      begin = end;
+    }
+    return RunOutcome::kCompleted;
+  }
   const SolverStatistics& statistics() const override { return statistics_; }
   std::string failure_message() const override { return active_->failure(); }
 
  private:
+  RunOutcome AdvancePiece(std::int64_t period_index, double tau_begin, double tau_end,
+                          PhaseState* phase_state, PropagationObserver* observer,
+                          const CancellationToken* cancel);
   // One Advance: the stretch, where it is and what it reports to.
   struct Stretch {
     double time_origin = 0.0;
@@ -213,6 +235,7 @@ class CvodePropagator final : public Propagator {
 
   Model model_;
   MeshDynamics dynamics_;
+  MeshSchedule schedule_;
   CvodeOptions options_;
   double period_;
   // [0]: (x, v); [1]: with the variational equations, made on first use.
@@ -266,10 +289,10 @@ StateBuffer CvodePropagator::RestartState(const State& state) const {
   return {state.x_m, state.v_m_s, 1.0, 0.0, 0.0, 1.0};
 }
 
-RunOutcome CvodePropagator::Advance(std::int64_t period_index, double tau_begin,
-                                    double tau_end, PhaseState* phase_state,
-                                    PropagationObserver* observer,
-                                    const CancellationToken* cancel) {
+RunOutcome CvodePropagator::AdvancePiece(std::int64_t period_index, double tau_begin,
+                                         double tau_end, PhaseState* phase_state,
+                                         PropagationObserver* observer,
+                                         const CancellationToken* cancel) {
   const bool tangent = observer != nullptr && observer->WantsTangent();
   if (!UseTangent(tangent)) return RunOutcome::kSolverFailure;  // failure() says why
   Stretch stretch;

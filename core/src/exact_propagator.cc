@@ -13,6 +13,11 @@
 // oscillation at w_d riding on the slow forced response; the cuts are spaced
 // pi / (8 w_d), an eighth of the time between successive turning points of the
 // oscillation, and the scanner halves a piece until a chord bound proves it simple.
+//
+// A rectangular-wave mesh stiffness (mesh_schedule.h) ends contact arcs at its switches:
+// the state carries over, the next arc is the closed form with the other stiffness, and
+// the monodromy gets that arc's own transition and no saltation (the vector field jumps
+// in time only, not across a surface in the state space).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,9 +27,11 @@
 #include <vector>
 
 #include "arc_scanner.h"
+#include "gearrattle/solver_options.h"
 #include "contact_motion.h"
 #include "force_cuts.h"
 #include "free_flight_motion.h"
+#include "mesh_schedule.h"
 #include "propagator.h"
 #include "tangent.h"
 
@@ -58,11 +65,19 @@ class ExactPropagator final : public Propagator {
   explicit ExactPropagator(const Model& model)
       : model_(model),
         contact_(model),
+        schedule_(model),
+        single_pair_(model, model.mesh ? model.mesh->single_pair_n_per_m : model.stiffness_n_per_m),
+        double_pair_(model, model.mesh ? model.mesh->double_pair_n_per_m : model.stiffness_n_per_m),
         period_(model.Period()),
-        contact_step_(std::min(std::numbers::pi / (8.0 * contact_.damped_frequency),
-                               model.Period() / (64.0 * model.HighestOrder()))),
+        forcing_period_(2.0 * std::numbers::pi / model.omega_rad_s),
+        contact_step_(std::min(
+            std::numbers::pi / (8.0 * std::max({contact_.damped_frequency,
+                                                single_pair_.damped_frequency,
+                                                double_pair_.damped_frequency})),
+            model.Period() / (64.0 * model.HighestOrder()))),
         free_flight_decay_rate_(-model.DampingIn(Region::kFreeFlight) / model.mass_kg),
         quadrature_piece_(QuadraturePiece(model)) {
+    RequireSolverSupports(model, SolverOptions{});  // the smooth wave has no closed form
     if (!model.harmonics.empty()) harmonic_cuts_ = ForceSignChanges(model);
   }
 
@@ -93,10 +108,17 @@ class ExactPropagator final : public Propagator {
     return end;
   }
   // The closed-form state-transition matrix of an arc of `duration` in `region`.
-  void ReportTransition(Region region, double duration, PropagationObserver* observer) const {
+  void ReportTransition(Region region, const ContactConstants& contact, double duration,
+                        PropagationObserver* observer) const {
     observer->OnArcTransition(region == Region::kFreeFlight
                                   ? FreeFlightTransition(free_flight_decay_rate_, duration)
-                                  : ContactTransition(contact_, duration));
+                                  : ContactTransition(contact, duration));
+  }
+  // The contact solution's constants in force on `side` from tau on.
+  const ContactConstants& ContactAt(int side, double tau) const {
+    if (!schedule_.active()) return contact_;
+    return schedule_.LevelAt(side, tau) == model_.mesh->double_pair_n_per_m ? double_pair_
+                                                                           : single_pair_;
   }
   // Moves the phase state to the end of the arc and reports the switch, if any.
   void FinishArc(const ArcEnd& end, Region region, double t_switch, PhaseState* phase_state,
@@ -109,7 +131,10 @@ class ExactPropagator final : public Propagator {
 
   Model model_;
   ContactConstants contact_;
+  MeshSchedule schedule_;
+  ContactConstants single_pair_, double_pair_;  // K1 and K2 (contact_'s without a wave)
   double period_;
+  double forcing_period_;  // 2 pi / w: the single harmonic's cuts repeat with it
   double contact_step_;
   double free_flight_decay_rate_;  // -c_f / m
   double quadrature_piece_;
@@ -159,7 +184,7 @@ double ExactPropagator::NextFreeFlightCut(double theta0, double tau0, double s,
     double offset = std::fmod(phases[i] - theta0, kTwoPi);
     if (offset < 0.0) offset += kTwoPi;
     double cut = offset / w;
-    while (cut <= s) cut += period_;
+    while (cut <= s) cut += forcing_period_;
     if (cut < next) next = cut;
   }
   return next;
@@ -175,10 +200,15 @@ RunOutcome ExactPropagator::Advance(std::int64_t period_index, double tau_begin,
   int arcs_without_progress = 0;
   while (tau < tau_end) {
     if (IsCancelled(cancel)) return RunOutcome::kCancelled;
-    const double s_max = tau_end - tau;
     const double theta0 = w * tau + model_.phase_rad;
     const Region region = phase_state->region;
     const State start = phase_state->state;
+    const int side = SideSign(region);
+    // A contact arc ends at the next stiffness switch at the latest.
+    const double arc_limit =
+        side != 0 && schedule_.active() ? std::min(tau_end, schedule_.NextSwitch(side, tau)) : tau_end;
+    const double s_max = arc_limit - tau;
+    const ContactConstants& contact = ContactAt(side, tau);
 
     ArcEnd end;
     if (region == Region::kFreeFlight) {
@@ -186,17 +216,18 @@ RunOutcome ExactPropagator::Advance(std::int64_t period_index, double tau_begin,
       auto cuts = [&](double s) { return NextFreeFlightCut(theta0, tau, s, s_max); };
       end = ScanArc(motion, region, tau, s_max, cuts, time_origin, observer);
     } else {
-      const ContactMotion motion(model_, contact_, SideSign(region), theta0, start.x_m,
-                                 start.v_m_s, tau);
+      const ContactMotion motion(model_, contact, side, theta0, start.x_m, start.v_m_s, tau);
       auto cuts = [&](double s) { return s + contact_step_; };
       end = ScanArc(motion, region, tau, s_max, cuts, time_origin, observer);
     }
     ++statistics_.segments;
 
-    const double tau_next = end.switched ? tau + end.s : tau_end;
+    const double tau_next = end.switched ? tau + end.s : arc_limit;
     if (observer != nullptr) {
       observer->OnArc(region, time_origin + tau, time_origin + tau_next);
-      if (observer->WantsTangent()) ReportTransition(region, end.switched ? end.s : s_max, observer);
+      if (observer->WantsTangent()) {
+        ReportTransition(region, contact, end.switched ? end.s : s_max, observer);
+      }
     }
     arcs_without_progress = (tau_next > tau) ? 0 : arcs_without_progress + 1;
     if (arcs_without_progress > kMaxArcsWithoutProgress) {

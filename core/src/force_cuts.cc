@@ -20,7 +20,7 @@ constexpr int kMaxDepth = 48;
 double DerivativeBound(const Model& m, int n) {
   double bound = m.force_amplitude_n * std::pow(m.omega_rad_s, n);
   for (const ForceHarmonic& h : m.harmonics) {
-    bound += std::abs(h.amplitude_n) * std::pow(h.order * m.omega_rad_s, n);
+    bound += std::abs(h.amplitude_n) * std::pow(h.order * m.BaseFrequency(), n);
   }
   return bound;
 }
@@ -80,7 +80,7 @@ double ForceDerivative(const Model& m, int n, double tau) {
                  m.force_amplitude_n * std::pow(m.omega_rad_s, n) *
                      std::sin(m.omega_rad_s * tau + m.phase_rad + quarter_turns);
   for (const ForceHarmonic& h : m.harmonics) {
-    const double w = h.order * m.omega_rad_s;
+    const double w = h.order * m.BaseFrequency();
     value += h.amplitude_n * std::pow(w, n) * std::sin(w * tau + h.phase_rad + quarter_turns);
   }
   return value;

@@ -21,7 +21,7 @@ FreeFlightMotion::FreeFlightMotion(const Model& model, double theta0, double x0,
       x0_(x0),
       v0_(v0) {
   for (const ForceHarmonic& h : model.harmonics) {
-    const double w = h.order * omega_;
+    const double w = h.order * model.BaseFrequency();
     const double theta = w * tau0 + h.phase_rad;
     harmonics_.push_back({w, h.amplitude_n,
                           std::complex<double>(0.0, w) / std::complex<double>(-decay_rate_, w),

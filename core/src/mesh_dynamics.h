@@ -4,9 +4,10 @@
 //   x'' = (F(tau) - c_region x' - k f_k(x)) / m,   F(tau) = F_m + F_p sin(w tau + phi_0)
 //   plus the engine-order harmonics sum_j F_j sin(j w tau + phi_j).
 //
-// This is the extension point of the numerical path. A time-varying mesh stiffness
-// k(tau), a static transmission error e(tau) (f_k(x - e) in place of f_k(x)) or any
-// other excitation changes the physics here and only here: the CVODE propagator reads
+// This is the extension point of the numerical path. The time-varying mesh stiffness
+// k(tau) lives here (the static transmission error is one of the model's forces: it
+// enters the relative displacement x - e as -m e''), and any other excitation changes
+// the physics here and only here: the CVODE propagator reads
 // the acceleration, its time derivative and its partial derivatives from this class and
 // knows nothing of the forces, and the event logic (region switches at x = +-b, turning
 // points) does not depend on them. Keep Jerk() and the partial derivatives consistent
@@ -41,26 +42,49 @@ class MeshDynamics {
     return x - SideSign(region) * model_.half_backlash_m;
   }
 
+  // The mesh stiffness in `region` at tau: the model's (constant or smooth wave), or the
+  // levels frozen for the piece between two switches of a rectangular wave (the
+  // integrator restarts at each switch; evaluating the wave right at one could pick the
+  // level of the neighbouring piece).
+  double Stiffness(double tau, Region region) const {
+    const int side = SideSign(region);
+    if (side == 0) return 0.0;
+    if (frozen_) return frozen_levels_[side > 0 ? 0 : 1];
+    return model_.StiffnessIn(region, tau);
+  }
+  void FreezeStiffness(double driving, double driven) {
+    frozen_ = true;
+    frozen_levels_[0] = driving;
+    frozen_levels_[1] = driven;
+  }
+
   // x'' in `region`.
   double Acceleration(double tau, double x, double v, Region region) const {
     const double spring = region == Region::kFreeFlight
                               ? 0.0
-                              : model_.stiffness_n_per_m * SpringDisplacement(x, region);
+                              : Stiffness(tau, region) * SpringDisplacement(x, region);
     return (Force(tau) - model_.DampingIn(region) * v - spring) / model_.mass_kg;
   }
 
   // x''' in `region`, the time derivative of Acceleration() along the motion (f_k' is 1
-  // in contact and 0 in free flight, so the velocity enters only through the spring).
+  // in contact and 0 in free flight, so the velocity enters through the spring, and a
+  // smooth stiffness wave adds k'(tau) f_k).
   double Jerk(double tau, double x, double v, Region region) const {
     const double a = Acceleration(tau, x, v, region);
-    const double spring_rate = region == Region::kFreeFlight ? 0.0 : model_.stiffness_n_per_m * v;
+    double spring_rate = 0.0;
+    if (region != Region::kFreeFlight) {
+      spring_rate = Stiffness(tau, region) * v;
+      if (!frozen_) {
+        spring_rate += model_.StiffnessRateIn(region, tau) * SpringDisplacement(x, region);
+      }
+    }
     return (ForceRate(tau) - model_.DampingIn(region) * a - spring_rate) / model_.mass_kg;
   }
 
   // Partial derivatives of Acceleration() with respect to x and v (the Jacobian of the
   // first-order system [x' = v, v' = a] is [[0, 1], [da/dx, da/dv]]).
-  double AccelerationPerDisplacement(double /*tau*/, Region region) const {
-    return region == Region::kFreeFlight ? 0.0 : -model_.stiffness_n_per_m / model_.mass_kg;
+  double AccelerationPerDisplacement(double tau, Region region) const {
+    return region == Region::kFreeFlight ? 0.0 : -Stiffness(tau, region) / model_.mass_kg;
   }
   double AccelerationPerVelocity(double /*tau*/, Region region) const {
     return -model_.DampingIn(region) / model_.mass_kg;
@@ -70,6 +94,8 @@ class MeshDynamics {
 
  private:
   Model model_;
+  bool frozen_ = false;
+  double frozen_levels_[2] = {0.0, 0.0};  // driving, driven
 };
 
 }  // namespace gearrattle::core::internal

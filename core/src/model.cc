@@ -7,6 +7,7 @@
 
 #include "gearrattle/input_error.h"
 #include "loose_gear.h"
+#include "mesh_cycle.h"
 
 namespace gearrattle::core {
 namespace {
@@ -22,6 +23,13 @@ constexpr double kCriticalDampingMargin = 1e-12;
 // Engine orders beyond this are far past any gearbox excitation, and each costs the
 // closed forms one more phasor per evaluation.
 constexpr int kMaxHarmonicOrder = 64;
+// In units of the base frequency: kMaxHarmonicOrder times the most forcing cycles per
+// period, or the highest transmission-error order times the most mesh cycles
+// (mesh_cycle.cc), whichever is larger.
+constexpr int kMaxBaseOrder = 2048;
+using internal::kMaxForcingCycles;
+using internal::kMaxFourierTerms;
+using internal::kMaxMeshCycles;
 
 double BaseRadius(double module_mm, int teeth, double pressure_angle_deg) {
   return module_mm * 1e-3 * teeth * std::cos(pressure_angle_deg * kPi / 180.0) / 2.0;
@@ -168,7 +176,8 @@ void AddHarmonics(const std::vector<HarmonicSpec>& harmonics, const std::string&
 
 }  // namespace internal
 
-double Model::Period() const { return 2.0 * kPi / omega_rad_s; }
+double Model::Period() const { return 2.0 * kPi * forcing_cycles / omega_rad_s; }
+double Model::BaseFrequency() const { return omega_rad_s / forcing_cycles; }
 double Model::NaturalFrequency() const { return std::sqrt(stiffness_n_per_m / mass_kg); }
 double Model::DampingRatio() const {
   return damping_n_s_per_m / (2.0 * std::sqrt(stiffness_n_per_m * mass_kg));
@@ -182,15 +191,16 @@ double Model::LinearAmplification() const {
 }
 double Model::Force(double t) const {
   double force = mean_force_n + force_amplitude_n * std::sin(omega_rad_s * t + phase_rad);
+  const double base = BaseFrequency();
   for (const ForceHarmonic& h : harmonics) {
-    force += h.amplitude_n * std::sin(h.order * omega_rad_s * t + h.phase_rad);
+    force += h.amplitude_n * std::sin(h.order * base * t + h.phase_rad);
   }
   return force;
 }
 double Model::ForceRate(double t) const {
   double rate = force_amplitude_n * omega_rad_s * std::cos(omega_rad_s * t + phase_rad);
   for (const ForceHarmonic& h : harmonics) {
-    const double w = h.order * omega_rad_s;
+    const double w = h.order * BaseFrequency();
     rate += h.amplitude_n * w * std::cos(w * t + h.phase_rad);
   }
   return rate;
@@ -199,13 +209,13 @@ double Model::ForceCurvature(double t) const {
   double curvature =
       -force_amplitude_n * omega_rad_s * omega_rad_s * std::sin(omega_rad_s * t + phase_rad);
   for (const ForceHarmonic& h : harmonics) {
-    const double w = h.order * omega_rad_s;
+    const double w = h.order * BaseFrequency();
     curvature -= h.amplitude_n * w * w * std::sin(w * t + h.phase_rad);
   }
   return curvature;
 }
 int Model::HighestOrder() const {
-  int highest = 1;
+  int highest = forcing_cycles;
   for (const ForceHarmonic& h : harmonics) highest = std::max(highest, h.order);
   return highest;
 }
@@ -227,7 +237,9 @@ void ValidateModel(const Model& m) {
   for (std::size_t i = 0; i < m.harmonics.size(); ++i) {
     const std::string field = "resolved.harmonics[" + std::to_string(i) + "]";
     const ForceHarmonic& h = m.harmonics[i];
-    v.RequireIntInRange(field + ".order", h.order, 2, kMaxHarmonicOrder);
+    // Orders count multiples of the base frequency w / q, so the forcing's orders (up to
+    // kMaxHarmonicOrder) and the transmission error's reach q and p times further.
+    v.RequireIntInRange(field + ".order", h.order, 1, kMaxBaseOrder);
     v.RequireFinite(field + ".amplitude_n", h.amplitude_n);
     v.RequireFinite(field + ".phase_rad", h.phase_rad);
     for (std::size_t j = 0; j < i; ++j) {
@@ -238,6 +250,25 @@ void ValidateModel(const Model& m) {
   }
   if (m.free_flight_damping_n_s_per_m) {
     v.RequireNonNegative("resolved.free_flight_damping_n_s_per_m", *m.free_flight_damping_n_s_per_m);
+  }
+  v.RequireIntInRange("resolved.forcing_cycles", m.forcing_cycles, 1, kMaxForcingCycles);
+  if (m.mesh) {
+    const MeshStiffnessWave& w = *m.mesh;
+    v.RequireIntInRange("resolved.mesh.mesh_cycles", w.mesh_cycles, 1, kMaxMeshCycles);
+    v.RequirePositive("resolved.mesh.single_pair_n_per_m", w.single_pair_n_per_m);
+    v.RequirePositive("resolved.mesh.double_pair_n_per_m", w.double_pair_n_per_m);
+    if (!(w.contact_ratio > 1.0 && w.contact_ratio < 2.0)) {
+      v.Add("resolved.mesh.contact_ratio", FormatDouble(w.contact_ratio), "in (1, 2)");
+    }
+    v.RequireFinite("resolved.mesh.mesh_phase_rad", w.mesh_phase_rad);
+    v.RequireFinite("resolved.mesh.driven_side_phase_rad", w.driven_side_phase_rad);
+    v.RequireIntInRange("resolved.mesh.fourier_terms", w.fourier_terms, 0, kMaxFourierTerms);
+    // The damping and w_n refer to the mean: a direct caller must have set it.
+    if (v.empty() && !(std::abs(m.stiffness_n_per_m - w.MeanStiffness()) <=
+                       1e-12 * w.MeanStiffness())) {
+      v.Add("resolved.stiffness_n_per_m", FormatDouble(m.stiffness_n_per_m),
+            "the wave's mean k_mean = " + FormatDouble(w.MeanStiffness()));
+    }
   }
   if (!v.empty()) v.ThrowIfAny();
 
@@ -292,6 +323,14 @@ ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loa
   m.half_backlash_m = gear_pair.half_backlash_m;
   m.stiffness_n_per_m = gear_pair.mesh_stiffness_n_per_m;
   m.damping_law = damping_law;
+  if (gear_pair.mesh_cycle && loading.loose_gear) {
+    v.Add("model.gear_pair.mesh_cycle", "given",
+          "unset with a loose gear (a varying mesh stiffness is not combined with the "
+          "loose-gear form yet)");
+    v.ThrowIfAny();
+  }
+  internal::ResolveMeshStiffness(gear_pair, &v, &m);
+  if (!v.empty()) v.ThrowIfAny();
   if (loading.loose_gear) {
     internal::ResolveLooseGear(gear_pair, *loading.loose_gear, rp, rg, &v, &m);
   } else {
@@ -313,6 +352,7 @@ ResolvedModel ResolveModel(const GearPairSpec& gear_pair, const LoadingSpec& loa
       ResolveForces(loading, ip, ig, rp, rg, &v, &m);
     }
     internal::AddHarmonics(loading.harmonics, "model.loading.harmonics", 1.0, &v, &m);
+    internal::ResolveMeshTiming(gear_pair, loading.frequency_hz, &v, &m);
   }
   if (gear_pair.free_flight_damping_n_s_per_m) {
     m.free_flight_damping_n_s_per_m = gear_pair.free_flight_damping_n_s_per_m;

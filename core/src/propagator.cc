@@ -32,8 +32,12 @@ Sample MakeSample(const Model& model, double t, Region region, double x, double 
   sample.region = region;
   sample.damping_force_n = model.DampingIn(region) * v;
   const int side = SideSign(region);
+  // The stiffness at the time in the period (a sample exactly on a switch of a varying
+  // stiffness may take either level: the spring force there is what it reports).
   sample.stiffness_force_n =
-      side == 0 ? 0.0 : model.stiffness_n_per_m * (x - side * model.half_backlash_m);
+      side == 0 ? 0.0
+                : model.StiffnessIn(region, std::fmod(t, model.Period())) *
+                      (x - side * model.half_backlash_m);
   return sample;
 }
 
@@ -41,7 +45,7 @@ Sample SampleFromState(const Model& model, double t, double tau, const PhaseStat
   const State& s = ps.state;
   const int side = SideSign(ps.region);
   const double spring =
-      side == 0 ? 0.0 : model.stiffness_n_per_m * (s.x_m - side * model.half_backlash_m);
+      side == 0 ? 0.0 : model.StiffnessIn(ps.region, tau) * (s.x_m - side * model.half_backlash_m);
   const double a =
       (model.Force(tau) - model.DampingIn(ps.region) * s.v_m_s - spring) / model.mass_kg;
   return MakeSample(model, t, ps.region, s.x_m, s.v_m_s, a);
@@ -64,7 +68,8 @@ std::unique_ptr<Propagator> MakePropagator(const Model& model, const SolverOptio
 namespace gearrattle::core::internal {
 
 double QuadraturePiece(const Model& model) {
-  const double fastest = std::max(model.omega_rad_s * model.HighestOrder(), model.NaturalFrequency());
+  const double fastest =
+      std::max(model.BaseFrequency() * model.HighestOrder(), model.NaturalFrequency());
   return 1.0 / (kQuadraturePiecesPerRadian * fastest);
 }
 

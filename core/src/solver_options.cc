@@ -1,6 +1,18 @@
 #include "gearrattle/solver_options.h"
 
+#include "gearrattle/model.h"
+
 namespace gearrattle::core {
+
+void RequireSolverSupports(const Model& model, const SolverOptions& solver) {
+  if (solver.kind == SolverKind::kExact && model.mesh && model.mesh->fourier_terms != 0) {
+    ViolationCollector v;
+    v.Add("model.gear_pair.mesh_cycle.fourier_terms", std::to_string(model.mesh->fourier_terms),
+          "0 with the exact solver (a smooth stiffness has no closed form; use the CVODE "
+          "solver)");
+    v.ThrowIfAny();
+  }
+}
 
 void SolverOptions::CheckInto(ViolationCollector* v) const {
   if (kind != SolverKind::kExact && kind != SolverKind::kCvode) {

@@ -80,6 +80,19 @@ void AppendModel(const core::Model& m, CanonicalEncoder* out) {
     out->AppendDouble("model.harmonics.amplitude_n", h.amplitude_n);
     out->AppendDouble("model.harmonics.phase_rad", h.phase_rad);
   }
+  // Schema 3: the common period and the stiffness wave (its absence as a zero count).
+  out->AppendInt64(m.forcing_cycles);
+  out->AppendUint64(m.mesh ? 1 : 0);
+  if (m.mesh) {
+    const core::MeshStiffnessWave& w = *m.mesh;
+    out->AppendInt64(w.mesh_cycles);
+    out->AppendDouble("model.mesh.single_pair_n_per_m", w.single_pair_n_per_m);
+    out->AppendDouble("model.mesh.double_pair_n_per_m", w.double_pair_n_per_m);
+    out->AppendDouble("model.mesh.contact_ratio", w.contact_ratio);
+    out->AppendDouble("model.mesh.mesh_phase_rad", w.mesh_phase_rad);
+    out->AppendDouble("model.mesh.driven_side_phase_rad", w.driven_side_phase_rad);
+    out->AppendInt64(w.fourier_terms);
+  }
 }
 
 void AppendInitialState(const core::State& state, CanonicalEncoder* out) {

@@ -14,7 +14,8 @@
 namespace gearrattle::server {
 
 // Version of the encoding below; bump on any change to it.
-inline constexpr int kCacheKeySchemaVersion = 2;  // 2: harmonics, free-flight damping
+// 2: harmonics, free-flight damping; 3: the common period and the mesh stiffness wave.
+inline constexpr int kCacheKeySchemaVersion = 3;
 
 // Key of a steady-state computation: the resolved SI model (so that requests that differ
 // only in how they were expressed share a key), the initial state, the solver and

@@ -30,32 +30,15 @@ core::GearPairSpec FromProto(const v1::GearPair& g) {
   if (g.has_free_flight_damping_n_s_per_m()) {
     out.free_flight_damping_n_s_per_m = g.free_flight_damping_n_s_per_m();
   }
+  if (g.has_mesh_cycle()) out.mesh_cycle = MeshCycleFromProto(g.mesh_cycle());
   return out;
-}
-
-std::vector<core::HarmonicSpec> FromProto(
-    const google::protobuf::RepeatedPtrField<v1::Harmonic>& harmonics) {
-  std::vector<core::HarmonicSpec> out;
-  out.reserve(static_cast<std::size_t>(harmonics.size()));
-  for (const v1::Harmonic& h : harmonics) out.push_back({h.order(), h.amplitude(), h.phase_rad()});
-  return out;
-}
-
-void ToProto(const std::vector<core::HarmonicSpec>& in,
-             google::protobuf::RepeatedPtrField<v1::Harmonic>* out) {
-  for (const core::HarmonicSpec& h : in) {
-    v1::Harmonic* x = out->Add();
-    x->set_order(h.order);
-    x->set_amplitude(h.amplitude);
-    x->set_phase_rad(h.phase_rad);
-  }
 }
 
 core::LooseGearSpec FromProto(const v1::LooseGear& g) {
   core::LooseGearSpec out;
   if (g.has_shaft_speed_rpm()) out.shaft_speed_rpm = g.shaft_speed_rpm();
   if (g.has_firing_order()) out.firing_order = g.firing_order();
-  out.acceleration_harmonics = FromProto(g.acceleration_harmonics());
+  out.acceleration_harmonics = HarmonicsFromProto(g.acceleration_harmonics());
   if (g.has_excitation_scale()) out.excitation_scale = g.excitation_scale();
   if (g.has_drag_torque_nm()) out.drag_torque_nm = g.drag_torque_nm();
   if (g.has_viscous_drag_nm_s()) out.viscous_drag_nm_s = g.viscous_drag_nm_s();
@@ -85,7 +68,7 @@ core::LoadingSpec FromProto(const v1::Loading& l) {
   }
   if (l.has_frequency_hz()) out.frequency_hz = l.frequency_hz();
   if (l.has_phase_rad()) out.phase_rad = l.phase_rad();
-  out.harmonics = FromProto(l.harmonics());
+  out.harmonics = HarmonicsFromProto(l.harmonics());
   return out;
 }
 
@@ -211,6 +194,7 @@ ResolvedInputs ResolveModelSpec(const v1::ModelSpec& spec) {
   out.inputs = FromProto(spec);
   out.resolved = core::ResolveModel(out.inputs.gear_pair, out.inputs.loading,
                                     out.inputs.damping_law);
+  core::RequireSolverSupports(out.resolved.model, out.inputs.solver);
   return out;
 }
 
@@ -358,6 +342,7 @@ void ToProto(const ResolvedInputs& r, v1::ResolvedModel* out) {
     x->set_phase_rad(h.phase_rad);
   }
   out->set_free_flight_damping_n_s_per_m(m.DampingIn(core::Region::kFreeFlight));
+  MeshWaveToProto(m, out);
 }
 
 void ToProto(const core::OrbitMetrics& m, v1::OrbitMetrics* out) {
@@ -493,12 +478,13 @@ v1::ModelSpec ToProto(const ModelInputs& inputs) {
   if (g.free_flight_damping_n_s_per_m) {
     gear_pair->set_free_flight_damping_n_s_per_m(*g.free_flight_damping_n_s_per_m);
   }
+  if (g.mesh_cycle) MeshCycleToProto(*g.mesh_cycle, gear_pair->mutable_mesh_cycle());
   v1::Loading* loading = spec.mutable_loading();
   if (l.loose_gear) {
     v1::LooseGear* x = loading->mutable_loose_gear();
     x->set_shaft_speed_rpm(l.loose_gear->shaft_speed_rpm);
     x->set_firing_order(l.loose_gear->firing_order);
-    ToProto(l.loose_gear->acceleration_harmonics, x->mutable_acceleration_harmonics());
+    HarmonicsToProto(l.loose_gear->acceleration_harmonics, x->mutable_acceleration_harmonics());
     x->set_excitation_scale(l.loose_gear->excitation_scale);
     x->set_drag_torque_nm(l.loose_gear->drag_torque_nm);
     x->set_viscous_drag_nm_s(l.loose_gear->viscous_drag_nm_s);
@@ -519,7 +505,7 @@ v1::ModelSpec ToProto(const ModelInputs& inputs) {
   }
   loading->set_frequency_hz(l.frequency_hz);
   loading->set_phase_rad(l.phase_rad);
-  ToProto(l.harmonics, loading->mutable_harmonics());
+  HarmonicsToProto(l.harmonics, loading->mutable_harmonics());
   spec.set_damping(ToProto(inputs.damping_law));
   spec.mutable_initial_state()->set_x_m(inputs.initial_state.x_m);
   spec.mutable_initial_state()->set_v_m_s(inputs.initial_state.v_m_s);

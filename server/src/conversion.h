@@ -104,6 +104,16 @@ v1::RunOutcome ToProto(core::RunOutcome outcome);
 v1::ContactSide ToProto(core::ContactSide side);
 
 void ToProto(const ResolvedInputs& resolved, v1::ResolvedModel* out);
+
+// conversion_mesh.cc: the harmonic lists and the time-varying mesh stiffness.
+std::vector<core::HarmonicSpec> HarmonicsFromProto(
+    const google::protobuf::RepeatedPtrField<v1::Harmonic>& harmonics);
+void HarmonicsToProto(const std::vector<core::HarmonicSpec>& in,
+                      google::protobuf::RepeatedPtrField<v1::Harmonic>* out);
+core::MeshCycleSpec MeshCycleFromProto(const v1::MeshCycle& mesh);
+void MeshCycleToProto(const core::MeshCycleSpec& mesh, v1::MeshCycle* out);
+// forcing_cycles and, with a wave, mesh_wave.
+void MeshWaveToProto(const core::Model& model, v1::ResolvedModel* out);
 void ToProto(const core::OrbitMetrics& metrics, v1::OrbitMetrics* out);
 void ToProto(const core::ContactEvent& event, v1::ContactEvent* out);
 void ToProto(const core::SolverStatistics& statistics, v1::SolverStatistics* out);

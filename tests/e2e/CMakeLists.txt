@@ -79,6 +79,12 @@ if(TARGET python_stubs)
             ${CMAKE_CURRENT_SOURCE_DIR}/test_rattle.py)
   set_tests_properties(e2e_rattle PROPERTIES LABELS "e2e" TIMEOUT 300
     ENVIRONMENT "${e2e_environment}")
+  # The time-varying mesh stiffness flags and Python keywords (Meissner, common period).
+  add_test(NAME e2e_mesh_stiffness
+    COMMAND ${GEARRATTLE_TEST_PYTHON} -m pytest ${pytest_flags}
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_mesh_stiffness.py)
+  set_tests_properties(e2e_mesh_stiffness PROPERTIES LABELS "e2e" TIMEOUT 300
+    ENVIRONMENT "${e2e_environment}")
   # The paper's figures through the service (python -m gearrattle.reproduce), checked on
   # the CSV data behind them. About 15-45 s, most of it the threshold bisections.
   add_e2e_test_with_server(e2e_paper_reproduction test_paper_reproduction.py 600)

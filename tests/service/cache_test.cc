@@ -118,7 +118,8 @@ TEST(SteadyStateCacheKey, IsTheSameForTheSameInputs) {
 // out in cache_key.h. If this fails, the encoding or a version in the header changed:
 // bump kCacheKeySchemaVersion (or the version that moved) and update the expected key
 // in the same change. (Schema 2 appended the free-flight damping as it acts and the
-// harmonics; the key below was recomputed the same independent way.)
+// harmonics, schema 3 the forcing cycles and the mesh wave; the key below was
+// recomputed the same independent way, which reproduced schema 2's key first.)
 TEST(SteadyStateCacheKey, OfAFixedModelIsPinned) {
   core::Model model;
   model.mass_kg = 0.125;
@@ -130,7 +131,23 @@ TEST(SteadyStateCacheKey, OfAFixedModelIsPinned) {
   model.omega_rad_s = 125.0;
   model.phase_rad = 0.0;
   EXPECT_EQ(SteadyKey(model, {}, "pinned"),
-            "cb52b939300a8dee499289d8ce464a6f9bc468aeb926470a13255a1746e80f39");
+            "d647a1344eb0d57544d19b60872403baf5c3e2f5b413eb9c60a224b4ace5de2b");
+}
+
+TEST(SteadyStateCacheKey, SeparatesEveryInputOfTheMeshWave) {
+  core::Model base = DefaultModel();
+  base.mesh = core::MeshStiffnessWave{1, 0.8e8, 1.2e8, 1.6, 0.0, 0.0, 0};
+  const std::string key = SteadyKey(base);
+  EXPECT_NE(key, SteadyKey(DefaultModel()));
+  std::vector<core::Model> changed(7, base);
+  changed[0].mesh->mesh_cycles = 2;
+  changed[1].mesh->single_pair_n_per_m = 0.81e8;
+  changed[2].mesh->double_pair_n_per_m = 1.21e8;
+  changed[3].mesh->contact_ratio = 1.61;
+  changed[4].mesh->mesh_phase_rad = 0.1;
+  changed[5].mesh->driven_side_phase_rad = 0.1;
+  changed[6].forcing_cycles = 2;
+  for (const core::Model& m : changed) EXPECT_NE(SteadyKey(m), key);
 }
 
 TEST(SteadyStateCacheKey, FoldsNegativeZeroToPositiveZero) {

@@ -10,6 +10,42 @@
 
 namespace gearrattle::core {
 
+// One harmonic of an excitation, F_j sin(j w t + phi_j) (or for a loose gear the
+// pinion's angular acceleration A_j sin(j w t + phi_j), or for the static transmission
+// error E_j sin(j w_m t + phi_j) in metres).
+struct HarmonicSpec {
+  int order = 2;            // j >= 1 (1 replaces the paper's F_p term)
+  double amplitude = 0.0;   // N (forces and torques forms), rad/s^2 (loose gear), m (STE)
+  double phase_rad = 0.0;   // phi_j
+};
+
+// A mesh stiffness that varies over the mesh cycle as tooth pairs come in and out of
+// contact (docs/mesh-stiffness.md): K2 (two pairs) for the fraction epsilon - 1 of each
+// cycle, from the cycle's start, K1 (one pair) for the rest; the mesh cycle is at the
+// fraction mesh_phase_rad / 2 pi at t = 0. The damping stays c_m = 2 zeta sqrt(k_mean
+// m_e), k_mean = (epsilon - 1) K2 + (2 - epsilon) K1. The steady state is periodic over
+// the common period of mesh and forcing, so f_m / f must be a ratio p / q of small
+// integers.
+struct MeshCycleSpec {
+  double mesh_frequency_hz = 0.0;                          // f_m, required
+  std::optional<double> contact_ratio;                     // epsilon; default from geometry
+  std::optional<double> single_tooth_stiffness_n_per_m;    // K1; default k_m
+  std::optional<double> double_tooth_stiffness_n_per_m;    // K2; default k_m
+  double mesh_phase_rad = 0.0;
+  // Shift of the stiffness wave while the teeth touch on the driven side (back-side
+  // contact meets other tooth pairs: Guo and Parker 2014), rad of the mesh cycle.
+  double driven_side_phase_rad = 0.0;
+  // For the contact ratio from the geometry: addendum h_a = coefficient * module, and
+  // the working centre distance (default the standard (z_p + z_g) m / 2).
+  double addendum_coefficient = 1.0;
+  std::optional<double> centre_distance_mm;
+  // Static transmission error e(t) = sum_j E_j sin(j w_m t + phi_j), E_j in m.
+  std::vector<HarmonicSpec> transmission_error_harmonics;
+  // 0: the rectangular wave (exact and CVODE); n > 0: its Fourier series truncated
+  // after n terms, a smooth stiffness (CVODE only: it has no closed form).
+  int fourier_terms = 0;
+};
+
 // Paper, Table 1, plus the module, which the table leaves out (our choice: 2 mm).
 struct GearPairSpec {
   int pinion_teeth = 25;
@@ -24,14 +60,8 @@ struct GearPairSpec {
   // Damping in free flight, replacing what the damping law sets there (0 under GSND,
   // c_m under GSLD): a viscous drag on the gears, say. N s / m on x'.
   std::optional<double> free_flight_damping_n_s_per_m;
-};
-
-// One harmonic of the excitation, F_j sin(j w t + phi_j) (or for a loose gear the
-// pinion's angular acceleration A_j sin(j w t + phi_j)).
-struct HarmonicSpec {
-  int order = 2;            // j >= 1 (1 replaces the paper's F_p term)
-  double amplitude = 0.0;   // N (forces and torques forms) or rad/s^2 (loose gear)
-  double phase_rad = 0.0;   // phi_j
+  // Time-varying mesh stiffness; unset: the constant k_m of the paper.
+  std::optional<MeshCycleSpec> mesh_cycle;
 };
 
 // A loose (unloaded) gear on the gear side, driven through the backlash by the pinion,

@@ -14,11 +14,30 @@
 
 namespace gearrattle::core {
 
-// F_j sin(j w t + phi_j), j >= 2 (the paper's F_p term is j = 1).
+// F_j sin(j w_b t + phi_j), w_b = Model::BaseFrequency() (w itself unless a mesh wave
+// makes the period longer); the paper's F_p term is apart.
 struct ForceHarmonic {
   int order = 2;
   double amplitude_n = 0.0;
   double phase_rad = 0.0;
+};
+
+// A rectangular-wave mesh stiffness over the mesh cycle, resolved: K2 for the cycle
+// fraction [0, epsilon - 1), K1 for [epsilon - 1, 1); the cycle is at the fraction
+// (mesh_phase_rad + w_m t) / 2 pi mod 1 at time t on the driving side, and
+// (mesh_phase_rad + driven_side_phase_rad + w_m t) / 2 pi on the driven side.
+struct MeshStiffnessWave {
+  int mesh_cycles = 1;                 // p: mesh cycles per Model::Period()
+  double single_pair_n_per_m = 0.0;    // K1
+  double double_pair_n_per_m = 0.0;    // K2
+  double contact_ratio = 1.5;          // epsilon in (1, 2)
+  double mesh_phase_rad = 0.0;
+  double driven_side_phase_rad = 0.0;
+  // 0: the rectangular wave; n > 0: its Fourier series after n terms (smooth, CVODE).
+  int fourier_terms = 0;
+
+  // k_mean = (epsilon - 1) K2 + (2 - epsilon) K1, the mean over a cycle.
+  double MeanStiffness() const;
 };
 
 struct Model {
@@ -35,8 +54,16 @@ struct Model {
   std::vector<ForceHarmonic> harmonics;
   // Free-flight damping replacing the law's (0 under GSND, c_m under GSLD).
   std::optional<double> free_flight_damping_n_s_per_m;
+  // The forcing's cycles per Period(), q: with a mesh wave whose frequency is p / q times
+  // the forcing's, the motion repeats only after the common period q 2 pi / w, and the
+  // harmonics' orders count multiples of the base frequency w / q (1 without a wave).
+  int forcing_cycles = 1;
+  // Time-varying mesh stiffness; unset: the constant stiffness_n_per_m. With a wave,
+  // stiffness_n_per_m is its mean k_mean (w_n, c_m and the ratios refer to it).
+  std::optional<MeshStiffnessWave> mesh;
 
-  double Period() const;            // T = 2 pi / w
+  double Period() const;            // T = q 2 pi / w, the period of the whole excitation
+  double BaseFrequency() const;     // 2 pi / T = w / q
   double NaturalFrequency() const;  // w_n = sqrt(k / m), rad/s
   double DampingRatio() const;      // zeta = c / (2 sqrt(k m))
   double LoadRatio() const;         // alpha = F_m / F_p
@@ -49,8 +76,13 @@ struct Model {
   double Force(double t) const;
   double ForceRate(double t) const;
   double ForceCurvature(double t) const;
-  // The highest harmonic order (1 without extra harmonics).
+  // The highest harmonic order in units of BaseFrequency() (q without extra harmonics).
   int HighestOrder() const;
+  // The mesh stiffness acting in a contact region at time tau of the period (the
+  // constant stiffness without a wave; 0 in free flight), and its time derivative (0
+  // but for the smooth Fourier form).
+  double StiffnessIn(Region region, double tau) const;
+  double StiffnessRateIn(Region region, double tau) const;
   // Damping coefficient that acts in a region under this model's law.
   double DampingIn(Region region) const;
 };

@@ -35,4 +35,9 @@ struct SolverOptions {
   void CheckInto(ViolationCollector* violations) const;
 };
 
+struct Model;
+// Throws InvalidInputError when the solver cannot run the model: the exact solver needs
+// closed forms, which the smooth (Fourier) mesh stiffness has not.
+void RequireSolverSupports(const Model& model, const SolverOptions& solver);
+
 }  // namespace gearrattle::core
