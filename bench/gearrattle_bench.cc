@@ -20,11 +20,14 @@ namespace gearrattle::core {
 namespace {
 
 // Steady state from rest at the defaults (20 Hz), metrics included, orbit samples not
-// kept (the metrics still walk the orbit once with critical-point search).
-void PaperCase(benchmark::State& state, SolverKind solver, DampingLaw law, double alpha) {
+// kept (the metrics still walk the orbit once with critical-point search). `method` is
+// CVODE's linear multistep family (Adams, the default, or BDF); the exact solver ignores it.
+void PaperCase(benchmark::State& state, SolverKind solver, CvodeMethod method, DampingLaw law,
+               double alpha) {
   const Model model = bench::PaperModel(law, alpha);
   SteadyStateOptions options;
   options.solver.kind = solver;
+  options.solver.cvode.method = method;
   options.keep_orbit_samples = false;
   int periods = 0;
   std::int64_t segments = 0;
@@ -91,9 +94,20 @@ int RegisterAll() {
       for (double alpha : bench::kPaperAlphas) {
         const std::string name = "BM_PaperCase/" + std::string(ToString(solver)) + "/" +
                                  std::string(ToString(law)) + "/" + bench::AlphaName(alpha);
-        benchmark::RegisterBenchmark(name.c_str(), PaperCase, solver, law, alpha)
+        benchmark::RegisterBenchmark(name.c_str(), PaperCase, solver, CvodeMethod::kAdams, law,
+                                     alpha)
             ->Unit(benchmark::kMillisecond);
       }
+    }
+  }
+  // CVODE's other family at the same tolerances, beside the default Adams rows.
+  for (DampingLaw law : bench::kPaperLaws) {
+    for (double alpha : bench::kPaperAlphas) {
+      const std::string name = "BM_PaperCase/cvode_bdf/" + std::string(ToString(law)) + "/" +
+                               bench::AlphaName(alpha);
+      benchmark::RegisterBenchmark(name.c_str(), PaperCase, SolverKind::kCvode, CvodeMethod::kBdf,
+                                   law, alpha)
+          ->Unit(benchmark::kMillisecond);
     }
   }
   benchmark::RegisterBenchmark("BM_Evaluation/contact", ContactEvaluation);

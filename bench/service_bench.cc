@@ -12,6 +12,8 @@
 //                       trivial handler answers with the same response (bare)
 //   BM_CachedSweep/service  a 1000-point Sweep whose points the cache answers: what a
 //                       repeated parameter study costs once it has been computed
+//   BM_Gearbox/service  a three-gear Gearbox request computed from scratch (a service
+//                       without a cache): the gears' steady states on the pool, streamed
 //
 // Client, server and solver share the process and its cores. Medians and the command
 // are in docs/performance.md ("Service").
@@ -77,7 +79,9 @@ class LoopbackServer {
 // The real service: two solver threads (the machine's cores) and the in-memory cache.
 class RealService {
  public:
-  RealService() : cache_(MakeCacheBackend("memory", 1024)) {
+  // cached: the in-memory cache; otherwise none, so that every request is computed.
+  explicit RealService(bool cached = true)
+      : cache_(cached ? MakeCacheBackend("memory", 1024) : nullptr) {
     ServiceConfig config;
     config.workers = 2;
     config.cache_salt = "bench";
@@ -200,7 +204,7 @@ struct Fixtures {
     // What the bare service sends is recorded from the real one, so both put the same
     // messages (the same bytes) on the wire.
     auto stub = real.server().NewStub();
-    ReadStream(*stub, MillionSampleRequest(), &recorded_stream);
+    recorded_totals = ReadStream(*stub, MillionSampleRequest(), &recorded_stream);
     grpc::ClientContext context;
     const grpc::Status status =
         stub->SteadyState(&context, DefaultSteadyRequest(), &recorded_steady);
@@ -213,6 +217,7 @@ struct Fixtures {
 
   RealService real;
   std::vector<v1::SimulateResponse> recorded_stream;
+  StreamTotals recorded_totals;  // of recorded_stream, as the client read it
   v1::SteadyStateResponse recorded_steady;
   std::unique_ptr<BareService> bare_service;
   std::unique_ptr<LoopbackServer> bare;  // declared last: shut down first
@@ -244,12 +249,20 @@ void Stream(benchmark::State& state, bool bare) {
   auto stub = ServerFor(bare).NewStub();
   const v1::SimulateRequest request = MillionSampleRequest();
   StreamTotals per_stream;
+  // Both rows must carry what the recording carried, message for message: then the
+  // ratio of their wall times is the stream efficiency and nothing else.
+  const StreamTotals& recorded = GetFixtures().recorded_totals;
   const double cpu_start = ProcessCpuSeconds();
   for (auto _ : state) {
     try {
       per_stream = ReadStream(*stub, request);
     } catch (const std::exception& e) {
       state.SkipWithError(e.what());
+      return;
+    }
+    if (per_stream.bytes != recorded.bytes || per_stream.messages != recorded.messages ||
+        per_stream.samples != recorded.samples) {
+      state.SkipWithError("the stream differs from the recorded one");
       return;
     }
   }
@@ -262,6 +275,7 @@ void Stream(benchmark::State& state, bool bare) {
   state.counters["samples_per_s"] = benchmark::Counter(
       static_cast<double>(per_stream.samples), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["MB_per_stream"] = static_cast<double>(per_stream.bytes) / 1e6;
+  state.counters["messages"] = static_cast<double>(per_stream.messages);
   state.counters["samples"] = static_cast<double>(per_stream.samples);
 }
 
@@ -423,6 +437,59 @@ void CachedSweep(benchmark::State& state) {
       static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// A gearbox of three loose gears on one excited shaft (one order-1 harmonic of the
+// pinion's angular acceleration each; drag torques of 0.05 to 0.2 N m, so that the
+// last gear is held against its flank and the others rattle).
+v1::GearboxRequest ThreeGearRequest() {
+  struct Gear {
+    const char* name;
+    double acceleration_rad_s2;
+    double drag_nm;
+    int teeth;
+  };
+  v1::GearboxRequest request;
+  for (const Gear& g : {Gear{"1st", 800.0, 0.05, 46}, Gear{"2nd", 1200.0, 0.08, 40},
+                        Gear{"held", 50.0, 0.2, 46}}) {
+    v1::GearboxGear* gear = request.add_gears();
+    gear->set_name(g.name);
+    v1::ModelSpec* model = gear->mutable_model();
+    model->mutable_gear_pair()->set_gear_teeth(g.teeth);
+    model->mutable_gear_pair()->set_damping_ratio(0.2);
+    v1::LooseGear* loose = model->mutable_loading()->mutable_loose_gear();
+    loose->set_drag_torque_nm(g.drag_nm);
+    v1::Harmonic* first_order = loose->add_acceleration_harmonics();
+    first_order->set_order(1);
+    first_order->set_amplitude(g.acceleration_rad_s2);
+  }
+  return request;
+}
+
+void Gearbox(benchmark::State& state) {
+  static RealService uncached(/*cached=*/false);
+  auto stub = uncached.server().NewStub();
+  const v1::GearboxRequest request = ThreeGearRequest();
+  std::int64_t gears = 0;
+  for (auto _ : state) {
+    grpc::ClientContext context;
+    auto reader = stub->Gearbox(&context, request);
+    v1::GearboxResponse message;
+    gears = 0;
+    bool totals = false;
+    while (reader->Read(&message)) {
+      if (message.has_gear()) {
+        ++gears;
+        if (message.gear().cache_hit()) state.SkipWithError("a gear came from a cache");
+      }
+      totals = totals || message.has_total();
+    }
+    if (!reader->Finish().ok() || gears != request.gears_size() || !totals) {
+      state.SkipWithError("Gearbox failed or came back incomplete");
+      return;
+    }
+  }
+  state.counters["gears"] = static_cast<double>(gears);
+}
+
 void RegisterAll() {
   for (const bool bare : {false, true}) {
     const std::string variant = bare ? "bare" : "service";
@@ -445,6 +512,9 @@ void RegisterAll() {
         ->UseManualTime();
   }
   benchmark::RegisterBenchmark("BM_CachedSweep/service", CachedSweep)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("BM_Gearbox/service", Gearbox)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();
 }
