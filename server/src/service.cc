@@ -60,6 +60,8 @@ GearRattleService::GearRattleService(const ServiceConfig& config) : config_(conf
   context_ = std::make_unique<ServiceContext>(
       config.limits, config.cache_salt, backend, metrics, EffectiveWorkers(config.workers),
       config.queue_capacity, config.max_sweep_threads);
+  SetMessageAllocatorFor_SteadyState(&steady_messages_);
+  SetMessageAllocatorFor_PeriodicOrbit(&orbit_messages_);
 }
 
 GearRattleService::~GearRattleService() = default;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "cache/cache.h"
+#include "src/arena_allocator.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
 #include "src/service_context.h"
 
@@ -80,6 +81,9 @@ class GearRattleService final : public gearrattle::v1::GearRattle::CallbackServi
   std::unique_ptr<CacheBackend> no_cache_;      // when config.cache is null
   std::unique_ptr<ServerMetrics> own_metrics_;  // when config.metrics is null
   std::unique_ptr<ServiceContext> context_;
+  // SteadyState and PeriodicOrbit (one response type) answer on a per-call arena.
+  ArenaMessageAllocator<v1::SteadyStateRequest, v1::SteadyStateResponse> steady_messages_;
+  ArenaMessageAllocator<v1::PeriodicOrbitRequest, v1::SteadyStateResponse> orbit_messages_;
 };
 
 }  // namespace gearrattle::server
