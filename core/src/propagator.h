@@ -72,9 +72,12 @@ class PropagationObserver {
 };
 
 // The Gauss-Legendre rule the propagators apply on each piece of an arc: pieces no longer
-// than kQuadraturePieces^-1 of the fastest oscillation there (the forcing's highest
-// harmonic, the contact's w_d), so that the 8-point rule (exact for polynomials of
-// degree 15) integrates the arcs' exponentials and sinusoids to round-off.
+// than 1 / kQuadraturePiecesPerRadian rad of the fastest oscillation there (the forcing's
+// highest harmonic, the contact's w_d), so that the 8-point rule (exact for polynomials
+// of degree 15) integrates the arcs' exponentials and sinusoids to round-off: on 2 rad
+// of a sinusoid its error bound, 2^17 (8!)^4 / (17 (16!)^3), is ~2e-18 relative. The
+// pieces were 1/2 rad until issue 16 measured that their nodes were 77-93 % of the exact
+// solver's closed-form evaluations; 2 rad left the energy balances at round-off.
 struct GaussLegendre8 {
   static constexpr int kNodes = 8;
   static constexpr double kNode[kNodes] = {
@@ -84,7 +87,7 @@ struct GaussLegendre8 {
       0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
       0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
 };
-inline constexpr double kQuadraturePiecesPerRadian = 2.0;  // pieces of at most 1/2 rad
+inline constexpr double kQuadraturePiecesPerRadian = 0.5;  // pieces of at most 2 rad
 
 // Calls eval(tau, weight) at the rule's nodes over [tau_begin, tau_end], in pieces of at
 // most max_piece.
