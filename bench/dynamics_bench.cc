@@ -62,6 +62,42 @@ void ContinuationGsld5(benchmark::State& state) {
 }
 BENCHMARK(ContinuationGsld5)->Unit(benchmark::kMillisecond);
 
+// Time-varying mesh stiffness (docs/mesh-stiffness.md): the steady state of f = 2 kHz
+// with the mesh at 4 kHz (K1 0.8e8, K2 1.2e8 N/m, epsilon 1.6), alpha 0.5, from rest,
+// with the multipliers; beside it the same forcing at the constant k_mean, so that the
+// ratio is the cost of the scheduled stiffness switches (and the other orbit they make).
+void MeshStiffnessSteadyState(benchmark::State& state, bool wave, SolverKind solver) {
+  GearPairSpec gear;
+  if (wave) {
+    MeshCycleSpec mesh;
+    mesh.mesh_frequency_hz = 4000.0;
+    mesh.single_tooth_stiffness_n_per_m = 0.8e8;
+    mesh.double_tooth_stiffness_n_per_m = 1.2e8;
+    mesh.contact_ratio = 1.6;
+    gear.mesh_cycle = mesh;
+  } else {
+    gear.mesh_stiffness_n_per_m = 1.04e8;
+  }
+  LoadingSpec loading;
+  loading.load_ratio = 0.5;
+  loading.frequency_hz = 2000.0;
+  const Model model = ResolveModel(gear, loading, DampingLaw::kNonlinear).model;
+  SteadyStateOptions options;
+  options.keep_orbit_samples = false;
+  options.solver.kind = solver;
+  for (auto _ : state) {
+    const SteadyStateResult r = SolveSteadyState(model, options);
+    if (!r.converged()) state.SkipWithError("steady state did not converge");
+    benchmark::DoNotOptimize(r.floquet.multipliers[0].re);
+  }
+}
+BENCHMARK_CAPTURE(MeshStiffnessSteadyState, constant_kmean_exact, false, SolverKind::kExact)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(MeshStiffnessSteadyState, wave_exact, true, SolverKind::kExact)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(MeshStiffnessSteadyState, wave_cvode, true, SolverKind::kCvode)
+    ->Unit(benchmark::kMillisecond);
+
 // 10^4 periods of tangent map and QR at 1 kHz (no transient): a periodic attractor
 // (alpha 0.5) and a chaotic one (alpha 0.3).
 void Lyapunov(benchmark::State& state, double alpha) {

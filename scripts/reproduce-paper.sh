@@ -11,6 +11,8 @@
 #      CSV data behind each under OUT/figures/, the six paper cases and the thresholds on
 #      stdout; then `python3 -m gearrattle.dynamics_figures --out OUT/dynamics` (the
 #      frequency response with its folds, bifurcation diagrams, a basin; about 25 s) and
+#      `python3 -m gearrattle.mesh_figures --out OUT/mesh` (docs/mesh-stiffness.md: the
+#      stiffness wave, the parametric tongues, the thresholds with the wave; ~10 s) and
 #      `python3 -m gearrattle.rattle_figures --out OUT/rattle` (a loose gear under three
 #      harmonics, a rattle map, the example gearbox; about 40 s);
 #   4. stops the server it started, whatever happens.
@@ -67,3 +69,5 @@ PYTHONPATH="$build_dir/python:$repo/client/python${PYTHONPATH:+:$PYTHONPATH}" MP
 PYTHONPATH="$build_dir/python:$repo/client/python${PYTHONPATH:+:$PYTHONPATH}" MPLBACKEND=Agg \
   "$python" -m gearrattle.rattle_figures --address "$address" --out "$out_dir/rattle" \
   --gearbox "$repo/examples/gearbox/idle_5speed.json"
+PYTHONPATH="$build_dir/python:$repo/client/python${PYTHONPATH:+:$PYTHONPATH}" MPLBACKEND=Agg \
+  "$python" -m gearrattle.mesh_figures --address "$address" --out "$out_dir/mesh"

@@ -112,3 +112,22 @@ def test_the_python_client_takes_the_same_inputs(cli, server):
                             server=server.address))
     assert steady["cache_key"] == line["cache_key"]
     assert steady["strobe_x_m"] == line["strobe_x_m"]
+
+
+def test_the_mesh_figures_are_drawn_through_the_service(server, tmp_path):
+    """python -m gearrattle.mesh_figures: every PNG of docs/mesh-stiffness.md, and the
+    primary tongue where the theory puts it."""
+    import subprocess
+    import sys
+    run = subprocess.run([sys.executable, "-m", "gearrattle.mesh_figures", "--address",
+                          server.address, "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    for name in ("stiffness_under_history", "tongues", "paper_thresholds"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 10_000, name
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    bands = summary["tongues"]["unstable_bands_over_fn"]
+    # The primary tongue of Meissner's equation straddles 2 f_n (the wave's depth moves
+    # its centre by a few per cent at most; the grid is 1/60 f_n).
+    assert any(low < 2.0 < high for low, high in bands), bands
+    assert summary["tongues"]["largest_multiplier"] > 1.0

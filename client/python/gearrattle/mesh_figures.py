@@ -73,15 +73,13 @@ def stiffness_under_history(client, out):
             "entries_driven": steady["entries_driven"]}
 
 
-def largest_multiplier(client, hz):
+def largest_multiplier(client, hz, guess):
     inputs = dict(WAVE, frequency_hz=hz, mesh_frequency_hz=hz, load_ratio=50.0,
                   samples_per_period=64)
-    first = client.steady(max_periods=1, **inputs)
-    # The static deflection as Newton's guess: the non-impact orbit is near it.
-    resolved = first["resolved"]
-    guess = resolved["half_backlash_m"] + resolved["mean_force_n"] / resolved["stiffness_n_per_m"]
     orbit = client.periodic_orbit(x0_m=guess, **inputs)
     moduli = orbit["floquet_log_moduli"]
+    if not orbit["converged"] or orbit["status"] != "non_impact" or len(moduli) == 0:
+        return float("nan"), orbit["status"]  # no non-impact orbit here (a gap in the curve)
     return math.exp(moduli[0]), orbit["status"]
 
 
@@ -98,16 +96,20 @@ def peak_to_peak(client, hz, with_wave):
 
 def tongues(client, out):
     describe = client.steady(**dict(WAVE, frequency_hz=1000.0, mesh_frequency_hz=1000.0))
-    fn = describe["resolved"]["natural_frequency_rad_s"] / (2 * math.pi)
+    resolved = describe["resolved"]
+    fn = resolved["natural_frequency_rad_s"] / (2 * math.pi)
+    # The static deflection as Newton's guess: the non-impact orbit is near it.
+    guess = resolved["half_backlash_m"] + resolved["mean_force_n"] / resolved["stiffness_n_per_m"]
     freqs = np.linspace(0.3 * fn, 2.6 * fn, 139)
     mu, ptp_wave, ptp_const, statuses = [], [], [], []
     for hz in freqs:
-        m, status = largest_multiplier(client, hz)
+        m, status = largest_multiplier(client, hz, guess)
         mu.append(m)
         statuses.append(status)
         ptp_wave.append(peak_to_peak(client, hz, True)[0])
         ptp_const.append(peak_to_peak(client, hz, False)[0])
     mu = np.asarray(mu)
+    missing = [float(hz / fn) for hz, m in zip(freqs, mu) if not m == m]
     write_columns(out / "tongues.csv",
                   {"mesh_frequency_hz": freqs, "largest_multiplier": mu,
                    "x_peak_to_peak_over_b_wave": np.asarray(ptp_wave),
@@ -119,7 +121,7 @@ def tongues(client, out):
     for j in (1, 2, 3):
         for axis in (top, bottom):
             axis.axvline(2 * fn / j / 1e3, color="tab:gray", lw=0.6, ls="--")
-        top.text(2 * fn / j / 1e3, mu.max() * 1.05, f"2 f_n / {j}", ha="center", fontsize=8)
+        top.text(2 * fn / j / 1e3, np.nanmax(mu) * 1.05, f"2 f_n / {j}", ha="center", fontsize=8)
     for axis in (top, bottom):
         axis.fill_between(freqs / 1e3, 0, 1, where=unstable, color="tab:red", alpha=0.15,
                           transform=axis.get_xaxis_transform(), step="mid")
@@ -145,12 +147,13 @@ def tongues(client, out):
     if start is not None:
         bands.append([start / fn, freqs[-1] / fn])
     return {"natural_frequency_hz": fn, "unstable_bands_over_fn": bands,
-            "largest_multiplier": float(mu.max()),
-            "frequency_of_largest_over_fn": float(freqs[int(mu.argmax())] / fn)}
+            "largest_multiplier": float(np.nanmax(mu)),
+            "frequency_of_largest_over_fn": float(freqs[int(np.nanargmax(mu))] / fn),
+            "no_non_impact_orbit_at_over_fn": missing}
 
 
 def thresholds(client, out):
-    alphas = np.round(np.linspace(0.90, 1.10, 41), 4)
+    alphas = np.round(np.linspace(0.98, 1.06, 81), 4)
     summary, fig = {}, plt.figure(figsize=(7, 3.5))
     codes = {"no_contact": 0, "non_impact": 1, "single_sided_driving": 2,
              "single_sided_driven": 3, "double_sided": 4}
