@@ -4,6 +4,7 @@
 // ("<case>/<gear>", "<case>/total"): a CI report then says which gear moved. Gears are
 // matched by name, not by place (the server streams them as they finish); a gear that
 // one side lacks is a mismatch of its own.
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -131,13 +132,22 @@ Request GearboxWithDefaults(const v1::DescribeResponse& describe,
   return request;
 }
 
-// The gearbox file of saved lines: each gear's line carries its whole request.
+// The gearbox file of saved lines: each gear's line carries its whole request. The lines
+// come in the order the server finished the gears; the file lists them in the order of
+// the request (each line's "index"), so that pinning the same lines twice gives one file.
 Json GearboxParamsOfLines(const std::vector<Json>& lines) {
-  std::vector<std::pair<std::string, Json>> gears;
+  std::vector<std::pair<std::int64_t, std::pair<std::string, Json>>> indexed;
   for (const Json& line : lines) {
-    if (!IsTotal(line) && line.contains("params"))
-      gears.emplace_back(PartName(line), line["params"]);
+    if (IsTotal(line) || !line.contains("params")) continue;
+    const std::int64_t index = line.contains("index") && line["index"].is_number_integer()
+                                   ? line["index"].get<std::int64_t>()
+                                   : static_cast<std::int64_t>(indexed.size());
+    indexed.push_back({index, {PartName(line), line["params"]}});
   }
+  std::stable_sort(indexed.begin(), indexed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::pair<std::string, Json>> gears;
+  for (auto& [index, gear] : indexed) gears.push_back(std::move(gear));
   return GearboxFileOfGears(gears);
 }
 
