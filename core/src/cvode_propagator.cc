@@ -530,7 +530,7 @@ void CvodePropagator::FinishStretch(Stretch* stretch) {
       stretch->observer->OnArcTransition(transition);
     }
   }
-  if (stretch->want_critical) {
+  if (stretch->want_critical && stretch->observer != nullptr) {  // the first implies the second
     stretch->observer->OnCriticalPoint(CriticalKind::kArcEnd,
                                        SampleAt(*stretch, last, system_->region()), false);
   }
