@@ -345,7 +345,9 @@ TEST(MeshStiffness, InstabilityTonguesSitNearTwiceTheNaturalFrequencyOverJ) {
     // the damping's shift of the stiffness (zeta^2 = 4 %); measured 1-3 %.
     EXPECT_NEAR(0.5 * (low + high) / centre, 1.0, 0.05) << "tongue " << t.j;
     EXPECT_GT(high - low, 0.0) << "tongue " << t.j;
-    if (t.j == 1) EXPECT_GT(largest, 0.0) << "the primary tongue is unstable at zeta 0.05";
+    if (t.j == 1) {
+      EXPECT_GT(largest, 0.0) << "the primary tongue is unstable at zeta 0.05";
+    }
   }
   // Between the tongues the multipliers are a complex pair.
   EXPECT_LT(TongueIndicator(NonImpactMultipliers(1.5 * fn, 0.05)), 1.0 + 1e-9);
