@@ -32,12 +32,12 @@ Sample MakeSample(const Model& model, double t, Region region, double x, double 
   sample.region = region;
   sample.damping_force_n = model.DampingIn(region) * v;
   const int side = SideSign(region);
-  // The stiffness at the time in the period (a sample exactly on a switch of a varying
-  // stiffness may take either level: the spring force there is what it reports).
-  sample.stiffness_force_n =
-      side == 0 ? 0.0
-                : model.StiffnessIn(region, std::fmod(t, model.Period())) *
-                      (x - side * model.half_backlash_m);
+  // With a varying stiffness, the level at the time in the period (a sample exactly on a
+  // switch may take either level: the spring force there is what it reports); the
+  // constant model skips the reduction to the period, samples being the hot path.
+  const double stiffness = !model.mesh ? model.stiffness_n_per_m
+                                       : model.StiffnessIn(region, std::fmod(t, model.Period()));
+  sample.stiffness_force_n = side == 0 ? 0.0 : stiffness * (x - side * model.half_backlash_m);
   return sample;
 }
 
