@@ -20,9 +20,14 @@ option(GEARRATTLE_BUILD_BENCH "Build the Google Benchmark suites" ${PROJECT_IS_T
 option(GEARRATTLE_BUILD_SERVICE "Build proto/, server/ and client/ (needs gRPC)" ON)
 option(GEARRATTLE_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 
+# ccache with paths hashed relative to the checkout and the build directory left out of
+# the hash: every CI run is a fresh clone at a new path, and the server image builds the
+# same sources under /src, so this is what lets one build's objects serve the next
+# (scripts/run-container-tests.sh mounts the host's cache into the image build).
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${CCACHE_PROGRAM})
 endif()
 
 # Warnings as an interface target, linked privately by every project target.

@@ -7,8 +7,10 @@
 #   2. builds the host binaries if needed (the reference server and the CLI);
 #   3. makes the Debian 12 base image from Debian's packages, once per machine
 #      (scripts/lib/debian-base-image.sh);
-#   4. builds the server image with docker/Dockerfile, and the Redis and balancer
-#      images of docker/compose.yaml (--pull=never: FROM finds the local base);
+#   4. builds the server image with docker/Dockerfile, its runtime stage taking the
+#      binaries of the release tree of step 2 (GEARRATTLE_IMAGE_BUILD=source: the
+#      Dockerfile's own from-source build instead), and the Redis and balancer images of
+#      docker/compose.yaml (--pull=never: FROM finds the local base);
 #   5. installs the npm packages of examples/node and tests/container/k8s;
 #   6. runs tests/container: one server container, the Compose stack, the Kubernetes
 #      manifests against the image, the Node.js client;
@@ -135,8 +137,30 @@ build_image() {
     "$(podman image inspect --format '{{.Size}}' "$image:latest" | awk '{printf "%.1f MB", $1 / 1e6}')"
 }
 
-phase "images"
-build_image gearrattle-server -f docker/Dockerfile .
+# The server image takes the binaries of the release tree built above, the ones the test
+# suite has just passed: a build context named `build` stands in for the Dockerfile's
+# build stage (podman and BuildKit let a named context replace a stage of that name), so
+# only the runtime stage runs, unchanged, with its library check. The Dockerfile's own
+# from-source build (what a user's `docker build` does: install-deps.sh and run-tests.sh
+# in a clean Debian 12, a second full compile) runs with GEARRATTLE_IMAGE_BUILD=source.
+image_source=${GEARRATTLE_IMAGE_BUILD:-release-tree}
+server_image_args=(-f docker/Dockerfile)
+case "$image_source" in
+  release-tree)
+    binaries="$out_dir/release-tree"
+    rm -rf "$binaries"
+    mkdir -p "$binaries/src/build/release/bin"
+    cp build/release/bin/gearrattle-server build/release/bin/gearrattle \
+      "$binaries/src/build/release/bin/"
+    server_image_args+=(--build-context "build=$binaries")
+    ;;
+  source) ;;
+  *) echo "container-tests: GEARRATTLE_IMAGE_BUILD is release-tree or source, not '$image_source'" >&2
+     exit 2 ;;
+esac
+
+phase "images (server from the $image_source)"
+build_image gearrattle-server "${server_image_args[@]}" .
 build_image gearrattle-redis docker/redis
 build_image gearrattle-balancer docker/balancer
 

@@ -1,12 +1,17 @@
 include(GoogleTest)
 
+# The checkout's tests/data path, compiled into one small library (test_data_dir.cc says why).
+add_library(gearrattle_test_data STATIC support/test_data_dir.cc)
+target_include_directories(gearrattle_test_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(gearrattle_test_data PRIVATE
+  GEARRATTLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
 # One executable per unit; labels let the quick set run alone (ctest -L unit).
 function(gearrattle_unit_test name)
   add_executable(${name} unit/${name}.cc)
-  target_link_libraries(${name} PRIVATE gearrattle::core GTest::gtest_main gearrattle::warnings)
+  target_link_libraries(${name} PRIVATE gearrattle::core gearrattle_test_data GTest::gtest_main
+                        gearrattle::warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/src ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    GEARRATTLE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} PROPERTIES LABELS "unit;core" DISCOVERY_TIMEOUT 60)
 endfunction()
 

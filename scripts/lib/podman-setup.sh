@@ -21,6 +21,10 @@
 container_packages=(
   podman runc conmon uidmap slirp4netns fuse-overlayfs
   netavark aardvark-dns
+  # netavark sets up every container network with iptables, but Debian's netavark does
+  # not depend on it: on a machine without it the first RUN of an image build fails with
+  # "netavark: No such file or directory (os error 2)" (seen on a fresh machine)
+  iptables
   # the base image
   debootstrap
   # the replicated stack

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gearrattle/model.h"
+#include "test_data_dir.h"
 
 namespace gearrattle::core::testing {
 
@@ -20,7 +21,7 @@ inline Model PaperModel(double load_ratio, DampingLaw law, double frequency_hz =
 }
 
 inline nlohmann::json LoadReference() {
-  std::ifstream in(std::string(GEARRATTLE_TEST_DATA_DIR) + "/public_reference.json");
+  std::ifstream in(std::string(gearrattle::testing::TestDataDir()) + "/public_reference.json");
   return nlohmann::json::parse(in);
 }
 
