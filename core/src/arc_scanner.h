@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <utility>
 
@@ -32,6 +33,27 @@ struct ArcEnd {
 // 2^-30 of the step is far below any bounce (contact phases last ~pi / w_d).
 inline constexpr int kMaxContactSubdivisions = 30;
 
+// A motion whose closed-form evaluations are counted (SolverStatistics::evaluations): the
+// scanner, the samples and the power integrals all evaluate through it.
+template <typename Motion>
+class CountedMotion {
+ public:
+  CountedMotion(const Motion& motion, std::int64_t* evaluations)
+      : motion_(motion), evaluations_(evaluations) {}
+  Kinematics At(double s) const {
+    ++*evaluations_;
+    return motion_.At(s);
+  }
+  double ContactHorizon(const Kinematics& k) const { return motion_.ContactHorizon(k); }
+  double QuietHorizon(const Kinematics& k) const { return motion_.QuietHorizon(k); }
+  double DerivativeBound(int n, const Kinematics& k) const { return motion_.DerivativeBound(n, k); }
+  const Motion& motion() const { return motion_; }
+
+ private:
+  const Motion& motion_;
+  std::int64_t* evaluations_;
+};
+
 // Scans one arc. Motion: At(s) -> Kinematics, ContactHorizon/QuietHorizon/
 // DerivativeBound (see contact_motion.h). Cuts: s -> the next cut after s.
 template <typename Motion, typename Cuts>
@@ -39,13 +61,14 @@ class ArcScanner {
  public:
   // The arc starts at tau0 inside the period that begins at absolute time time_origin,
   // in `region`, and may last up to s_max.
+  // Each root search (a switch or a turning point) adds one to *root_searches.
   ArcScanner(const Model& model, const Motion& motion, Region region, double tau0,
              double s_max, const Cuts& next_cut, double time_origin,
-             PropagationObserver* observer)
+             PropagationObserver* observer, std::int64_t* root_searches)
       : model_(model), motion_(motion), region_(region), side_(SideSign(region)), tau0_(tau0),
         s_max_(s_max), next_cut_(next_cut), time_origin_(time_origin), observer_(observer),
         want_critical_(observer != nullptr && observer->WantsCriticalPoints()),
-        b_(model.half_backlash_m) {}
+        b_(model.half_backlash_m), root_searches_(root_searches) {}
 
   ArcEnd Scan() {
     Kinematics k_left = motion_.At(0.0);
@@ -138,6 +161,7 @@ class ArcScanner {
   // The zero of a component of the kinematics on [l, r], given its sign change there.
   double FindZero(double Kinematics::*component, double Kinematics::*slope, double l, double r,
                   const Kinematics& kl) const {
+    ++*root_searches_;
     return FindSignChangeWithSlope(
         [&](double t) {
           const Kinematics k = motion_.At(t);
@@ -174,6 +198,7 @@ class ArcScanner {
     } else {
       return false;
     }
+    ++*root_searches_;
     end->s = FindSignChangeWithSlope(
         [this, offset](double t) {
           const Kinematics k = motion_.At(t);
@@ -197,6 +222,7 @@ class ArcScanner {
       return std::pair(value < 0.0 ? value : std::max(value, std::numeric_limits<double>::min()),
                        side_ * k.v);
     };
+    ++*root_searches_;
     end->s = FindSignChangeWithSlope(g, l, r, std::max(gl, std::numeric_limits<double>::min()),
                                      side_ * kl.v, Tolerance(r));
     end->next_region = Region::kFreeFlight;
@@ -236,6 +262,7 @@ class ArcScanner {
   PropagationObserver* const observer_;
   const bool want_critical_;
   const double b_;
+  std::int64_t* const root_searches_;
 };
 
 }  // namespace gearrattle::core::internal

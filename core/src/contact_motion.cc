@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace gearrattle::core::internal {
 namespace {
@@ -20,6 +21,8 @@ ContactConstants::ContactConstants(const Model& model)
 
 ContactConstants::ContactConstants(const Model& model, double stiffness)
     : static_deflection(model.mean_force_n / stiffness),
+      mean_force(model.mean_force_n),
+      force_amplitude(model.force_amplitude_n),
       gain(model.force_amplitude_n /
            std::complex<double>(stiffness - model.mass_kg * model.omega_rad_s * model.omega_rad_s,
                                 model.damping_n_s_per_m * model.omega_rad_s)),
@@ -34,7 +37,7 @@ ContactConstants::ContactConstants(const Model& model, double stiffness)
   damped_frequency = wn * std::sqrt((1.0 - zeta) * (1.0 + zeta));
   for (const ForceHarmonic& h : model.harmonics) {
     const double w = h.order * model.BaseFrequency();
-    harmonics.push_back({w, h.phase_rad,
+    harmonics.push_back({w, h.phase_rad, h.amplitude_n,
                          h.amplitude_n / std::complex<double>(stiffness - model.mass_kg * w * w,
                                              model.damping_n_s_per_m * w)});
   }
@@ -42,8 +45,9 @@ ContactConstants::ContactConstants(const Model& model, double stiffness)
 
 ContactMotion::ContactMotion(const Model& model, const ContactConstants& constants, int side,
                              double theta0, double x0, double v0, double tau0)
-    : c_(&constants), offset_(side * model.half_backlash_m), side_(side), x0_(x0), v0_(v0) {
-  phasor0_ = constants.gain * std::complex<double>(std::cos(theta0), std::sin(theta0));
+    : c_(&constants), offset_(side * model.half_backlash_m), side_(side), tau0_(tau0),
+      unit0_(std::cos(theta0), std::sin(theta0)), x0_(x0), v0_(v0) {
+  phasor0_ = constants.gain * unit0_;
   double yp0 = constants.static_deflection + phasor0_.imag();
   double vp0 = constants.omega * phasor0_.real();
   double harmonic_amplitude[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
@@ -154,6 +158,47 @@ Kinematics ContactMotion::At(double s) const {
     k.v = v0_;
   }
   return k;
+}
+
+ArcPowerIntegrals ContactMotion::PowerIntegrals(double span, double x_end) const {
+  using Complex = std::complex<double>;
+  // x' = Re[(C' - i D') e^((-sigma + i w_d) s)] + Re[w Z e^(i theta0) e^(i w s)] + the
+  // harmonics' Re[w_j Z_j e^(i theta_j0) e^(i w_j s)]; F - F_m = Re[-i F_p e^(i theta0)
+  // e^(i w s)] + the harmonics' Re[-i F_j e^(i theta_j0) e^(i w_j s)].
+  constexpr int kInline = 4;  // the paper's single harmonic and up to two engine orders
+  const std::size_t harmonics = harmonic_phasors0_.size();
+  ExponentialTerm inline_velocity[kInline], inline_force[kInline];
+  std::vector<ExponentialTerm> heap_velocity, heap_force;
+  ExponentialTerm* velocity = inline_velocity;
+  ExponentialTerm* force = inline_force;
+  if (harmonics + 2 > kInline) {
+    heap_velocity.resize(harmonics + 2);
+    heap_force.resize(harmonics + 1);
+    velocity = heap_velocity.data();
+    force = heap_force.data();
+  }
+  const Complex minus_i(0.0, -1.0);
+  velocity[0] = {Complex(transient_[1].cosine, -transient_[1].sine),
+                 Complex(-c_->sigma, c_->damped_frequency)};
+  velocity[1] = {c_->omega * phasor0_, Complex(0.0, c_->omega)};
+  force[0] = {minus_i * c_->force_amplitude * unit0_, Complex(0.0, c_->omega)};
+  for (std::size_t j = 0; j < harmonics; ++j) {
+    const HarmonicGain& h = c_->harmonics[j];
+    const double theta = h.frequency * tau0_ + h.phase;
+    velocity[j + 2] = {h.frequency * harmonic_phasors0_[j], Complex(0.0, h.frequency)};
+    force[j + 1] = {minus_i * h.amplitude * Complex(std::cos(theta), std::sin(theta)),
+                    Complex(0.0, h.frequency)};
+  }
+  const int velocity_terms = static_cast<int>(harmonics) + 2;
+  ArcPowerIntegrals integrals;
+  integrals.velocity_squared = IntegralOfSquare(velocity, velocity_terms, span);
+  integrals.force_velocity = c_->mean_force * (x_end - x0_);
+  for (int f = 0; f <= static_cast<int>(harmonics); ++f) {
+    for (int v = 0; v < velocity_terms; ++v) {
+      integrals.force_velocity += IntegralOfProduct(force[f], velocity[v], span);
+    }
+  }
+  return integrals;
 }
 
 }  // namespace gearrattle::core::internal

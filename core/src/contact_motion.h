@@ -18,6 +18,7 @@
 #include <complex>
 #include <vector>
 
+#include "exponential_integrals.h"
 #include "gearrattle/model.h"
 #include "kinematics.h"
 
@@ -33,6 +34,7 @@ struct TransientCoefficients {
 struct HarmonicGain {
   double frequency;            // j w
   double phase;                // phi_j
+  double amplitude;            // F_j
   std::complex<double> gain;   // Z_j
 };
 
@@ -43,6 +45,7 @@ struct ContactConstants {
   // time-varying stiffness; the damping stays the model's).
   ContactConstants(const Model& model, double stiffness);
   double static_deflection;   // F_m / k
+  double mean_force, force_amplitude;  // F_m, F_p
   std::complex<double> gain;  // Z
   double omega, sigma, damped_frequency, natural_frequency_sq;
   std::vector<HarmonicGain> harmonics;  // the model's orders >= 2
@@ -56,6 +59,11 @@ class ContactMotion {
                 double theta0, double x0, double v0, double tau0);
 
   Kinematics At(double s) const;
+
+  // int F x' ds and int x'^2 ds over [0, span] in closed form (exponential_integrals.h):
+  // x' is the transient's decaying oscillation plus the forced harmonics, F the mean force
+  // plus the same harmonics; x_end = x(span), for int F_m x' = F_m (x(span) - x(0)).
+  ArcPowerIntegrals PowerIntegrals(double span, double x_end) const;
 
   // The bounds below take At(s) (its forced phasor and envelope), not s.
   // A time H such that the teeth provably stay in contact on [s, s + H]: the forced part
@@ -80,6 +88,8 @@ class ContactMotion {
   double offset_;                // side * b
   std::complex<double> phasor0_; // Z e^(i theta0)
   int side_;
+  double tau0_;
+  std::complex<double> unit0_;   // e^(i theta0)
   double x0_, v0_;
   double h0_, h1_;               // C, D of y_h
   // (C, D) of the n-th derivative of y_h, n = 0..4.

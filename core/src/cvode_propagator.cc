@@ -423,16 +423,25 @@ bool CvodePropagator::DeliverSamples(const Stretch& stretch, double window_start
 
 // The quadrature nodes of [window_start, bound], one step of the current region, from
 // the step's dense output (accurate to the integrator's tolerances).
+// With WantsPower() the rule's sums of F x' and c x'^2 are reported for the window.
 bool CvodePropagator::DeliverQuadrature(const Stretch& stretch, double window_start, double bound) {
   PropagationObserver* observer = stretch.observer;
-  if (observer == nullptr || !observer->WantsQuadrature()) return true;
+  if (observer == nullptr) return true;
+  const bool nodes = observer->WantsQuadrature();
+  const bool power = observer->WantsPower();
+  if (!nodes && !power) return true;
   bool ok = true;
   const Region region = system_->region();
+  const double damping = model_.DampingIn(region);
+  double input = 0.0, dissipated = 0.0;
   ForEachQuadratureNode(window_start, bound, QuadraturePiece(model_), [&](double tau, double w) {
     StateBuffer y{};
     if (!ok || !(ok = active_->Interpolate(tau, y.data()))) return;
-    observer->OnQuadratureNode(region, tau, w, y[0], y[1]);
+    if (nodes) observer->OnQuadratureNode(region, tau, w, y[0], y[1]);
+    input += w * model_.Force(tau) * y[1];
+    dissipated += w * damping * y[1] * y[1];
   });
+  if (ok && power) observer->OnPower(input, dissipated);
   return ok;
 }
 

@@ -76,8 +76,11 @@ class ExactPropagator final : public Propagator {
                                                 double_pair_.damped_frequency})),
             model.Period() / (64.0 * model.HighestOrder()))),
         free_flight_decay_rate_(-model.DampingIn(Region::kFreeFlight) / model.mass_kg),
-        quadrature_piece_(QuadraturePiece(model)) {
+        quadrature_piece_(QuadraturePiece(model)),
+        free_flight_quadrature_piece_(FreeFlightQuadraturePiece(model)) {
     RequireSolverSupports(model, SolverOptions{});  // the smooth wave has no closed form
+    statistics_.evaluations = 0;
+    statistics_.root_searches = 0;
     if (!model.harmonics.empty()) harmonic_cuts_ = ForceSignChanges(model);
   }
 
@@ -90,14 +93,17 @@ class ExactPropagator final : public Propagator {
  private:
   // Scans one arc that starts at tau0 with the given motion, up to s_max, and delivers
   // the samples the observer wants inside it.
-  template <typename Motion, typename Cuts>
-  ArcEnd ScanArc(const Motion& motion, Region region, double tau0, double s_max,
+  template <typename RawMotion, typename Cuts>
+  ArcEnd ScanArc(const RawMotion& raw_motion, Region region, double tau0, double s_max,
                  const Cuts& next_cut, double time_origin, PropagationObserver* observer) {
+    using Motion = CountedMotion<RawMotion>;
+    const Motion motion(raw_motion, &statistics_.evaluations);
     ArcEnd end = ArcScanner<Motion, Cuts>(model_, motion, region, tau0, s_max, next_cut,
-                                          time_origin, observer)
+                                          time_origin, observer, &statistics_.root_searches)
                      .Scan();
     if (observer != nullptr) {
       EmitSamples(model_, motion, region, tau0, end.s, time_origin, observer);
+      if (observer->WantsPower()) ReportPower(motion, region, tau0, end, observer);
       if (observer->WantsQuadrature()) {
         ForEachQuadratureNode(0.0, end.s, quadrature_piece_, [&](double s, double weight) {
           const Kinematics k = motion.At(s);
@@ -106,6 +112,33 @@ class ExactPropagator final : public Propagator {
       }
     }
     return end;
+  }
+  // The arc's power integrals (PropagationObserver::WantsPower): closed forms in contact.
+  void ReportPower(const CountedMotion<ContactMotion>& motion, Region region, double /*tau0*/,
+                   const ArcEnd& end, PropagationObserver* observer) const {
+    const ArcPowerIntegrals integrals = motion.motion().PowerIntegrals(end.s, end.at_end.x);
+    observer->OnPower(integrals.force_velocity,
+                      model_.DampingIn(region) * integrals.velocity_squared);
+  }
+  // In free flight: undamped, m x'' = F, so F x' = d/dt (m x'^2 / 2) and the work is the
+  // kinetic energy gained; damped, the rule of FreeFlightQuadraturePiece (a few pieces:
+  // free flights are short against its time scales).
+  void ReportPower(const CountedMotion<FreeFlightMotion>& motion, Region region, double tau0,
+                   const ArcEnd& end, PropagationObserver* observer) const {
+    const double damping = model_.DampingIn(region);
+    if (damping == 0.0) {
+      const double v0 = motion.motion().initial_velocity();
+      const double v1 = end.at_end.v;
+      observer->OnPower(0.5 * model_.mass_kg * (v1 - v0) * (v1 + v0), 0.0);
+      return;
+    }
+    double input = 0.0, dissipated = 0.0;
+    ForEachQuadratureNode(0.0, end.s, free_flight_quadrature_piece_, [&](double s, double weight) {
+      const double v = motion.At(s).v;
+      input += weight * model_.Force(tau0 + s) * v;
+      dissipated += weight * damping * v * v;
+    });
+    observer->OnPower(input, dissipated);
   }
   // The closed-form state-transition matrix of an arc of `duration` in `region`.
   void ReportTransition(Region region, const ContactConstants& contact, double duration,
@@ -138,6 +171,7 @@ class ExactPropagator final : public Propagator {
   double contact_step_;
   double free_flight_decay_rate_;  // -c_f / m
   double quadrature_piece_;
+  double free_flight_quadrature_piece_;
   std::vector<double> harmonic_cuts_;  // sign changes of F, F', F'' in [0, T) (harmonics)
   SolverStatistics statistics_;
   std::string failure_;

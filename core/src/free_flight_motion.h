@@ -33,6 +33,7 @@ class FreeFlightMotion {
   FreeFlightMotion(const Model& model, double theta0, double x0, double v0, double tau0);
 
   Kinematics At(double s) const;
+  double initial_velocity() const { return v0_; }
   // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
   double ContactHorizon(const Kinematics& /*at_s*/) const { return 0.0; }
   double QuietHorizon(const Kinematics& /*at_s*/) const { return 0.0; }

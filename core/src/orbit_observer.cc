@@ -120,12 +120,6 @@ void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, boo
   }
 }
 
-void OrbitObserver::OnQuadratureNode(Region region, double tau, double weight, double /*x*/,
-                                     double v) {
-  input_work_ += weight * model_.Force(tau) * v;
-  dissipated_ += weight * model_.DampingIn(region) * v * v;
-}
-
 void OrbitObserver::FinishRattle() {
   OrbitMetrics& m = metrics_;
   if (!(duration_ > 0.0)) return;

@@ -30,8 +30,11 @@ class OrbitObserver final : public PropagationObserver {
   }
   void OnSaltation(const Matrix2& saltation) override { tangent_.OnSaltation(saltation); }
   // The power integrals of the rattle metrics.
-  bool WantsQuadrature() const override { return true; }
-  void OnQuadratureNode(Region region, double tau, double weight, double x, double v) override;
+  bool WantsPower() const override { return true; }
+  void OnPower(double input_work_j, double dissipated_j) override {
+    input_work_ += input_work_j;
+    dissipated_ += dissipated_j;
+  }
   const ScaledMatrix2& monodromy() const { return tangent_.monodromy(); }
 
   void AddClosingSample(const Sample& sample);

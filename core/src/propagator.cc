@@ -73,4 +73,10 @@ double QuadraturePiece(const Model& model) {
   return 1.0 / (kQuadraturePiecesPerRadian * fastest);
 }
 
+double FreeFlightQuadraturePiece(const Model& model) {
+  const double fastest = std::max(model.BaseFrequency() * model.HighestOrder(),
+                                  model.DampingIn(Region::kFreeFlight) / model.mass_kg);
+  return 1.0 / (kQuadraturePiecesPerRadian * fastest);
+}
+
 }  // namespace gearrattle::core::internal

@@ -62,6 +62,13 @@ class PropagationObserver {
   virtual bool WantsTangent() const { return false; }
   virtual void OnArcTransition(const ScaledMatrix2& /*transition*/) {}
   virtual void OnSaltation(const Matrix2& /*saltation*/) {}
+  // The power integrals of each arc, only when WantsPower(): after each OnArc (exact) or
+  // each integrator step (CVODE), int F x' dt and int c x'^2 dt over what was just
+  // advanced (J). The exact solver integrates them in closed form on contact arcs and
+  // undamped free flight (the kinetic energy gained), and by the rule below on damped free
+  // flight; CVODE by the rule below on its dense output.
+  virtual bool WantsPower() const { return false; }
+  virtual void OnPower(double /*input_work_j*/, double /*dissipated_j*/) {}
   // Quadrature of integrals over the motion, only when WantsQuadrature(): the nodes and
   // weights of a Gauss-Legendre rule on pieces of every arc (kQuadrature below), with the
   // state there; tau is the time inside the forcing period. Sum w f(tau, x, v) over them
@@ -105,8 +112,11 @@ void ForEachQuadratureNode(double tau_begin, double tau_end, double max_piece, E
   }
 }
 
-// The longest quadrature piece for a model: half a radian of its fastest oscillation.
+// The longest quadrature piece for a model: 2 rad of its fastest oscillation.
 double QuadraturePiece(const Model& model);
+// The same in free flight, where the motion's fastest time scales are the forcing's
+// highest harmonic and the decay rate c_f / m of the free-flight damping (no w_d).
+double FreeFlightQuadraturePiece(const Model& model);
 
 class Propagator {
  public:

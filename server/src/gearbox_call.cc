@@ -92,6 +92,7 @@ class GearboxCall final : public PooledStreamCall<v1::GearboxResponse> {
     for (const PreparedGear& gear : gears_) gear.options.CheckInto(&checks);
     checks.ThrowIfAny();
     CheckSteadyLimits(gears_.front().options, service()->limits);
+    recorded_.resize(gears_.size());
   }
 
   grpc::Status Compute() override {
@@ -171,37 +172,44 @@ class GearboxCall final : public PooledStreamCall<v1::GearboxResponse> {
     out->set_cache_key(key);
     out->set_cache_hit(lookup.cache_hit);
     if (lookup.cache_hit) ++cache_hits_;
-    Record(gear.name, lookup.result);
+    Record(index, lookup.result);
     *out->mutable_result() = std::move(lookup.result);
     Write(std::move(message));
   }
 
-  // Adds a gear to the totals: a periodic one exactly, one that did not settle by the
-  // metrics of its last forcing period (rattle is often chaotic; an estimate, counted
-  // apart in `converged`).
-  void Record(const std::string& name, const v1::SteadyResult& result) {
+  // Keeps a gear's metrics for the totals: a periodic one's exact metrics, one that did
+  // not settle by the metrics of its last forcing period (rattle is often chaotic; an
+  // estimate, counted apart in `converged`).
+  void Record(std::size_t index, const v1::SteadyResult& result) {
     if (result.outcome() != v1::STEADY_OUTCOME_CONVERGED &&
         result.outcome() != v1::STEADY_OUTCOME_NOT_CONVERGED) {
       return;
     }
-    const v1::OrbitMetrics& m = result.metrics();
     std::lock_guard lock(totals_mutex_);
-    v1::GearboxTotal& t = totals_;
-    t.set_included(t.included() + 1);
-    if (result.converged()) t.set_converged(t.converged() + 1);
-    t.set_impact_rate_hz(t.impact_rate_hz() + m.impact_rate_driving_hz() + m.impact_rate_driven_hz());
-    t.set_impact_energy_rate_w(t.impact_energy_rate_w() + m.impact_energy_rate_w());
-    t.set_input_power_w(t.input_power_w() + m.input_power_w());
-    t.set_dissipated_power_w(t.dissipated_power_w() + m.dissipated_power_w());
-    if (m.impact_energy_rate_w() > loudest_energy_rate_w_) {
-      loudest_energy_rate_w_ = m.impact_energy_rate_w();
-      t.set_loudest_gear(name);
-    }
+    recorded_[index] = Contribution{result.converged(), result.metrics()};
   }
 
+  // The totals, summed in the order of the request's gears, not in the order the workers
+  // finished them: the same request gives the same doubles whatever the threads did.
   v1::GearboxTotal Totals() {
     std::lock_guard lock(totals_mutex_);
-    v1::GearboxTotal t = totals_;
+    v1::GearboxTotal t;
+    double loudest_energy_rate_w = 0.0;
+    for (std::size_t i = 0; i < recorded_.size(); ++i) {
+      if (!recorded_[i]) continue;
+      const v1::OrbitMetrics& m = recorded_[i]->metrics;
+      t.set_included(t.included() + 1);
+      if (recorded_[i]->converged) t.set_converged(t.converged() + 1);
+      t.set_impact_rate_hz(t.impact_rate_hz() + m.impact_rate_driving_hz() +
+                           m.impact_rate_driven_hz());
+      t.set_impact_energy_rate_w(t.impact_energy_rate_w() + m.impact_energy_rate_w());
+      t.set_input_power_w(t.input_power_w() + m.input_power_w());
+      t.set_dissipated_power_w(t.dissipated_power_w() + m.dissipated_power_w());
+      if (m.impact_energy_rate_w() > loudest_energy_rate_w) {
+        loudest_energy_rate_w = m.impact_energy_rate_w();
+        t.set_loudest_gear(gears_[i].name);
+      }
+    }
     t.set_gears(gears_.size());
     t.set_rattle_index(core::RattleIndex(t.impact_energy_rate_w()));
     return t;
@@ -217,9 +225,13 @@ class GearboxCall final : public PooledStreamCall<v1::GearboxResponse> {
   int helpers_ = 0;             // borrowed workers still running; guarded by helpers_mutex_
   std::exception_ptr error_;    // guarded by helpers_mutex_
 
+  // What each gear adds to the totals, by request index; guarded by totals_mutex_.
+  struct Contribution {
+    bool converged;
+    v1::OrbitMetrics metrics;
+  };
   std::mutex totals_mutex_;
-  v1::GearboxTotal totals_;            // guarded by totals_mutex_
-  double loudest_energy_rate_w_ = 0.0;  // guarded by totals_mutex_
+  std::vector<std::optional<Contribution>> recorded_;
 };
 
 }  // namespace

@@ -85,7 +85,7 @@ TEST(GearboxRpc, StreamsEveryGearWithCoresSteadyStateThenTheTotals) {
   ASSERT_EQ(stream.totals.size(), 1u);
   const double inputs[][3] = {{800.0, 0.05, 46}, {1200.0, 0.08, 40}, {50.0, 0.2, 46}};
   std::set<std::uint64_t> seen;
-  double energy = 0.0, rate = 0.0, input = 0.0;
+  core::OrbitMetrics by_index[3];
   for (const v1::GearResult& gear : stream.gears) {
     SCOPED_TRACE(gear.name());
     seen.insert(gear.index());
@@ -98,19 +98,23 @@ TEST(GearboxRpc, StreamsEveryGearWithCoresSteadyStateThenTheTotals) {
     EXPECT_EQ(gear.result().strobe().x_m(), expected.poincare_points.back().x_m);  // bit for bit
     EXPECT_EQ(gear.result().metrics().impact_energy_rate_w(), expected.metrics.impact_energy_rate_w);
     EXPECT_EQ(gear.result().metrics().rattle_index(), expected.metrics.rattle_index);
-    energy += expected.metrics.impact_energy_rate_w;
-    rate += expected.metrics.impact_rate_driving_hz + expected.metrics.impact_rate_driven_hz;
-    input += expected.metrics.input_power_w;
+    by_index[gear.index()] = expected.metrics;
   }
   EXPECT_EQ(seen.size(), 3u);
+  double energy = 0.0, rate = 0.0, input = 0.0;
+  for (const core::OrbitMetrics& m : by_index) {
+    energy += m.impact_energy_rate_w;
+    rate = rate + m.impact_rate_driving_hz + m.impact_rate_driven_hz;  // as the server adds
+    input += m.input_power_w;
+  }
   const v1::GearboxTotal& total = stream.totals[0];
   EXPECT_EQ(total.gears(), 3u);
   EXPECT_EQ(total.included(), 3u);
   EXPECT_EQ(total.converged(), 3u);
-  // Summed in finishing order: equal to round-off in the order of addition.
-  EXPECT_NEAR(total.impact_energy_rate_w(), energy, 1e-15 * energy);
-  EXPECT_NEAR(total.impact_rate_hz(), rate, 1e-12 * rate);
-  EXPECT_NEAR(total.input_power_w(), input, 1e-15 * input);
+  // Summed in the request's order of the gears, whichever finished first: bit for bit.
+  EXPECT_EQ(total.impact_energy_rate_w(), energy);
+  EXPECT_EQ(total.impact_rate_hz(), rate);
+  EXPECT_EQ(total.input_power_w(), input);
   EXPECT_DOUBLE_EQ(total.rattle_index(), core::RattleIndex(total.impact_energy_rate_w()));
   // The held gear (50 rad/s^2 against 0.2 N m) does not rattle, the others do; the louder
   // of those two is named.

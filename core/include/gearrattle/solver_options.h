@@ -15,6 +15,12 @@ struct SolverStatistics {
   std::int64_t steps = -1;           // CVODE internal steps
   std::int64_t rhs_evaluations = -1; // CVODE right-hand side calls
   std::int64_t root_returns = -1;    // CVODE root returns
+  // Exact solver: closed-form evaluations of the motion (ContactMotion::At and
+  // FreeFlightMotion::At, each a few exponentials and sines) and root searches (a switch
+  // or a turning point located to a few ulps in time). The cost budget of the unit tests
+  // (cost_budget_test.cc) holds them; -1 for CVODE.
+  std::int64_t evaluations = -1;
+  std::int64_t root_searches = -1;
 };
 
 struct CvodeOptions {
