@@ -43,6 +43,6 @@ target_include_directories(gearrattle_core
 target_compile_features(gearrattle_core PUBLIC cxx_std_20)
 target_link_libraries(gearrattle_core
   PUBLIC Threads::Threads
-  PRIVATE Eigen3::Eigen SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  PRIVATE Eigen3::Eigen SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
           gearrattle::warnings)
 set_target_properties(gearrattle_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

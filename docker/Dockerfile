@@ -52,7 +52,8 @@ FROM debian:bookworm-slim AS runtime
 #   libgrpc29                libgrpc.so.29, libgpr.so.29, libupb.so.29, ...
 #   libprotobuf32            libprotobuf.so.32 (Protobuf 3.21)
 #   libabsl20220623          libabsl_*.so.20220623 (Abseil, used by gRPC)
-#   libsundials-cvode6       libsundials_cvode.so.6 (SUNDIALS 6.4)
+#   libsundials-cvodes6      libsundials_cvodes.so.6 (SUNDIALS 6.4: CVODE with the
+#                            quadratures of the power integrals)
 #   libsundials-nvecserial6  core links it; with Debian's linker defaults the binary does
 #                            not record it as NEEDED today, 0.5 MB against a change there
 #   libspdlog1.10, libfmt9   logging (spdlog 1.10 with the external fmt 9)
@@ -66,7 +67,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 \
-      libsundials-cvode6 libsundials-nvecserial6 \
+      libsundials-cvodes6 libsundials-nvecserial6 \
       libspdlog1.10 libfmt9 \
       libsqlite3-0 libssl3 \
       libcpp-httplib0.11 \

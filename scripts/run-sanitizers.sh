@@ -4,7 +4,8 @@
 # test executables are built in the sanitizer trees, to keep CI within its budget:
 #   asan: core - sweeps on threads, steady states, both solvers (SUNDIALS memory),
 #         input validation, the tangent dynamics (Floquet, shooting, continuation,
-#         Lyapunov, diagrams), the multi-harmonic and loose-gear closed forms; service -
+#         Lyapunov, diagrams), the multi-harmonic and loose-gear closed forms, the power
+#         integrals (closed forms and CVODES quadratures); service -
 #         conversion, limits, the cache tiers and the in-process gRPC service with its
 #         worker pool, streams, cancellation and the gearbox's borrowed workers.
 #   tsan: the threaded sweeps and steady states, and the cache (single flight, LRU and
@@ -22,7 +23,7 @@ cd "$(dirname "$0")/.."
 asan_tests=(sweep_test sweep_plan_test steady_state_test exact_solver_test cvode_propagator_test
             input_validation_test conversion_test limits_test cache_test cache_bounds_test
             floquet_test periodic_orbit_test continuation_test lyapunov_test bifurcation_test
-            rattle_test mesh_stiffness_test service_test dynamics_service_test
+            rattle_test mesh_stiffness_test power_integrals_test service_test dynamics_service_test
             gearbox_service_test)
 tsan_tests=(sweep_test sweep_plan_test steady_state_test cache_test cache_bounds_test)
 

@@ -1,7 +1,7 @@
 #include "cvode_integrator.h"
 
-#include <cvode/cvode.h>
-#include <cvode/cvode_ls.h>
+#include <cvodes/cvodes.h>
+#include <cvodes/cvodes_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.hpp>
 #include <sundials/sundials_types.h>
@@ -64,6 +64,12 @@ const OdeSystem& SystemOf(void* user_data) {
 
 int RightHandSide(sunrealtype t, N_Vector y, N_Vector y_dot, void* user_data) {
   SystemOf(user_data).RightHandSide(t, N_VGetArrayPointer(y), N_VGetArrayPointer(y_dot));
+  return 0;
+}
+
+int QuadratureRightHandSide(sunrealtype t, N_Vector y, N_Vector q_dot, void* user_data) {
+  SystemOf(user_data).QuadratureRightHandSide(t, N_VGetArrayPointer(y),
+                                               N_VGetArrayPointer(q_dot));
   return 0;
 }
 
@@ -137,12 +143,14 @@ struct CvodeIntegrator::Handles {
   // Counters of integrations already restarted (CVodeReInit zeroes CVODE's own).
   std::int64_t banked_steps = 0;
   std::int64_t banked_rhs = 0;
+  int quadrature_count = 0;  // in use; 0: CVODE's quadrature memory is freed
 
   // SUNDIALS objects, in construction order (destroyed in reverse).
   sundials::Context context;
   NVectorPtr state;
   NVectorPtr interpolated;
   NVectorPtr tolerance;
+  NVectorPtr quadratures;
   MatrixPtr jacobian;
   LinearSolverPtr linear_solver;
   NonlinearSolverPtr nonlinear_solver;
@@ -245,8 +253,42 @@ bool CvodeIntegrator::Restart(double t, double t_stop, const double* y) {
   std::copy(y, y + h.state_size, N_VGetArrayPointer(h.state.get()));
   // The stop time is set again after every restart: CVODE clears it once reached, and
   // whether CVodeReInit keeps it differs between versions.
-  return h.Check(CVodeReInit(h.cvode.get(), t, h.state.get()), "CVodeReInit") &&
-         h.Check(CVodeSetStopTime(h.cvode.get(), t_stop), "CVodeSetStopTime");
+  if (!h.Check(CVodeReInit(h.cvode.get(), t, h.state.get()), "CVodeReInit") ||
+      !h.Check(CVodeSetStopTime(h.cvode.get(), t_stop), "CVodeSetStopTime")) {
+    return false;
+  }
+  if (h.quadrature_count == 0) return true;
+  N_VConst(0.0, h.quadratures.get());
+  return h.Check(CVodeQuadReInit(h.cvode.get(), h.quadratures.get()), "CVodeQuadReInit");
+}
+
+bool CvodeIntegrator::UseQuadratures(int count) {
+  Handles& h = *handles_;
+  if (count == h.quadrature_count) return true;
+  if (h.quadrature_count != 0) {
+    CVodeQuadFree(h.cvode.get());
+    h.quadrature_count = 0;
+  }
+  if (count == 0) return true;
+  h.quadratures.reset(N_VNew_Serial(count, h.context));
+  if (!h.CheckNotNull(h.quadratures.get(), "N_VNew_Serial")) return false;
+  N_VConst(0.0, h.quadratures.get());
+  if (!h.Check(CVodeQuadInit(h.cvode.get(), QuadratureRightHandSide, h.quadratures.get()),
+               "CVodeQuadInit")) {
+    return false;
+  }
+  h.quadrature_count = count;
+  return true;
+}
+
+bool CvodeIntegrator::QuadraturesAt(double t, double* q) {
+  Handles& h = *handles_;
+  if (!h.Check(CVodeGetQuadDky(h.cvode.get(), t, 0, h.quadratures.get()), "CVodeGetQuadDky")) {
+    return false;
+  }
+  const sunrealtype* values = N_VGetArrayPointer(h.quadratures.get());
+  std::copy(values, values + h.quadrature_count, q);
+  return true;
 }
 
 CvodeIntegrator::StepResult CvodeIntegrator::Step(double t_stop, double* t_reached, double* y) {

@@ -28,6 +28,10 @@ class OdeSystem {
   virtual bool RootFunctions(double t, const double* y, double* g, int count) const = 0;
   // d f / d y, column major (BDF's Newton iteration only).
   virtual void Jacobian(double t, const double* y, double* jacobian) const = 0;
+  // The integrands of the quadratures q' = f_Q(t, y), only while the integrator has
+  // quadratures in use (CvodeIntegrator::UseQuadratures).
+  virtual void QuadratureRightHandSide(double /*t*/, const double* /*y*/,
+                                       double* /*q_dot*/) const {}
 };
 
 class CvodeIntegrator {
@@ -58,6 +62,14 @@ class CvodeIntegrator {
   bool RootDirections(int* directions);
   // The dense output of the last step at t.
   bool Interpolate(double t, double* y);
+  // `count` quadratures integrated alongside the state (CVODE's quadrature feature: the
+  // integrands are evaluated once per step, with the step's own method and step size, and
+  // stay out of the error test), zero at every restart; 0 turns them off, so that a run
+  // that wants none pays nothing.
+  bool UseQuadratures(int count);
+  // The quadratures at t inside the last step (their dense output): the integrals from
+  // the last restart to t.
+  bool QuadraturesAt(double t, double* q);
 
   // Internal steps and right-hand side calls since construction, over all restarts.
   bool Counters(std::int64_t* steps, std::int64_t* rhs_evaluations);

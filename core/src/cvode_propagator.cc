@@ -60,6 +60,8 @@ double AwayFromZero(double value) {
 // The largest state: (x, v) and, with the tangent, the state-transition matrix Phi of
 // the current arc by columns (Phi11, Phi21, Phi12, Phi22).
 constexpr int kTangentStateSize = 6;
+// The power integrals int F x' and int c x'^2, as CVODE quadratures.
+constexpr int kPowerQuadratures = 2;
 using StateBuffer = std::array<double, kTangentStateSize>;
 
 // The equation of motion in the current region, as CVODE's system; with `tangent`, also
@@ -102,6 +104,12 @@ class MeshSystem final : public OdeSystem {
       g[kJerkRoot] = AwayFromZero(dynamics_->Jerk(tau, y[0], y[1], region_));
     }
     return true;
+  }
+
+  // The power integrands F x' and c x'^2 of the region (the observer's WantsPower).
+  void QuadratureRightHandSide(double tau, const double* y, double* q_dot) const override {
+    q_dot[0] = dynamics_->Force(tau) * y[1];
+    q_dot[1] = dynamics_->model().DampingIn(region_) * y[1] * y[1];
   }
 
   // [[0, 1], [da/dx, da/dv]], column major; with the tangent, the same block for each
@@ -208,7 +216,9 @@ class CvodePropagator final : public Propagator {
                            const std::array<int, kAllRootCount>& critical_found) const;
   // Closes the arc at the switch, changes the region and restarts (or ends the stretch).
   StepOutcome TakeSwitch(Stretch* stretch, const CvodeSwitch& event);
-  void FinishStretch(Stretch* stretch);
+  // False when the arc's power integrals cannot be read.
+  bool FinishStretch(Stretch* stretch);
+  bool ReportPower(const Stretch& stretch, double tau_end);
 
   Sample SampleAt(const Stretch& stretch, const CvodePoint& p, Region region) const {
     return MakeSample(model_, stretch.time_origin + p.tau, region, p.x, p.v,
@@ -295,6 +305,11 @@ RunOutcome CvodePropagator::AdvancePiece(std::int64_t period_index, double tau_b
                                          const CancellationToken* cancel) {
   const bool tangent = observer != nullptr && observer->WantsTangent();
   if (!UseTangent(tangent)) return RunOutcome::kSolverFailure;  // failure() says why
+  const bool power = observer != nullptr && observer->WantsPower();
+  if (!active_->UseQuadratures(power ? kPowerQuadratures : 0)) {
+    Fail("");
+    return RunOutcome::kSolverFailure;
+  }
   Stretch stretch;
   stretch.time_origin = static_cast<double>(period_index) * period_;
   stretch.tau_end = tau_end;
@@ -365,7 +380,7 @@ CvodePropagator::StepOutcome CvodePropagator::TakeStep(Stretch* stretch) {
   stretch->previous = reached;
   stretch->previous_state = y;
   if (result == CvodeIntegrator::StepResult::kStopTime) {
-    FinishStretch(stretch);
+    if (!FinishStretch(stretch)) return Fail(active_->failure() + Where(*stretch, stretch->tau_end));
     return StepOutcome::kDone;
   }
   return StepOutcome::kContinue;
@@ -423,26 +438,27 @@ bool CvodePropagator::DeliverSamples(const Stretch& stretch, double window_start
 
 // The quadrature nodes of [window_start, bound], one step of the current region, from
 // the step's dense output (accurate to the integrator's tolerances).
-// With WantsPower() the rule's sums of F x' and c x'^2 are reported for the window.
 bool CvodePropagator::DeliverQuadrature(const Stretch& stretch, double window_start, double bound) {
   PropagationObserver* observer = stretch.observer;
-  if (observer == nullptr) return true;
-  const bool nodes = observer->WantsQuadrature();
-  const bool power = observer->WantsPower();
-  if (!nodes && !power) return true;
+  if (observer == nullptr || !observer->WantsQuadrature()) return true;
   bool ok = true;
   const Region region = system_->region();
-  const double damping = model_.DampingIn(region);
-  double input = 0.0, dissipated = 0.0;
   ForEachQuadratureNode(window_start, bound, QuadraturePiece(model_), [&](double tau, double w) {
     StateBuffer y{};
     if (!ok || !(ok = active_->Interpolate(tau, y.data()))) return;
-    if (nodes) observer->OnQuadratureNode(region, tau, w, y[0], y[1]);
-    input += w * model_.Force(tau) * y[1];
-    dissipated += w * damping * y[1] * y[1];
+    observer->OnQuadratureNode(region, tau, w, y[0], y[1]);
   });
-  if (ok && power) observer->OnPower(input, dissipated);
   return ok;
+}
+
+// The arc's power integrals: CVODE's quadratures restart at zero with the arc, so their
+// value at its end is the arc's.
+bool CvodePropagator::ReportPower(const Stretch& stretch, double tau_end) {
+  if (stretch.observer == nullptr || !stretch.observer->WantsPower()) return true;
+  double q[kPowerQuadratures] = {0.0, 0.0};
+  if (!active_->QuadraturesAt(tau_end, q)) return false;
+  stretch.observer->OnPower(q[0], q[1]);
+  return true;
 }
 
 void CvodePropagator::ReportCriticalRoots(const Stretch& stretch, const CvodePoint& reached,
@@ -464,6 +480,7 @@ CvodePropagator::StepOutcome CvodePropagator::TakeSwitch(Stretch* stretch,
   CvodePoint at = event.at;
   at.x = event.boundary_side * model_.half_backlash_m;
   ++statistics_.segments;
+  if (!ReportPower(*stretch, at.tau)) return Fail(active_->failure() + Where(*stretch, at.tau));
   if (observer != nullptr) {
     observer->OnArc(old_region, stretch->time_origin + stretch->arc_start,
                     stretch->time_origin + at.tau);
@@ -526,10 +543,11 @@ bool CvodePropagator::ReportSwitchTangent(const CvodePoint& at, Region before, R
 }
 
 // The last arc, cut by the end of the stretch rather than by a switch.
-void CvodePropagator::FinishStretch(Stretch* stretch) {
+bool CvodePropagator::FinishStretch(Stretch* stretch) {
   const CvodePoint& last = stretch->previous;
   stretch->phase_state->state = {last.x, last.v};
   ++statistics_.segments;
+  if (!ReportPower(*stretch, stretch->tau_end)) return false;
   if (stretch->observer != nullptr) {
     stretch->observer->OnArc(system_->region(), stretch->time_origin + stretch->arc_start,
                              stretch->time_origin + stretch->tau_end);
@@ -543,6 +561,7 @@ void CvodePropagator::FinishStretch(Stretch* stretch) {
     stretch->observer->OnCriticalPoint(CriticalKind::kArcEnd,
                                        SampleAt(*stretch, last, system_->region()), false);
   }
+  return true;
 }
 
 }  // namespace

@@ -195,3 +195,38 @@ TEST(ClosedFormPower, EveryArcsIntegralsSumToTheQuadratureOfTheSameOrbit) {
 
 }  // namespace
 }  // namespace gearrattle::core::internal
+
+namespace gearrattle::core::internal {
+namespace {
+
+// CVODE integrates the same two integrals as quadratures of its own steps (CVODES:
+// integrands evaluated once per step, outside the error test). Against the closed forms,
+// on the six paper cases and the multi-harmonic ones: CVODE's states are accurate to
+// ~1e-8 b at its default tolerances (docs/validation.md), and the integrals of F x' and
+// c x'^2 follow them to about that relative accuracy of the work scale; allowed 1e-7.
+TEST(ClosedFormPower, CvodeQuadraturesAgreeWithTheClosedForms) {
+  for (const PowerCase& c : Cases()) {
+    SCOPED_TRACE(c.name);
+    const Model model = ResolveModel(c.gear, c.loading, c.law).model;
+    SteadyStateOptions options;
+    options.keep_orbit_samples = false;
+    const SteadyStateResult exact = SolveSteadyState(model, options);
+    options.solver.kind = SolverKind::kCvode;
+    const SteadyStateResult cvode = SolveSteadyState(model, options);
+    ASSERT_TRUE(exact.converged() && cvode.converged());
+    ASSERT_EQ(exact.multiplicity, cvode.multiplicity);
+    const OrbitMetrics& e = exact.metrics;
+    const OrbitMetrics& n = cvode.metrics;
+    double largest_force = std::abs(model.mean_force_n) + model.force_amplitude_n;
+    for (const ForceHarmonic& h : model.harmonics) largest_force += std::abs(h.amplitude_n);
+    const double scale = largest_force * (e.x_max_m - e.x_min_m) / e.duration_s;
+    EXPECT_NEAR(n.input_power_w, e.input_power_w, 1e-7 * scale);
+    EXPECT_NEAR(n.dissipated_power_w, e.dissipated_power_w, 1e-7 * scale);
+    std::printf("[ measured ] %-52s CVODE - exact: P_in %.1e, P_diss %.1e of scale\n",
+                c.name.c_str(), std::abs(n.input_power_w - e.input_power_w) / scale,
+                std::abs(n.dissipated_power_w - e.dissipated_power_w) / scale);
+  }
+}
+
+}  // namespace
+}  // namespace gearrattle::core::internal

@@ -1,0 +1,97 @@
+// A deterministic cost budget, not a timing: the work one paper steady state does is
+// counted (closed-form evaluations and root searches of the exact solver, right-hand
+// sides of CVODE) and held below bounds, so that a change that multiplies the cost of a
+// call fails here on any machine, whatever its load. docs/performance.md ("What a steady
+// state computes, pass by pass") derives the minimum the bounds refer to.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "gearrattle/model.h"
+#include "gearrattle/steady_state.h"
+#include "test_support.h"
+
+namespace gearrattle::core {
+namespace {
+
+struct BudgetCase {
+  DampingLaw law;
+  double load_ratio;
+  // Measured when the budget was set (issue 23, 9d22e9a), with the default options (2048
+  // samples per period, Floquet multipliers on): 2 transient periods and the metrics
+  // period in every case.
+  std::int64_t evaluations;
+  std::int64_t root_searches;
+  std::int64_t rhs_evaluations;  // CVODE Adams at its defaults
+};
+
+// The six cases of the paper (docs/validation.md).
+constexpr BudgetCase kCases[] = {
+    {DampingLaw::kNonlinear, 0.5, 9178, 735, 45543},
+    {DampingLaw::kNonlinear, 0.996, 6086, 381, 33259},
+    {DampingLaw::kNonlinear, 2.0, 2484, 30, 21527},
+    {DampingLaw::kLinear, 0.5, 8260, 610, 51706},
+    {DampingLaw::kLinear, 0.996, 5149, 271, 33359},
+    {DampingLaw::kLinear, 2.0, 2381, 22, 48971},
+};
+
+// Headroom over the counts measured: a change that leaves the algorithm as it is moves
+// them by a few percent at most (another iteration count in a root search where the
+// rounding differs, e.g. another compiler's contraction of a product), a change that adds
+// a pass or a search per step multiplies them.
+constexpr double kHeadroom = 1.25;
+// The minimum docs/performance.md derives for the exact solver: the orbit's samples (the
+// RMS values need them) plus 4 evaluations per root search (a Newton iteration with the
+// closed form's slope to 4 ulps in time takes 3 to 5). The measured ratio is 1.11 to 1.84
+// (the rest: the search steps through the bounce trains and their halvings); 2.5 is the
+// ceiling a later feature may not lift.
+constexpr double kMostOverMinimum = 2.5;
+
+std::string Name(const BudgetCase& c) {
+  return std::string(c.law == DampingLaw::kNonlinear ? "GSND" : "GSLD") + " alpha " +
+         std::to_string(c.load_ratio);
+}
+
+TEST(CostBudget, ExactPaperSteadyStatesStayWithinTheirEvaluationBudget) {
+  for (const BudgetCase& c : kCases) {
+    SCOPED_TRACE(Name(c));
+    const Model model = testing::PaperModel(c.load_ratio, c.law);
+    SteadyStateOptions options;
+    const SteadyStateResult r = SolveSteadyState(model, options);
+    ASSERT_TRUE(r.converged()) << r.BriefReport();
+    const SolverStatistics& s = r.statistics;
+    const long long samples = static_cast<long long>(r.multiplicity) * options.samples_per_period;
+    const long long minimum = samples + 4 * s.root_searches;
+    EXPECT_LE(static_cast<double>(s.evaluations), kHeadroom * static_cast<double>(c.evaluations));
+    EXPECT_LE(static_cast<double>(s.root_searches),
+              kHeadroom * static_cast<double>(c.root_searches));
+    EXPECT_LE(static_cast<double>(s.evaluations), kMostOverMinimum * static_cast<double>(minimum));
+    std::printf("[ measured ] %-18s evaluations %lld, root searches %lld, segments %lld, "
+                "periods %d, minimum %lld, ratio %.2f\n",
+                Name(c).c_str(), static_cast<long long>(s.evaluations),
+                static_cast<long long>(s.root_searches), static_cast<long long>(s.segments),
+                r.periods_to_converge, minimum,
+                static_cast<double>(s.evaluations) / static_cast<double>(minimum));
+  }
+}
+
+TEST(CostBudget, CvodePaperSteadyStatesStayWithinTheirRightHandSideBudget) {
+  for (const BudgetCase& c : kCases) {
+    SCOPED_TRACE(Name(c));
+    const Model model = testing::PaperModel(c.load_ratio, c.law);
+    SteadyStateOptions options;
+    options.solver.kind = SolverKind::kCvode;
+    const SteadyStateResult r = SolveSteadyState(model, options);
+    ASSERT_TRUE(r.converged()) << r.BriefReport();
+    EXPECT_LE(static_cast<double>(r.statistics.rhs_evaluations),
+              kHeadroom * static_cast<double>(c.rhs_evaluations));
+    std::printf("[ measured ] %-18s rhs %lld, steps %lld, periods %d\n", Name(c).c_str(),
+                static_cast<long long>(r.statistics.rhs_evaluations),
+                static_cast<long long>(r.statistics.steps), r.periods_to_converge);
+  }
+}
+
+}  // namespace
+}  // namespace gearrattle::core
