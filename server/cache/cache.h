@@ -19,6 +19,12 @@ class CacheBackend {
   // nullopt on a miss, and on an entry that fails its checksum or version check (such an
   // entry is dropped so that it is recomputed).
   virtual std::optional<std::string> Get(const std::string& key) = 0;
+  // Served from memory or not at all: never waits on a disk or a network, so a gRPC
+  // thread may call it. A miss here is not counted (the Get that follows counts it);
+  // a backend without a memory tier always misses.
+  virtual std::optional<std::string> GetIfInMemory(const std::string& /*key*/) {
+    return std::nullopt;
+  }
   // Best effort: failures are logged and swallowed.
   virtual void Put(const std::string& key, const std::string& value) = 0;
   // e.g. "memory(lru 1024)", "sqlite:/path (lru 1024)", "none".

@@ -19,10 +19,18 @@ MemoryLruCache::MemoryLruCache(std::size_t capacity, std::size_t max_bytes,
 }
 
 std::optional<std::string> MemoryLruCache::Get(const std::string& key) {
+  return Find(key, /*count_miss=*/true);
+}
+
+std::optional<std::string> MemoryLruCache::GetIfInMemory(const std::string& key) {
+  return Find(key, /*count_miss=*/false);
+}
+
+std::optional<std::string> MemoryLruCache::Find(const std::string& key, bool count_miss) {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto found = index_.find(key);
   if (found == index_.end()) {
-    lookups_.misses.fetch_add(1, std::memory_order_relaxed);
+    if (count_miss) lookups_.misses.fetch_add(1, std::memory_order_relaxed);
     return std::nullopt;
   }
   lookups_.hits.fetch_add(1, std::memory_order_relaxed);

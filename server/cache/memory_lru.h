@@ -32,6 +32,8 @@ class MemoryLruCache final : public CacheBackend {
 
   // A hit makes the entry the most recently used.
   std::optional<std::string> Get(const std::string& key) override;
+  // Get without counting a miss.
+  std::optional<std::string> GetIfInMemory(const std::string& key) override;
   // Inserts or replaces, making the entry the most recently used.
   void Put(const std::string& key, const std::string& value) override;
   std::string Describe() const override;  // "memory(lru N)"
@@ -44,6 +46,7 @@ class MemoryLruCache final : public CacheBackend {
   using Entry = std::pair<std::string, std::string>;  // key, value
 
   void EvictUntilWithinBounds();  // with mutex_ held
+  std::optional<std::string> Find(const std::string& key, bool count_miss);
 
   const std::size_t capacity_;
   const std::size_t max_bytes_;

@@ -146,4 +146,8 @@ void SingleFlightCache::Put(const std::string& key, const std::string& value) {
   impl_->backend->Put(key, value);
 }
 
+std::optional<std::string> SingleFlightCache::GetIfInMemory(const std::string& key) {
+  return impl_->backend->GetIfInMemory(key);
+}
+
 }  // namespace gearrattle::server

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "gearrattle/cancellation.h"
@@ -65,6 +66,10 @@ class SingleFlightCache {
   // Stores a value computed outside GetOrCompute (a caller that gave up on sharing),
   // replacing what the backend holds for `key`.
   void Put(const std::string& key, const std::string& value);
+
+  // The backend's value for `key` if it has it in memory (CacheBackend::GetIfInMemory):
+  // what a gRPC thread may look up without handing the call to a worker.
+  std::optional<std::string> GetIfInMemory(const std::string& key);
 
  private:
   struct Impl;

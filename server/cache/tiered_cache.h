@@ -27,6 +27,10 @@ class TieredCache final : public CacheBackend {
               CacheCounters* counters = nullptr);
 
   std::optional<std::string> Get(const std::string& key) override;
+  // The LRU's entry, if it holds one.
+  std::optional<std::string> GetIfInMemory(const std::string& key) override {
+    return front_.GetIfInMemory(key);
+  }
   void Put(const std::string& key, const std::string& value) override;
   std::string Describe() const override;  // "<persistent> (lru N)"
 

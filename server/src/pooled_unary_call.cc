@@ -16,10 +16,16 @@ void PooledUnaryCall::Start(const std::function<void()>& prepare) {
     Complete(DrainingStatus());
     return;
   }
+  std::optional<grpc::Status> answered;
   try {
     prepare();
+    answered = AnswerWithoutPool();
   } catch (...) {
     Complete(ToGrpcStatus(std::current_exception()));
+    return;
+  }
+  if (answered) {
+    Complete(std::move(*answered));
     return;
   }
   if (!service_->pool.TrySubmit([this] { Run(); })) Complete(PoolFullStatus());

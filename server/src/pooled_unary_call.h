@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string_view>
 
 #include <grpcpp/grpcpp.h>
@@ -38,6 +39,11 @@ class PooledUnaryCall : public grpc::ServerUnaryReactor {
   // On a pool thread: fills the response and returns the status to finish with; an
   // exception finishes with its status.
   virtual grpc::Status Compute() = 0;
+  // On the gRPC thread, after the preparation: the status to finish with when the call
+  // can be answered at once without the pool (a result the cache holds in memory: a
+  // lookup of microseconds, which the hop to a worker and back would double), nullopt to
+  // queue Compute(). An exception finishes with its status.
+  virtual std::optional<grpc::Status> AnswerWithoutPool() { return std::nullopt; }
 
   ServiceContext* service() const { return service_; }
   RequestLog& log() { return log_; }

@@ -47,6 +47,19 @@ SteadyLookup SolveThroughCache(SingleFlightCache* cache, const std::string& key,
   return lookup;
 }
 
+std::optional<SteadyLookup> LookUpInMemory(SingleFlightCache* cache, const std::string& key,
+                                           ServerMetrics* metrics) {
+  std::optional<std::string> bytes = cache->GetIfInMemory(key);
+  if (!bytes) return std::nullopt;
+  std::optional<SteadyValue> value = SteadyValue::Decode(std::move(*bytes));
+  SteadyLookup lookup;
+  if (!value || !value->ParseResult(&lookup.result)) return std::nullopt;
+  lookup.value = std::move(*value);
+  lookup.cache_hit = true;
+  metrics->SteadyServed(ServerMetrics::SteadySource::kCache);
+  return lookup;
+}
+
 SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string& key,
                                     const core::Model& model,
                                     const core::SteadyStateOptions& options,

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "cache/single_flight.h"
@@ -31,6 +32,13 @@ using SteadySolver = std::function<core::SteadyStateResult(const core::Cancellat
 SteadyLookup SolveThroughCache(SingleFlightCache* cache, const std::string& key,
                                const SteadySolver& solve, const core::CancellationToken* cancel,
                                ServerMetrics* metrics);
+
+// The stored result for `key` if the cache holds it in memory (a hit that needs no disk,
+// no network and no computation), counted in `metrics` as served from the cache;
+// nullopt otherwise, also when the entry does not decode (the full lookup then deals
+// with it).
+std::optional<SteadyLookup> LookUpInMemory(SingleFlightCache* cache, const std::string& key,
+                                           ServerMetrics* metrics);
 
 // Throws core::InvalidInputError when core rejects the options. Counts the result's
 // source in `metrics`.

@@ -5,6 +5,7 @@
 // so that every later request for the key can have them); the answer parses them out of
 // the value only when include_orbit. The envelopes and events, a few per period, always
 // come.
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -42,6 +43,14 @@ class OrbitCall : public PooledUnaryCall {
       return grpc::Status(grpc::StatusCode::CANCELLED, "the computation was cancelled");
     }
     return grpc::Status::OK;
+  }
+
+  // A result the cache holds in memory is answered on the gRPC thread.
+  std::optional<grpc::Status> AnswerWithoutPool() override {
+    std::optional<SteadyLookup> lookup =
+        LookUpInMemory(&service()->cache, key_, service()->metrics);
+    if (!lookup) return std::nullopt;
+    return Answer(std::move(*lookup));
   }
 
   void set_key(std::string key) {

@@ -371,6 +371,17 @@ TEST(MemoryLruCache, ReturnsWhatWasPut) {
   EXPECT_EQ(cache.Get("k"), std::string("v\0w", 3));
 }
 
+TEST(MemoryLruCache, AnswersFromMemoryCountingTheHitButNotTheMiss) {
+  LocalCacheCounters counters;
+  MemoryLruCache cache(4, MemoryLruCache::kDefaultMaxBytes, &counters);
+  EXPECT_EQ(cache.GetIfInMemory("k"), std::nullopt);
+  cache.Put("k", "v");
+  EXPECT_EQ(cache.GetIfInMemory("k"), "v");
+  const CacheTierCounters& memory = counters.Tier("memory");
+  EXPECT_EQ(memory.hits.load(), 1u);
+  EXPECT_EQ(memory.misses.load(), 0u);  // the full Get after a memory miss counts it
+}
+
 TEST(MemoryLruCache, EvictsTheLeastRecentlyUsedEntryWhenFull) {
   MemoryLruCache cache(2);
   cache.Put("a", "1");
@@ -626,6 +637,18 @@ TEST(TieredCache, FillsTheLruFromAPersistentHit) {
   EXPECT_EQ(cache.Get("k"), "v");
   EXPECT_EQ(cache.Get("k"), "v");
   EXPECT_EQ(counter->gets, 1);  // the second read was served by the LRU
+}
+
+TEST(TieredCache, AnswersFromMemoryWithoutReachingThePersistentBackend) {
+  auto persistent = std::make_unique<CountingBackend>();
+  CountingBackend* counter = persistent.get();
+  counter->Put("on disk only", "v");
+  TieredCache cache(4, std::move(persistent));
+  EXPECT_EQ(cache.GetIfInMemory("on disk only"), std::nullopt);
+  EXPECT_EQ(counter->gets, 0);  // a gRPC thread never waits on the disk
+  EXPECT_EQ(cache.Get("on disk only"), "v");
+  EXPECT_EQ(cache.GetIfInMemory("on disk only"), "v");  // the read filled the LRU
+  EXPECT_EQ(counter->gets, 1);
 }
 
 TEST(TieredCache, WritesThroughToThePersistentBackend) {

@@ -324,6 +324,47 @@ TEST(SteadyStateRpc, AMissIsComputedAndTheSameRequestThenHitsTheSameKey) {
   EXPECT_TRUE(BitEqual(with_orbit.orbit().samples().x_m(), expected.orbit.x_m));
 }
 
+// A result the cache holds in memory is answered on the gRPC thread: it waits for no
+// worker. With the only worker busy on a long simulation, a repeated SteadyState comes
+// back at once, a hit, while a new one waits for the worker until its deadline.
+TEST(SteadyStateRpc, AResultHeldInMemoryIsAnsweredWhileEveryWorkerIsBusy) {
+  ServiceConfig config = TestServer::DefaultConfig();
+  config.workers = 1;
+  TestServer server(config);
+  v1::SteadyStateRequest request;
+  request.mutable_options()->set_samples_per_period(256);
+  v1::SteadyStateResponse first;
+  ASSERT_TRUE(CallSteadyState(server.stub(), request, &first).ok());
+
+  grpc::ClientContext busy;
+  auto running = server.stub().Simulate(&busy, LongSimulation());
+  v1::SimulateResponse response;
+  ASSERT_TRUE(running->Read(&response));  // the worker runs it (about a minute)
+
+  auto call_with_deadline = [&](const v1::SteadyStateRequest& r, v1::SteadyStateResponse* out,
+                                std::chrono::milliseconds deadline) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + deadline);
+    return server.stub().SteadyState(&context, r, out);
+  };
+  v1::SteadyStateResponse again;
+  // 5 s: far more than a hit takes (microseconds), far less than the simulation.
+  const grpc::Status hit = call_with_deadline(request, &again, std::chrono::seconds(5));
+  EXPECT_TRUE(hit.ok()) << hit.error_message();
+  EXPECT_TRUE(again.cache_hit());
+  EXPECT_EQ(again.result().SerializeAsString(), first.result().SerializeAsString());
+  v1::SteadyStateRequest other = request;
+  other.mutable_model()->mutable_loading()->mutable_forces()->set_load_ratio(0.7);
+  v1::SteadyStateResponse waited;
+  EXPECT_EQ(call_with_deadline(other, &waited, std::chrono::milliseconds(300)).error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+
+  busy.TryCancel();
+  while (running->Read(&response)) {
+  }
+  EXPECT_TRUE(server.WaitUntilIdle());
+}
+
 TEST(SteadyStateRpc, EachBadInputIsInvalidArgumentNamingItsField) {
   TestServer server;
   struct Case {
