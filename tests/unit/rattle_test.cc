@@ -166,17 +166,17 @@ TEST(MultiHarmonicForcing, ExactSolverAgreesWithCvodeOnALooseGear) {
 // Energy balance.
 
 // Over a periodic orbit the spring is conservative and x returns, so the mean power of
-// the forcing equals the mean power of the damping. Both are exact integrals (8-point
-// Gauss-Legendre on pieces of at most T / (64 j_max) of closed-form arcs: quadrature
-// error far below round-off), so the balance holds to the round-off of summing F x'
-// over a few thousand nodes. That round-off scales with the work the forcing does in
-// and out over a period, ~ max|F| (x_max - x_min) / T, not with the net power: a loose
-// gear held on its flank has a net power of 1e-10 W out of a work scale of 1e-3 W. So
-// the residual is measured against that scale. A few thousand nodes give ~1e-13 of it;
-// a held gear's x' is itself a small difference of closed-form terms, some hundred ulps
-// off, so 1e-11 is allowed. Measured when written: 2e-16 to 6e-16 of the scale (1e-15 to
-// 4e-15 of the dissipated power) on the impacting orbits, 8.4e-13 of the scale (1.8e-9
-// of the dissipated power) on the held gear.
+// the forcing equals the mean power of the damping. Both are exact integrals (closed
+// forms per arc; an 8-point Gauss-Legendre rule, far below round-off, on damped free
+// flight), so the balance holds to the round-off of summing them over the arcs. That
+// round-off scales with the work the forcing does in and out over a period, ~ max|F|
+// (x_max - x_min) / T, not with the net power: a loose gear held on its flank has a net
+// power of 1e-10 W out of a work scale of 1e-3 W. So the residual is measured against
+// that scale; a held gear's x' is itself a small difference of closed-form terms, some
+// hundred ulps off, so 1e-11 is allowed. Measured with the closed forms (issue 23): 0 to
+// 1.5e-16 of the scale on the impacting orbits, 2.9e-16 of the scale (6.3e-13 of the
+// dissipated power) on the held gear; with the Gauss rule on every arc before, up to
+// 8.4e-13 of the scale.
 constexpr double kEnergyBalanceOfWorkScale = 1e-11;
 
 struct BalanceCase {
