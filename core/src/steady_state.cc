@@ -104,31 +104,26 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
       options.initial_state,
       internal::InitialRegion(model, options.initial_state, model.phase_rad)};
 
-  // Strobe points x_0 (the initial state), x_1, ...; only the last 2 k_max are needed.
-  std::deque<State> history{options.initial_state};
-  const std::size_t history_size = 2 * static_cast<std::size_t>(options.max_multiplicity);
-  int multiplicity = 0;
-  int n = 0;
-  while (n < options.max_periods) {
-    const RunOutcome outcome =
-        propagator->Advance(n, 0.0, period, &phase_state, nullptr, cancel);
-    if (outcome != RunOutcome::kCompleted) {
-      result.outcome = FromRunOutcome(outcome);
-      result.message = outcome == RunOutcome::kCancelled ? "cancelled by the caller"
-                                                         : propagator->failure_message();
-      result.periods_to_converge = -1;
-      result.statistics = propagator->statistics();
-      return finish(result);
-    }
-    ++n;
-    history.push_back(phase_state.state);
-    if (history.size() > history_size) history.pop_front();
-    if (n >= 2) {
-      multiplicity = internal::DetectMultiplicity(history, options.max_multiplicity, x_tolerance,
-                                        v_tolerance, model.NaturalFrequency());
-      if (multiplicity > 0) break;
-    }
+  // Strobe points x_0 (the initial state), x_1, ...; only the last 2 k_max are kept.
+  const internal::StrobeIteration<State> iterated = internal::IterateStrobes(
+      options.initial_state, options.max_periods, options.max_multiplicity,
+      internal::GearPairStrobeTest(x_tolerance, v_tolerance, model.NaturalFrequency()),
+      [&](int n, State* state) {
+        const RunOutcome outcome = propagator->Advance(n, 0.0, period, &phase_state, nullptr, cancel);
+        *state = phase_state.state;
+        return outcome;
+      });
+  if (iterated.outcome != RunOutcome::kCompleted) {
+    result.outcome = FromRunOutcome(iterated.outcome);
+    result.message = iterated.outcome == RunOutcome::kCancelled ? "cancelled by the caller"
+                                                                : propagator->failure_message();
+    result.periods_to_converge = -1;
+    result.statistics = propagator->statistics();
+    return finish(result);
   }
+  const std::deque<State>& history = iterated.history;
+  const int multiplicity = iterated.multiplicity;
+  const int n = iterated.periods;
 
   const int k = multiplicity > 0 ? multiplicity : 1;
   if (multiplicity > 0) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
@@ -46,6 +47,33 @@ TEST(SteadyState, DoesNotMistakeAnAlternatingApproachForASubharmonic) {
   ASSERT_TRUE(r.converged());
   EXPECT_EQ(r.metrics.status, ImpactStatus::kNonImpact);
   EXPECT_EQ(r.multiplicity, 1);
+}
+
+// A period-2 orbit approached with a slowly decaying negative multiplier (-0.68): the
+// 4-period test passes before the 2-period one (x_n - x_(n-4) shrinks by 1 - mu^2, x_n -
+// x_(n-2) by 1 - mu), and both solvers reported period 4 before issue 24. The reported
+// period is the smallest: 2, whose two strobe points are distinct (micrometres apart),
+// and the multipliers are those of 2 periods, mu and a fast one.
+TEST(SteadyState, ReportsTheSmallestPeriodWhenAMultipleOfItRepeatsFirst) {
+  LoadingSpec loading;
+  loading.load_ratio = 0.636;
+  loading.frequency_hz = 529.24;
+  loading.harmonics = {{3, 199.815, -3.1127}, {4, 91.277, 0.9726}, {6, 258.26, 0.3221}};
+  const Model model = ResolveModel(GearPairSpec{}, loading, DampingLaw::kNonlinear).model;
+  for (SolverKind solver : {SolverKind::kExact, SolverKind::kCvode}) {
+    SCOPED_TRACE(std::string(ToString(solver)));
+    SteadyStateOptions options;
+    options.solver.kind = solver;
+    options.keep_orbit_samples = false;
+    const SteadyStateResult r = SolveSteadyState(model, options);
+    ASSERT_TRUE(r.converged()) << r.BriefReport();
+    EXPECT_EQ(r.multiplicity, 2);
+    ASSERT_EQ(r.poincare_points.size(), 2u);
+    EXPECT_GT(std::abs(r.poincare_points[0].x_m - r.poincare_points[1].x_m), 1e-7);
+    // -0.6786 with the exact solver, -0.6786 with CVODE: one multiplier of the 2-period
+    // map, not its square (0.46, that of 4 periods).
+    EXPECT_NEAR(r.floquet.multipliers[0].re, -0.6786, 1e-3);
+  }
 }
 
 TEST(SteadyState, DefaultToleranceDependsOnTheSolver) {
