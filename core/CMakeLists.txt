@@ -31,6 +31,13 @@ add_library(gearrattle_core
   src/sweep.cc
   src/sweep_parameter.cc
   src/sweep_plan.cc
+  src/system_arc.cc
+  src/system_cvode_propagator.cc
+  src/system_dynamics.cc
+  src/system_exact_propagator.cc
+  src/system_orbit_observer.cc
+  src/system_steady_state.cc
+  src/system_validation.cc
   src/tangent.cc
   src/trajectory.cc
   src/types.cc

@@ -22,6 +22,12 @@ foreach(source ${unit_sources})
 endforeach()
 # Meissner's monodromy from Eigen's matrix exponential, independent of our closed forms.
 target_link_libraries(mesh_stiffness_test PRIVATE Eigen3::Eigen)
+# The system engine's internals are Eigen types.
+foreach(test system_arc_test system_engine_test)
+  if(TARGET ${test})
+    target_link_libraries(${test} PRIVATE Eigen3::Eigen)
+  endif()
+endforeach()
 
 if(TARGET gearrattle::server)
   # Service and cache tests: an in-process server, real SQLite files in a temp dir.

@@ -1,0 +1,234 @@
+#include "system_arc.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "phi_functions.h"
+
+namespace gearrattle::core::internal {
+namespace {
+
+// int_0^s e^(lambda (s - u)) e^(mu u) du, given e^(lambda s) and e^(mu s).
+Complexd Convolution(Complexd lambda, Complexd mu, double s, Complexd e_lambda, Complexd e_mu) {
+  const Complexd d = mu - lambda;
+  const Complexd x = d * s;
+  if (std::abs(x) < phi_detail::kSeriesRadius) return s * e_lambda * phi_detail::Series(x, 1);
+  return (e_mu - e_lambda) / d;
+}
+
+}  // namespace
+
+SystemArc::SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& region,
+                     double tau0, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0)
+    : region_(region), tau0_(tau0), n_(dynamics.size()),
+      r_(region.free_directions()), m_(region.modes()), q0_(q0), v0_(v0) {
+  const Eigen::MatrixXd& split = region.SplitOf();
+  const int nw = n_ - r_;
+  a0_ = split.topRows(r_) * q0;
+  a0_rate_ = split.topRows(r_) * v0;
+  if (m_ > 0) {
+    Eigen::VectorXd y(m_);
+    y << split.bottomRows(nw) * q0, split.bottomRows(nw) * v0;
+    eta0_ = region.V_inverse() * y.cast<Complexd>();
+  }
+  const std::vector<ForcingTerm>& terms = dynamics.forcing();
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    const Complexd phase = std::exp(terms[t].rate * tau0);
+    rates_.push_back(terms[t].rate);
+    modal_.push_back(region.modal_forcing()[t] * phase);
+    free_.push_back(region.free_forcing()[t] * phase);
+  }
+  v_rows_ = region.V();
+}
+
+ArcPoint SystemArc::At(double s) const {
+  ArcPoint p;
+  p.s = s;
+  const std::size_t terms = rates_.size();
+  std::vector<Complexd> e_mu(terms);
+  for (std::size_t t = 0; t < terms; ++t) e_mu[t] = std::exp(rates_[t] * s);
+  if (m_ > 0) {
+    const Eigen::VectorXcd& lambda = region_.eigenvalues();
+    p.delta_eta.resize(m_);
+    for (int d = 0; d < 4; ++d) p.eta[d].resize(m_);
+    for (int k = 0; k < m_; ++k) {
+      const Complexd x = lambda(k) * s;
+      const Complexd e_lambda = std::exp(x);
+      // e^(lambda s) - 1 without cancellation for a small lambda s.
+      const Complexd e_lambda_minus_one =
+          std::abs(x) < phi_detail::kSeriesRadius ? x * phi_detail::Series(x, 1) : e_lambda - 1.0;
+      Complexd delta = e_lambda_minus_one * eta0_(k);
+      Complexd forced[3] = {0.0, 0.0, 0.0};  // sum G e^(mu s) mu^j, j = 0..2
+      for (std::size_t t = 0; t < terms; ++t) {
+        const Complexd g = modal_[t](k);
+        if (g == 0.0) continue;
+        delta += g * Convolution(lambda(k), rates_[t], s, e_lambda, e_mu[t]);
+        const Complexd ge = g * e_mu[t];
+        forced[0] += ge;
+        forced[1] += ge * rates_[t];
+        forced[2] += ge * rates_[t] * rates_[t];
+      }
+      p.delta_eta(k) = delta;
+      p.eta[0](k) = eta0_(k) + delta;
+      for (int d = 1; d < 4; ++d) p.eta[d](k) = lambda(k) * p.eta[d - 1](k) + forced[d - 1];
+    }
+  }
+  if (r_ > 0) {
+    p.delta_a = a0_rate_ * s;
+    p.delta_a_rate = Eigen::VectorXd::Zero(r_);
+    p.a[2] = Eigen::VectorXd::Zero(r_);
+    p.a[3] = Eigen::VectorXd::Zero(r_);
+    for (std::size_t t = 0; t < terms; ++t) {
+      const Complexd mu = rates_[t];
+      Complexd phi1 = 1.0, phi2 = 0.5;
+      if (mu != 0.0) {
+        const PhiAndExponential<Complexd> phi = EvaluatePhiAndExponentialImaginary(mu.imag() * s);
+        phi1 = phi.phi1;
+        phi2 = phi.phi2;
+      }
+      p.delta_a += (free_[t] * (s * s * phi2)).real();
+      p.delta_a_rate += (free_[t] * (s * phi1)).real();
+      p.a[2] += (free_[t] * e_mu[t]).real();
+      p.a[3] += (free_[t] * (e_mu[t] * mu)).real();
+    }
+  }
+  return p;
+}
+
+Eigen::VectorXd SystemArc::Displacement(const ArcPoint& p) const {
+  const int nw = n_ - r_;
+  Eigen::VectorXd q = q0_;
+  if (r_ > 0) q += region_.Z() * p.delta_a;
+  if (m_ > 0) q += region_.W() * (v_rows_.topRows(nw) * p.delta_eta).real();
+  return q;
+}
+
+Eigen::VectorXd SystemArc::Velocity(const ArcPoint& p) const {
+  const int nw = n_ - r_;
+  Eigen::VectorXd v = v0_;
+  if (r_ > 0) v += region_.Z() * p.delta_a_rate;
+  if (m_ > 0) v += region_.W() * (v_rows_.bottomRows(nw) * p.delta_eta).real();
+  return v;
+}
+
+Eigen::VectorXd SystemArc::Acceleration(const ArcPoint& p) const {
+  const int nw = n_ - r_;
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(n_);
+  if (r_ > 0) a += region_.Z() * p.a[2];
+  if (m_ > 0) a += region_.W() * (v_rows_.bottomRows(nw) * p.eta[1]).real();
+  return a;
+}
+
+bool SystemArc::Resonant(int k, std::size_t term) const {
+  const Complexd lambda = region_.eigenvalues()(k);
+  if (lambda == 0.0) return true;
+  const Complexd mu = rates_[term];
+  return std::abs(mu - lambda) < 1e-9 * (std::abs(mu) + std::abs(lambda));
+}
+
+ArcFunctional SystemArc::Functional(const Eigen::VectorXd& c) const {
+  ArcFunctional f;
+  const int nw = n_ - r_;
+  if (m_ > 0) {
+    const Eigen::RowVectorXcd cw = (c.transpose() * region_.W()).cast<Complexd>();
+    f.modal = cw * v_rows_.topRows(nw);
+    f.modal_rate = cw * v_rows_.bottomRows(nw);
+  }
+  if (r_ > 0) f.free = c.transpose() * region_.Z();
+  f.value0 = c.dot(q0_);
+  f.rate0 = c.dot(v0_);
+  const Eigen::VectorXcd& lambda = region_.eigenvalues();
+  for (std::size_t t = 0; t < rates_.size(); ++t) {
+    Complexd forced = 0.0;
+    for (int k = 0; k < m_; ++k) {
+      if (Resonant(k, t)) continue;
+      forced += f.modal(k) * modal_[t](k) / (rates_[t] - lambda(k));
+    }
+    f.forced.push_back(std::abs(forced));
+    f.free_forced.push_back(
+        r_ > 0 ? std::abs((f.free.cast<Complexd>() * free_[t]).value()) : 0.0);
+  }
+  return f;
+}
+
+double SystemArc::Value(const ArcFunctional& f, const ArcPoint& p, int n) const {
+  switch (n) {
+    case 0:
+      return f.value0 + (m_ > 0 ? (f.modal * p.delta_eta).value().real() : 0.0) +
+             (r_ > 0 ? f.free.dot(p.delta_a) : 0.0);
+    case 1:
+      return f.rate0 + (m_ > 0 ? (f.modal_rate * p.delta_eta).value().real() : 0.0) +
+             (r_ > 0 ? f.free.dot(p.delta_a_rate) : 0.0);
+    default:  // b^(n) = V_v eta^(n-1)
+      return (m_ > 0 ? (f.modal_rate * p.eta[n - 1]).value().real() : 0.0) +
+             (r_ > 0 ? f.free.dot(p.a[n]) : 0.0);
+  }
+}
+
+double SystemArc::DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int n,
+                                  double h) const {
+  double bound = 0.0;
+  const Eigen::VectorXcd& lambda = region_.eigenvalues();
+  const std::size_t terms = rates_.size();
+  for (int k = 0; k < m_; ++k) {
+    const double c = std::abs(f.modal(k));
+    if (c == 0.0) continue;
+    const double l = std::abs(lambda(k));
+    const double ln = std::pow(l, n);
+    bool secular = lambda(k) == 0.0;
+    for (std::size_t t = 0; t < terms && !secular; ++t) secular = Resonant(k, t) && modal_[t](k) != 0.0;
+    if (secular) {
+      // eta^(n)(s + d) = lambda^n e^(lambda d) eta(s) + sum_tau G e^(mu s) d^n/dd^n E(d):
+      // |d^n E| <= sum_j |lambda|^j |mu|^(n-1-j) + |lambda|^n d.
+      double mode = ln * std::abs(p.eta[0](k));
+      for (std::size_t t = 0; t < terms; ++t) {
+        const double g = std::abs(modal_[t](k));
+        if (g == 0.0) continue;
+        const double mu = std::abs(rates_[t]);
+        double e = ln * h;
+        for (int j = 0; j < n; ++j) e += std::pow(l, j) * std::pow(mu, n - 1 - j);
+        mode += g * e;
+      }
+      bound += c * mode;
+      continue;
+    }
+    // The transient e^(lambda s) (eta(s) - forced part at s), which only decays.
+    Complexd transient = p.eta[0](k);
+    for (std::size_t t = 0; t < terms; ++t) {
+      transient -= modal_[t](k) * std::exp(rates_[t] * p.s) / (rates_[t] - lambda(k));
+    }
+    bound += c * ln * std::abs(transient);
+  }
+  for (std::size_t t = 0; t < terms; ++t) {
+    const double mu = std::abs(rates_[t]);
+    bound += std::pow(mu, n) * f.forced[t];
+    if (r_ > 0 && n >= 2) bound += std::pow(mu, n - 2) * f.free_forced[t];
+  }
+  return bound;
+}
+
+Eigen::MatrixXd SystemArc::Transition(double s) const {
+  const int nw = n_ - r_;
+  const Eigen::MatrixXd& split = region_.SplitOf();
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(2 * n_, 2 * n_);
+  if (r_ > 0) {
+    const Eigen::MatrixXd zs = region_.Z() * split.topRows(r_);
+    phi.topLeftCorner(n_, n_) += zs;
+    phi.topRightCorner(n_, n_) += s * zs;
+    phi.bottomRightCorner(n_, n_) += zs;
+  }
+  if (m_ > 0) {
+    const Eigen::VectorXcd exponentials = (region_.eigenvalues() * s).array().exp();
+    const Eigen::MatrixXd e =
+        (region_.V() * exponentials.asDiagonal() * region_.V_inverse()).real();
+    const Eigen::MatrixXd& w = region_.W();
+    const Eigen::MatrixXd sb = split.bottomRows(nw);
+    phi.topLeftCorner(n_, n_) += w * e.topLeftCorner(nw, nw) * sb;
+    phi.topRightCorner(n_, n_) += w * e.topRightCorner(nw, nw) * sb;
+    phi.bottomLeftCorner(n_, n_) += w * e.bottomLeftCorner(nw, nw) * sb;
+    phi.bottomRightCorner(n_, n_) += w * e.bottomRightCorner(nw, nw) * sb;
+  }
+  return phi;
+}
+
+}  // namespace gearrattle::core::internal

@@ -1,0 +1,88 @@
+// Internal: the motion of a system on one arc (one region, from a start state at tau0 of
+// the period) in closed form, and what the switch search needs of it: any linear
+// functional c^T q (a gap, a coordinate) with its derivatives at a point, and bounds on
+// its higher derivatives over a piece of the arc (docs/systems.md).
+//
+// With the region's split q = Z a + W b and modes eta = V^-1 [b; b']:
+//   eta_k(s) = e^(lambda_k s) eta_k(0) + sum_tau G_tau,k e^(mu_tau tau0) E(lambda_k, mu_tau, s),
+//   E(lambda, mu, s) = int_0^s e^(lambda (s - u)) e^(mu u) du = s e^(lambda s) phi_1((mu - lambda) s),
+//   a(s) = a(0) + a'(0) s + sum_tau R_tau e^(mu_tau tau0) s^2 phi_2(mu_tau s),
+// G the region's modal forcing and R its free-direction forcing. E stays exact when
+// mu = lambda (resonance, and the zero eigenvalue under a constant force: secular
+// growth) and on short arcs.
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "system_dynamics.h"
+
+namespace gearrattle::core::internal {
+
+// Everything at one time s of the arc: the modal amplitudes and the free coordinates
+// with their first three derivatives. Positions and velocities are kept as increments
+// from the arc's start (delta_eta = eta(s) - eta(0), delta_a, delta_a_rate), so that the
+// state is q(0) plus increments: exactly the start state at s = 0, and never the start
+// state reconstructed through V V^-1 (which rounds to cond(V) ulps).
+struct ArcPoint {
+  double s = 0.0;
+  Eigen::VectorXcd delta_eta;
+  Eigen::VectorXcd eta[4];  // eta and its first three derivatives
+  Eigen::VectorXd delta_a, delta_a_rate;
+  Eigen::VectorXd a[4];     // a'' and a''' in [2] and [3] ([0] and [1] unused)
+};
+
+// c^T q on an arc, with what its bounds need: its coefficients on the modes and the free
+// directions, its value and rate at the start, and per forcing term the amplitude of its
+// forced response.
+struct ArcFunctional {
+  Eigen::RowVectorXcd modal;       // c^T W V_b
+  Eigen::RowVectorXcd modal_rate;  // c^T W V_v (the rows of V for b')
+  Eigen::RowVectorXd free;         // c^T Z
+  double value0 = 0.0, rate0 = 0.0;  // c^T q(0), c^T q'(0)
+  std::vector<double> forced;  // |forced response amplitude| per term (non-resonant modes)
+  std::vector<double> free_forced;  // |c^T Z R_tau| per term
+};
+
+class SystemArc {
+ public:
+  // The region must be usable (RegionDecomposition::failure() empty).
+  SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& region, double tau0,
+            const Eigen::VectorXd& q0, const Eigen::VectorXd& v0);
+
+  ArcPoint At(double s) const;
+  // q, v and q'' at a point.
+  Eigen::VectorXd Displacement(const ArcPoint& p) const;
+  Eigen::VectorXd Velocity(const ArcPoint& p) const;
+  Eigen::VectorXd Acceleration(const ArcPoint& p) const;
+
+  ArcFunctional Functional(const Eigen::VectorXd& c) const;
+  // The n-th derivative (0..3) of a functional at a point.
+  double Value(const ArcFunctional& f, const ArcPoint& p, int n) const;
+  // A bound on |d^n/ds^n f| over [p.s, p.s + h] (n = 2, 3, 4). Every mode has Re lambda
+  // <= 0 (the region is passive) and every forcing rate is imaginary or zero, which the
+  // bounds use.
+  double DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int n, double h) const;
+
+  // exp(A_R s) in (q, v) coordinates: the state-transition matrix of the arc up to s.
+  Eigen::MatrixXd Transition(double s) const;
+
+  double tau0() const { return tau0_; }
+  const RegionDecomposition& region() const { return region_; }
+
+ private:
+  bool Resonant(int k, std::size_t term) const;
+
+  const RegionDecomposition& region_;
+  double tau0_;
+  int n_, r_, m_;
+  Eigen::VectorXcd eta0_;
+  Eigen::VectorXd q0_, v0_, a0_, a0_rate_;
+  // Per forcing term: its rate, and G and R with the phase e^(mu tau0) of the arc's start.
+  std::vector<Complexd> rates_;
+  std::vector<Eigen::VectorXcd> modal_;
+  std::vector<Eigen::VectorXcd> free_;
+  Eigen::MatrixXcd v_rows_;  // the first N - r rows of V (b), then the last (b')
+};
+
+}  // namespace gearrattle::core::internal

@@ -1,0 +1,366 @@
+// The exact system engine (docs/systems.md): closed-form arcs (system_arc.h), and between
+// them the switches of the clearance elements, located on the gap functions by certified
+// bracketing.
+//
+// In a region every watched function phi = sign (w_e . q - stop) is >= 0 (the element
+// stays as it is while phi >= 0): between the stops u - g and g - l, in contact g - u or
+// l - g. The arc is walked in pieces no longer than 0.4 / (its fastest rate), and on each
+// piece each phi is shown either to stay positive (it cannot fall below its chord minus
+// h^2 max|phi''| / 8), or to be monotone (the same test on phi'), when a crossing is a sign
+// change; otherwise the zero of phi' is located first if phi'' keeps its sign, or the
+// piece is halved. A turning point of phi that just reaches zero (a grazing contact) thus
+// shows as a sign change on one side of the split.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bracketed_root.h"
+#include "propagator.h"
+#include "system_arc.h"
+#include "system_propagator.h"
+
+namespace gearrattle::core::internal {
+namespace {
+
+constexpr int kMaxArcsWithoutProgress = 64;
+// Halvings of a piece whose bounds cannot yet decide (2^-30 of a piece: far below any
+// contact phase of the motion).
+constexpr int kMaxSubdivisions = 30;
+// Pieces of at most this many radians of the region's fastest rate.
+constexpr double kPieceRadians = 0.4;
+
+bool CannotVanish(double left, double right, double h, double curvature) {
+  return left * right > 0.0 && std::min(std::abs(left), std::abs(right)) > 0.125 * h * h * curvature;
+}
+
+// One function the arc must watch: phi = sign (g_e - stop) >= 0 while element e stays.
+struct Watched {
+  int element = 0;
+  ElementState after = ElementState::kFree;  // its state once phi < 0
+  double sign = 1.0;
+  double stop = 0.0;
+  ArcFunctional functional;
+};
+
+class SystemExactPropagator final : public SystemPropagator {
+ public:
+  explicit SystemExactPropagator(const SystemModel& model) : dynamics_(model) {
+    statistics_.evaluations = 0;
+    statistics_.root_searches = 0;
+  }
+
+  RunOutcome Advance(std::int64_t period_index, double tau_begin, double tau_end,
+                     SystemPhaseState* state, SystemObserver* observer,
+                     const CancellationToken* cancel) override;
+  const SolverStatistics& statistics() const override { return statistics_; }
+  std::string failure_message() const override { return failure_; }
+  const SystemDynamics& dynamics() const override { return dynamics_; }
+
+ private:
+  struct Crossing {
+    double s = std::numeric_limits<double>::infinity();
+    std::vector<int> watched;  // those that cross at s (within the root tolerance)
+  };
+
+  ArcPoint At(const SystemArc& arc, double s) {
+    ++statistics_.evaluations;
+    return arc.At(s);
+  }
+  std::vector<Watched> WatchedFunctions(const SystemArc& arc, RegionKey key) const;
+  double Phi(const SystemArc& arc, const Watched& w, const ArcPoint& p, int n) const {
+    return w.sign * arc.Value(w.functional, p, n) - (n == 0 ? w.sign * w.stop : 0.0);
+  }
+  // The first crossing of `w` in [left, right], if any.
+  std::optional<double> CrossingIn(const SystemArc& arc, const Watched& w, const ArcPoint& left,
+                                   const ArcPoint& right, int depth);
+  double LocateZero(const SystemArc& arc, const ArcFunctional& f, double offset, double sign,
+                    int n, const ArcPoint& left, const ArcPoint& right, double tau0);
+  // The turning points of every coordinate in [left, right].
+  void ReportTurningPoints(const SystemArc& arc, const ArcPoint& left, const ArcPoint& right,
+                           double time_origin, SystemObserver* observer);
+  void TurningPointsIn(const SystemArc& arc, int coordinate, const ArcFunctional& f,
+                       const ArcPoint& left, const ArcPoint& right, double time_origin,
+                       SystemObserver* observer, int depth);
+  Crossing Scan(const SystemArc& arc, std::vector<Watched>& watched, double s_max,
+                double time_origin, SystemObserver* observer);
+  void Deliver(const SystemArc& arc, RegionKey key, double s_end, double time_origin,
+               SystemObserver* observer);
+  void Switch(const SystemArc& arc, const std::vector<Watched>& watched, const Crossing& crossing,
+              double t, SystemPhaseState* state, SystemObserver* observer) const;
+
+  SystemDynamics dynamics_;
+  SolverStatistics statistics_;
+  std::string failure_;
+};
+
+std::vector<Watched> SystemExactPropagator::WatchedFunctions(const SystemArc& arc,
+                                                             RegionKey key) const {
+  std::vector<Watched> watched;
+  const std::vector<SystemElement>& elements = dynamics_.elements();
+  for (int e = 0; e < static_cast<int>(elements.size()); ++e) {
+    const SystemElement& el = elements[e];
+    const ArcFunctional f = arc.Functional(el.direction);
+    switch (StateOf(key, e)) {
+      case ElementState::kFree:
+        if (el.has_upper()) watched.push_back({e, ElementState::kUpper, -1.0, el.upper, f});
+        if (el.has_lower()) watched.push_back({e, ElementState::kLower, 1.0, el.lower, f});
+        break;
+      case ElementState::kUpper:
+        watched.push_back({e, ElementState::kFree, 1.0, el.upper, f});
+        break;
+      case ElementState::kLower:
+        watched.push_back({e, ElementState::kFree, -1.0, el.lower, f});
+        break;
+    }
+  }
+  return watched;
+}
+
+double SystemExactPropagator::LocateZero(const SystemArc& arc, const ArcFunctional& f,
+                                         double offset, double sign, int n,
+                                         const ArcPoint& left, const ArcPoint& right,
+                                         double tau0) {
+  ++statistics_.root_searches;
+  auto value = [&](const ArcPoint& p) { return sign * arc.Value(f, p, n) + offset; };
+  double lo_value = value(left);
+  // Shifted off zero, so that the finder's "reached the sign of f(hi)" means crossed.
+  if (lo_value == 0.0) {
+    lo_value = value(right) < 0.0 ? std::numeric_limits<double>::min()
+                                  : -std::numeric_limits<double>::min();
+  }
+  return FindSignChangeWithSlope(
+      [&](double s) {
+        const ArcPoint p = At(arc, s);
+        return std::pair(value(p), sign * arc.Value(f, p, n + 1));
+      },
+      left.s, right.s, lo_value, sign * arc.Value(f, left, n + 1), TimeTolerance(tau0 + right.s));
+}
+
+std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, const Watched& w,
+                                                        const ArcPoint& left,
+                                                        const ArcPoint& right, int depth) {
+  const double h = right.s - left.s;
+  // At the start of an arc every watched phi is >= 0 (the region says so), up to rounding.
+  const double phi_left = left.s == 0.0 ? std::max(Phi(arc, w, left, 0), 0.0) : Phi(arc, w, left, 0);
+  const double phi_right = Phi(arc, w, right, 0);
+  if (phi_left > 0.0 && phi_right > 0.0 &&
+      CannotVanish(phi_left, phi_right, h, arc.DerivativeBound(w.functional, left, 2, h))) {
+    return std::nullopt;
+  }
+  const double rate_left = Phi(arc, w, left, 1), rate_right = Phi(arc, w, right, 1);
+  if (CannotVanish(rate_left, rate_right, h, arc.DerivativeBound(w.functional, left, 3, h))) {
+    // Monotone: a crossing is a sign change.
+    if (!(phi_left >= 0.0 && phi_right < 0.0)) return std::nullopt;
+    return LocateZero(arc, w.functional, -w.sign * w.stop, w.sign, 0, left, right, arc.tau0());
+  }
+  const double curvature_left = Phi(arc, w, left, 2), curvature_right = Phi(arc, w, right, 2);
+  if (rate_left * rate_right < 0.0 &&
+      CannotVanish(curvature_left, curvature_right, h,
+                   arc.DerivativeBound(w.functional, left, 4, h))) {
+    // One turning point of phi: split there, phi is monotone on each side.
+    const double turn = LocateZero(arc, w.functional, 0.0, w.sign, 1, left, right, arc.tau0());
+    if (turn > left.s && turn < right.s) {
+      const ArcPoint middle = At(arc, turn);
+      if (auto first = CrossingIn(arc, w, left, middle, depth + 1)) return first;
+      return CrossingIn(arc, w, middle, right, depth + 1);
+    }
+  }
+  if (depth >= kMaxSubdivisions) {
+    if (!(phi_right < 0.0)) return std::nullopt;
+    return LocateZero(arc, w.functional, -w.sign * w.stop, w.sign, 0, left, right, arc.tau0());
+  }
+  const ArcPoint middle = At(arc, left.s + 0.5 * h);
+  if (auto first = CrossingIn(arc, w, left, middle, depth + 1)) return first;
+  return CrossingIn(arc, w, middle, right, depth + 1);
+}
+
+void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int coordinate,
+                                            const ArcFunctional& f, const ArcPoint& left,
+                                            const ArcPoint& right, double time_origin,
+                                            SystemObserver* observer, int depth) {
+  const double h = right.s - left.s;
+  const double rate_left = arc.Value(f, left, 1), rate_right = arc.Value(f, right, 1);
+  if (CannotVanish(rate_left, rate_right, h, arc.DerivativeBound(f, left, 3, h))) return;
+  const double curvature_left = arc.Value(f, left, 2), curvature_right = arc.Value(f, right, 2);
+  const bool simple = CannotVanish(curvature_left, curvature_right, h,
+                                   arc.DerivativeBound(f, left, 4, h));
+  if (simple || depth >= kMaxSubdivisions) {
+    if (!(rate_left * rate_right < 0.0)) return;
+    const double s = LocateZero(arc, f, 0.0, 1.0, 1, left, right, arc.tau0());
+    const ArcPoint p = At(arc, s);
+    observer->OnTurningPoint(time_origin + (arc.tau0() + s), coordinate, arc.Value(f, p, 0),
+                             rate_left > 0.0);
+    return;
+  }
+  const ArcPoint middle = At(arc, left.s + 0.5 * h);
+  TurningPointsIn(arc, coordinate, f, left, middle, time_origin, observer, depth + 1);
+  TurningPointsIn(arc, coordinate, f, middle, right, time_origin, observer, depth + 1);
+}
+
+void SystemExactPropagator::ReportTurningPoints(const SystemArc& arc, const ArcPoint& left,
+                                                const ArcPoint& right, double time_origin,
+                                                SystemObserver* observer) {
+  const int n = dynamics_.size();
+  for (int i = 0; i < n; ++i) {
+    const ArcFunctional f = arc.Functional(Eigen::VectorXd::Unit(n, i));
+    TurningPointsIn(arc, i, f, left, right, time_origin, observer, 0);
+  }
+  const std::vector<SystemElement>& elements = dynamics_.elements();
+  for (int e = 0; e < static_cast<int>(elements.size()); ++e) {
+    const ArcFunctional f = arc.Functional(elements[e].direction);
+    TurningPointsIn(arc, n + e, f, left, right, time_origin, observer, 0);
+  }
+}
+
+// The fastest rate of a region: its largest |lambda| and the forcing's highest harmonic.
+double FastestRate(const SystemDynamics& dynamics, const RegionDecomposition& region) {
+  double fastest = dynamics.highest_forcing_rate();
+  if (region.modes() > 0) fastest = std::max(fastest, region.eigenvalues().cwiseAbs().maxCoeff());
+  return fastest;
+}
+
+SystemExactPropagator::Crossing SystemExactPropagator::Scan(const SystemArc& arc,
+                                                            std::vector<Watched>& watched,
+                                                            double s_max, double time_origin,
+                                                            SystemObserver* observer) {
+  const double piece = kPieceRadians / FastestRate(dynamics_, arc.region());
+  const bool turning = observer != nullptr && observer->WantsTurningPoints();
+  Crossing crossing;
+  ArcPoint left = At(arc, 0.0);
+  while (left.s < s_max) {
+    const ArcPoint right = At(arc, std::min(left.s + piece, s_max));
+    for (int i = 0; i < static_cast<int>(watched.size()); ++i) {
+      const std::optional<double> s = CrossingIn(arc, watched[i], left, right, 0);
+      if (!s) continue;
+      const double tolerance = TimeTolerance(arc.tau0() + *s);
+      if (*s < crossing.s - tolerance) {
+        crossing.s = *s;
+        crossing.watched = {i};
+      } else if (*s <= crossing.s + tolerance) {
+        crossing.watched.push_back(i);
+      }
+    }
+    if (crossing.watched.empty()) {
+      if (turning) ReportTurningPoints(arc, left, right, time_origin, observer);
+      left = right;
+      continue;
+    }
+    if (turning) ReportTurningPoints(arc, left, At(arc, crossing.s), time_origin, observer);
+    return crossing;
+  }
+  crossing.s = s_max;
+  return crossing;
+}
+
+void SystemExactPropagator::Deliver(const SystemArc& arc, RegionKey key, double s_end,
+                                    double time_origin, SystemObserver* observer) {
+  for (;;) {
+    const double t = observer->NextSampleTime();
+    const double s = (t - time_origin) - arc.tau0();
+    if (!(s < s_end)) break;
+    const ArcPoint p = At(arc, std::max(s, 0.0));
+    observer->OnSample(t, key, arc.Displacement(p), arc.Velocity(p), arc.Acceleration(p));
+  }
+  if (observer->WantsQuadrature()) {
+    const double piece = 1.0 / (kQuadraturePiecesPerRadian * FastestRate(dynamics_, arc.region()));
+    ForEachQuadratureNode(0.0, s_end, piece, [&](double s, double weight) {
+      const ArcPoint p = At(arc, s);
+      observer->OnQuadratureNode(key, arc.tau0() + s, weight, arc.Displacement(p), arc.Velocity(p));
+    });
+  }
+}
+
+void SystemExactPropagator::Switch(const SystemArc& arc, const std::vector<Watched>& watched,
+                                   const Crossing& crossing, double t, SystemPhaseState* state,
+                                   SystemObserver* observer) const {
+  const Eigen::MatrixXd& inverse_mass = dynamics_.inverse_mass();
+  static_cast<void>(arc);
+  for (const int i : crossing.watched) {
+    const Watched& w = watched[i];
+    const SystemElement& el = dynamics_.elements()[w.element];
+    // Put the gap exactly on the stop it crossed (the root is a few ulps of time off),
+    // moving q the least in the kinetic-energy norm: along M^-1 w.
+    const Eigen::VectorXd shift = inverse_mass * el.direction;
+    state->q += (w.stop - el.direction.dot(state->q)) / el.direction.dot(shift) * shift;
+    const ElementState before = StateOf(state->region, w.element);
+    state->region = WithState(state->region, w.element, w.after);
+    if (observer == nullptr) continue;
+    if (observer->WantsTangent()) {
+      observer->OnSaltation(SystemSaltation(dynamics_, w.element, before, w.after));
+    }
+    observer->OnSwitch(t, w.element, before, w.after, el.direction.dot(state->v));
+  }
+}
+
+RunOutcome SystemExactPropagator::Advance(std::int64_t period_index, double tau_begin,
+                                          double tau_end, SystemPhaseState* state,
+                                          SystemObserver* observer,
+                                          const CancellationToken* cancel) {
+  const double time_origin = static_cast<double>(period_index) * dynamics_.period();
+  double tau = tau_begin;
+  int arcs_without_progress = 0;
+  while (tau < tau_end) {
+    if (IsCancelled(cancel)) return RunOutcome::kCancelled;
+    const RegionKey key = state->region;
+    const RegionDecomposition& region = dynamics_.Region(key);
+    if (!region.failure().empty()) {
+      failure_ = "region " + std::to_string(key) + ": " + region.failure();
+      return RunOutcome::kSolverFailure;
+    }
+    const SystemArc arc(dynamics_, region, tau, state->q, state->v);
+    std::vector<Watched> watched = WatchedFunctions(arc, key);
+    const Crossing crossing = Scan(arc, watched, tau_end - tau, time_origin, observer);
+    ++statistics_.segments;
+    const bool switched = !crossing.watched.empty();
+    const double s_end = crossing.s;
+    const double tau_next = switched ? tau + s_end : tau_end;
+    const ArcPoint end = At(arc, s_end);
+    state->q = arc.Displacement(end);
+    state->v = arc.Velocity(end);
+    if (observer != nullptr) {
+      Deliver(arc, key, s_end, time_origin, observer);
+      observer->OnArc(key, time_origin + tau, time_origin + tau_next, state->q);
+      if (observer->WantsTangent()) observer->OnTransition(arc.Transition(s_end));
+    }
+    arcs_without_progress = tau_next > tau ? 0 : arcs_without_progress + 1;
+    if (arcs_without_progress > kMaxArcsWithoutProgress) {
+      failure_ = "element switching made no progress at t = " +
+                 std::to_string(time_origin + tau) + " s";
+      return RunOutcome::kSolverFailure;
+    }
+    tau = std::min(tau_next, tau_end);
+    if (switched) Switch(arc, watched, crossing, time_origin + tau, state, observer);
+  }
+  return RunOutcome::kCompleted;
+}
+
+}  // namespace
+
+Eigen::MatrixXd SystemSaltation(const SystemDynamics& dynamics, int element, ElementState before,
+                                ElementState after) {
+  const int n = dynamics.size();
+  Eigen::MatrixXd s = Eigen::MatrixXd::Identity(2 * n, 2 * n);
+  const SystemElement& el = dynamics.elements()[element];
+  const double entering = before == ElementState::kFree ? 1.0 : 0.0;
+  const double leaving = after == ElementState::kFree ? 1.0 : 0.0;
+  // The damping force c_e w w^T q' switches on (entering) or off (leaving).
+  s.bottomLeftCorner(n, n) = -(entering - leaving) * el.damping * dynamics.inverse_mass() *
+                             el.direction * el.direction.transpose();
+  return s;
+}
+
+std::unique_ptr<SystemPropagator> MakeSystemExactPropagator(const SystemModel& model) {
+  return std::make_unique<SystemExactPropagator>(model);
+}
+
+std::unique_ptr<SystemPropagator> MakeSystemPropagator(const SystemModel& model,
+                                                       const SolverOptions& solver) {
+  if (solver.kind == SolverKind::kCvode) return MakeSystemCvodePropagator(model, solver.cvode);
+  return MakeSystemExactPropagator(model);
+}
+
+}  // namespace gearrattle::core::internal

@@ -1,0 +1,66 @@
+// Internal: the metrics of one steady orbit of a system (k forcing periods) from what a
+// system propagator reports, for both engines: extrema from the turning points, the
+// integrals (RMS, order spectrum, powers) by the propagators' Gauss-Legendre rule on the
+// closed-form (or dense-output) arcs, contacts from the switches, and the monodromy.
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "gearrattle/system_steady_state.h"
+#include "system_propagator.h"
+
+namespace gearrattle::core::internal {
+
+// M <- S M and M <- Phi M kept as m e^(log_scale), m's largest entry 1.
+struct ScaledMatrix {
+  Eigen::MatrixXd m;
+  double log_scale = 0.0;
+  explicit ScaledMatrix(int size = 0) : m(Eigen::MatrixXd::Identity(size, size)) {}
+  void PreMultiply(const Eigen::MatrixXd& left);
+};
+
+// The multipliers of a monodromy, largest modulus first.
+SystemFloquet AnalyzeSystemMonodromy(const ScaledMatrix& monodromy, bool grazing);
+
+class SystemOrbitObserver final : public SystemObserver {
+ public:
+  SystemOrbitObserver(const SystemDynamics& dynamics, double duration, double length_scale);
+
+  void OnArc(RegionKey region, double t_begin, double t_end, const Eigen::VectorXd& q_end) override;
+  void OnSwitch(double t, int element, ElementState before, ElementState after,
+                double gap_rate) override;
+  bool WantsTurningPoints() const override { return true; }
+  void OnTurningPoint(double t, int index, double value, bool is_maximum) override;
+  bool WantsTangent() const override { return true; }
+  void OnTransition(const Eigen::MatrixXd& transition) override { monodromy_.PreMultiply(transition); }
+  void OnSaltation(const Eigen::MatrixXd& saltation) override { monodromy_.PreMultiply(saltation); }
+  bool WantsQuadrature() const override { return true; }
+  void OnQuadratureNode(RegionKey region, double tau, double weight, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& v) override;
+
+  // The start of the orbit (an extremum may sit there).
+  void Start(const Eigen::VectorXd& q);
+  // Fills the metrics (coordinates, clearances, powers, grazing margin) of `result`.
+  void Finish(SystemSteadyResult* result) const;
+  const ScaledMatrix& monodromy() const { return monodromy_; }
+  double grazing_margin() const { return grazing_margin_; }
+
+ private:
+  void Consider(const Eigen::VectorXd& q);
+
+  const SystemDynamics& dynamics_;
+  const double duration_;
+  const int n_, elements_;
+  bool have_extremes_ = false;
+  Eigen::VectorXd max_, min_;
+  Eigen::VectorXd square_integral_;
+  Eigen::MatrixXcd fourier_integral_;  // N x 9: int q e^(-i k w tau)
+  double input_work_ = 0.0, dissipated_ = 0.0;
+  std::vector<double> element_dissipated_, time_upper_, time_lower_, impact_v2_, impact_vmax_;
+  std::vector<int> entries_upper_, entries_lower_;
+  double grazing_margin_;
+  ScaledMatrix monodromy_;
+};
+
+}  // namespace gearrattle::core::internal
