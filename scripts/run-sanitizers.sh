@@ -23,7 +23,8 @@ cd "$(dirname "$0")/.."
 asan_tests=(sweep_test sweep_plan_test steady_state_test exact_solver_test cvode_propagator_test
             input_validation_test conversion_test limits_test cache_test cache_bounds_test
             floquet_test periodic_orbit_test continuation_test lyapunov_test bifurcation_test
-            rattle_test mesh_stiffness_test power_integrals_test service_test dynamics_service_test
+            rattle_test mesh_stiffness_test power_integrals_test system_arc_test system_engine_test
+            service_test dynamics_service_test
             gearbox_service_test)
 tsan_tests=(sweep_test sweep_plan_test steady_state_test cache_test cache_bounds_test)
 

@@ -1,11 +1,11 @@
 // The CVODE system engine: the general path and the independent check of the exact one
 // (docs/systems.md). CVODE integrates [q; q'] (and, for the monodromy, the variational
-// equations Phi' = J Phi) in the current region, with two root functions per element
-// (w_e . q - u_e and w_e . q - l_e); a root that changes the element's state switches the
-// region and restarts the integration there, as the gear pair's CVODE path does. A
-// gap that turns back inside one step (a grazing contact CVODE's root finder cannot see:
-// no sign change at the step's ends) is caught from the dense output: where the gap's rate
-// changes sign within a step, the gap at that turning point is checked.
+// equations Phi' = J Phi) in the current region; after every step its dense output is
+// searched for the first element that changes state (a gap crossing a stop: a sign
+// change of w_e . q - stop over the step, or a gap that turns back inside the step, a
+// grazing contact without a sign change at the step's ends: where the gap's rate changes
+// sign, the gap at that turning point is checked), and the integration restarts there in
+// the new region, as the gear pair's CVODE path does at its roots.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -204,8 +204,11 @@ bool SystemCvodePropagator::Use(bool tangent) {
     integrator_[active_] = std::make_unique<CvodeIntegrator>(
         &odes_[active_], odes_[active_].size(), options_, Tolerances(tangent));
   }
-  return integrator_[active_]->ready() &&
-         integrator_[active_]->UseRootCount(2 * static_cast<int>(dynamics_.elements().size()));
+  // No CVODE root functions: every step's dense output is searched for the elements'
+  // exits (FirstExit), which also finds the grazing ones CVODE's root finder cannot, and
+  // the integration restarts at each; a root function CVODE would see start at a few ulps
+  // from zero after the snap to the stop and stop with "root found at and very near t".
+  return integrator_[active_]->ready() && integrator_[active_]->UseRootCount(0);
 }
 
 std::vector<double> SystemCvodePropagator::RestartState(const SystemPhaseState& state) const {
