@@ -210,7 +210,8 @@ double SystemArc::DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int
 Eigen::MatrixXd SystemArc::Transition(double s) const {
   const int nw = n_ - r_;
   const Eigen::MatrixXd& split = region_.SplitOf();
-  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(2 * n_, 2 * n_);
+  const Eigen::Index states = 2 * static_cast<Eigen::Index>(n_);
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(states, states);
   if (r_ > 0) {
     const Eigen::MatrixXd zs = region_.Z() * split.topRows(r_);
     phi.topLeftCorner(n_, n_) += zs;

@@ -12,6 +12,7 @@
 // growth) and on short arcs.
 #pragma once
 
+#include <array>
 #include <Eigen/Dense>
 #include <vector>
 
@@ -27,9 +28,9 @@ namespace gearrattle::core::internal {
 struct ArcPoint {
   double s = 0.0;
   Eigen::VectorXcd delta_eta;
-  Eigen::VectorXcd eta[4];  // eta and its first three derivatives
+  std::array<Eigen::VectorXcd, 4> eta;  // eta and its first three derivatives
   Eigen::VectorXd delta_a, delta_a_rate;
-  Eigen::VectorXd a[4];     // a'' and a''' in [2] and [3] ([0] and [1] unused)
+  std::array<Eigen::VectorXd, 4> a;     // a'' and a''' in [2] and [3] ([0] and [1] unused)
 };
 
 // c^T q on an arc, with what its bounds need: its coefficients on the modes and the free

@@ -69,10 +69,11 @@ class SystemOde final : public OdeSystem {
     if (!std::isfinite(t)) return false;  // as the gear pair's: no loop on a lost bracket
     const Eigen::Map<const Eigen::VectorXd> q(y, n_);
     const std::vector<SystemElement>& elements = dynamics_->elements();
-    for (int e = 0; 2 * e + 1 < count; ++e) {
-      const double gap = elements[e].direction.dot(q);
-      g[2 * e] = elements[e].has_upper() ? gap - elements[e].upper : 1.0;
-      g[2 * e + 1] = elements[e].has_lower() ? gap - elements[e].lower : 1.0;
+    for (std::ptrdiff_t e = 0; 2 * e + 1 < count; ++e) {
+      const SystemElement& element = elements[static_cast<std::size_t>(e)];
+      const double gap = element.direction.dot(q);
+      g[2 * e] = element.has_upper() ? gap - element.upper : 1.0;
+      g[2 * e + 1] = element.has_lower() ? gap - element.lower : 1.0;
     }
     return true;
   }
@@ -185,7 +186,7 @@ std::vector<double> SystemCvodePropagator::Tolerances(bool tangent) const {
   // fastest rate on q'; Phi relative to the length scale as the gear pair's.
   const double rate = fastest_rate_;
   const double x = options_.absolute_tolerance_m / 50e-6 * length_;
-  std::vector<double> atol(2 * n_, x);
+  std::vector<double> atol(2 * static_cast<std::size_t>(n_), x);
   for (int i = n_; i < 2 * n_; ++i) atol[i] = x * rate;
   if (tangent) {
     const double relative = x / length_;

@@ -343,7 +343,8 @@ RunOutcome SystemExactPropagator::Advance(std::int64_t period_index, double tau_
 Eigen::MatrixXd SystemSaltation(const SystemDynamics& dynamics, int element, ElementState before,
                                 ElementState after) {
   const int n = dynamics.size();
-  Eigen::MatrixXd s = Eigen::MatrixXd::Identity(2 * n, 2 * n);
+  const Eigen::Index states = 2 * static_cast<Eigen::Index>(n);
+  Eigen::MatrixXd s = Eigen::MatrixXd::Identity(states, states);
   const SystemElement& el = dynamics.elements()[element];
   const double entering = before == ElementState::kFree ? 1.0 : 0.0;
   const double leaving = after == ElementState::kFree ? 1.0 : 0.0;

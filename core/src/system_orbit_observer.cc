@@ -21,7 +21,7 @@ SystemFloquet AnalyzeSystemMonodromy(const ScaledMatrix& monodromy, bool grazing
   floquet.computed = true;
   floquet.grazing = grazing;
   const Eigen::EigenSolver<Eigen::MatrixXd> eigen(monodromy.m, /*computeEigenvectors=*/false);
-  const Eigen::VectorXcd values = eigen.eigenvalues();
+  const Eigen::VectorXcd& values = eigen.eigenvalues();
   const double scale = std::exp(monodromy.log_scale);
   for (int i = 0; i < values.size(); ++i) {
     SystemMultiplier mu;

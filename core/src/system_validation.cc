@@ -143,9 +143,9 @@ void ValidateSystem(const SystemModel& s, const SystemLimits& limits) {
       v.Add(Index("system.coordinates", i), s.coordinates[i], "a name no other coordinate has");
     }
   }
-  bool matrices = CheckMatrix(&v, "system.mass", s.mass, n, false, /*definite=*/true);
-  matrices = CheckMatrix(&v, "system.stiffness", s.stiffness, n, true, false) && matrices;
-  matrices = CheckMatrix(&v, "system.damping", s.damping, n, true, false) && matrices;
+  CheckMatrix(&v, "system.mass", s.mass, n, false, /*definite=*/true);
+  CheckMatrix(&v, "system.stiffness", s.stiffness, n, true, false);
+  CheckMatrix(&v, "system.damping", s.damping, n, true, false);
   v.RequireIntInRange("system.clearances", static_cast<long long>(s.clearances.size()), 0,
                       limits.max_clearances);
   CheckClearances(&v, s, n);
