@@ -36,6 +36,16 @@ v1::SteadyStateResponse CallSteadyState(v1::GearRattle::Stub& stub, const Global
   return CallUnary(&v1::GearRattle::Stub::SteadyState, stub, global, request, "SteadyState");
 }
 
+v1::SteadyStateResponse CallSystemSteadyState(v1::GearRattle::Stub& stub,
+                                              const GlobalOptions& global,
+                                              const v1::SystemSpec& system,
+                                              const v1::SteadyOptions& options) {
+  v1::SteadyStateRequest request;
+  *request.mutable_system() = system;
+  *request.mutable_options() = options;
+  return CallUnary(&v1::GearRattle::Stub::SteadyState, stub, global, request, "SteadyState");
+}
+
 v1::DescribeResponse CallDescribe(v1::GearRattle::Stub& stub, const GlobalOptions& global) {
   return CallUnary(&v1::GearRattle::Stub::Describe, stub, global, v1::DescribeRequest(),
                    "Describe");

@@ -15,6 +15,10 @@ gearrattle::v1::SteadyStateResponse CallSteadyState(gearrattle::v1::GearRattle::
                                                     const GlobalOptions& global,
                                                     const gearrattle::v1::ModelSpec& model,
                                                     const gearrattle::v1::SteadyOptions& options);
+// A coupled system's steady state (the request's `system`).
+gearrattle::v1::SteadyStateResponse CallSystemSteadyState(
+    gearrattle::v1::GearRattle::Stub& stub, const GlobalOptions& global,
+    const gearrattle::v1::SystemSpec& system, const gearrattle::v1::SteadyOptions& options);
 
 gearrattle::v1::DescribeResponse CallDescribe(gearrattle::v1::GearRattle::Stub& stub,
                                               const GlobalOptions& global);

@@ -45,8 +45,20 @@ SteadyOutcome FromRun(RunOutcome outcome) {
 }  // namespace
 
 void SystemSteadyOptions::CheckInto(ViolationCollector* v, int coordinates) const {
-  solver.CheckInto(v);
-  for (const auto& [field, x] : {std::pair{"initial_state.q", &initial_q}, std::pair{"initial_state.v", &initial_v}}) {
+  // The solver and the initial state belong to the system message in the API, as they
+  // belong to the model of a gear pair: the solver's own names ("model.solver.kind") are
+  // moved there.
+  ViolationCollector solver_violations;
+  solver.CheckInto(&solver_violations);
+  for (FieldViolation violation : solver_violations.violations()) {
+    const std::string prefix = "model.";
+    if (violation.field.rfind(prefix, 0) == 0) {
+      violation.field = "system." + violation.field.substr(prefix.size());
+    }
+    v->Append({violation});
+  }
+  for (const auto& [field, x] : {std::pair{"system.initial_state.q", &initial_q},
+                                 std::pair{"system.initial_state.v", &initial_v}}) {
     if (!x->empty() && static_cast<int>(x->size()) != coordinates) {
       v->Add(field, std::to_string(x->size()) + " entries",
              std::to_string(coordinates) + " entries, one per coordinate");
@@ -58,7 +70,7 @@ void SystemSteadyOptions::CheckInto(ViolationCollector* v, int coordinates) cons
   }
   v->RequireIntInRange("options.max_periods", max_periods, 2, 10000000);
   v->RequireIntInRange("options.max_multiplicity", max_multiplicity, 1, 64);
-  if (tolerance != 0.0) v->RequireInRange("options.tolerance", tolerance, 1e-300, 1e300, true);
+  if (tolerance != 0.0) v->RequireInRange("options.x_tolerance_m", tolerance, 1e-300, 1e300, true);
 }
 
 double SystemLengthScale(const SystemModel& system) {

@@ -31,6 +31,12 @@ bool CheckVector(ViolationCollector* v, const std::string& field, const std::vec
   return ok;
 }
 
+// Entry (i, j) of a matrix by its API path: the matrix is a list of rows, each a message
+// with its numbers in `values` ("system.mass[1].values[0]").
+std::string Entry(const std::string& matrix, std::size_t i, std::size_t j) {
+  return Index(Index(matrix, i) + ".values", j);
+}
+
 // An n x n matrix of finite numbers (empty allowed when `optional`), symmetric to 1e-12 of
 // its largest entry; its smallest eigenvalue must exceed `-tolerance` (semidefinite) or be
 // positive (`definite`).
@@ -45,13 +51,13 @@ bool CheckMatrix(ViolationCollector* v, const std::string& field,
   bool ok = true;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (static_cast<int>(a[i].size()) != n) {
-      v->Add(Index(field, i), std::to_string(a[i].size()) + " entries",
+      v->Add(Index(field, i) + ".values", std::to_string(a[i].size()) + " entries",
              std::to_string(n) + " entries");
       ok = false;
       continue;
     }
     for (std::size_t j = 0; j < a[i].size(); ++j) {
-      ok = v->RequireFinite(Index(Index(field, i), j), a[i][j]) && ok;
+      ok = v->RequireFinite(Entry(field, i, j), a[i][j]) && ok;
     }
   }
   if (!ok) return false;
@@ -63,8 +69,8 @@ bool CheckMatrix(ViolationCollector* v, const std::string& field,
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       if (std::abs(m(i, j) - m(j, i)) > 1e-12 * scale) {
-        v->Add(Index(Index(field, i), j), FormatDouble(m(i, j)),
-               "equal to " + Index(Index(field, j), i) + " = " + FormatDouble(m(j, i)) +
+        v->Add(Entry(field, i, j), FormatDouble(m(i, j)),
+               "equal to " + Entry(field, j, i) + " = " + FormatDouble(m(j, i)) +
                    " (the matrix is symmetric)");
         return false;
       }

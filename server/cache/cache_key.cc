@@ -18,6 +18,7 @@ constexpr std::string_view kSteadyTag = "gearrattle-steady-key";
 constexpr std::string_view kSimulationTag = "gearrattle-simulation-key";
 constexpr std::string_view kOrbitTag = "gearrattle-orbit-key";
 constexpr std::string_view kLyapunovTag = "gearrattle-lyapunov-key";
+constexpr std::string_view kSystemSteadyTag = "gearrattle-system-steady-key";
 
 // Enums are written as codes fixed here rather than as their underlying values, so
 // that reordering an enum in core cannot silently change (or alias) keys.
@@ -117,6 +118,50 @@ void AppendSolver(const core::SolverOptions& solver, CanonicalEncoder* out) {
   out->AppendString(core::SundialsVersion());
 }
 
+// N numbers: the given ones, zeros when none are given (an empty vector means zero).
+void AppendVector(std::string_view field, const std::vector<double>& x, int n,
+                  CanonicalEncoder* out) {
+  for (int i = 0; i < n; ++i) {
+    out->AppendDouble(field, x.empty() ? 0.0 : x[static_cast<std::size_t>(i)]);
+  }
+}
+
+void AppendMatrix(std::string_view field, const core::SystemModel::Matrix& a, int n,
+                  CanonicalEncoder* out) {
+  for (int i = 0; i < n; ++i) {
+    AppendVector(field, a.empty() ? std::vector<double>{} : a[static_cast<std::size_t>(i)], n,
+                 out);
+  }
+}
+
+void AppendSystem(const core::SystemModel& s, CanonicalEncoder* out) {
+  const int n = s.size();
+  out->AppendInt64(n);
+  for (const std::string& name : s.coordinates) out->AppendString(name);
+  AppendMatrix("system.mass", s.mass, n, out);
+  AppendMatrix("system.stiffness", s.stiffness, n, out);
+  AppendMatrix("system.damping", s.damping, n, out);
+  out->AppendUint64(s.clearances.size());
+  for (const core::ClearanceSpec& c : s.clearances) {
+    out->AppendString(c.name);
+    AppendVector("system.clearances.direction", c.direction, n, out);
+    out->AppendUint64(c.upper ? 1 : 0);
+    if (c.upper) out->AppendDouble("system.clearances.upper", *c.upper);
+    out->AppendUint64(c.lower ? 1 : 0);
+    if (c.lower) out->AppendDouble("system.clearances.lower", *c.lower);
+    out->AppendDouble("system.clearances.stiffness", c.stiffness);
+    out->AppendDouble("system.clearances.damping", c.damping);
+  }
+  out->AppendDouble("system.forcing.frequency_hz", s.forcing.frequency_hz);
+  AppendVector("system.forcing.mean", s.forcing.mean, n, out);
+  out->AppendUint64(s.forcing.harmonics.size());
+  for (const core::SystemHarmonic& h : s.forcing.harmonics) {
+    out->AppendInt64(h.order);
+    AppendVector("system.forcing.harmonics.amplitude", h.amplitude, n, out);
+    AppendVector("system.forcing.harmonics.phase_rad", h.phase_rad, n, out);
+  }
+}
+
 }  // namespace
 
 std::string SteadyStateCacheKey(const core::Model& model, const core::SteadyStateOptions& options,
@@ -178,6 +223,22 @@ std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptio
   encoder.AppendInt64(options.periods);
   encoder.AppendInt64(options.strobe_points);
   encoder.AppendInt64(options.max_multiplicity);
+  return Sha256Hex(encoder.bytes());
+}
+
+std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
+                                      const core::SystemSteadyOptions& options,
+                                      std::string_view salt) {
+  CanonicalEncoder encoder;
+  AppendHeader(kSystemSteadyTag, salt, &encoder);
+  AppendSystem(system, &encoder);
+  AppendVector("system.initial_state.q", options.initial_q, system.size(), &encoder);
+  AppendVector("system.initial_state.v", options.initial_v, system.size(), &encoder);
+  AppendSolver(options.solver, &encoder);
+  encoder.AppendInt64(options.max_periods);
+  encoder.AppendInt64(options.max_multiplicity);
+  encoder.AppendDouble("options.x_tolerance_m", options.tolerance);
+  encoder.AppendUint64(options.compute_floquet ? 1 : 0);
   return Sha256Hex(encoder.bytes());
 }
 

@@ -10,6 +10,7 @@
 #include "gearrattle/periodic_orbit.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
+#include "gearrattle/system_steady_state.h"
 
 namespace gearrattle::server {
 
@@ -59,6 +60,19 @@ std::string PeriodicOrbitCacheKey(const core::Model& model, const core::Shooting
 // the state carried from the previous value.
 std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptions& options,
                              std::string_view salt);
+
+// Key of a coupled system's steady state, under the tag "gearrattle-system-steady-key":
+// the header; N and the coordinate names; the mass, stiffness and damping matrices row
+// by row (an empty stiffness or damping as N x N zeros, so that omitting a zero matrix
+// and spelling it out share a key); the clearances (count, then each one's name,
+// direction, whether each stop is given and its value, stiffness, damping); the forcing
+// (frequency, mean as N numbers, the harmonics in the order given: order, amplitudes,
+// phases as N numbers each); the initial q and v as N numbers each; the solver; then
+// max_periods, max_multiplicity, the tolerance as given (0 for the default) and
+// compute_floquet. Names are in the key because they are in the result.
+std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
+                                      const core::SystemSteadyOptions& options,
+                                      std::string_view salt);
 
 // Lower-case hex SHA-256 of bytes (OpenSSL EVP).
 std::string Sha256Hex(std::string_view bytes);

@@ -17,6 +17,11 @@ grpc::ServerUnaryReactor* StartSteadyStateCall(ServiceContext* service,
                                                const v1::SteadyStateRequest& request,
                                                v1::SteadyStateResponse* response);
 
+// The SteadyState of a request whose `of` is a system (system_steady_state_call.cc).
+grpc::ServerUnaryReactor* StartSystemSteadyStateCall(ServiceContext* service,
+                                                     const v1::SteadyStateRequest& request,
+                                                     v1::SteadyStateResponse* response);
+
 grpc::ServerWriteReactor<v1::SweepPoint>* StartSweepCall(ServiceContext* service,
                                                          const v1::SweepRequest& request);
 

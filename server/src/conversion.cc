@@ -72,30 +72,6 @@ core::LoadingSpec FromProto(const v1::Loading& l) {
   return out;
 }
 
-core::SolverOptions FromProto(const v1::SolverOptions& s,
-                              std::vector<FieldViolation>* violations) {
-  core::SolverOptions out;
-  switch (s.kind()) {
-    case v1::SOLVER_KIND_UNSPECIFIED:
-    case v1::SOLVER_KIND_EXACT: out.kind = core::SolverKind::kExact; break;
-    case v1::SOLVER_KIND_CVODE: out.kind = core::SolverKind::kCvode; break;
-    default:
-      violations->push_back(UnknownEnum("model.solver.kind", s.kind(),
-                                        "SOLVER_KIND_EXACT or SOLVER_KIND_CVODE"));
-  }
-  switch (s.cvode_method()) {
-    case v1::CVODE_METHOD_UNSPECIFIED:
-    case v1::CVODE_METHOD_ADAMS: out.cvode.method = core::CvodeMethod::kAdams; break;
-    case v1::CVODE_METHOD_BDF: out.cvode.method = core::CvodeMethod::kBdf; break;
-    default:
-      violations->push_back(UnknownEnum("model.solver.cvode_method", s.cvode_method(),
-                                        "CVODE_METHOD_ADAMS or CVODE_METHOD_BDF"));
-  }
-  if (s.has_relative_tolerance()) out.cvode.relative_tolerance = s.relative_tolerance();
-  if (s.has_absolute_tolerance_m()) out.cvode.absolute_tolerance_m = s.absolute_tolerance_m();
-  return out;
-}
-
 constexpr std::string_view kSweepParameterPrefix = "SWEEP_PARAMETER_";
 
 // SWEEP_PARAMETER_MESH_STIFFNESS_N_PER_M <-> "mesh_stiffness_n_per_m": the proto's
@@ -142,6 +118,30 @@ void ToProto(const std::vector<core::Extremum>& in,
 
 }  // namespace
 
+core::SolverOptions FromProto(const v1::SolverOptions& s, const std::string& path,
+                              std::vector<FieldViolation>* violations) {
+  core::SolverOptions out;
+  switch (s.kind()) {
+    case v1::SOLVER_KIND_UNSPECIFIED:
+    case v1::SOLVER_KIND_EXACT: out.kind = core::SolverKind::kExact; break;
+    case v1::SOLVER_KIND_CVODE: out.kind = core::SolverKind::kCvode; break;
+    default:
+      violations->push_back(UnknownEnum(path + ".kind", s.kind(),
+                                        "SOLVER_KIND_EXACT or SOLVER_KIND_CVODE"));
+  }
+  switch (s.cvode_method()) {
+    case v1::CVODE_METHOD_UNSPECIFIED:
+    case v1::CVODE_METHOD_ADAMS: out.cvode.method = core::CvodeMethod::kAdams; break;
+    case v1::CVODE_METHOD_BDF: out.cvode.method = core::CvodeMethod::kBdf; break;
+    default:
+      violations->push_back(UnknownEnum(path + ".cvode_method", s.cvode_method(),
+                                        "CVODE_METHOD_ADAMS or CVODE_METHOD_BDF"));
+  }
+  if (s.has_relative_tolerance()) out.cvode.relative_tolerance = s.relative_tolerance();
+  if (s.has_absolute_tolerance_m()) out.cvode.absolute_tolerance_m = s.absolute_tolerance_m();
+  return out;
+}
+
 // ---------------------------------------------------------------------------------
 // proto -> core
 
@@ -184,7 +184,7 @@ ModelInputs FromProto(const v1::ModelSpec& spec) {
                                        "DAMPING_LAW_NONLINEAR or DAMPING_LAW_LINEAR"));
   }
   out.initial_state = {spec.initial_state().x_m(), spec.initial_state().v_m_s()};
-  out.solver = FromProto(spec.solver(), &violations);
+  out.solver = FromProto(spec.solver(), "model.solver", &violations);
   if (!violations.empty()) throw InvalidInputError(std::move(violations));
   return out;
 }

@@ -21,6 +21,7 @@
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
+#include "gearrattle/system_steady_state.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 
 namespace gearrattle::server {
@@ -80,6 +81,16 @@ core::SweepParameter FromProto(v1::SweepParameter parameter, const std::string& 
 core::SweepAxis FromProto(const v1::SweepAxis& axis, const std::string& path,
                           std::vector<core::FieldViolation>* violations);
 
+// The solver settings; unknown enum values are recorded under `path` ("model.solver").
+core::SolverOptions FromProto(const v1::SolverOptions& solver, const std::string& path,
+                              std::vector<core::FieldViolation>* violations);
+
+// Coupled systems (conversion_system.cc). The system as given (core::ValidateSystem
+// checks it), and the steady-state options with its solver and initial state.
+core::SystemModel FromProto(const v1::SystemSpec& spec);
+core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options,
+                                                const v1::SystemSpec& spec);
+
 // The dynamics requests (conversion_dynamics.cc). Unset optional fields take core's
 // defaults; the solver and initial state (the guess, the start) come from the model.
 core::ShootingOptions ToShootingOptions(const v1::ShootingOptions& options,
@@ -129,6 +140,7 @@ void ToProto(const core::BranchPoint& point, v1::BranchPoint* out);
 void ToProto(const core::ContinuationSummary& summary, v1::BranchSummary* out);
 void ToProto(const core::LyapunovResult& result, v1::AttractorResult* out);
 v1::DiagramDirection ToProto(core::DiagramDirection direction);
+void ToProto(const core::SystemSteadyResult& result, v1::SystemSteadyResult* out);
 
 // Appends samples [begin, end) of `block` to `out`: t_s always, the rest as selected.
 void AppendSamples(const core::SampleBlock& block, std::size_t begin, std::size_t end,

@@ -65,6 +65,14 @@ void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLim
   }
 }
 
+void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
+                             const ServiceLimits& limits) {
+  if (options.max_periods > limits.max_periods) {
+    Exceeded("options.max_periods", "options.max_periods", std::to_string(options.max_periods),
+             std::to_string(limits.max_periods));
+  }
+}
+
 void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits) {
   const std::uint64_t points = core::CountGridPoints(spec);
   if (points <= limits.max_sweep_points) return;

@@ -12,6 +12,8 @@
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
+#include "gearrattle/system.h"
+#include "gearrattle/system_steady_state.h"
 
 namespace gearrattle::server {
 
@@ -58,12 +60,19 @@ struct ServiceLimits {
   // Gears of one Gearbox request: a manual transmission has up to a dozen loose gears;
   // each is one steady state, solved in parallel.
   std::uint64_t max_gearbox_gears = 15;
+  // Coordinates, clearances and harmonics of one coupled system. A steady state of N
+  // coordinates costs about N^3 per arc (its eigen-decompositions and 2N x 2N
+  // transitions), so N = 32 is still a fraction of a second per period. Beyond them a
+  // system is INVALID_ARGUMENT (core::ValidateSystem names the field).
+  core::SystemLimits system;
 };
 
 // Throw ServiceError(kLimit) naming the field, its value and the limit.
 void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
                            std::uint64_t expected_samples, const ServiceLimits& limits);
 void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits);
+void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
+                             const ServiceLimits& limits);
 // Counts the grid without building it, so an oversized one costs nothing.
 void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits);
 void CheckShootingLimits(const core::ShootingOptions& options, const ServiceLimits& limits);

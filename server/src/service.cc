@@ -42,6 +42,9 @@ void FillLimits(const ServiceLimits& limits, v1::Limits* out) {
   out->set_max_diagram_values(limits.max_diagram_values);
   out->set_max_strobe_points(limits.max_strobe_points);
   out->set_max_gearbox_gears(limits.max_gearbox_gears);
+  out->set_max_system_coordinates(limits.system.max_coordinates);
+  out->set_max_system_clearances(limits.system.max_clearances);
+  out->set_max_system_harmonics(limits.system.max_harmonics);
 }
 
 }  // namespace

@@ -128,6 +128,7 @@ class PeriodicOrbitCall final : public OrbitCall {
 grpc::ServerUnaryReactor* StartSteadyStateCall(ServiceContext* service,
                                                const v1::SteadyStateRequest& request,
                                                v1::SteadyStateResponse* response) {
+  if (request.has_system()) return StartSystemSteadyStateCall(service, request, response);
   return new SteadyStateCall(service, request, response);
 }
 

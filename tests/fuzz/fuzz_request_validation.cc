@@ -1,4 +1,5 @@
-// libFuzzer target: arbitrary bytes as a Simulate, SteadyState or Sweep request, through
+// libFuzzer target: arbitrary bytes as a Simulate, SteadyState (of a gear pair or a coupled
+// system) or Sweep request, through
 // the server's conversion, core's validation, the limits and the cache key, in the order
 // the calls' Prepare steps use them (server/src/*_call.cc).
 //
@@ -34,6 +35,8 @@
 #include "gearrattle/model.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/sweep_plan.h"
+#include "gearrattle/system.h"
+#include "gearrattle/system_steady_state.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 #include "src/conversion.h"
 #include "src/limits.h"
@@ -64,7 +67,8 @@ void Require(bool condition, const std::string& what) {
 bool IsRequestFieldPath(const std::string& field) {
   static const std::set<std::string, std::less<>> kTopLevel = {
       "model",   "t_end_s",       "sample_dt_s", "sample_times_s", "channels", "omit_events",
-      "chunk_samples", "options", "include_orbit", "inner", "outer", "continuation", "points"};
+      "chunk_samples", "options", "include_orbit", "inner", "outer", "continuation", "points",
+      "system"};
   const std::size_t end = field.find_first_of(".[");
   return kTopLevel.count(std::string_view(field).substr(0, end)) == 1;
 }
@@ -121,7 +125,30 @@ void CheckSimulate(const v1::SimulateRequest& request, const server::ServiceLimi
   server::SimulationCacheKey(resolved.resolved.model, options, "");
 }
 
+// The system call's path (system_steady_state_call.cc): conversion, the system checked
+// under the server's limits, the options, the limits, the key.
+void CheckSystemSteady(const v1::SteadyStateRequest& request, const server::ServiceLimits& limits) {
+  const core::SystemModel system = server::FromProto(request.system());
+  const core::SystemSteadyOptions options =
+      server::ToSystemSteadyOptions(request.options(), request.system());
+  core::ValidateSystem(system, limits.system);
+  core::ViolationCollector violations;
+  options.CheckInto(&violations, system.size());
+  violations.ThrowIfAny();
+  server::CheckSystemSteadyLimits(options, limits);
+  Require(system.size() >= 1 && system.size() <= limits.system.max_coordinates,
+          "accepted system has " + std::to_string(system.size()) + " coordinates");
+  Require(std::isfinite(system.Period()) && system.Period() > 0.0,
+          "accepted system has a bad period");
+  Require(std::isfinite(core::SystemLengthScale(system)), "accepted system has no length scale");
+  server::SystemSteadyStateCacheKey(system, options, "");
+}
+
 void CheckSteady(const v1::SteadyStateRequest& request, const server::ServiceLimits& limits) {
+  if (request.has_system()) {
+    CheckSystemSteady(request, limits);
+    return;
+  }
   const server::ResolvedInputs resolved = server::ResolveModelSpec(request.model());
   const core::SteadyStateOptions options =
       server::ToSteadyStateOptions(request.options(), resolved.inputs);

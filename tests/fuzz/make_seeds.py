@@ -53,6 +53,23 @@ def request_seeds():
     bad.model.gear_pair.damping_ratio = 1.0
     bad.model.loading.forces.load_ratio = 0.0
     seeds["steady_critical_damping"] = (1, bad)
+    # NLvib's two-DOF oscillator with its stop (examples/systems/nlvib_two_dof.json), and
+    # the same with a lower stop above the upper one.
+    system = pb.SteadyStateRequest()
+    s = system.system
+    s.coordinates.extend(["q1", "q2"])
+    for name, rows in (("mass", [[1, 0], [0, 1]]), ("stiffness", [[1, -1], [-1, 2]]),
+                       ("damping", [[0.03, -0.03], [-0.03, 0.06]])):
+        for row in rows:
+            getattr(s, name).add(values=row)
+    s.clearances.add(name="stop", direction=[1, 0], upper=1.0, stiffness=100.0)
+    s.forcing.frequency_hz = 0.12
+    s.forcing.harmonics.add(order=1, amplitude=[0, 0.1], phase_rad=[0, math.pi / 2])
+    seeds["steady_system_valid"] = (1, system)
+    crossed = pb.SteadyStateRequest()
+    crossed.CopyFrom(system)
+    crossed.system.clearances[0].lower = 2.0
+    seeds["steady_system_crossed_stops"] = (1, crossed)
 
     sweep = pb.SweepRequest(continuation=pb.CONTINUATION_FORWARD)
     sweep.inner.parameter = pb.SWEEP_PARAMETER_LOAD_RATIO

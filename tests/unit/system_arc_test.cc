@@ -211,10 +211,10 @@ TEST(SystemValidation, NamesEveryBadFieldOfASystem) {
   };
   const std::vector<Bad> cases = {
       {"system.mass", [](SystemModel* s) { s->mass[2][2] = -1.0; }},
-      {"system.mass[0][1]", [](SystemModel* s) { s->mass[0][1] = 0.5; }},
+      {"system.mass[0].values[1]", [](SystemModel* s) { s->mass[0][1] = 0.5; }},
       {"system.stiffness", [](SystemModel* s) { s->stiffness[0][0] = -400.0; }},
-      {"system.damping[1]", [](SystemModel* s) { s->damping[1].pop_back(); }},
-      {"system.mass[1][1]", [](SystemModel* s) { s->mass[1][1] = std::nan(""); }},
+      {"system.damping[1].values", [](SystemModel* s) { s->damping[1].pop_back(); }},
+      {"system.mass[1].values[1]", [](SystemModel* s) { s->mass[1][1] = std::nan(""); }},
       {"system.clearances[0].lower", [](SystemModel* s) { s->clearances[0].lower = 0.02; }},
       {"system.clearances[1].upper", [](SystemModel* s) { s->clearances[1].upper.reset(); }},
       {"system.clearances[0].stiffness", [](SystemModel* s) { s->clearances[0].stiffness = 0.0; }},

@@ -4,7 +4,6 @@
 // the last line has "total": true).
 //
 // The file: gearbox_file.h (docs/cli.md, examples/gearbox/); the lines: gearbox_json.h.
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -13,6 +12,7 @@
 #include "../errors.h"
 #include "../exit_codes.h"
 #include "../gearbox_file.h"
+#include "../json_file.h"
 #include "../gearbox_json.h"
 #include "../json_output.h"
 #include "../output_stream.h"
@@ -31,14 +31,6 @@ struct GearboxCommandOptions {
   std::string file;
   bool json = false;
 };
-
-Json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw UsageError("--file " + path + ": cannot be read");
-  Json json = Json::parse(in, nullptr, false);
-  if (json.is_discarded()) throw UsageError("--file " + path + ": not valid JSON");
-  return json;
-}
 
 // The gear's line, with its whole request as "params" (the server's defaults written in
 // when Describe answered).
@@ -71,7 +63,7 @@ std::vector<std::string> GearRow(const v1::GearResult& gear) {
 
 int RunGearbox(const GearboxCommandOptions& options, const GlobalOptions& global) {
   const v1::GearboxRequest request =
-      GearboxRequestFromJson(ReadJsonFile(options.file), options.file);
+      GearboxRequestFromJson(ReadJsonFile(options.file, "--file"), options.file);
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   std::optional<v1::DescribeResponse> defaults;
   if (options.json) defaults = FetchServerDefaults(*stub, global);

@@ -1,4 +1,5 @@
 // `gearrattle steady`: one SteadyState call; a readable summary or one JSON object.
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -8,6 +9,8 @@
 #include "../model_flags.h"
 #include "../output_stream.h"
 #include "../server_calls.h"
+#include "../system_json.h"
+#include "../system_request.h"
 #include "../text_table.h"
 #include "command.h"
 
@@ -17,8 +20,77 @@ namespace {
 
 struct SteadyCommandOptions {
   ModelInputs inputs;
+  std::string system_file;
   bool json = false;
 };
+
+// A coupled system: the result, then a line per coordinate and per clearance.
+void PrintSystemSteadyTable(const v1::SteadyStateResponse& response, std::ostream& out) {
+  const v1::SystemSteadyResult& r = response.system_result();
+  TextTable table({"quantity", "value", "unit"});
+  table.AddRow({"outcome", SteadyOutcomeName(r.outcome()), ""});
+  table.AddRow({"periods to converge", std::to_string(r.periods_to_converge()), ""});
+  table.AddRow({"multiplicity (k)", std::to_string(r.multiplicity()), "periods"});
+  table.AddRow({"stable", r.stable() ? "yes" : "no", ""});
+  table.AddRow({"grazing", r.grazing() ? "yes" : "no", ""});
+  if (r.floquet_log_moduli_size() > 0) {
+    table.AddRow({"largest |multiplier|", FormatForReading(std::exp(r.floquet_log_moduli(0))), ""});
+  }
+  table.AddRow({"input power", FormatForReading(r.input_power_w()), "user units"});
+  table.AddRow({"dissipated power", FormatForReading(r.dissipated_power_w()), "user units"});
+  table.AddRow({"cache hit", response.cache_hit() ? "yes" : "no", ""});
+  table.AddRow({"cache key", response.cache_key(), ""});
+  table.AddRow({"wall time", FormatForReading(r.wall_time_s(), 3), "s"});
+  table.Print(out);
+  TextTable coordinates({"coordinate", "max", "min", "rms", "|Q_1|"});
+  for (const v1::SystemCoordinateResult& c : r.coordinates()) {
+    coordinates.AddRow({c.name(), FormatForReading(c.max()), FormatForReading(c.min()),
+                        FormatForReading(c.rms()),
+                        c.fourier_amplitudes_size() > 1 ? FormatForReading(c.fourier_amplitudes(1))
+                                                        : ""});
+  }
+  out << '\n';
+  coordinates.Print(out);
+  if (r.clearances_size() > 0) {
+    TextTable clearances({"clearance", "entries upper", "entries lower", "contact upper",
+                          "contact lower", "impact rate", "impact v rms"});
+    for (const v1::SystemClearanceResult& c : r.clearances()) {
+      clearances.AddRow({c.name(), std::to_string(c.entries_upper()),
+                         std::to_string(c.entries_lower()),
+                         FormatForReading(c.contact_fraction_upper()),
+                         FormatForReading(c.contact_fraction_lower()),
+                         FormatForReading(c.impact_rate_hz()),
+                         FormatForReading(c.impact_velocity_rms())});
+    }
+    out << '\n';
+    clearances.Print(out);
+  }
+  if (!r.message().empty()) out << "message: " << r.message() << '\n';
+}
+
+// Not converging is a result about the model; failing to compute is not.
+int SteadyExitCode(v1::SteadyOutcome outcome, const std::string& message) {
+  if (outcome == v1::STEADY_OUTCOME_SOLVER_FAILURE || outcome == v1::STEADY_OUTCOME_CANCELLED) {
+    std::cerr << "error: steady state " << SteadyOutcomeName(outcome) << ": " << message << '\n';
+    return kExitServer;
+  }
+  return kExitSuccess;
+}
+
+int RunSystemSteady(const SteadyCommandOptions& options, const GlobalOptions& global) {
+  const v1::SystemSpec system = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  const v1::SteadyOptions steady_options = ToSteadyOptions(options.inputs);
+  auto stub = v1::GearRattle::NewStub(OpenChannel(global));
+  const v1::SteadyStateResponse response =
+      CallSystemSteadyState(*stub, global, system, steady_options);
+  if (options.json) {
+    std::cout << SystemSteadyResponseToJson(response, system).dump() << '\n';
+  } else {
+    PrintSystemSteadyTable(response, std::cout);
+  }
+  RequireWritten(std::cout, "stdout");
+  return SteadyExitCode(response.system_result().outcome(), response.system_result().message());
+}
 
 void PrintSteadyTable(const v1::SteadyStateResponse& response, std::ostream& out) {
   const v1::SteadyResult& result = response.result();
@@ -61,6 +133,7 @@ void PrintSteadyTable(const v1::SteadyStateResponse& response, std::ostream& out
 }
 
 int RunSteady(const SteadyCommandOptions& options, const GlobalOptions& global) {
+  if (!options.system_file.empty()) return RunSystemSteady(options, global);
   const v1::ModelSpec model = ToModelSpec(options.inputs);
   const v1::SteadyOptions steady_options = ToSteadyOptions(options.inputs);
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
@@ -73,15 +146,7 @@ int RunSteady(const SteadyCommandOptions& options, const GlobalOptions& global) 
     PrintSteadyTable(response, std::cout);
   }
   RequireWritten(std::cout, "stdout");  // a lost result is exit 5, whatever the outcome
-  // Not converging is a result about the model (chaos?); failing to compute is not.
-  const v1::SteadyResult& result = response.result();
-  if (result.outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
-      result.outcome() == v1::STEADY_OUTCOME_CANCELLED) {
-    std::cerr << "error: steady state " << SteadyOutcomeName(result.outcome()) << ": "
-              << result.message() << '\n';
-    return kExitServer;
-  }
-  return kExitSuccess;
+  return SteadyExitCode(response.result().outcome(), response.result().message());
 }
 
 }  // namespace
@@ -92,6 +157,9 @@ Command AddSteadyCommand(CLI::App* app, const GlobalOptions* global) {
       "steady", "Steady state (stroboscopic map until a period-k orbit repeats); cached");
   AddModelFlags(command, &options->inputs);
   AddSteadyFlags(command, &options->inputs);
+  command->add_option("--system", options->system_file,
+                      "a coupled system of N coordinates with clearances, as JSON "
+                      "(docs/systems.md), instead of the gear pair");
   command->add_flag("--json", options->json,
                     "print one JSON object (keys in docs/cli.md) instead of a table");
   return {command, [options, global] { return RunSteady(*options, *global); }};

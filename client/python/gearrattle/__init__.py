@@ -22,7 +22,8 @@ from gearrattle.client import DEFAULT_ADDRESS, Client  # noqa: E402
 from gearrattle.errors import GearRattleError  # noqa: E402
 from gearrattle.model import model_spec  # noqa: E402
 from gearrattle.results import SAMPLE_COLUMNS, collect_sweep  # noqa: E402
+from gearrattle.system import System  # noqa: E402
 
 __version__ = "0.1.0"
-__all__ = ["Client", "GearRattleError", "DEFAULT_ADDRESS", "SAMPLE_COLUMNS", "collect_sweep",
-           "model_spec"]
+__all__ = ["Client", "GearRattleError", "DEFAULT_ADDRESS", "SAMPLE_COLUMNS", "System",
+           "collect_sweep", "model_spec"]

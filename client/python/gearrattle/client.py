@@ -21,6 +21,7 @@ from gearrattle.dynamics import DynamicsCalls
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
 from gearrattle.flat_json import add_flat_fields, flat_fields
+from gearrattle.system import System, steady_system_result
 
 DEFAULT_ADDRESS = "127.0.0.1:50051"
 _CONTINUATION = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWARD,
@@ -109,7 +110,7 @@ class Client(DynamicsCalls):
 
     # -- SteadyState ---------------------------------------------------------------
 
-    def steady(self, include_orbit=False, **inputs):
+    def steady(self, include_orbit=False, system=None, **inputs):
         """One steady orbit: a dict with the keys of `gearrattle steady --json` (numbers in
         SI), plus
 
@@ -121,7 +122,13 @@ class Client(DynamicsCalls):
 
         Steady-state options (max_periods, max_multiplicity, samples_per_period, ...) are
         keyword arguments like the model inputs, as with the CLI's flags.
+
+        system: a gearrattle.System (or its dict) instead of the gear pair; the answer then
+        has the keys of `steady --system F --json`. Of the model inputs only frequency_hz
+        and the solver's (solver, rtol, atol_m) apply to it, as with the CLI.
         """
+        if system is not None:
+            return self._steady_system(system, inputs)
         spec = model_inputs.model_spec(**inputs)
         options = model_inputs.steady_options(**inputs)
         request = pb.SteadyStateRequest(model=spec, options=options,
@@ -141,6 +148,27 @@ class Client(DynamicsCalls):
             result["orbit"] = results.sample_columns(response.orbit.samples)
             result["orbit_events"] = results.events_list(response.orbit.events)
         return result
+
+    def _steady_system(self, system, inputs):
+        if not isinstance(system, System):
+            system = System.from_dict(system)
+        model = model_inputs.model_spec(**inputs)
+        if model.loading.HasField("frequency_hz"):
+            system = system.with_frequency(model.loading.frequency_hz)
+        spec = system.to_spec()
+        spec.solver.CopyFrom(model.solver)
+        model.loading.ClearField("frequency_hz")
+        if model.loading.ByteSize() == 0:
+            model.ClearField("loading")
+        model.ClearField("solver")
+        if model.ByteSize() != 0:
+            raise ValueError("only frequency_hz and the solver inputs apply to a system; "
+                             f"these gear-pair inputs do not: {model}")
+        request = pb.SteadyStateRequest(system=spec,
+                                        options=model_inputs.steady_options(**inputs))
+        response = raise_as_gearrattle_error(
+            lambda: self._stub.SteadyState(request, timeout=self.timeout_s))
+        return steady_system_result(response, system)
 
     # -- Simulate --------------------------------------------------------------------
 

@@ -7,11 +7,8 @@ its CSV; prints the fold frequencies and the attractors along the load ratio at 
 --plot-only redraws the PNGs from the CSVs already there, without a server.
 """
 
-import argparse
-import json
 import sys
 import time
-from pathlib import Path
 
 import matplotlib
 
@@ -21,7 +18,7 @@ import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from gearrattle.client import Client  # noqa: E402
+from gearrattle.figure_script import run_figure_script  # noqa: E402
 from gearrattle.reproduce.csv_tables import read_columns, write_columns  # noqa: E402
 
 UM = 1e6
@@ -231,21 +228,11 @@ def plot(out):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python3 -m gearrattle.dynamics_figures",
-                                     description=__doc__.split("\n\n")[1])
-    parser.add_argument("--address", default=None, help="HOST:PORT of the server")
-    parser.add_argument("--out", default="out/dynamics", help="output directory")
-    parser.add_argument("--plot-only", action="store_true", help="redraw from the CSVs")
-    args = parser.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    if not args.plot_only:
-        with Client(args.address, timeout_s=600) as client:
-            summary = compute(client, out, lambda text: print(text, file=sys.stderr))
-        (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
-        print(json.dumps(summary, indent=1))
-    plot(out)
-    return 0
+    return run_figure_script(argv, "python3 -m gearrattle.dynamics_figures", __doc__,
+                             "out/dynamics",
+                             lambda client, out: compute(client, out,
+                                                         lambda text: print(text, file=sys.stderr)),
+                             plot)
 
 
 if __name__ == "__main__":

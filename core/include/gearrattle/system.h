@@ -6,7 +6,7 @@
 //
 // Units are the user's, consistent (the gear pair in SI is one such system, N = 1).
 // Matrices are given row by row; field names in violations are those of the API's
-// system message ("system.mass[1][0]", "system.clearances[2].upper").
+// system message ("system.mass[1].values[0]", "system.clearances[2].upper").
 #pragma once
 
 #include <optional>

@@ -1,0 +1,91 @@
+#include "system_json.h"
+
+#include <vector>
+
+#include "json_output.h"
+#include "system_file.h"
+
+namespace gearrattle::cli {
+namespace v1 = gearrattle::v1;
+namespace {
+
+Json ToJson(const google::protobuf::RepeatedField<double>& values) {
+  return Json(std::vector<double>(values.begin(), values.end()));
+}
+
+Json CoordinateJson(const v1::SystemCoordinateResult& c) {
+  Json out = Json::object();
+  out["name"] = c.name();
+  out["max"] = c.max();
+  out["min"] = c.min();
+  out["rms"] = c.rms();
+  out["fourier_amplitudes"] = ToJson(c.fourier_amplitudes());
+  return out;
+}
+
+Json ClearanceJson(const v1::SystemClearanceResult& c) {
+  Json out = Json::object();
+  out["name"] = c.name();
+  out["entries_upper"] = c.entries_upper();
+  out["entries_lower"] = c.entries_lower();
+  out["contact_fraction_upper"] = c.contact_fraction_upper();
+  out["contact_fraction_lower"] = c.contact_fraction_lower();
+  out["impact_rate_hz"] = c.impact_rate_hz();
+  out["impact_velocity_rms"] = c.impact_velocity_rms();
+  out["impact_velocity_max"] = c.impact_velocity_max();
+  out["dissipated_power_w"] = c.dissipated_power_w();
+  return out;
+}
+
+}  // namespace
+
+Json SystemSteadyResultToJson(const v1::SystemSteadyResult& r) {
+  Json out = Json::object();
+  out["outcome"] = SteadyOutcomeName(r.outcome());
+  out["converged"] = r.converged();
+  out["message"] = r.message();
+  out["periods_to_converge"] = r.periods_to_converge();
+  out["multiplicity"] = r.multiplicity();
+  out["duration_s"] = r.duration_s();
+  out["strobe_state"] = ToJson(r.strobe_state());
+  Json cycle = Json::array();
+  for (const v1::MatrixRow& state : r.strobe_cycle()) cycle.push_back(ToJson(state.values()));
+  out["strobe_cycle"] = std::move(cycle);
+  Json multipliers = Json::array();
+  for (const v1::FloquetMultiplier& mu : r.floquet_multipliers()) {
+    multipliers.push_back(Json::array({mu.re(), mu.im()}));
+  }
+  out["floquet_multipliers"] = std::move(multipliers);
+  out["floquet_log_moduli"] = ToJson(r.floquet_log_moduli());
+  out["stable"] = r.stable();
+  out["grazing"] = r.grazing();
+  out["grazing_margin"] = r.grazing_margin();
+  out["input_power_w"] = r.input_power_w();
+  out["dissipated_power_w"] = r.dissipated_power_w();
+  Json coordinates = Json::array();
+  for (const v1::SystemCoordinateResult& c : r.coordinates()) {
+    coordinates.push_back(CoordinateJson(c));
+  }
+  out["coordinates"] = std::move(coordinates);
+  Json clearances = Json::array();
+  for (const v1::SystemClearanceResult& c : r.clearances()) clearances.push_back(ClearanceJson(c));
+  out["clearances"] = std::move(clearances);
+  const v1::SolverStatistics& s = r.statistics();
+  out["statistics"] = {{"segments", s.segments()},
+                       {"steps", s.steps()},
+                       {"rhs_evaluations", s.rhs_evaluations()},
+                       {"root_returns", s.root_returns()}};
+  out["wall_time_s"] = r.wall_time_s();
+  return out;
+}
+
+Json SystemSteadyResponseToJson(const v1::SteadyStateResponse& response,
+                                const v1::SystemSpec& system) {
+  Json out = SystemSteadyResultToJson(response.system_result());
+  out["cache_key"] = response.cache_key();
+  out["cache_hit"] = response.cache_hit();
+  out["system"] = SystemSpecToJson(system);
+  return out;
+}
+
+}  // namespace gearrattle::cli

@@ -1,0 +1,17 @@
+// The JSON of a coupled system's steady state (`steady --system F --json`, docs/cli.md):
+// one object with the steady keys that apply to a system, `strobe_state` (2N: q then q'),
+// `coordinates` and `clearances` as lists of objects, and the system as solved.
+#pragma once
+
+#include "cli_json.h"
+#include "gearrattle/v1/gearrattle.pb.h"
+
+namespace gearrattle::cli {
+
+Json SystemSteadyResultToJson(const gearrattle::v1::SystemSteadyResult& result);
+
+// The result's keys, then cache_key, cache_hit and "system": the spec that was solved.
+Json SystemSteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& response,
+                                const gearrattle::v1::SystemSpec& system);
+
+}  // namespace gearrattle::cli

@@ -1,0 +1,153 @@
+"""System: a coupled system of N coordinates with clearance elements (docs/systems.md).
+
+    from gearrattle import Client, System
+    system = System.from_file("examples/systems/nlvib_two_dof.json")
+    with Client() as client:
+        s = client.steady(system=system)        # the keys of `steady --system F --json`
+        print(s["multiplicity"], s["coordinates"][1]["fourier_amplitudes"][1])
+
+The file format and the dict are the CLI's (client/cli/system_file.h):
+{"coordinates", "mass", "stiffness", "damping", "clearances", "forcing", "initial_state"};
+matrices are lists of rows. Units are the user's, consistent. Every rule about the values
+(sizes, symmetry, definiteness, stops) is the server's: a bad system raises
+GearRattleError with code INVALID_ARGUMENT naming the field ("system.mass[1].values[0]").
+"""
+
+import copy
+import json
+from dataclasses import dataclass, field
+
+from gearrattle._stubs import pb
+
+_KEYS = ("coordinates", "mass", "stiffness", "damping", "clearances", "forcing",
+         "initial_state")
+_CLEARANCE_KEYS = ("name", "direction", "upper", "lower", "stiffness", "damping")
+_FORCING_KEYS = ("frequency_hz", "mean", "harmonics")
+_HARMONIC_KEYS = ("order", "amplitude", "phase_rad")
+
+
+def _check_keys(d, known, where):
+    if not isinstance(d, dict):
+        raise ValueError(f"{where} must be an object (dict)")
+    unknown = set(d) - set(known)
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {sorted(unknown)} (known: {', '.join(known)})")
+
+
+@dataclass
+class System:
+    """The system as its file states it; `frequency_hz` may be changed per call."""
+
+    coordinates: list
+    mass: list
+    stiffness: list = field(default_factory=list)
+    damping: list = field(default_factory=list)
+    clearances: list = field(default_factory=list)
+    forcing: dict = field(default_factory=dict)
+    initial_state: dict = field(default_factory=dict)
+
+    @classmethod
+    def from_dict(cls, d):
+        _check_keys(d, _KEYS, "system")
+        for e, c in enumerate(d.get("clearances", [])):
+            _check_keys(c, _CLEARANCE_KEYS, f"system.clearances[{e}]")
+        forcing = d.get("forcing", {})
+        _check_keys(forcing, _FORCING_KEYS, "system.forcing")
+        for j, h in enumerate(forcing.get("harmonics", [])):
+            _check_keys(h, _HARMONIC_KEYS, f"system.forcing.harmonics[{j}]")
+        return cls(**copy.deepcopy(d))
+
+    @classmethod
+    def from_file(cls, path):
+        with open(path, encoding="utf-8") as f:
+            return cls.from_dict(json.load(f))
+
+    def to_dict(self):
+        d = {"coordinates": list(self.coordinates), "mass": self.mass}
+        for key in ("stiffness", "damping"):
+            if getattr(self, key):
+                d[key] = getattr(self, key)
+        d["clearances"] = self.clearances
+        d["forcing"] = self.forcing
+        if self.initial_state:
+            d["initial_state"] = self.initial_state
+        return copy.deepcopy(d)
+
+    def with_frequency(self, frequency_hz):
+        """A copy forced at another frequency (the CLI's --frequency-hz)."""
+        other = copy.deepcopy(self)
+        other.forcing["frequency_hz"] = frequency_hz
+        return other
+
+    def to_spec(self, solver=None):
+        """The v1.SystemSpec; solver: "exact" (default) or "cvode"."""
+        spec = pb.SystemSpec(coordinates=self.coordinates)
+        for name in ("mass", "stiffness", "damping"):
+            rows = getattr(spec, name)
+            for row in getattr(self, name) or []:
+                rows.add(values=[float(x) for x in row])
+        for c in self.clearances:
+            element = spec.clearances.add(name=c.get("name", ""),
+                                          direction=[float(x) for x in c.get("direction", [])],
+                                          stiffness=float(c.get("stiffness", 0.0)),
+                                          damping=float(c.get("damping", 0.0)))
+            for stop in ("upper", "lower"):
+                if c.get(stop) is not None:
+                    setattr(element, stop, float(c[stop]))
+        forcing = self.forcing or {}
+        spec.forcing.frequency_hz = float(forcing.get("frequency_hz", 0.0))
+        spec.forcing.mean.extend(float(x) for x in forcing.get("mean", []))
+        for h in forcing.get("harmonics", []):
+            spec.forcing.harmonics.add(order=int(h.get("order", 0)),
+                                       amplitude=[float(x) for x in h.get("amplitude", [])],
+                                       phase_rad=[float(x) for x in h.get("phase_rad", [])])
+        spec.initial_state.q.extend(float(x) for x in self.initial_state.get("q", []))
+        spec.initial_state.v.extend(float(x) for x in self.initial_state.get("v", []))
+        if solver is not None:
+            kinds = {"exact": pb.SOLVER_KIND_EXACT, "cvode": pb.SOLVER_KIND_CVODE}
+            if solver not in kinds:
+                raise ValueError(f"solver must be one of {sorted(kinds)}, not {solver!r}")
+            spec.solver.kind = kinds[solver]
+        return spec
+
+
+def steady_system_result(response, system):
+    """The dict of `steady --system F --json` from a SteadyStateResponse."""
+    r = response.system_result
+    outcome = pb.SteadyOutcome.Name(r.outcome)
+    return {
+        "outcome": outcome[len("STEADY_OUTCOME_"):].lower(),
+        "converged": r.converged,
+        "message": r.message,
+        "periods_to_converge": r.periods_to_converge,
+        "multiplicity": r.multiplicity,
+        "duration_s": r.duration_s,
+        "strobe_state": list(r.strobe_state),
+        "strobe_cycle": [list(row.values) for row in r.strobe_cycle],
+        "floquet_multipliers": [[mu.re, mu.im] for mu in r.floquet_multipliers],
+        "floquet_log_moduli": list(r.floquet_log_moduli),
+        "stable": r.stable,
+        "grazing": r.grazing,
+        "grazing_margin": r.grazing_margin,
+        "input_power_w": r.input_power_w,
+        "dissipated_power_w": r.dissipated_power_w,
+        "coordinates": [{"name": c.name, "max": c.max, "min": c.min, "rms": c.rms,
+                         "fourier_amplitudes": list(c.fourier_amplitudes)}
+                        for c in r.coordinates],
+        "clearances": [{"name": c.name, "entries_upper": c.entries_upper,
+                        "entries_lower": c.entries_lower,
+                        "contact_fraction_upper": c.contact_fraction_upper,
+                        "contact_fraction_lower": c.contact_fraction_lower,
+                        "impact_rate_hz": c.impact_rate_hz,
+                        "impact_velocity_rms": c.impact_velocity_rms,
+                        "impact_velocity_max": c.impact_velocity_max,
+                        "dissipated_power_w": c.dissipated_power_w}
+                       for c in r.clearances],
+        "statistics": {"segments": r.statistics.segments, "steps": r.statistics.steps,
+                       "rhs_evaluations": r.statistics.rhs_evaluations,
+                       "root_returns": r.statistics.root_returns},
+        "wall_time_s": r.wall_time_s,
+        "cache_key": response.cache_key,
+        "cache_hit": response.cache_hit,
+        "system": system.to_dict(),
+    }

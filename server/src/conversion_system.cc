@@ -1,0 +1,112 @@
+// Coupled systems: SystemSpec <-> core::SystemModel and the system's steady result.
+// Nothing is checked here beyond enum values: core::ValidateSystem and
+// SystemSteadyOptions::CheckInto name every bad field by its proto path.
+#include <utility>
+
+#include "src/conversion.h"
+
+namespace gearrattle::server {
+namespace {
+
+std::vector<double> Numbers(const google::protobuf::RepeatedField<double>& values) {
+  return {values.begin(), values.end()};
+}
+
+core::SystemModel::Matrix MatrixFromProto(
+    const google::protobuf::RepeatedPtrField<v1::MatrixRow>& rows) {
+  core::SystemModel::Matrix out;
+  out.reserve(static_cast<std::size_t>(rows.size()));
+  for (const v1::MatrixRow& row : rows) out.push_back(Numbers(row.values()));
+  return out;
+}
+
+}  // namespace
+
+core::SystemModel FromProto(const v1::SystemSpec& spec) {
+  core::SystemModel out;
+  out.coordinates.assign(spec.coordinates().begin(), spec.coordinates().end());
+  out.mass = MatrixFromProto(spec.mass());
+  out.stiffness = MatrixFromProto(spec.stiffness());
+  out.damping = MatrixFromProto(spec.damping());
+  for (const v1::SystemClearance& c : spec.clearances()) {
+    core::ClearanceSpec element;
+    element.name = c.name();
+    element.direction = Numbers(c.direction());
+    if (c.has_upper()) element.upper = c.upper();
+    if (c.has_lower()) element.lower = c.lower();
+    element.stiffness = c.stiffness();
+    element.damping = c.damping();
+    out.clearances.push_back(std::move(element));
+  }
+  out.forcing.frequency_hz = spec.forcing().frequency_hz();
+  out.forcing.mean = Numbers(spec.forcing().mean());
+  for (const v1::SystemHarmonic& h : spec.forcing().harmonics()) {
+    out.forcing.harmonics.push_back({h.order(), Numbers(h.amplitude()), Numbers(h.phase_rad())});
+  }
+  return out;
+}
+
+core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options,
+                                                const v1::SystemSpec& spec) {
+  std::vector<core::FieldViolation> violations;
+  core::SystemSteadyOptions out;
+  out.solver = FromProto(spec.solver(), "system.solver", &violations);
+  if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
+  out.initial_q = Numbers(spec.initial_state().q());
+  out.initial_v = Numbers(spec.initial_state().v());
+  if (options.has_max_periods()) out.max_periods = options.max_periods();
+  if (options.has_max_multiplicity()) out.max_multiplicity = options.max_multiplicity();
+  if (options.has_x_tolerance_m()) out.tolerance = options.x_tolerance_m();
+  return out;
+}
+
+void ToProto(const core::SystemSteadyResult& r, v1::SystemSteadyResult* out) {
+  out->set_outcome(ToProto(r.outcome));
+  out->set_converged(r.converged());
+  out->set_message(r.message);
+  out->set_periods_to_converge(r.periods_to_converge);
+  out->set_multiplicity(r.multiplicity);
+  if (!r.strobe_states.empty()) {
+    for (const double x : r.strobe_states.back()) out->add_strobe_state(x);
+  }
+  for (const std::vector<double>& state : r.strobe_states) {
+    out->add_strobe_cycle()->mutable_values()->Add(state.begin(), state.end());
+  }
+  out->set_duration_s(r.duration_s);
+  for (const core::CoordinateMetrics& c : r.coordinates) {
+    v1::SystemCoordinateResult* m = out->add_coordinates();
+    m->set_name(c.name);
+    m->set_max(c.max);
+    m->set_min(c.min);
+    m->set_rms(c.rms);
+    m->mutable_fourier_amplitudes()->Add(c.fourier_amplitudes.begin(),
+                                         c.fourier_amplitudes.end());
+  }
+  for (const core::ClearanceMetrics& c : r.clearances) {
+    v1::SystemClearanceResult* m = out->add_clearances();
+    m->set_name(c.name);
+    m->set_entries_upper(c.entries_upper);
+    m->set_entries_lower(c.entries_lower);
+    m->set_contact_fraction_upper(c.contact_fraction_upper);
+    m->set_contact_fraction_lower(c.contact_fraction_lower);
+    m->set_impact_rate_hz(c.impact_rate_hz);
+    m->set_impact_velocity_rms(c.impact_velocity_rms);
+    m->set_impact_velocity_max(c.impact_velocity_max);
+    m->set_dissipated_power_w(c.dissipated_power_w);
+  }
+  out->set_input_power_w(r.input_power_w);
+  out->set_dissipated_power_w(r.dissipated_power_w);
+  out->set_grazing_margin(r.grazing_margin);
+  for (const core::SystemMultiplier& mu : r.floquet.multipliers) {
+    v1::FloquetMultiplier* m = out->add_floquet_multipliers();
+    m->set_re(mu.re);
+    m->set_im(mu.im);
+    out->add_floquet_log_moduli(mu.log_modulus);
+  }
+  out->set_stable(r.floquet.stable);
+  out->set_grazing(r.floquet.grazing);
+  ToProto(r.statistics, out->mutable_statistics());
+  out->set_wall_time_s(r.wall_time_s);
+}
+
+}  // namespace gearrattle::server

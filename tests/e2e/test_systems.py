@@ -1,0 +1,126 @@
+"""Coupled systems through the CLI (`steady --system F`) and the Python `System` type,
+against a real server: the contract keys of docs/cli.md, one answer from either client,
+bad systems named by field in both, and the file's frequency overridden by the flag.
+
+run_with_server.py starts the server and sets GEARRATTLE_SERVER (a missing one fails).
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import pytest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from server_process import default_binary, required_server_address  # noqa: E402
+
+ADDRESS = required_server_address("test coupled systems against")
+
+import gearrattle  # noqa: E402
+
+REPOSITORY = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
+NLVIB = os.path.join(REPOSITORY, "examples", "systems", "nlvib_two_dof.json")
+# W = 0.66 rad/s: from rest the orbit hits the stop (docs/systems.md).
+IMPACTING_HZ = 0.66 / (2 * math.pi)
+
+STEADY_KEYS = {"outcome", "converged", "multiplicity", "floquet_multipliers", "stable",
+               "grazing", "input_power_w", "dissipated_power_w", "cache_key", "strobe_state",
+               "coordinates", "clearances"}
+COORDINATE_KEYS = {"name", "max", "min", "rms", "fourier_amplitudes"}
+CLEARANCE_KEYS = {"name", "entries_upper", "entries_lower", "contact_fraction_upper",
+                  "contact_fraction_lower", "impact_rate_hz", "impact_velocity_rms",
+                  "impact_velocity_max", "dissipated_power_w"}
+
+
+def cli(*args):
+    command = [default_binary("gearrattle"), "--server", ADDRESS, *[str(a) for a in args]]
+    return subprocess.run(command, capture_output=True, text=True, timeout=120)
+
+
+def cli_json(*args):
+    completed = cli(*args)
+    assert completed.returncode == 0, completed.stderr
+    return json.loads(completed.stdout)
+
+
+@pytest.fixture(scope="module")
+def client():
+    with gearrattle.Client(ADDRESS) as connection:
+        yield connection
+
+
+def test_steady_system_json_carries_the_contract_keys():
+    s = cli_json("steady", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ, "--json")
+    assert STEADY_KEYS <= set(s)
+    assert s["outcome"] == "converged" and s["converged"]
+    assert len(s["strobe_state"]) == 4  # 2N: q then q'
+    assert len(s["floquet_multipliers"]) == 4
+    assert all(len(mu) == 2 for mu in s["floquet_multipliers"])  # [re, im]
+    assert [c["name"] for c in s["coordinates"]] == ["q1", "q2"]
+    for c in s["coordinates"]:
+        assert set(c) >= COORDINATE_KEYS and len(c["fourier_amplitudes"]) == 9
+    assert [c["name"] for c in s["clearances"]] == ["stop"]
+    assert set(s["clearances"][0]) >= CLEARANCE_KEYS
+    assert s["clearances"][0]["entries_upper"] >= 1  # it hits the stop at this frequency
+    # The flag replaced the file's 0.12 Hz, and the output says what was solved.
+    assert s["system"]["forcing"]["frequency_hz"] == IMPACTING_HZ
+    # The stop's largest excursion: q1 beyond 1, the stop's position.
+    assert s["coordinates"][0]["max"] > 1.0
+
+
+def test_the_table_names_every_coordinate_and_clearance():
+    completed = cli("steady", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ)
+    assert completed.returncode == 0, completed.stderr
+    for word in ("outcome", "converged", "q1", "q2", "stop"):
+        assert word in completed.stdout
+
+
+def test_python_answers_what_the_cli_does(client):
+    from_cli = cli_json("steady", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ, "--json")
+    system = gearrattle.System.from_file(NLVIB)
+    from_python = client.steady(system=system, frequency_hz=IMPACTING_HZ)
+    for key in ("strobe_state", "floquet_multipliers", "coordinates", "clearances",
+                "input_power_w", "multiplicity", "cache_key", "system"):
+        assert from_python[key] == from_cli[key], key
+    # A dict works as well as the type.
+    again = client.steady(system=system.with_frequency(IMPACTING_HZ).to_dict())
+    assert again["cache_key"] == from_cli["cache_key"] and again["cache_hit"]
+
+
+def bad_system(tmp_path, spoil):
+    with open(NLVIB, encoding="utf-8") as f:
+        system = json.load(f)
+    spoil(system)
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(system))
+    return system, path
+
+
+BAD = [
+    ("system.mass", lambda s: s["mass"][1].__setitem__(1, -1.0)),
+    ("system.stiffness[0].values[1]", lambda s: s["stiffness"][0].__setitem__(1, -0.5)),
+    ("system.clearances[0].lower", lambda s: s["clearances"][0].update(lower=2.0)),
+    ("system.forcing.harmonics[0].amplitude", lambda s: s["forcing"]["harmonics"][0].update(amplitude=[0.1])),
+]
+
+
+@pytest.mark.parametrize("field,spoil", BAD, ids=[b[0] for b in BAD])
+def test_a_bad_system_is_named_by_field_in_both_clients(client, tmp_path, field, spoil):
+    system, path = bad_system(tmp_path, spoil)
+    completed = cli("steady", "--system", path)
+    assert completed.returncode == 3, completed.stderr  # the server said no
+    assert field in completed.stderr
+    with pytest.raises(gearrattle.GearRattleError) as error:
+        client.steady(system=system)
+    assert error.value.code.name == "INVALID_ARGUMENT"
+    assert field in error.value.fields
+
+
+def test_a_malformed_file_and_a_gear_pair_flag_are_usage_errors(tmp_path):
+    _, path = bad_system(tmp_path, lambda s: s.update(masses=[[1]]))
+    completed = cli("steady", "--system", path)
+    assert completed.returncode == 2 and "unknown key 'masses'" in completed.stderr
+    completed = cli("steady", "--system", NLVIB, "--load-ratio", "0.5")
+    assert completed.returncode == 2 and "only --frequency-hz" in completed.stderr

@@ -1,0 +1,202 @@
+// SteadyState of a coupled system through the service: the answer is core's (the engine
+// itself is checked against independent truth in tests/unit/system_engine_test.cc), the
+// cache keys what changes the result and nothing else, bad systems are INVALID_ARGUMENT
+// naming the field and the limits hold.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "cache/cache_key.h"
+#include "gearrattle/system_steady_state.h"
+#include "service/test_server.h"
+#include "src/conversion.h"
+
+namespace gearrattle::server {
+namespace {
+
+using ::testing::Contains;
+
+void AddRows(const std::vector<std::vector<double>>& rows,
+             google::protobuf::RepeatedPtrField<v1::MatrixRow>* out) {
+  for (const std::vector<double>& row : rows) {
+    out->Add()->mutable_values()->Add(row.begin(), row.end());
+  }
+}
+
+// NLvib's two-DOF oscillator with a unilateral spring (its example 03): M = I,
+// K = [[1, -1], [-1, 2]], C = 0.03 K, a stop on q1 at 1 with stiffness 100, 0.1 cos(W t)
+// on q2; at W = 0.66 rad/s its orbit from rest hits the stop (docs/systems.md).
+v1::SystemSpec TwoDof() {
+  v1::SystemSpec s;
+  s.add_coordinates("q1");
+  s.add_coordinates("q2");
+  AddRows({{1, 0}, {0, 1}}, s.mutable_mass());
+  AddRows({{1, -1}, {-1, 2}}, s.mutable_stiffness());
+  AddRows({{0.03, -0.03}, {-0.03, 0.06}}, s.mutable_damping());
+  v1::SystemClearance* stop = s.add_clearances();
+  stop->set_name("stop");
+  stop->add_direction(1.0);
+  stop->add_direction(0.0);
+  stop->set_upper(1.0);
+  stop->set_stiffness(100.0);
+  s.mutable_forcing()->set_frequency_hz(0.66 / (2.0 * M_PI));
+  v1::SystemHarmonic* h = s.mutable_forcing()->add_harmonics();
+  h->set_order(1);
+  h->add_amplitude(0.0);
+  h->add_amplitude(0.1);
+  h->add_phase_rad(0.0);
+  h->add_phase_rad(M_PI / 2.0);
+  return s;
+}
+
+struct Answer {
+  grpc::Status status;
+  v1::SteadyStateResponse response;
+};
+
+Answer Steady(TestServer& server, const v1::SystemSpec& system,
+              const v1::SteadyOptions& options = {}) {
+  v1::SteadyStateRequest request;
+  *request.mutable_system() = system;
+  *request.mutable_options() = options;
+  grpc::ClientContext context;
+  Answer answer;
+  answer.status = server.stub().SteadyState(&context, request, &answer.response);
+  return answer;
+}
+
+TEST(SystemSteadyState, AnswersWhatCoreComputesAndCachesIt) {
+  TestServer server;
+  const v1::SystemSpec system = TwoDof();
+  const Answer first = Steady(server, system);
+  ASSERT_TRUE(first.status.ok()) << first.status.error_message();
+  const v1::SystemSteadyResult& r = first.response.system_result();
+  ASSERT_TRUE(r.converged()) << r.message();
+  EXPECT_FALSE(first.response.cache_hit());
+  EXPECT_FALSE(first.response.has_result());  // the gear pair's fields stay empty
+
+  const core::SystemSteadyResult direct =
+      core::SolveSystemSteadyState(FromProto(system), ToSystemSteadyOptions({}, system));
+  ASSERT_TRUE(direct.converged());
+  // The same computation on the same inputs: bit for bit.
+  ASSERT_EQ(r.strobe_state_size(), 4);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(r.strobe_state(i), direct.strobe_states.back()[i]);
+  EXPECT_EQ(r.multiplicity(), direct.multiplicity);
+  EXPECT_EQ(r.input_power_w(), direct.input_power_w);
+  ASSERT_EQ(r.floquet_multipliers_size(), 4);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(r.floquet_multipliers(i).re(), direct.floquet.multipliers[i].re);
+    EXPECT_EQ(r.floquet_multipliers(i).im(), direct.floquet.multipliers[i].im);
+  }
+  ASSERT_EQ(r.coordinates_size(), 2);
+  EXPECT_EQ(r.coordinates(1).name(), "q2");
+  EXPECT_EQ(r.coordinates(1).fourier_amplitudes_size(), 9);
+  ASSERT_EQ(r.clearances_size(), 1);
+  EXPECT_GT(r.clearances(0).entries_upper(), 0);  // this orbit hits the stop
+  // Power balance on a periodic orbit (core's own check is 1e-13 of the work scale; here
+  // 1e-9 relative only says the fields were not mixed up).
+  EXPECT_NEAR(r.input_power_w(), r.dissipated_power_w(), 1e-9 * r.input_power_w());
+
+  const Answer second = Steady(server, system);
+  ASSERT_TRUE(second.status.ok());
+  EXPECT_TRUE(second.response.cache_hit());
+  EXPECT_EQ(second.response.cache_key(), first.response.cache_key());
+  EXPECT_EQ(second.response.system_result().SerializeAsString(), r.SerializeAsString());
+}
+
+TEST(SystemSteadyState, KeysWhatChangesTheResultAndNothingElse) {
+  v1::SystemSpec undamped = TwoDof();
+  undamped.clear_damping();
+  v1::SystemSpec zero_damping = undamped;
+  AddRows({{0, 0}, {0, 0}}, zero_damping.mutable_damping());
+  const core::SystemSteadyOptions options;
+  const std::string key = SystemSteadyStateCacheKey(FromProto(undamped), options, "s");
+  // A zero matrix omitted or spelled out is the same system.
+  EXPECT_EQ(SystemSteadyStateCacheKey(FromProto(zero_damping), options, "s"), key);
+  // An entry, a stop, a name (it is in the result), the solver: each is another key.
+  v1::SystemSpec stiffer = undamped;
+  stiffer.mutable_stiffness(1)->set_values(1, 2.5);
+  v1::SystemSpec wider = undamped;
+  wider.mutable_clearances(0)->set_upper(1.1);
+  v1::SystemSpec renamed = undamped;
+  renamed.set_coordinates(0, "flywheel");
+  core::SystemSteadyOptions cvode;
+  cvode.solver.kind = core::SolverKind::kCvode;
+  for (const std::string& other :
+       {SystemSteadyStateCacheKey(FromProto(stiffer), options, "s"),
+        SystemSteadyStateCacheKey(FromProto(wider), options, "s"),
+        SystemSteadyStateCacheKey(FromProto(renamed), options, "s"),
+        SystemSteadyStateCacheKey(FromProto(undamped), cvode, "s"),
+        SystemSteadyStateCacheKey(FromProto(undamped), options, "other salt")}) {
+    EXPECT_NE(other, key);
+  }
+}
+
+TEST(SystemSteadyState, NamesTheFieldOfEveryBadSystem) {
+  ServiceConfig config = TestServer::DefaultConfig();
+  config.limits.system.max_coordinates = 4;
+  TestServer server(config);
+  struct Bad {
+    std::string field;
+    void (*spoil)(v1::SystemSpec*);
+  };
+  const std::vector<Bad> cases = {
+      {"system.mass", [](v1::SystemSpec* s) { s->mutable_mass(1)->set_values(1, -1.0); }},
+      {"system.stiffness[0].values[1]",
+       [](v1::SystemSpec* s) { s->mutable_stiffness(0)->set_values(1, -0.5); }},
+      {"system.damping[1].values", [](v1::SystemSpec* s) { s->mutable_damping(1)->add_values(0); }},
+      {"system.mass[0].values[0]", [](v1::SystemSpec* s) {
+         s->mutable_mass(0)->set_values(0, std::numeric_limits<double>::quiet_NaN());
+       }},
+      {"system.clearances[0].lower", [](v1::SystemSpec* s) { s->mutable_clearances(0)->set_lower(1.0); }},
+      {"system.clearances[0].direction",
+       [](v1::SystemSpec* s) { s->mutable_clearances(0)->add_direction(1.0); }},
+      {"system.forcing.frequency_hz", [](v1::SystemSpec* s) { s->mutable_forcing()->set_frequency_hz(0); }},
+      {"system.initial_state.q", [](v1::SystemSpec* s) { s->mutable_initial_state()->add_q(0.1); }},
+      {"system.solver.kind",
+       [](v1::SystemSpec* s) { s->mutable_solver()->set_kind(static_cast<v1::SolverKind>(7)); }},
+      {"system.coordinates", [](v1::SystemSpec* s) {
+         for (int i = 0; i < 3; ++i) s->add_coordinates("extra" + std::to_string(i));
+       }},
+      // Nothing holds q1 + q2 when the stiffness, damping and stop are gone, and a mean
+      // force drives it.
+      {"system.forcing.mean", [](v1::SystemSpec* s) {
+         s->clear_stiffness();
+         s->clear_damping();
+         s->clear_clearances();
+         s->mutable_forcing()->add_mean(1.0);
+         s->mutable_forcing()->add_mean(1.0);
+       }},
+  };
+  for (const Bad& bad : cases) {
+    v1::SystemSpec system = TwoDof();
+    bad.spoil(&system);
+    const Answer answer = Steady(server, system);
+    EXPECT_EQ(answer.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << bad.field;
+    EXPECT_THAT(BadRequestFields(answer.status), Contains(bad.field))
+        << bad.field << ": " << answer.status.error_message();
+  }
+}
+
+TEST(SystemSteadyState, HoldsTheServersLimits) {
+  TestServer server;
+  v1::SteadyOptions options;
+  options.set_max_periods(2'000'000);  // core allows 10^7, the server 10^6
+  const Answer answer = Steady(server, TwoDof(), options);
+  EXPECT_EQ(answer.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(BadRequestFields(answer.status), Contains("options.max_periods"));
+
+  grpc::ClientContext context;
+  v1::DescribeResponse describe;
+  ASSERT_TRUE(server.stub().Describe(&context, v1::DescribeRequest(), &describe).ok());
+  EXPECT_EQ(describe.limits().max_system_coordinates(), core::SystemLimits{}.max_coordinates);
+  EXPECT_EQ(describe.limits().max_system_clearances(), core::SystemLimits{}.max_clearances);
+  EXPECT_EQ(describe.limits().max_system_harmonics(), core::SystemLimits{}.max_harmonics);
+}
+
+}  // namespace
+}  // namespace gearrattle::server
