@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "json_output.h"
+#include "result_json.h"
 #include "system_file.h"
 
 namespace gearrattle::cli {
@@ -11,6 +12,13 @@ namespace {
 
 Json ToJson(const google::protobuf::RepeatedField<double>& values) {
   return Json(std::vector<double>(values.begin(), values.end()));
+}
+
+Json StatisticsJson(const v1::SolverStatistics& s) {
+  return {{"segments", s.segments()},
+          {"steps", s.steps()},
+          {"rhs_evaluations", s.rhs_evaluations()},
+          {"root_returns", s.root_returns()}};
 }
 
 Json CoordinateJson(const v1::SystemCoordinateResult& c) {
@@ -70,11 +78,7 @@ Json SystemSteadyResultToJson(const v1::SystemSteadyResult& r) {
   Json clearances = Json::array();
   for (const v1::SystemClearanceResult& c : r.clearances()) clearances.push_back(ClearanceJson(c));
   out["clearances"] = std::move(clearances);
-  const v1::SolverStatistics& s = r.statistics();
-  out["statistics"] = {{"segments", s.segments()},
-                       {"steps", s.steps()},
-                       {"rhs_evaluations", s.rhs_evaluations()},
-                       {"root_returns", s.root_returns()}};
+  out["statistics"] = StatisticsJson(r.statistics());
   out["wall_time_s"] = r.wall_time_s();
   return out;
 }
@@ -82,6 +86,26 @@ Json SystemSteadyResultToJson(const v1::SystemSteadyResult& r) {
 Json SystemSteadyResponseToJson(const v1::SteadyStateResponse& response,
                                 const v1::SystemSpec& system) {
   Json out = SystemSteadyResultToJson(response.system_result());
+  out["cache_key"] = response.cache_key();
+  out["cache_hit"] = response.cache_hit();
+  out["system"] = SystemSpecToJson(system);
+  return out;
+}
+
+Json SystemLyapunovResponseToJson(const v1::LyapunovResponse& response,
+                                  const v1::SystemSpec& system) {
+  const v1::AttractorResult& r = response.result();
+  Json out = Json::object();
+  out["outcome"] = RunOutcomeName(r.outcome());
+  out["message"] = r.message();
+  out["exponents"] = ToJson(r.exponents());
+  out["exponent_uncertainty"] = ToJson(r.exponent_uncertainty());
+  out["verdict"] = EnumValueName(v1::AttractorVerdict_descriptor()->FindValueByNumber(r.verdict()));
+  out["multiplicity"] = r.multiplicity();
+  out["periods_averaged"] = r.periods_averaged();
+  out["final_state"] = ToJson(r.final_system_state());
+  out["statistics"] = StatisticsJson(r.statistics());
+  out["wall_time_s"] = r.wall_time_s();
   out["cache_key"] = response.cache_key();
   out["cache_hit"] = response.cache_hit();
   out["system"] = SystemSpecToJson(system);

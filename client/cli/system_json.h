@@ -14,4 +14,10 @@ Json SystemSteadyResultToJson(const gearrattle::v1::SystemSteadyResult& result);
 Json SystemSteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& response,
                                 const gearrattle::v1::SystemSpec& system);
 
+// A system's Lyapunov answer: exponents (2N), exponent_uncertainty, verdict,
+// multiplicity, periods_averaged, final_state (2N), statistics, wall_time_s, cache_key,
+// cache_hit and the system.
+Json SystemLyapunovResponseToJson(const gearrattle::v1::LyapunovResponse& response,
+                                  const gearrattle::v1::SystemSpec& system);
+
 }  // namespace gearrattle::cli

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 
+#include "attractor_verdict.h"
 #include "gearrattle/steady_state.h"
 #include "period_detection.h"
 #include "propagator.h"
@@ -33,13 +34,6 @@ std::string_view ToString(AttractorVerdict verdict) {
 }
 
 namespace {
-
-// A largest exponent within this many uncertainties of zero counts as zero...
-constexpr double kUncertaintyFactor = 3.0;
-// ... and so does one below this many e-foldings over the whole averaging time: on a
-// torus the average of ln|stretch| converges to 0 only like (bounded fluctuation) / time,
-// a few e-foldings at most, while chaos here stretches by ~0.1 or more per period.
-constexpr double kZeroBandEFoldings = 10.0;
 
 // The tangent map of one period (exact: arcs and saltations) and the time in contact.
 class PeriodTangent : public internal::TangentAccumulator {
@@ -77,16 +71,6 @@ void Stretch(const internal::ScaledMatrix2& jacobian, double q[2], StretchSums* 
 
 std::array<double, 2> Exponents(const StretchSums& sums, double time) {
   return {sums.first / time, (sums.determinant - sums.first) / time};
-}
-
-AttractorVerdict Judge(const LyapunovResult& r, double period) {
-  if (r.multiplicity > 0) return AttractorVerdict::kPeriodic;
-  const double zero_band =
-      std::max(kUncertaintyFactor * r.uncertainty[0],
-               kZeroBandEFoldings / (r.periods_averaged * period));
-  if (r.exponents[0] > zero_band) return AttractorVerdict::kChaotic;
-  if (r.exponents[0] >= -zero_band) return AttractorVerdict::kQuasiPeriodic;
-  return AttractorVerdict::kNotSettled;
 }
 
 }  // namespace
@@ -156,7 +140,8 @@ LyapunovResult ComputeLyapunov(const Model& model, const LyapunovOptions& option
   result.multiplicity = internal::DetectMultiplicity(
       history, options.max_multiplicity, x_tolerance, x_tolerance * model.NaturalFrequency(),
       model.NaturalFrequency());
-  result.verdict = Judge(result, period);
+  result.verdict = internal::JudgeAttractor(result.multiplicity, result.exponents[0],
+                                            result.uncertainty[0], result.periods_averaged, period);
   return finish(RunOutcome::kCompleted);
 }
 

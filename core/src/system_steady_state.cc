@@ -9,34 +9,10 @@
 #include "period_detection.h"
 #include "system_orbit_observer.h"
 #include "system_propagator.h"
+#include "system_strobe.h"
 
 namespace gearrattle::core {
 namespace {
-
-// Default strobe tolerances, relative to the length scale: the exact map converges to its
-// last bits (a few hundred ulps of the clearances), CVODE's per-period error sits far
-// above that (as the gear pair's 1e-17 m and 1e-13 m are of b = 50 um).
-constexpr double kExactRelativeTolerance = 1e-13;
-constexpr double kCvodeRelativeTolerance = 1e-9;
-
-Eigen::VectorXd Entries(const std::vector<double>& x, int n) {
-  Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
-  for (int i = 0; i < static_cast<int>(x.size()); ++i) v(i) = x[i];
-  return v;
-}
-
-// The fastest natural rate with every element in contact, sqrt(max eig M^-1 K_all); the
-// forcing's rate when nothing is stiff.
-double FastestNaturalRate(const internal::SystemDynamics& d) {
-  Eigen::MatrixXd k = d.stiffness();
-  for (const internal::SystemElement& e : d.elements()) k += e.stiffness * e.direction * e.direction.transpose();
-  const Eigen::LLT<Eigen::MatrixXd> m(d.mass());
-  const Eigen::MatrixXd l_inverse = m.matrixL().solve(Eigen::MatrixXd::Identity(d.size(), d.size()));
-  const Eigen::MatrixXd symmetric = l_inverse * k * l_inverse.transpose();
-  const double largest =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(symmetric, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  return largest > 0.0 ? std::sqrt(largest) : d.omega();
-}
 
 SteadyOutcome FromRun(RunOutcome outcome) {
   return outcome == RunOutcome::kCancelled ? SteadyOutcome::kCancelled : SteadyOutcome::kSolverFailure;
@@ -45,29 +21,7 @@ SteadyOutcome FromRun(RunOutcome outcome) {
 }  // namespace
 
 void SystemSteadyOptions::CheckInto(ViolationCollector* v, int coordinates) const {
-  // The solver and the initial state belong to the system message in the API, as they
-  // belong to the model of a gear pair: the solver's own names ("model.solver.kind") are
-  // moved there.
-  ViolationCollector solver_violations;
-  solver.CheckInto(&solver_violations);
-  for (FieldViolation violation : solver_violations.violations()) {
-    const std::string prefix = "model.";
-    if (violation.field.rfind(prefix, 0) == 0) {
-      violation.field = "system." + violation.field.substr(prefix.size());
-    }
-    v->Append({violation});
-  }
-  for (const auto& [field, x] : {std::pair{"system.initial_state.q", &initial_q},
-                                 std::pair{"system.initial_state.v", &initial_v}}) {
-    if (!x->empty() && static_cast<int>(x->size()) != coordinates) {
-      v->Add(field, std::to_string(x->size()) + " entries",
-             std::to_string(coordinates) + " entries, one per coordinate");
-      continue;
-    }
-    for (std::size_t i = 0; i < x->size(); ++i) {
-      v->RequireFinite(std::string(field) + "[" + std::to_string(i) + "]", (*x)[i]);
-    }
-  }
+  internal::CheckSystemStart(v, solver, initial_q, initial_v, coordinates);
   v->RequireIntInRange("options.max_periods", max_periods, 2, 10000000);
   v->RequireIntInRange("options.max_multiplicity", max_multiplicity, 1, 64);
   if (tolerance != 0.0) v->RequireInRange("options.x_tolerance_m", tolerance, 1e-300, 1e300, true);
@@ -103,28 +57,15 @@ SystemSteadyResult SolveSystemSteadyState(const SystemModel& system,
   const int n = system.size();
   const double period = system.Period();
   const double length = SystemLengthScale(system);
-  const double tolerance =
-      options.tolerance != 0.0
-          ? options.tolerance
-          : length * (options.solver.kind == SolverKind::kExact ? kExactRelativeTolerance
-                                                                : kCvodeRelativeTolerance);
-  const double rate = FastestNaturalRate(dynamics);
+  const double tolerance = internal::SystemStrobeTolerance(system, options.solver, options.tolerance);
+  const double rate = internal::FastestNaturalRate(dynamics);
 
   internal::SystemPhaseState phase;
-  phase.q = Entries(options.initial_q, n);
-  phase.v = Entries(options.initial_v, n);
+  phase.q = internal::SystemEntries(options.initial_q, n);
+  phase.v = internal::SystemEntries(options.initial_v, n);
   phase.region = dynamics.RegionOf(phase.q, phase.v);
   using Vector = Eigen::VectorXd;
-  internal::StrobeTest<Vector> test;
-  test.within = [tolerance, rate, n](const Vector& a, const Vector& b) {
-    const Vector d = (a - b).cwiseAbs();
-    return d.head(n).maxCoeff() < tolerance && d.tail(n).maxCoeff() < tolerance * rate;
-  };
-  test.distance = [rate, n](const Vector& a, const Vector& b) {
-    const Vector d = (a - b).cwiseAbs();
-    return std::max(d.head(n).maxCoeff(), d.tail(n).maxCoeff() / rate);
-  };
-  test.min_spread = tolerance;
+  const internal::StrobeTest<Vector> test = internal::SystemStrobeTest(tolerance, rate, n);
   Vector initial(2 * n);
   initial << phase.q, phase.v;
   const internal::StrobeIteration<Vector> iterated = internal::IterateStrobes(

@@ -19,6 +19,7 @@ constexpr std::string_view kSimulationTag = "gearrattle-simulation-key";
 constexpr std::string_view kOrbitTag = "gearrattle-orbit-key";
 constexpr std::string_view kLyapunovTag = "gearrattle-lyapunov-key";
 constexpr std::string_view kSystemSteadyTag = "gearrattle-system-steady-key";
+constexpr std::string_view kSystemLyapunovTag = "gearrattle-system-lyapunov-key";
 
 // Enums are written as codes fixed here rather than as their underlying values, so
 // that reordering an enum in core cannot silently change (or alias) keys.
@@ -239,6 +240,21 @@ std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
   encoder.AppendInt64(options.max_multiplicity);
   encoder.AppendDouble("options.x_tolerance_m", options.tolerance);
   encoder.AppendUint64(options.compute_floquet ? 1 : 0);
+  return Sha256Hex(encoder.bytes());
+}
+
+std::string SystemLyapunovCacheKey(const core::SystemModel& system,
+                                   const core::SystemLyapunovOptions& options,
+                                   std::string_view salt) {
+  CanonicalEncoder encoder;
+  AppendHeader(kSystemLyapunovTag, salt, &encoder);
+  AppendSystem(system, &encoder);
+  AppendVector("system.initial_state.q", options.initial_q, system.size(), &encoder);
+  AppendVector("system.initial_state.v", options.initial_v, system.size(), &encoder);
+  AppendSolver(options.solver, &encoder);
+  encoder.AppendInt64(options.transient_periods);
+  encoder.AppendInt64(options.periods);
+  encoder.AppendInt64(options.max_multiplicity);
   return Sha256Hex(encoder.bytes());
 }
 

@@ -10,6 +10,7 @@
 #include "gearrattle/periodic_orbit.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
+#include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_steady_state.h"
 
 namespace gearrattle::server {
@@ -73,6 +74,13 @@ std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptio
 std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
                                       const core::SystemSteadyOptions& options,
                                       std::string_view salt);
+
+// Key of a system's Lyapunov spectrum: the header under "gearrattle-system-lyapunov-key",
+// the system as above, the initial q and v, the solver, then transient_periods, periods
+// and max_multiplicity.
+std::string SystemLyapunovCacheKey(const core::SystemModel& system,
+                                   const core::SystemLyapunovOptions& options,
+                                   std::string_view salt);
 
 // Lower-case hex SHA-256 of bytes (OpenSSL EVP).
 std::string Sha256Hex(std::string_view bytes);

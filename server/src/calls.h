@@ -36,6 +36,11 @@ grpc::ServerUnaryReactor* StartLyapunovCall(ServiceContext* service,
                                             const v1::LyapunovRequest& request,
                                             v1::LyapunovResponse* response);
 
+// The Lyapunov of a request whose `of` is a system (system_lyapunov_call.cc).
+grpc::ServerUnaryReactor* StartSystemLyapunovCall(ServiceContext* service,
+                                                  const v1::LyapunovRequest& request,
+                                                  v1::LyapunovResponse* response);
+
 grpc::ServerWriteReactor<v1::DiagramPoint>* StartBifurcationCall(
     ServiceContext* service, const v1::BifurcationRequest& request);
 

@@ -21,6 +21,7 @@
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
+#include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_steady_state.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 
@@ -90,6 +91,8 @@ core::SolverOptions FromProto(const v1::SolverOptions& solver, const std::string
 core::SystemModel FromProto(const v1::SystemSpec& spec);
 core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options,
                                                 const v1::SystemSpec& spec);
+core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
+                                                    const v1::SystemSpec& spec);
 
 // The dynamics requests (conversion_dynamics.cc). Unset optional fields take core's
 // defaults; the solver and initial state (the guess, the start) come from the model.
@@ -141,6 +144,8 @@ void ToProto(const core::ContinuationSummary& summary, v1::BranchSummary* out);
 void ToProto(const core::LyapunovResult& result, v1::AttractorResult* out);
 v1::DiagramDirection ToProto(core::DiagramDirection direction);
 void ToProto(const core::SystemSteadyResult& result, v1::SystemSteadyResult* out);
+void ToProto(const core::SystemLyapunovResult& result, v1::AttractorResult* out);
+v1::AttractorVerdict ToProto(core::AttractorVerdict verdict);
 
 // Appends samples [begin, end) of `block` to `out`: t_s always, the rest as selected.
 void AppendSamples(const core::SampleBlock& block, std::size_t begin, std::size_t end,

@@ -47,6 +47,14 @@ v1::BranchEnd ToProto(core::BranchEnd end) {
   return v1::BRANCH_END_UNSPECIFIED;
 }
 
+
+void ToProto(const core::State& state, v1::StrobePoint* out) {
+  out->set_x_m(state.x_m);
+  out->set_v_m_s(state.v_m_s);
+}
+
+}  // namespace
+
 v1::AttractorVerdict ToProto(core::AttractorVerdict verdict) {
   switch (verdict) {
     case core::AttractorVerdict::kPeriodic: return v1::ATTRACTOR_VERDICT_PERIODIC;
@@ -56,13 +64,6 @@ v1::AttractorVerdict ToProto(core::AttractorVerdict verdict) {
   }
   return v1::ATTRACTOR_VERDICT_UNSPECIFIED;
 }
-
-void ToProto(const core::State& state, v1::StrobePoint* out) {
-  out->set_x_m(state.x_m);
-  out->set_v_m_s(state.v_m_s);
-}
-
-}  // namespace
 
 core::ShootingOptions ToShootingOptions(const v1::ShootingOptions& options,
                                         const ModelInputs& inputs) {

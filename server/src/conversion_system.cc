@@ -60,6 +60,35 @@ core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options
   return out;
 }
 
+core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
+                                                    const v1::SystemSpec& spec) {
+  std::vector<core::FieldViolation> violations;
+  core::SystemLyapunovOptions out;
+  out.solver = FromProto(spec.solver(), "system.solver", &violations);
+  if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
+  out.initial_q = Numbers(spec.initial_state().q());
+  out.initial_v = Numbers(spec.initial_state().v());
+  if (options.has_transient_periods()) out.transient_periods = options.transient_periods();
+  if (options.has_periods()) out.periods = options.periods();
+  if (options.has_max_multiplicity()) out.max_multiplicity = options.max_multiplicity();
+  return out;
+}
+
+void ToProto(const core::SystemLyapunovResult& r, v1::AttractorResult* out) {
+  out->set_outcome(ToProto(r.outcome));
+  out->set_message(r.message);
+  if (r.outcome == core::RunOutcome::kCompleted) {
+    out->mutable_exponents()->Assign(r.exponents.begin(), r.exponents.end());
+    out->mutable_exponent_uncertainty()->Assign(r.uncertainty.begin(), r.uncertainty.end());
+    out->set_verdict(ToProto(r.verdict));
+  }
+  out->set_multiplicity(r.multiplicity);
+  out->mutable_final_system_state()->Assign(r.final_state.begin(), r.final_state.end());
+  out->set_periods_averaged(r.periods_averaged);
+  ToProto(r.statistics, out->mutable_statistics());
+  out->set_wall_time_s(r.wall_time_s);
+}
+
 void ToProto(const core::SystemSteadyResult& r, v1::SystemSteadyResult* out) {
   out->set_outcome(ToProto(r.outcome));
   out->set_converged(r.converged());

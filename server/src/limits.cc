@@ -18,6 +18,15 @@ namespace {
                      {field, what + " is " + value + "; must be at most " + limit});
 }
 
+// The forcing periods of one Lyapunov computation (a gear pair's or a system's).
+void CheckLyapunovPeriods(int transient_periods, int periods, const ServiceLimits& limits) {
+  const std::int64_t total = std::int64_t{transient_periods} + periods;
+  if (total > limits.max_lyapunov_periods) {
+    Exceeded("options.periods", "options.transient_periods + options.periods",
+             std::to_string(total), std::to_string(limits.max_lyapunov_periods) + " forcing periods");
+  }
+}
+
 }  // namespace
 
 void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
@@ -73,6 +82,11 @@ void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
   }
 }
 
+void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options,
+                               const ServiceLimits& limits) {
+  CheckLyapunovPeriods(options.transient_periods, options.periods, limits);
+}
+
 void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits) {
   const std::uint64_t points = core::CountGridPoints(spec);
   if (points <= limits.max_sweep_points) return;
@@ -109,12 +123,7 @@ void CheckContinuationLimits(const core::ContinuationSpec& spec, const ServiceLi
 }
 
 void CheckLyapunovLimits(const core::LyapunovOptions& options, const ServiceLimits& limits) {
-  const std::int64_t periods = std::int64_t{options.transient_periods} + options.periods;
-  if (periods > limits.max_lyapunov_periods) {
-    Exceeded("options.periods", "options.transient_periods + options.periods",
-             std::to_string(periods),
-             std::to_string(limits.max_lyapunov_periods) + " forcing periods");
-  }
+  CheckLyapunovPeriods(options.transient_periods, options.periods, limits);
   if (options.strobe_points > limits.max_strobe_points) {
     Exceeded("options.strobe_points", "options.strobe_points", std::to_string(options.strobe_points),
              std::to_string(limits.max_strobe_points));

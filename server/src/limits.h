@@ -13,6 +13,7 @@
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
 #include "gearrattle/system.h"
+#include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_steady_state.h"
 
 namespace gearrattle::server {
@@ -73,6 +74,8 @@ void CheckSimulationLimits(const core::Model& model, const core::SimulationOptio
 void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits);
 void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
                              const ServiceLimits& limits);
+void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options,
+                               const ServiceLimits& limits);
 // Counts the grid without building it, so an oversized one costs nothing.
 void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits);
 void CheckShootingLimits(const core::ShootingOptions& options, const ServiceLimits& limits);

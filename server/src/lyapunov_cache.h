@@ -4,6 +4,7 @@
 // v1::AttractorResult; only completed computations are stored.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "cache/single_flight.h"
@@ -18,6 +19,13 @@ struct AttractorLookup {
   bool cache_hit = false;
   bool shared = false;
 };
+
+// Any computation whose answer is an AttractorResult (a gear pair's exponents, a
+// system's): stored when its outcome is COMPLETED.
+using AttractorSolver = std::function<v1::AttractorResult(const core::CancellationToken*)>;
+AttractorLookup ComputeAttractorCached(SingleFlightCache* cache, const std::string& key,
+                                       const AttractorSolver& solve,
+                                       const core::CancellationToken* cancel);
 
 AttractorLookup ComputeLyapunovCached(SingleFlightCache* cache, const std::string& key,
                                       const core::Model& model,

@@ -89,6 +89,23 @@ def test_python_answers_what_the_cli_does(client):
     assert again["cache_key"] == from_cli["cache_key"] and again["cache_hit"]
 
 
+def test_lyapunov_gives_all_2n_exponents_and_a_verdict_in_both_clients(client):
+    args = ("lyapunov", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ,
+            "--transient-periods", 200, "--periods", 400)
+    from_cli = cli_json(*args, "--json")
+    assert len(from_cli["exponents"]) == 4 and from_cli["verdict"] == "periodic"
+    # Sorted, and their sum the damping's trace rate, -trace(M^-1 C) = -0.09 (the stop
+    # has no damping): 1e-9 for the round-off of 400 sums.
+    assert from_cli["exponents"] == sorted(from_cli["exponents"], reverse=True)
+    assert abs(sum(from_cli["exponents"]) + 0.09) < 1e-9
+    from_python = client.lyapunov(system=gearrattle.System.from_file(NLVIB),
+                                  frequency_hz=IMPACTING_HZ, transient_periods=200, periods=400)
+    assert list(from_python["exponents"]) == from_cli["exponents"]
+    assert from_python["cache_key"] == from_cli["cache_key"] and from_python["cache_hit"]
+    table = cli(*args)
+    assert table.returncode == 0 and "lambda_4" in table.stdout
+
+
 def bad_system(tmp_path, spoil):
     with open(NLVIB, encoding="utf-8") as f:
         system = json.load(f)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cache/cache_key.h"
+#include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_steady_state.h"
 #include "service/test_server.h"
 #include "src/conversion.h"
@@ -196,6 +197,42 @@ TEST(SystemSteadyState, HoldsTheServersLimits) {
   EXPECT_EQ(describe.limits().max_system_coordinates(), core::SystemLimits{}.max_coordinates);
   EXPECT_EQ(describe.limits().max_system_clearances(), core::SystemLimits{}.max_clearances);
   EXPECT_EQ(describe.limits().max_system_harmonics(), core::SystemLimits{}.max_harmonics);
+}
+
+// All 2N exponents, as core computes them, cached; the verdict of this stable orbit.
+TEST(SystemLyapunov, AnswersWhatCoreComputesAndCachesIt) {
+  TestServer server;
+  v1::LyapunovRequest request;
+  *request.mutable_system() = TwoDof();
+  request.mutable_options()->set_transient_periods(200);
+  request.mutable_options()->set_periods(400);
+  v1::LyapunovResponse first, second;
+  {
+    grpc::ClientContext context;
+    const grpc::Status status = server.stub().Lyapunov(&context, request, &first);
+    ASSERT_TRUE(status.ok()) << status.error_message();
+  }
+  const v1::AttractorResult& r = first.result();
+  ASSERT_EQ(r.outcome(), v1::RUN_OUTCOME_COMPLETED) << r.message();
+  EXPECT_EQ(r.verdict(), v1::ATTRACTOR_VERDICT_PERIODIC);
+  ASSERT_EQ(r.exponents_size(), 4);
+  EXPECT_EQ(r.final_system_state_size(), 4);
+  const core::SystemLyapunovResult direct = core::ComputeSystemLyapunov(
+      FromProto(request.system()), ToSystemLyapunovOptions(request.options(), request.system()));
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(r.exponents(i), direct.exponents[i]);  // bit for bit
+  {
+    grpc::ClientContext context;
+    ASSERT_TRUE(server.stub().Lyapunov(&context, request, &second).ok());
+  }
+  EXPECT_TRUE(second.cache_hit());
+  EXPECT_EQ(second.result().SerializeAsString(), r.SerializeAsString());
+
+  request.mutable_options()->set_periods(3'000'000);  // over the server's 2 * 10^6
+  grpc::ClientContext context;
+  v1::LyapunovResponse refused;
+  const grpc::Status status = server.stub().Lyapunov(&context, request, &refused);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(BadRequestFields(status), Contains("options.periods"));
 }
 
 }  // namespace

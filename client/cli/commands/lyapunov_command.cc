@@ -12,6 +12,8 @@
 #include "../pinned_request.h"
 #include "../result_json.h"
 #include "../server_calls.h"
+#include "../system_json.h"
+#include "../system_request.h"
 #include "../text_table.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -22,6 +24,7 @@ namespace {
 
 struct LyapunovCommandOptions {
   ModelInputs inputs;
+  std::string system_file;
   bool json = false;
 };
 
@@ -39,11 +42,15 @@ void PrintTable(const v1::LyapunovResponse& response, std::ostream& out) {
   for (int i = 0; i < r.exponents_size(); ++i) {
     const std::string name = "lambda_" + std::to_string(i + 1);
     table.AddRow({name, FormatForReading(r.exponents(i), 8), "1/s"});
-    table.AddRow({name + " per period",
-                  FormatForReading(r.exponents(i) * response.model().period_s(), 8), ""});
+    if (response.has_model()) {
+      table.AddRow({name + " per period",
+                    FormatForReading(r.exponents(i) * response.model().period_s(), 8), ""});
+    }
     table.AddRow({name + " uncertainty", FormatForReading(r.exponent_uncertainty(i), 3), "1/s"});
   }
-  table.AddRow({"contact fraction", FormatForReading(r.contact_fraction()), ""});
+  if (response.has_model()) {
+    table.AddRow({"contact fraction", FormatForReading(r.contact_fraction()), ""});
+  }
   table.AddRow({"periods averaged", std::to_string(r.periods_averaged()), ""});
   table.AddRow({"cache hit", response.cache_hit() ? "yes" : "no", ""});
   table.AddRow({"cache key", response.cache_key(), ""});
@@ -54,13 +61,20 @@ void PrintTable(const v1::LyapunovResponse& response, std::ostream& out) {
 
 int RunLyapunov(const LyapunovCommandOptions& options, const GlobalOptions& global) {
   v1::LyapunovRequest request;
-  *request.mutable_model() = ToModelSpec(options.inputs);
+  const bool system = !options.system_file.empty();
+  if (system) {
+    *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  } else {
+    *request.mutable_model() = ToModelSpec(options.inputs);
+  }
   *request.mutable_options() = options.inputs.ToLyapunovOptions();
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   const v1::LyapunovResponse response = CallLyapunov(*stub, global, request);
 
   const v1::AttractorResult& result = response.result();
-  if (options.json) {
+  if (options.json && system) {
+    std::cout << SystemLyapunovResponseToJson(response, request.system()).dump() << '\n';
+  } else if (options.json) {
     const Json params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
     std::cout << LyapunovResponseToJson(response, params).dump() << '\n';
   } else {
@@ -85,6 +99,9 @@ Command AddLyapunovCommand(CLI::App* app, const GlobalOptions* global) {
       "quasi_periodic, chaotic or not_settled; cached");
   AddModelFlags(command, &options->inputs);
   AddLyapunovFlags(command, &options->inputs);
+  command->add_option("--system", options->system_file,
+                      "a coupled system as JSON (docs/systems.md) instead of the gear pair: "
+                      "all 2N exponents");
   command->add_flag("--json", options->json,
                     "print one JSON object (keys in docs/cli.md) instead of a table");
   return {command, [options, global] { return RunLyapunov(*options, *global); }};

@@ -21,7 +21,7 @@ from gearrattle.dynamics import DynamicsCalls
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
 from gearrattle.flat_json import add_flat_fields, flat_fields
-from gearrattle.system import System, steady_system_result
+from gearrattle.system import steady_system_result, system_request_parts
 
 DEFAULT_ADDRESS = "127.0.0.1:50051"
 _CONTINUATION = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWARD,
@@ -150,20 +150,7 @@ class Client(DynamicsCalls):
         return result
 
     def _steady_system(self, system, inputs):
-        if not isinstance(system, System):
-            system = System.from_dict(system)
-        model = model_inputs.model_spec(**inputs)
-        if model.loading.HasField("frequency_hz"):
-            system = system.with_frequency(model.loading.frequency_hz)
-        spec = system.to_spec()
-        spec.solver.CopyFrom(model.solver)
-        model.loading.ClearField("frequency_hz")
-        if model.loading.ByteSize() == 0:
-            model.ClearField("loading")
-        model.ClearField("solver")
-        if model.ByteSize() != 0:
-            raise ValueError("only frequency_hz and the solver inputs apply to a system; "
-                             f"these gear-pair inputs do not: {model}")
+        spec, system = system_request_parts(system, inputs)
         request = pb.SteadyStateRequest(system=spec,
                                         options=model_inputs.steady_options(**inputs))
         response = raise_as_gearrattle_error(

@@ -139,11 +139,16 @@ class DynamicsCalls:
         arrays["summary"] = summary
         return arrays
 
-    def lyapunov(self, **inputs):
+    def lyapunov(self, system=None, **inputs):
         """The exponents (a numpy array, 1/s), verdict, multiplicity (None unless
         periodic), contact fraction and strobe points of the attractor: the keys of
         `gearrattle lyapunov --json`. Options: transient_periods, periods,
-        strobe_points, max_multiplicity."""
+        strobe_points, max_multiplicity.
+
+        system: a gearrattle.System (or its dict) instead of the gear pair: all 2N
+        exponents, with the keys of `lyapunov --system F --json`."""
+        if system is not None:
+            return self._system_lyapunov(system, inputs)
         request = pb.LyapunovRequest(
             model=model_inputs.model_spec_for(schema.LYAPUNOV_CALL, **inputs),
             options=model_inputs.lyapunov_options(**inputs))
@@ -153,6 +158,24 @@ class DynamicsCalls:
         result.update({"cache_key": response.cache_key, "cache_hit": response.cache_hit,
                        "resolved": flat_fields(response.model)})
         return result
+
+    def _system_lyapunov(self, system, inputs):
+        from gearrattle.system import system_request_parts  # the CLI's --system rules
+        spec, system = system_request_parts(system, inputs, schema.LYAPUNOV_CALL)
+        request = pb.LyapunovRequest(system=spec, options=model_inputs.lyapunov_options(**inputs))
+        response = raise_as_gearrattle_error(
+            lambda: self._stub.Lyapunov(request, timeout=self.timeout_s))
+        r = response.result
+        return {"outcome": schema.choice_name(pb.RunOutcome.DESCRIPTOR.values_by_number[r.outcome]),
+                "message": r.message,
+                "exponents": np.asarray(r.exponents, dtype=np.float64),
+                "exponent_uncertainty": np.asarray(r.exponent_uncertainty, dtype=np.float64),
+                "verdict": schema.choice_name(
+                    pb.AttractorVerdict.DESCRIPTOR.values_by_number[r.verdict]),
+                "multiplicity": r.multiplicity, "periods_averaged": r.periods_averaged,
+                "final_state": list(r.final_system_state), "wall_time_s": r.wall_time_s,
+                "cache_key": response.cache_key, "cache_hit": response.cache_hit,
+                "system": system.to_dict()}
 
     def bifurcation(self, param, values=None, from_=None, to=None, steps=None,
                     direction="up", timeout_s=None, **inputs):

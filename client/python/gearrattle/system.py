@@ -111,6 +111,29 @@ class System:
         return spec
 
 
+def system_request_parts(system, inputs, call=None):
+    """(SystemSpec, System) of a call given a System or its dict and the call's keyword
+    arguments: frequency_hz and the solver's inputs apply, as with the CLI's --system;
+    any other model input is about a gear pair and raises ValueError."""
+    from gearrattle import model as model_inputs
+    if not isinstance(system, System):
+        system = System.from_dict(system)
+    model = (model_inputs.model_spec(**inputs) if call is None
+             else model_inputs.model_spec_for(call, **inputs))
+    if model.loading.HasField("frequency_hz"):
+        system = system.with_frequency(model.loading.frequency_hz)
+    spec = system.to_spec()
+    spec.solver.CopyFrom(model.solver)
+    model.loading.ClearField("frequency_hz")
+    if model.loading.ByteSize() == 0:
+        model.ClearField("loading")
+    model.ClearField("solver")
+    if model.ByteSize() != 0:
+        raise ValueError("only frequency_hz and the solver inputs apply to a system; "
+                         f"these gear-pair inputs do not: {model}")
+    return spec, system
+
+
 def steady_system_result(response, system):
     """The dict of `steady --system F --json` from a SteadyStateResponse."""
     r = response.system_result
