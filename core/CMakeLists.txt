@@ -35,6 +35,7 @@ add_library(gearrattle_core
   src/system_cvode_propagator.cc
   src/system_dynamics.cc
   src/system_exact_propagator.cc
+  src/system_continuation.cc
   src/system_lyapunov.cc
   src/system_orbit_observer.cc
   src/system_steady_state.cc

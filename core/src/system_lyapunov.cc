@@ -24,19 +24,6 @@ void SystemLyapunovOptions::CheckInto(ViolationCollector* v, int coordinates) co
 
 namespace {
 
-// One period's tangent map, kept as m e^(log_scale).
-class PeriodTangent final : public internal::SystemObserver {
- public:
-  explicit PeriodTangent(int size) : map_(size) {}
-  bool WantsTangent() const override { return true; }
-  void OnTransition(const Eigen::MatrixXd& transition) override { map_.PreMultiply(transition); }
-  void OnSaltation(const Eigen::MatrixXd& saltation) override { map_.PreMultiply(saltation); }
-  const internal::ScaledMatrix& map() const { return map_; }
-
- private:
-  internal::ScaledMatrix map_;
-};
-
 // frame <- Q of (J frame) = Q R; sums += ln|R_ii| (+ J's scale on each).
 void Stretch(const internal::ScaledMatrix& jacobian, Eigen::MatrixXd* frame,
              Eigen::VectorXd* sums) {
@@ -97,7 +84,7 @@ SystemLyapunovResult ComputeSystemLyapunov(const SystemModel& system,
   Eigen::VectorXd sums = Eigen::VectorXd::Zero(d), first_half = sums;
   const int half = options.periods / 2;
   for (int i = 0; i < options.periods; ++i, ++p) {
-    PeriodTangent tangent(d);
+    internal::SystemTangentObserver tangent(d);
     const RunOutcome outcome = propagator->Advance(p, 0.0, period, &phase, &tangent, cancel);
     if (outcome != RunOutcome::kCompleted) return finish(outcome);
     Stretch(tangent.map(), &frame, &sums);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "gearrattle/floquet.h"
 
@@ -153,6 +154,31 @@ void SystemOrbitObserver::Finish(SystemSteadyResult* result) const {
   result->input_power_w = input_work_ / duration_;
   result->dissipated_power_w = dissipated_ / duration_;
   result->grazing_margin = grazing_margin_;
+}
+
+RunOutcome DescribeSystemOrbit(SystemPropagator* propagator, double length_scale, int k,
+                               SystemPhaseState* phase, bool floquet,
+                               const CancellationToken* cancel, SystemSteadyResult* result,
+                               std::vector<std::vector<double>>* strobes) {
+  const SystemDynamics& dynamics = propagator->dynamics();
+  const double period = dynamics.period();
+  SystemOrbitObserver orbit(dynamics, k * period, length_scale);
+  orbit.Start(phase->q);
+  for (int p = 0; p < k; ++p) {
+    const RunOutcome outcome = propagator->Advance(p, 0.0, period, phase, &orbit, cancel);
+    if (outcome != RunOutcome::kCompleted) return outcome;
+    if (strobes != nullptr) {
+      std::vector<double> state(phase->q.data(), phase->q.data() + phase->q.size());
+      state.insert(state.end(), phase->v.data(), phase->v.data() + phase->v.size());
+      strobes->push_back(std::move(state));
+    }
+  }
+  orbit.Finish(result);
+  if (floquet) {
+    result->floquet = AnalyzeSystemMonodromy(
+        orbit.monodromy(), orbit.grazing_margin() < kGrazingTolerance * length_scale);
+  }
+  return RunOutcome::kCompleted;
 }
 
 }  // namespace gearrattle::core::internal

@@ -20,6 +20,19 @@ struct ScaledMatrix {
   void PreMultiply(const Eigen::MatrixXd& left);
 };
 
+// The tangent map of the periods it observes (arcs and saltations), nothing else.
+class SystemTangentObserver final : public SystemObserver {
+ public:
+  explicit SystemTangentObserver(int size) : map_(size) {}
+  bool WantsTangent() const override { return true; }
+  void OnTransition(const Eigen::MatrixXd& transition) override { map_.PreMultiply(transition); }
+  void OnSaltation(const Eigen::MatrixXd& saltation) override { map_.PreMultiply(saltation); }
+  const ScaledMatrix& map() const { return map_; }
+
+ private:
+  ScaledMatrix map_;
+};
+
 // The multipliers of a monodromy, largest modulus first.
 SystemFloquet AnalyzeSystemMonodromy(const ScaledMatrix& monodromy, bool grazing);
 
@@ -62,5 +75,15 @@ class SystemOrbitObserver final : public SystemObserver {
   double grazing_margin_;
   ScaledMatrix monodromy_;
 };
+
+// k periods from `phase` (its state the orbit's start, at tau = 0), observed: the metrics
+// of `result` (coordinates, clearances, powers, grazing margin) and, when `floquet`, its
+// multipliers; with `strobes`, the state at the end of each period appended to it (the
+// last is the orbit's end). Leaves `phase` at the orbit's end; on anything but kCompleted
+// `result` is untouched.
+RunOutcome DescribeSystemOrbit(SystemPropagator* propagator, double length_scale, int k,
+                               SystemPhaseState* phase, bool floquet,
+                               const CancellationToken* cancel, SystemSteadyResult* result,
+                               std::vector<std::vector<double>>* strobes = nullptr);
 
 }  // namespace gearrattle::core::internal

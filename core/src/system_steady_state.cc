@@ -96,22 +96,13 @@ SystemSteadyResult SolveSystemSteadyState(const SystemModel& system,
     result.strobe_states.emplace_back(y.data(), y.data() + y.size());
   }
 
-  internal::SystemOrbitObserver orbit(dynamics, k * period, length);
-  orbit.Start(phase.q);
-  for (int p = 0; p < k; ++p) {
-    const RunOutcome outcome = propagator->Advance(p, 0.0, period, &phase, &orbit, cancel);
-    if (outcome != RunOutcome::kCompleted) {
-      result.outcome = FromRun(outcome);
-      result.message = outcome == RunOutcome::kCancelled ? "cancelled by the caller"
+  const RunOutcome described = internal::DescribeSystemOrbit(
+      propagator.get(), length, k, &phase, options.compute_floquet && result.converged(), cancel,
+      &result);
+  if (described != RunOutcome::kCompleted) {
+    result.outcome = FromRun(described);
+    result.message = described == RunOutcome::kCancelled ? "cancelled by the caller"
                                                          : propagator->failure_message();
-      result.statistics = propagator->statistics();
-      return finish();
-    }
-  }
-  orbit.Finish(&result);
-  if (result.converged() && options.compute_floquet) {
-    result.floquet = internal::AnalyzeSystemMonodromy(
-        orbit.monodromy(), orbit.grazing_margin() < kGrazingTolerance * length);
   }
   result.statistics = propagator->statistics();
   return finish();

@@ -1,0 +1,167 @@
+// Continuation of systems: NLvib's two-DOF oscillator with a unilateral spring traced
+// from W = 0.8 down to 0.5 rad/s, its grazing points against the closed-form linear
+// response, its upper fold against NLvib's own harmonic balance and shooting (run once
+// under Octave, tests/data/README.md), the stability along the branch against the
+// stroboscopic map; and a gear pair written as a system against the gear-pair engine's
+// folds.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <vector>
+
+#include "gearrattle/continuation.h"
+#include "gearrattle/system_continuation.h"
+#include "gearrattle/system_steady_state.h"
+#include "system_test_models.h"
+#include "test_support.h"
+
+namespace gearrattle::core {
+namespace {
+
+constexpr double kTwoPi = 2.0 * M_PI;
+
+std::vector<SystemBranchPoint> TraceNlvib(ContinuationSummary* summary) {
+  SystemContinuationSpec spec;
+  spec.system = Nlvib(0.8);
+  spec.start = 0.8 / kTwoPi;
+  spec.stop = 0.5 / kTwoPi;
+  spec.max_points = 1000;
+  std::vector<SystemBranchPoint> points;
+  *summary = ContinueSystem(spec, nullptr, [&](const SystemBranchPoint& p) { points.push_back(p); });
+  return points;
+}
+
+std::vector<double> EventsOf(const std::vector<SystemBranchPoint>& branch, BranchEvent event) {
+  std::vector<double> w;
+  for (const SystemBranchPoint& p : branch) {
+    if (p.event == event) w.push_back(p.value * kTwoPi);
+  }
+  return w;
+}
+
+// The contact-free response's amplitude of q1, |Q1(W)| of (K - W^2 M + i W C) Q = F.
+double LinearAmplitudeOfQ1(double w) {
+  Eigen::Matrix2cd a;
+  const std::complex<double> iw(0.0, w);
+  a << 1.0 - w * w + 0.03 * iw, -1.0 - 0.03 * iw, -1.0 - 0.03 * iw, 2.0 - w * w + 0.06 * iw;
+  const Eigen::Vector2cd f(0.0, 0.1);
+  return std::abs(a.partialPivLu().solve(f)(0));
+}
+
+// Where the contact-free q1 first reaches the stop at 1, searched by bisection in
+// [low, high] (where the amplitude crosses 1 once).
+double GrazingFrequency(double low, double high) {
+  const bool rising = LinearAmplitudeOfQ1(low) < 1.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (low + high);
+    ((LinearAmplitudeOfQ1(mid) < 1.0) == rising ? low : high) = mid;
+  }
+  return 0.5 * (low + high);
+}
+
+TEST(SystemContinuation, TracesNlvibsBranchWithItsFoldsDoublingsAndGrazings) {
+  ContinuationSummary summary;
+  const std::vector<SystemBranchPoint> branch = TraceNlvib(&summary);
+  EXPECT_EQ(summary.end, BranchEnd::kLeftInterval) << summary.message;
+  ASSERT_GT(branch.size(), 50u);
+
+  // The grazings are where the contact-free response touches the stop: 0.653440 and
+  // 0.581900 rad/s in closed form. 1e-7 rad/s: bisection to 2^-30 of a step of ~1e-3.
+  const std::vector<double> grazings = EventsOf(branch, BranchEvent::kGrazing);
+  ASSERT_EQ(grazings.size(), 2u);
+  EXPECT_NEAR(grazings[0], GrazingFrequency(0.64, 0.66), 1e-7);
+  EXPECT_NEAR(grazings[1], GrazingFrequency(0.57, 0.59), 1e-7);
+
+  // The upper fold: NLvib's harmonic balance (21 harmonics) 0.755638 and its shooting
+  // (Newmark, 4096 steps a period) 0.755628 rad/s; 2e-5 is twice their disagreement.
+  const std::vector<double> folds = EventsOf(branch, BranchEvent::kFold);
+  ASSERT_FALSE(folds.empty());
+  const double upper_fold = *std::max_element(folds.begin(), folds.end());
+  EXPECT_NEAR(upper_fold, 0.755628, 2e-5);
+  EXPECT_NEAR(upper_fold, 0.755638, 2e-5);
+
+  // Past the upper fold the orbit loses stability through period doubling and regains it
+  // through another; further down a complex pair leaves and re-enters the unit circle.
+  EXPECT_EQ(EventsOf(branch, BranchEvent::kPeriodDoubling).size(), 2u);
+  EXPECT_EQ(EventsOf(branch, BranchEvent::kNeimarkSacker).size(), 2u);
+
+  // The peak of the period-1 branch: NLvib's shooting says |Q_1| of q2 = 0.936310 at
+  // W = 0.751161, its harmonic balance 0.937222 at 0.751553 (truncation and its solver's
+  // tolerance). 1e-3 is their disagreement.
+  double peak = 0.0;
+  for (const SystemBranchPoint& p : branch) {
+    peak = std::max(peak, p.orbit.coordinates[1].fourier_amplitudes[1]);
+  }
+  EXPECT_NEAR(peak, 0.936310, 1e-3);
+  std::printf("[ measured ] %zu points, upper fold %.7f rad/s, grazings %.7f %.7f, peak %.6f\n",
+              branch.size(), upper_fold, grazings[0], grazings[1], peak);
+}
+
+// Where the branch says stable, the stroboscopic map from its state stays on it (the
+// orbit attracts); where it says unstable, the map leaves it.
+TEST(SystemContinuation, StabilityAlongTheBranchIsWhatTheMapDoes) {
+  ContinuationSummary summary;
+  const std::vector<SystemBranchPoint> branch = TraceNlvib(&summary);
+  int checked_stable = 0, checked_unstable = 0;
+  for (std::size_t i = 0; i < branch.size(); i += 7) {
+    const SystemBranchPoint& p = branch[i];
+    if (p.event != BranchEvent::kNone || p.orbit.floquet.grazing) continue;
+    const double largest = std::exp(p.orbit.floquet.multipliers[0].log_modulus);
+    if (std::abs(largest - 1.0) < 0.02) continue;  // too slow to tell in a few hundred periods
+    SystemSteadyOptions options;
+    const std::vector<double>& z = p.orbit.strobe_states.back();
+    options.initial_q = {z[0], z[1]};
+    options.initial_v = {z[2], z[3]};
+    // A small push off the orbit, 1e-6 of the stop distance.
+    options.initial_q[0] += 1e-6;
+    options.max_periods = 3000;
+    const SystemSteadyResult settled = SolveSystemSteadyState(SystemAt(Nlvib(0.8), SystemParameter::kFrequencyHz, p.value), options);
+    const bool back = settled.converged() && settled.multiplicity == 1 &&
+                      std::abs(settled.strobe_states.back()[0] - z[0]) < 1e-8;
+    EXPECT_EQ(back, p.orbit.floquet.stable) << "W " << p.value * kTwoPi << ", |mu| " << largest;
+    (p.orbit.floquet.stable ? checked_stable : checked_unstable) += 1;
+  }
+  EXPECT_GT(checked_stable, 5);
+  EXPECT_GT(checked_unstable, 1);
+}
+
+// The gear pair's GSLD resonance at alpha 5 (docs/dynamics.md): both engines find the
+// two folds at the same frequencies. 1e-6 relative: each locates a fold to ~1e-7 of its
+// step by its own search.
+TEST(SystemContinuation, AGearPairAsASystemHasTheGearPairsFolds) {
+  ContinuationSpec pair_spec;
+  pair_spec.damping_law = DampingLaw::kLinear;
+  pair_spec.loading.load_ratio = 5.0;
+  pair_spec.parameter = SweepParameter::kFrequencyHz;
+  pair_spec.start = 2000.0;
+  pair_spec.stop = 9000.0;
+  pair_spec.max_points = 400;
+  pair_spec.steady.samples_per_period = 64;
+  std::vector<double> pair_folds;
+  Continue(pair_spec, nullptr, [&](const BranchPoint& p) {
+    if (p.event == BranchEvent::kFold) pair_folds.push_back(p.value);
+  });
+  ASSERT_EQ(pair_folds.size(), 2u);
+
+  SystemContinuationSpec spec;
+  spec.system = GearPairAsSystem(testing::PaperModel(5.0, DampingLaw::kLinear, 2000.0));
+  spec.start = 2000.0;
+  spec.stop = 9000.0;
+  spec.max_points = 1000;
+  std::vector<double> folds;
+  const ContinuationSummary summary = ContinueSystem(spec, nullptr, [&](const SystemBranchPoint& p) {
+    if (p.event == BranchEvent::kFold) folds.push_back(p.value);
+  });
+  EXPECT_EQ(summary.end, BranchEnd::kLeftInterval) << summary.message;
+  ASSERT_EQ(folds.size(), 2u);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(folds[i], pair_folds[i], 1e-6 * pair_folds[i]);
+  std::printf("[ measured ] folds system %.6f %.6f Hz, pair %.6f %.6f Hz\n", folds[0], folds[1],
+              pair_folds[0], pair_folds[1]);
+}
+
+}  // namespace
+}  // namespace gearrattle::core
