@@ -92,6 +92,20 @@ Json SystemSteadyResponseToJson(const v1::SteadyStateResponse& response,
   return out;
 }
 
+Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& parameter) {
+  Json out = Json::object();
+  out["index"] = point.index();
+  out["value"] = point.value();
+  out["parameter"] = parameter;
+  out[parameter] = point.value();
+  out["event"] = point.event() == v1::BRANCH_EVENT_NONE
+                     ? Json(nullptr)
+                     : Json(EnumValueName(v1::BranchEvent_descriptor()->FindValueByNumber(point.event())));
+  Json orbit = SystemSteadyResultToJson(point.system_orbit());  // alive through the loop
+  for (auto& [key, value] : orbit.items()) out[key] = std::move(value);
+  return out;
+}
+
 Json SystemLyapunovResponseToJson(const v1::LyapunovResponse& response,
                                   const v1::SystemSpec& system) {
   const v1::AttractorResult& r = response.result();

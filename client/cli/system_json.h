@@ -3,6 +3,8 @@
 // `coordinates` and `clearances` as lists of objects, and the system as solved.
 #pragma once
 
+#include <string>
+
 #include "cli_json.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 
@@ -13,6 +15,11 @@ Json SystemSteadyResultToJson(const gearrattle::v1::SystemSteadyResult& result);
 // The result's keys, then cache_key, cache_hit and "system": the spec that was solved.
 Json SystemSteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& response,
                                 const gearrattle::v1::SystemSpec& system);
+
+// A system's branch point (`continue --system F --json`, one per line): index, value,
+// parameter, <parameter>: value, event, then the orbit's keys as `steady --system`'s
+// (stable, multiplicity, floquet_multipliers, strobe_state, coordinates, clearances, ...).
+Json SystemBranchPointToJson(const gearrattle::v1::BranchPoint& point, const std::string& parameter);
 
 // A system's Lyapunov answer: exponents (2N), exponent_uncertainty, verdict,
 // multiplicity, periods_averaged, final_state (2N), statistics, wall_time_s, cache_key,

@@ -17,15 +17,15 @@ namespace gearrattle::core {
 std::string_view ToString(SystemParameter parameter) {
   switch (parameter) {
     case SystemParameter::kFrequencyHz: return "frequency_hz";
-    case SystemParameter::kAmplitudeScale: return "amplitude_scale";
+    case SystemParameter::kExcitationScale: return "excitation_scale";
   }
   return "unknown";
 }
 
 void SystemContinuationSpec::CheckInto(ViolationCollector* v) const {
-  if (parameter != SystemParameter::kFrequencyHz && parameter != SystemParameter::kAmplitudeScale) {
+  if (parameter != SystemParameter::kFrequencyHz && parameter != SystemParameter::kExcitationScale) {
     v->Add("continuation.parameter", std::to_string(static_cast<int>(parameter)),
-           "frequency_hz or amplitude_scale");
+           "frequency_hz or excitation_scale");
   }
   const bool frequency = parameter == SystemParameter::kFrequencyHz;
   for (const auto& [field, value] : {std::pair{"continuation.start", start},

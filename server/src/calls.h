@@ -32,6 +32,10 @@ grpc::ServerUnaryReactor* StartPeriodicOrbitCall(ServiceContext* service,
 grpc::ServerWriteReactor<v1::ContinueResponse>* StartContinueCall(
     ServiceContext* service, const v1::ContinueRequest& request);
 
+// The Continue of a request whose `of` is a system (system_continue_call.cc).
+grpc::ServerWriteReactor<v1::ContinueResponse>* StartSystemContinueCall(
+    ServiceContext* service, const v1::ContinueRequest& request);
+
 grpc::ServerUnaryReactor* StartLyapunovCall(ServiceContext* service,
                                             const v1::LyapunovRequest& request,
                                             v1::LyapunovResponse* response);

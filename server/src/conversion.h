@@ -21,6 +21,7 @@
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
+#include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_steady_state.h"
 #include "gearrattle/v1/gearrattle.pb.h"
@@ -91,6 +92,7 @@ core::SolverOptions FromProto(const v1::SolverOptions& solver, const std::string
 core::SystemModel FromProto(const v1::SystemSpec& spec);
 core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options,
                                                 const v1::SystemSpec& spec);
+core::SystemContinuationSpec ToSystemContinuationSpec(const v1::ContinueRequest& request);
 core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
                                                     const v1::SystemSpec& spec);
 
@@ -145,7 +147,9 @@ void ToProto(const core::LyapunovResult& result, v1::AttractorResult* out);
 v1::DiagramDirection ToProto(core::DiagramDirection direction);
 void ToProto(const core::SystemSteadyResult& result, v1::SystemSteadyResult* out);
 void ToProto(const core::SystemLyapunovResult& result, v1::AttractorResult* out);
+void ToProto(const core::SystemBranchPoint& point, v1::BranchPoint* out);
 v1::AttractorVerdict ToProto(core::AttractorVerdict verdict);
+v1::BranchEvent ToProto(core::BranchEvent event);
 
 // Appends samples [begin, end) of `block` to `out`: t_s always, the rest as selected.
 void AppendSamples(const core::SampleBlock& block, std::size_t begin, std::size_t end,

@@ -24,16 +24,6 @@ core::DiagramDirection FromProto(v1::DiagramDirection direction,
   }
 }
 
-v1::BranchEvent ToProto(core::BranchEvent event) {
-  switch (event) {
-    case core::BranchEvent::kNone: return v1::BRANCH_EVENT_NONE;
-    case core::BranchEvent::kFold: return v1::BRANCH_EVENT_FOLD;
-    case core::BranchEvent::kPeriodDoubling: return v1::BRANCH_EVENT_PERIOD_DOUBLING;
-    case core::BranchEvent::kNeimarkSacker: return v1::BRANCH_EVENT_NEIMARK_SACKER;
-    case core::BranchEvent::kGrazing: return v1::BRANCH_EVENT_GRAZING;
-  }
-  return v1::BRANCH_EVENT_NONE;
-}
 
 v1::BranchEnd ToProto(core::BranchEnd end) {
   switch (end) {
@@ -54,6 +44,17 @@ void ToProto(const core::State& state, v1::StrobePoint* out) {
 }
 
 }  // namespace
+
+v1::BranchEvent ToProto(core::BranchEvent event) {
+  switch (event) {
+    case core::BranchEvent::kNone: return v1::BRANCH_EVENT_NONE;
+    case core::BranchEvent::kFold: return v1::BRANCH_EVENT_FOLD;
+    case core::BranchEvent::kPeriodDoubling: return v1::BRANCH_EVENT_PERIOD_DOUBLING;
+    case core::BranchEvent::kNeimarkSacker: return v1::BRANCH_EVENT_NEIMARK_SACKER;
+    case core::BranchEvent::kGrazing: return v1::BRANCH_EVENT_GRAZING;
+  }
+  return v1::BRANCH_EVENT_NONE;
+}
 
 v1::AttractorVerdict ToProto(core::AttractorVerdict verdict) {
   switch (verdict) {

@@ -60,6 +60,36 @@ core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options
   return out;
 }
 
+core::SystemContinuationSpec ToSystemContinuationSpec(const v1::ContinueRequest& request) {
+  const v1::ContinuationOptions& c = request.continuation();
+  core::SystemContinuationSpec spec;
+  spec.system = FromProto(request.system());
+  spec.steady = ToSystemSteadyOptions(request.options(), request.system());
+  switch (c.parameter()) {
+    case v1::SWEEP_PARAMETER_FREQUENCY_HZ: spec.parameter = core::SystemParameter::kFrequencyHz; break;
+    case v1::SWEEP_PARAMETER_EXCITATION_SCALE:
+      spec.parameter = core::SystemParameter::kExcitationScale;
+      break;
+    default:
+      throw core::InvalidInputError({{"continuation.parameter", std::to_string(c.parameter()),
+                                      "frequency_hz or excitation_scale for a system", {}}});
+  }
+  spec.start = c.start();
+  spec.stop = c.stop();
+  if (c.has_max_points()) spec.max_points = c.max_points();
+  if (c.has_initial_step()) spec.initial_step = c.initial_step();
+  if (c.has_max_step()) spec.max_step = c.max_step();
+  if (c.has_min_step()) spec.min_step = c.min_step();
+  return spec;
+}
+
+void ToProto(const core::SystemBranchPoint& point, v1::BranchPoint* out) {
+  out->set_index(point.index);
+  out->set_value(point.value);
+  out->set_event(ToProto(point.event));
+  ToProto(point.orbit, out->mutable_system_orbit());
+}
+
 core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
                                                     const v1::SystemSpec& spec) {
   std::vector<core::FieldViolation> violations;

@@ -18,6 +18,13 @@ namespace {
                      {field, what + " is " + value + "; must be at most " + limit});
 }
 
+void CheckBranchPoints(int max_points, const ServiceLimits& limits) {
+  if (max_points > limits.max_branch_points) {
+    Exceeded("continuation.max_points", "continuation.max_points", std::to_string(max_points),
+             std::to_string(limits.max_branch_points) + " branch points");
+  }
+}
+
 // The forcing periods of one Lyapunov computation (a gear pair's or a system's).
 void CheckLyapunovPeriods(int transient_periods, int periods, const ServiceLimits& limits) {
   const std::int64_t total = std::int64_t{transient_periods} + periods;
@@ -115,11 +122,14 @@ void CheckShootingLimits(const core::ShootingOptions& options, const ServiceLimi
 }
 
 void CheckContinuationLimits(const core::ContinuationSpec& spec, const ServiceLimits& limits) {
-  if (spec.max_points > limits.max_branch_points) {
-    Exceeded("continuation.max_points", "continuation.max_points", std::to_string(spec.max_points),
-             std::to_string(limits.max_branch_points) + " branch points");
-  }
+  CheckBranchPoints(spec.max_points, limits);
   CheckSteadyLimits(spec.steady, limits);
+}
+
+void CheckSystemContinuationLimits(const core::SystemContinuationSpec& spec,
+                                   const ServiceLimits& limits) {
+  CheckBranchPoints(spec.max_points, limits);
+  CheckSystemSteadyLimits(spec.steady, limits);
 }
 
 void CheckLyapunovLimits(const core::LyapunovOptions& options, const ServiceLimits& limits) {

@@ -13,6 +13,7 @@
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
 #include "gearrattle/system.h"
+#include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_steady_state.h"
 
@@ -74,6 +75,8 @@ void CheckSimulationLimits(const core::Model& model, const core::SimulationOptio
 void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits);
 void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
                              const ServiceLimits& limits);
+void CheckSystemContinuationLimits(const core::SystemContinuationSpec& spec,
+                                   const ServiceLimits& limits);
 void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options,
                                const ServiceLimits& limits);
 // Counts the grid without building it, so an oversized one costs nothing.

@@ -106,6 +106,30 @@ def test_lyapunov_gives_all_2n_exponents_and_a_verdict_in_both_clients(client):
     assert table.returncode == 0 and "lambda_4" in table.stdout
 
 
+def test_continue_streams_the_branch_with_its_events_in_both_clients(client):
+    w_from, w_to = 0.8 / (2 * math.pi), 0.5 / (2 * math.pi)
+    completed = cli("continue", "--system", NLVIB, "--param", "frequency_hz", "--from", w_from,
+                    "--to", w_to, "--json")
+    assert completed.returncode == 0, completed.stderr
+    lines = [json.loads(line) for line in completed.stdout.splitlines()]
+    for key in ("value", "event", "stable", "multiplicity", "floquet_multipliers",
+                "strobe_state", "coordinates"):
+        assert key in lines[0], key
+    events = [p["event"] for p in lines if p["event"]]
+    # docs/systems.md: a grazing and a fold at the contact-free response's grazing, the
+    # upper fold, two period doublings, two Neimark-Sacker points, the second grazing.
+    for event, count in (("fold", 2), ("grazing", 2), ("period_doubling", 2),
+                         ("neimark_sacker", 2)):
+        assert events.count(event) == count, (event, events)
+    branch = client.continuation("frequency_hz", w_from, w_to,
+                                 system=gearrattle.System.from_file(NLVIB))
+    assert branch["summary"]["end"] == "left_interval"
+    assert list(branch["value"]) == [p["value"] for p in lines]
+    assert branch["points"][10]["coordinates"] == lines[10]["coordinates"]
+    refused = cli("continue", "--system", NLVIB, "--param", "load_ratio", "--from", 1, "--to", 2)
+    assert refused.returncode == 3 and "continuation.parameter" in refused.stderr
+
+
 def bad_system(tmp_path, spoil):
     with open(NLVIB, encoding="utf-8") as f:
         system = json.load(f)

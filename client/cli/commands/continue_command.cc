@@ -18,6 +18,8 @@
 #include "../pinned_request.h"
 #include "../result_json.h"
 #include "../server_calls.h"
+#include "../system_json.h"
+#include "../system_request.h"
 #include "../text_table.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -35,6 +37,7 @@ struct ContinueCommandOptions {
   std::optional<double> initial_step;
   std::optional<double> max_step;
   std::optional<double> min_step;
+  std::string system_file;
   bool json = false;
 };
 
@@ -43,7 +46,11 @@ v1::ContinueRequest BuildRequest(const ContinueCommandOptions& options) {
     throw UsageError("give --param NAME --from A --to B (e.g. --param frequency_hz)");
   }
   v1::ContinueRequest request;
-  *request.mutable_model() = ToModelSpec(options.inputs);
+  if (!options.system_file.empty()) {
+    *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  } else {
+    *request.mutable_model() = ToModelSpec(options.inputs);
+  }
   *request.mutable_options() = ToSteadyOptions(options.inputs);
   v1::ContinuationOptions* c = request.mutable_continuation();
   c->set_parameter(ParseSweepParameter(options.parameter, "--param"));
@@ -62,7 +69,38 @@ std::string Cell(std::string text, std::size_t width) {
   return text + ' ';
 }
 
+std::string EventName(v1::BranchEvent event) {
+  return event == v1::BRANCH_EVENT_NONE
+             ? "-"
+             : EnumValueName(v1::BranchEvent_descriptor()->FindValueByNumber(event));
+}
+
+// A system's point: the first coordinates' extrema instead of the gear pair's x.
+void PrintSystemRow(const v1::BranchPoint& point, bool first) {
+  const v1::SystemSteadyResult& orbit = point.system_orbit();
+  if (first) {
+    std::cout << Cell("index", 6) << Cell("value", 14) << Cell("event", 16) << Cell("k", 3)
+              << Cell("stable", 7) << Cell("|mu_1|", 12);
+    for (const v1::SystemCoordinateResult& c : orbit.coordinates()) {
+      std::cout << Cell(c.name() + " |Q_1|", 13);
+    }
+    std::cout << '\n';
+  }
+  const double mu1 = orbit.floquet_log_moduli().empty() ? 0.0 : orbit.floquet_log_moduli(0);
+  std::cout << Cell(std::to_string(point.index()), 6) << Cell(FormatForReading(point.value(), 10), 14)
+            << Cell(EventName(point.event()), 16) << Cell(std::to_string(orbit.multiplicity()), 3)
+            << Cell(orbit.stable() ? "yes" : "no", 7) << Cell(FormatForReading(std::exp(mu1)), 12);
+  for (const v1::SystemCoordinateResult& c : orbit.coordinates()) {
+    std::cout << Cell(FormatForReading(c.fourier_amplitudes_size() > 1 ? c.fourier_amplitudes(1) : 0.0), 13);
+  }
+  std::cout << '\n';
+}
+
 void PrintRow(const v1::BranchPoint& point, bool first) {
+  if (point.has_system_orbit()) {
+    PrintSystemRow(point, first);
+    return;
+  }
   if (first) {
     std::cout << Cell("index", 6) << Cell("value", 14) << Cell("event", 16) << Cell("k", 3)
               << Cell("stable", 7) << Cell("|mu_1|", 12) << Cell("status", 22)
@@ -71,10 +109,7 @@ void PrintRow(const v1::BranchPoint& point, bool first) {
   const v1::SteadyResult& orbit = point.orbit();
   const double mu1 = orbit.floquet_log_moduli().empty() ? 0.0 : orbit.floquet_log_moduli(0);
   std::cout << Cell(std::to_string(point.index()), 6) << Cell(FormatForReading(point.value(), 10), 14)
-            << Cell(point.event() == v1::BRANCH_EVENT_NONE
-                        ? "-"
-                        : EnumValueName(v1::BranchEvent_descriptor()->FindValueByNumber(point.event())),
-                    16)
+            << Cell(EventName(point.event()), 16)
             << Cell(std::to_string(orbit.multiplicity()), 3) << Cell(orbit.stable() ? "yes" : "no", 7)
             << Cell(FormatForReading(std::exp(mu1)), 12)
             << Cell(ImpactStatusName(orbit.metrics().status()), 22)
@@ -87,7 +122,7 @@ int RunContinue(const ContinueCommandOptions& options, const GlobalOptions& glob
   const std::string name = ParameterName(request.continuation().parameter());
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   Json params;
-  if (options.json) {
+  if (options.json && !request.has_system()) {
     params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
   }
   grpc::ClientContext context;
@@ -101,7 +136,9 @@ int RunContinue(const ContinueCommandOptions& options, const GlobalOptions& glob
     if (!message.has_point()) continue;
     const v1::BranchPoint& point = message.point();
     try {
-      if (options.json) {
+      if (options.json && request.has_system()) {
+        std::cout << SystemBranchPointToJson(point, name).dump() << '\n';
+      } else if (options.json) {
         std::cout << BranchPointToJson(point, name, params).dump() << '\n';
       } else {
         PrintRow(point, first);
@@ -173,6 +210,9 @@ Command AddContinueCommand(CLI::App* app, const GlobalOptions* global) {
                 "largest arclength step", "S");
   AddNumberFlag(command, "--min-step", &options->min_step, ParseFiniteDouble,
                 "smallest arclength step before the branch ends", "S");
+  command->add_option("--system", options->system_file,
+                      "a coupled system as JSON (docs/systems.md) instead of the gear pair; "
+                      "--param frequency_hz or excitation_scale");
   command->add_flag("--json", options->json,
                     "one JSON object per branch point and line (keys in docs/cli.md)");
   return {command, [options, global] { return RunContinue(*options, *global); }};

@@ -103,11 +103,21 @@ class DynamicsCalls:
         return result
 
     def continuation_points(self, param, from_, to, max_points=None, initial_step=None,
-                            max_step=None, min_step=None, timeout_s=None, **inputs):
+                            max_step=None, min_step=None, timeout_s=None, system=None, **inputs):
         """Yields the branch points (dicts with the keys of `gearrattle continue --json`)
-        in branch order, then, last, {"summary": {...}} (end, message, points, ...)."""
-        request = pb.ContinueRequest(model=model_inputs.model_spec(**inputs),
-                                     options=model_inputs.steady_options(**inputs))
+        in branch order, then, last, {"summary": {...}} (end, message, points, ...).
+
+        system: a gearrattle.System (or its dict) instead of the gear pair; param is then
+        frequency_hz or excitation_scale, and the points have the keys of `continue
+        --system F --json`."""
+        from gearrattle.system import system_branch_point, system_request_parts
+        if system is not None:
+            spec, _ = system_request_parts(system, inputs)
+            request = pb.ContinueRequest(system=spec,
+                                         options=model_inputs.steady_options(**inputs))
+        else:
+            request = pb.ContinueRequest(model=model_inputs.model_spec(**inputs),
+                                         options=model_inputs.steady_options(**inputs))
         c = request.continuation
         c.parameter = schema.sweep_parameter(param)
         c.start, c.stop = float(from_), float(to)
@@ -117,7 +127,9 @@ class DynamicsCalls:
                 setattr(c, field, value)
         name = schema.sweep_parameter_name(c.parameter)
         for message in _streamed(lambda: self._stub.Continue(request, timeout=timeout_s)):
-            if message.HasField("point"):
+            if message.HasField("point") and system is not None:
+                yield system_branch_point(message.point, name)
+            elif message.HasField("point"):
                 yield branch_point(message.point, name)
             elif message.HasField("summary"):
                 yield {"summary": flat_fields(message.summary)}
@@ -125,13 +137,22 @@ class DynamicsCalls:
     def continuation(self, param, from_, to, **kwargs):
         """The whole branch as numpy arrays in branch order (the scalar keys of
         continuation_points; "event" holds '' for ordinary points), plus
-        "floquet_multipliers" as an (n, 2) complex array and "summary"."""
+        "floquet_multipliers" as an (n, 2) complex array and "summary".
+
+        With system=...: "value", "stable", "multiplicity" as arrays, "event" as a list,
+        "points" (every point's dict) and "summary"."""
         points, summary = [], None
         for item in self.continuation_points(param, from_, to, **kwargs):
             if "summary" in item:
                 summary = item["summary"]
             else:
                 points.append(item)
+        if kwargs.get("system") is not None:
+            return {"value": np.asarray([p["value"] for p in points]),
+                    "stable": np.asarray([p["stable"] for p in points]),
+                    "multiplicity": np.asarray([p["multiplicity"] for p in points]),
+                    "event": [p["event"] or "" for p in points],
+                    "points": points, "summary": summary}
         arrays = results.collect_sweep(points)
         arrays["floquet_multipliers"] = np.asarray(
             [multipliers_array(p["floquet_multipliers"]) if p["floquet_multipliers"] else

@@ -136,7 +136,23 @@ def system_request_parts(system, inputs, call=None):
 
 def steady_system_result(response, system):
     """The dict of `steady --system F --json` from a SteadyStateResponse."""
-    r = response.system_result
+    result = system_orbit_dict(response.system_result)
+    result.update({"cache_key": response.cache_key, "cache_hit": response.cache_hit,
+                   "system": system.to_dict()})
+    return result
+
+
+def system_branch_point(point, parameter):
+    """A system's BranchPoint as the dict of its `continue --system F --json` line."""
+    event = pb.BranchEvent.Name(point.event)[len("BRANCH_EVENT_"):].lower()
+    result = {"index": point.index, "value": point.value, "parameter": parameter,
+              parameter: point.value, "event": None if event == "none" else event}
+    result.update(system_orbit_dict(point.system_orbit))
+    return result
+
+
+def system_orbit_dict(r):
+    """A SystemSteadyResult as the dict of the CLI's keys."""
     outcome = pb.SteadyOutcome.Name(r.outcome)
     return {
         "outcome": outcome[len("STEADY_OUTCOME_"):].lower(),
@@ -170,7 +186,4 @@ def steady_system_result(response, system):
                        "rhs_evaluations": r.statistics.rhs_evaluations,
                        "root_returns": r.statistics.root_returns},
         "wall_time_s": r.wall_time_s,
-        "cache_key": response.cache_key,
-        "cache_hit": response.cache_hit,
-        "system": system.to_dict(),
     }

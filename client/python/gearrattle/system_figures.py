@@ -1,11 +1,14 @@
 """python3 -m gearrattle.system_figures --address HOST:PORT [--out DIR]
 
 Against a running gearrattle-server: the frequency response of NLvib's two-DOF oscillator
-with a unilateral spring (examples/systems/nlvib_two_dof.json) through the service, as
+with a unilateral spring (examples/systems/nlvib_two_dof.json) through the service: its
+branch of period-1 orbits by continuation (stable and unstable, with its events), and
 sequential steady states swept up and down in W, each started from the previous one's
-strobe state; the fundamental amplitude |Q_1| of both coordinates, whether the orbit hits
-the stop and whether it is stable. Writes the CSV and draws the PNG from it; --plot-only
-redraws without a server.
+strobe state (what a time simulation settles on: the period-2 orbits past the doubling).
+The fundamental amplitude |Q_1| of q2 against W, with NLvib's own harmonic balance and
+shooting (run once under Octave; nlvib_octave_*.csv in the output directory, see
+docs/systems.md) when they are there. Writes the CSVs and draws the PNG from them;
+--plot-only redraws without a server.
 """
 
 import math
@@ -16,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")  # files only
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 from gearrattle.figure_script import run_figure_script  # noqa: E402
 from gearrattle.reproduce.csv_tables import read_columns, write_columns  # noqa: E402
@@ -64,8 +68,27 @@ def sweep(client, system, direction):
     return rows
 
 
+def branch(client, system, out):
+    traced = client.continuation("frequency_hz", W_TO / (2 * math.pi), W_FROM / (2 * math.pi),
+                                 system=system, max_points=2000)
+    points = traced["points"]
+    write_columns(out / "nlvib_two_dof_branch.csv", {
+        "w_rad_s": [p["value"] * 2 * math.pi for p in points],
+        "q2_fundamental": [p["coordinates"][1]["fourier_amplitudes"][1] for p in points],
+        "stable": [int(p["stable"]) for p in points],
+        "event": [p["event"] or "" for p in points]})
+    events = [{"event": p["event"], "w_rad_s": p["value"] * 2 * math.pi,
+               "q2_fundamental": p["coordinates"][1]["fourier_amplitudes"][1]}
+              for p in points if p["event"]]
+    peak = max(points, key=lambda p: p["coordinates"][1]["fourier_amplitudes"][1])
+    return {"points": len(points), "end": traced["summary"]["end"], "events": events,
+            "period1_peak_q2_fundamental": peak["coordinates"][1]["fourier_amplitudes"][1],
+            "period1_peak_w_rad_s": peak["value"] * 2 * math.pi}
+
+
 def compute(client, out):
     system = System.from_file(example("nlvib_two_dof.json"))
+    summary = {"branch": branch(client, system, out)}
     table = {}
     for direction in ("up", "down"):
         rows = sweep(client, system, direction)
@@ -73,32 +96,42 @@ def compute(client, out):
             table.setdefault(key, []).extend(column)
     write_columns(out / "nlvib_two_dof_response.csv", table)
     peak = max(range(len(table["w_rad_s"])), key=lambda i: table["q2_fundamental"][i])
-    return {"peak_q2_fundamental": table["q2_fundamental"][peak],
-            "peak_w_rad_s": table["w_rad_s"][peak],
-            "not_converged": int(len(table["converged"]) - sum(table["converged"])),
-            "unstable_converged": int(sum(c and not s for c, s in
-                                          zip(table["converged"], table["stable"])))}
+    summary["sweeps"] = {"peak_q2_fundamental": table["q2_fundamental"][peak],
+                         "peak_w_rad_s": table["w_rad_s"][peak],
+                         "peak_multiplicity": table["multiplicity"][peak],
+                         "not_converged": int(len(table["converged"]) - sum(table["converged"]))}
+    return summary
 
 
 def plot(out):
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    b = read_columns(out / "nlvib_two_dof_branch.csv")
+    stable = b["stable"] == 1
+    w, a = b["w_rad_s"], b["q2_fundamental"]
+    ax.plot(w, np.where(stable, a, np.nan), "-", color="tab:blue", lw=1.6,
+            label="exact branch, stable (continuation)")
+    ax.plot(w, np.where(stable, np.nan, a), "--", color="tab:red", lw=1.4, label="exact branch, unstable")
+    marks = {"fold": ("o", "k"), "period_doubling": ("s", "tab:purple"),
+             "neimark_sacker": ("D", "tab:green"), "grazing": ("v", "tab:orange")}
+    for event, (marker, colour) in marks.items():
+        pick = b["event"] == event
+        ax.plot(w[pick], a[pick], marker, color=colour, mfc="none", ms=7, label=event.replace("_", " "))
     t = read_columns(out / "nlvib_two_dof_response.csv")
-    fig, ax = plt.subplots(figsize=(7, 4.2))
-    for direction, marker, colour in (("up", "o", "tab:blue"), ("down", "x", "tab:orange")):
-        pick = (t["direction"] == direction) & (t["converged"] == 1)
-        ax.plot(t["w_rad_s"][pick], t["q2_fundamental"][pick], marker, ms=3.5, color=colour,
-                mfc="none", label=f"swept {direction}")
-        unstable = pick & (t["stable"] == 0)
-        ax.plot(t["w_rad_s"][unstable], t["q2_fundamental"][unstable], "s", ms=6, mfc="none",
-                color="tab:red", label=None if direction == "down" else "unstable")
-    missed = t["converged"] == 0
-    if missed.any():
-        ax.plot(t["w_rad_s"][missed], 0 * t["w_rad_s"][missed], "|", color="0.4",
-                label="did not settle (not periodic)")
+    k2 = (t["converged"] == 1) & (t["multiplicity"] > 1)
+    ax.plot(t["w_rad_s"][k2], t["q2_fundamental"][k2], ".", color="0.35", ms=4,
+            label="swept steady states with k > 1")
+    for name, style, label in (("nlvib_octave_hb.csv", (0, (1, 1)), "NLvib HB, H = 21 (Octave)"),
+                               ("nlvib_octave_shooting.csv", (0, (4, 2)), "NLvib shooting, Newmark")):
+        if (out / name).exists():
+            n = read_columns(out / name)
+            ax.plot(n["W_rad_s"], n["q2_fundamental_amplitude"], linestyle=style, color="0.5",
+                    lw=1.0, label=label)
+    ax.set_xlim(W_FROM, W_TO)
     ax.set_xlabel("W (rad/s)")
-    ax.set_ylabel("|Q_1| of q2, fundamental amplitude")
-    ax.set_title("NLvib's two-DOF oscillator with a unilateral spring: exact steady states")
+    ax.set_ylabel("|Q_1| of q2 (fundamental amplitude)")
+    ax.set_title("NLvib's two-DOF oscillator with a unilateral spring")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc="upper left")
     fig.tight_layout()
     fig.savefig(out / "nlvib_two_dof_response.png", dpi=DPI)
     plt.close(fig)

@@ -24,7 +24,7 @@ namespace gearrattle::core {
 
 enum class SystemParameter {
   kFrequencyHz,     // forcing.frequency_hz
-  kAmplitudeScale,  // a factor on every harmonic amplitude (1: the system as given)
+  kExcitationScale,  // a factor on every harmonic amplitude (1: the system as given)
 };
 std::string_view ToString(SystemParameter parameter);
 
