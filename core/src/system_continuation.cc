@@ -293,8 +293,9 @@ class Tracer {
   std::size_t reported() const { return reported_; }
 
   // Bisection on the arclength s in (0, step) from `from` for where `event`'s test changes.
+  // `located` is the first point found past the change, and `at` its arclength.
   RunOutcome Locate(BranchEvent event, const Node& from, const Node& to, double step,
-                    std::optional<Node>* located) {
+                    std::optional<Node>* located, double* at) {
     double low = 0.0, high = step;
     std::optional<Node> best;
     for (int i = 0; i < kLocateIterations; ++i) {
@@ -310,11 +311,13 @@ class Tracer {
       if (outcome != RunOutcome::kCompleted) return outcome;
       if (Differs(event, from.tests, trial.tests)) {
         high = s;
+        *at = s;
         best = std::move(trial);
       } else {
         low = s;
       }
     }
+    if (!best) *at = step;
     *located = best ? std::move(best) : std::optional<Node>(to);
     return RunOutcome::kCompleted;
   }
@@ -417,14 +420,27 @@ ContinuationSummary ContinueSystem(const SystemContinuationSpec& spec,
     if (outcome != RunOutcome::kCompleted) {
       return finish(EndOf(outcome), branch.failure(), tracer.reported());
     }
+    // Every event of the step located, then reported in branch order.
+    struct Found {
+      double s;
+      BranchEvent event;
+      Tracer::Node node;
+    };
+    std::vector<Found> found;
     for (const BranchEvent event : EventsBetween(node.tests, next.tests)) {
       std::optional<Tracer::Node> located;
-      outcome = tracer.Locate(event, node, next, step, &located);
+      double at = step;
+      outcome = tracer.Locate(event, node, next, step, &located, &at);
       if (outcome != RunOutcome::kCompleted) {
         return finish(EndOf(outcome), branch.failure(), tracer.reported());
       }
+      found.push_back({at, event, std::move(*located)});
+    }
+    std::stable_sort(found.begin(), found.end(),
+                     [](const Found& a, const Found& b) { return a.s < b.s; });
+    for (const Found& f : found) {
       if (tracer.reported() >= static_cast<std::size_t>(spec.max_points)) break;
-      tracer.Report(*located, event);
+      tracer.Report(f.node, f.event);
     }
     if (tracer.reported() >= static_cast<std::size_t>(spec.max_points)) break;
     tracer.Report(next, BranchEvent::kNone);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cache/cache_key.h"
+#include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_steady_state.h"
 #include "service/test_server.h"
@@ -233,6 +234,57 @@ TEST(SystemLyapunov, AnswersWhatCoreComputesAndCachesIt) {
   const grpc::Status status = server.stub().Lyapunov(&context, request, &refused);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(BadRequestFields(status), Contains("options.periods"));
+}
+
+struct ContinueStream {
+  grpc::Status status;
+  std::vector<v1::ContinueResponse> messages;
+};
+
+ContinueStream RunContinue(TestServer& server, const v1::ContinueRequest& request) {
+  grpc::ClientContext context;
+  ContinueStream out;
+  auto reader = server.stub().Continue(&context, request);
+  v1::ContinueResponse message;
+  while (reader->Read(&message)) out.messages.push_back(message);
+  out.status = reader->Finish();
+  return out;
+}
+
+// The branch as core traces it, point by point, then the summary; no gear-pair header.
+TEST(SystemContinue, StreamsCoresBranchAndRefusesAGearPairParameter) {
+  TestServer server;
+  v1::ContinueRequest request;
+  *request.mutable_system() = TwoDof();
+  v1::ContinuationOptions* c = request.mutable_continuation();
+  c->set_parameter(v1::SWEEP_PARAMETER_FREQUENCY_HZ);
+  c->set_start(0.66 / (2.0 * M_PI));
+  c->set_stop(0.70 / (2.0 * M_PI));
+  c->set_max_points(40);
+  const ContinueStream stream = RunContinue(server, request);
+  ASSERT_TRUE(stream.status.ok()) << stream.status.error_message();
+  ASSERT_GE(stream.messages.size(), 3u);
+  EXPECT_TRUE(stream.messages.back().has_summary());
+  std::vector<core::SystemBranchPoint> direct;
+  core::ContinueSystem(ToSystemContinuationSpec(request), nullptr,
+                       [&](const core::SystemBranchPoint& p) { direct.push_back(p); });
+  ASSERT_EQ(stream.messages.size(), direct.size() + 1);
+  for (std::size_t i = 0; i < direct.size(); ++i) {
+    const v1::BranchPoint& point = stream.messages[i].point();
+    EXPECT_EQ(point.value(), direct[i].value);
+    EXPECT_EQ(point.system_orbit().strobe_state(0), direct[i].orbit.strobe_states.back()[0]);
+    EXPECT_FALSE(point.has_orbit());
+  }
+
+  c->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
+  const ContinueStream refused = RunContinue(server, request);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(refused.status), Contains("continuation.parameter"));
+  c->set_parameter(v1::SWEEP_PARAMETER_FREQUENCY_HZ);
+  c->set_stop(-1.0);  // no system is forced at a negative frequency
+  const ContinueStream negative = RunContinue(server, request);
+  EXPECT_EQ(negative.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(negative.status), Contains("continuation.stop"));
 }
 
 }  // namespace

@@ -86,9 +86,78 @@ def branch(client, system, out):
             "period1_peak_w_rad_s": peak["value"] * 2 * math.pi}
 
 
+IDLER_FROM_HZ, IDLER_TO_HZ, IDLER_STEPS = 1200.0, 3500.0, 93
+
+
+def idler_train(client, out):
+    """The two-mesh idler train (examples/systems/idler_train.json): its branch from 3.5 kHz
+    down to 1.2 kHz, and steady states swept both ways (each from its neighbour's)."""
+    system = System.from_file(example("idler_train.json"))
+    traced = client.continuation("frequency_hz", IDLER_TO_HZ, IDLER_FROM_HZ, system=system,
+                                 max_points=2000)
+    points = traced["points"]
+    write_columns(out / "idler_train_branch.csv", {
+        "frequency_hz": [p["value"] for p in points],
+        "output_fundamental_m": [p["coordinates"][1]["fourier_amplitudes"][1] for p in points],
+        "stable": [int(p["stable"]) for p in points],
+        "event": [p["event"] or "" for p in points]})
+    rows = {"frequency_hz": [], "direction": [], "converged": [], "multiplicity": [],
+            "output_fundamental_m": []}
+    for direction in ("up", "down"):
+        values = [IDLER_FROM_HZ + (IDLER_TO_HZ - IDLER_FROM_HZ) * i / (IDLER_STEPS - 1)
+                  for i in range(IDLER_STEPS)]
+        if direction == "down":
+            values.reverse()
+        state = None
+        for f in values:
+            current = system.with_frequency(f)
+            if state is not None:
+                current.initial_state = {"q": state[:2], "v": state[2:]}
+            r = client.steady(system=current, max_periods=20000)
+            rows["frequency_hz"].append(f)
+            rows["direction"].append(direction)
+            rows["converged"].append(int(r["converged"]))
+            rows["multiplicity"].append(r["multiplicity"])
+            rows["output_fundamental_m"].append(r["coordinates"][1]["fourier_amplitudes"][1])
+            if r["converged"]:
+                state = r["strobe_state"]
+    write_columns(out / "idler_train_sweeps.csv", rows)
+    return {"points": len(points), "end": traced["summary"]["end"],
+            "events": [{"event": p["event"], "frequency_hz": p["value"]} for p in points
+                       if p["event"]],
+            "sweep_not_converged": int(len(rows["converged"]) - sum(rows["converged"]))}
+
+
+def plot_idler_train(out):
+    b = read_columns(out / "idler_train_branch.csv")
+    fig, ax = plt.subplots(figsize=(7.5, 4.4))
+    stable = b["stable"] == 1
+    f, a = b["frequency_hz"], b["output_fundamental_m"] * 1e6
+    ax.plot(f, np.where(stable, a, np.nan), "-", color="tab:blue", lw=1.6, label="branch, stable")
+    ax.plot(f, np.where(stable, np.nan, a), "--", color="tab:red", lw=1.4, label="branch, unstable")
+    marks = {"fold": ("o", "k"), "period_doubling": ("s", "tab:purple"),
+             "neimark_sacker": ("D", "tab:green"), "grazing": ("v", "tab:orange")}
+    for event, (marker, colour) in marks.items():
+        pick = b["event"] == event
+        ax.plot(f[pick], a[pick], marker, color=colour, mfc="none", ms=7, label=event.replace("_", " "))
+    t = read_columns(out / "idler_train_sweeps.csv")
+    for direction, marker in (("up", "."), ("down", "x")):
+        pick = (t["direction"] == direction) & (t["converged"] == 1)
+        ax.plot(t["frequency_hz"][pick], t["output_fundamental_m"][pick] * 1e6, marker,
+                color="0.4", ms=4, label=f"steady states swept {direction}")
+    ax.set_xlabel("forcing frequency (Hz)")
+    ax.set_ylabel("|Q_1| of the output coordinate (um)")
+    ax.set_title("Two-mesh idler train: exact branch and swept steady states")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "idler_train_response.png", dpi=DPI)
+    plt.close(fig)
+
+
 def compute(client, out):
     system = System.from_file(example("nlvib_two_dof.json"))
-    summary = {"branch": branch(client, system, out)}
+    summary = {"branch": branch(client, system, out), "idler_train": idler_train(client, out)}
     table = {}
     for direction in ("up", "down"):
         rows = sweep(client, system, direction)
@@ -135,6 +204,8 @@ def plot(out):
     fig.tight_layout()
     fig.savefig(out / "nlvib_two_dof_response.png", dpi=DPI)
     plt.close(fig)
+    if (out / "idler_train_branch.csv").exists():
+        plot_idler_train(out)
 
 
 def main(argv=None):
