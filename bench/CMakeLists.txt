@@ -1,6 +1,6 @@
 # gearrattle-bench: Google Benchmark suites of core (medians in docs/performance.md).
 # It reaches into core/src for the one-evaluation micro-benchmarks, as the unit tests do.
-add_executable(gearrattle-bench gearrattle_bench.cc dynamics_bench.cc peer_orbits.cc)
+add_executable(gearrattle-bench gearrattle_bench.cc dynamics_bench.cc peer_orbits.cc system_bench.cc)
 target_link_libraries(gearrattle-bench PRIVATE gearrattle::core benchmark::benchmark
                       gearrattle::warnings)
 target_include_directories(gearrattle-bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

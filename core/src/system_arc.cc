@@ -8,12 +8,17 @@
 namespace gearrattle::core::internal {
 namespace {
 
-// int_0^s e^(lambda (s - u)) e^(mu u) du, given e^(lambda s) and e^(mu s).
-Complexd Convolution(Complexd lambda, Complexd mu, double s, Complexd e_lambda, Complexd e_mu) {
-  const Complexd d = mu - lambda;
-  const Complexd x = d * s;
-  if (std::abs(x) < phi_detail::kSeriesRadius) return s * e_lambda * phi_detail::Series(x, 1);
-  return (e_mu - e_lambda) / d;
+// int_0^s e^(lambda (s - u)) e^(mu u) du, given e^(lambda s), e^(mu s) and
+// 1 / (mu - lambda) (any value where mu - lambda is too small to divide by: the series
+// is taken there).
+Complexd Convolution(Complexd lambda, Complexd mu, double s, Complexd e_lambda, Complexd e_mu,
+                     Complexd inverse_gap) {
+  const Complexd x = (mu - lambda) * s;
+  // |x| < R, without the hypot of std::abs.
+  if (std::norm(x) < phi_detail::kSeriesRadius * phi_detail::kSeriesRadius) {
+    return s * e_lambda * phi_detail::Series(x, 1);
+  }
+  return (e_mu - e_lambda) * inverse_gap;
 }
 
 }  // namespace
@@ -39,13 +44,29 @@ SystemArc::SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& 
     free_.push_back(region.free_forcing()[t] * phase);
   }
   v_rows_ = region.V();
+  const Eigen::VectorXcd& lambda = region.eigenvalues();
+  lambda_abs_ = lambda.cwiseAbs();
+  secular_.assign(static_cast<std::size_t>(m_), false);
+  for (int k = 0; k < m_; ++k) secular_[static_cast<std::size_t>(k)] = lambda(k) == 0.0;
+  for (std::size_t t = 0; t < rates_.size(); ++t) {
+    rate_abs_.push_back(std::abs(rates_[t]));
+    modal_abs_.push_back(modal_[t].cwiseAbs());
+    Eigen::VectorXcd inverse = Eigen::VectorXcd::Zero(m_);
+    for (int k = 0; k < m_; ++k) {
+      const Complexd gap = rates_[t] - lambda(k);
+      if (gap != 0.0) inverse(k) = 1.0 / gap;
+      if (Resonant(k, t) && modal_[t](k) != 0.0) secular_[static_cast<std::size_t>(k)] = true;
+    }
+    inverse_gap_.push_back(std::move(inverse));
+  }
 }
 
 ArcPoint SystemArc::At(double s) const {
   ArcPoint p;
   p.s = s;
   const std::size_t terms = rates_.size();
-  std::vector<Complexd> e_mu(terms);
+  p.e_mu.resize(terms);
+  std::vector<Complexd>& e_mu = p.e_mu;
   for (std::size_t t = 0; t < terms; ++t) e_mu[t] = std::exp(rates_[t] * s);
   if (m_ > 0) {
     const Eigen::VectorXcd& lambda = region_.eigenvalues();
@@ -56,13 +77,15 @@ ArcPoint SystemArc::At(double s) const {
       const Complexd e_lambda = std::exp(x);
       // e^(lambda s) - 1 without cancellation for a small lambda s.
       const Complexd e_lambda_minus_one =
-          std::abs(x) < phi_detail::kSeriesRadius ? x * phi_detail::Series(x, 1) : e_lambda - 1.0;
+          std::norm(x) < phi_detail::kSeriesRadius * phi_detail::kSeriesRadius
+              ? x * phi_detail::Series(x, 1)
+              : e_lambda - 1.0;
       Complexd delta = e_lambda_minus_one * eta0_(k);
       Complexd forced[3] = {0.0, 0.0, 0.0};  // sum G e^(mu s) mu^j, j = 0..2
       for (std::size_t t = 0; t < terms; ++t) {
         const Complexd g = modal_[t](k);
         if (g == 0.0) continue;
-        delta += g * Convolution(lambda(k), rates_[t], s, e_lambda, e_mu[t]);
+        delta += g * Convolution(lambda(k), rates_[t], s, e_lambda, e_mu[t], inverse_gap_[t](k));
         const Complexd ge = g * e_mu[t];
         forced[0] += ge;
         forced[1] += ge * rates_[t];
@@ -132,6 +155,7 @@ ArcFunctional SystemArc::Functional(const Eigen::VectorXd& c) const {
   if (m_ > 0) {
     const Eigen::RowVectorXcd cw = (c.transpose() * region_.W()).cast<Complexd>();
     f.modal = cw * v_rows_.topRows(nw);
+    f.modal_abs = f.modal.cwiseAbs();
     f.modal_rate = cw * v_rows_.bottomRows(nw);
   }
   if (r_ > 0) f.free = c.transpose() * region_.Z();
@@ -165,28 +189,36 @@ double SystemArc::Value(const ArcFunctional& f, const ArcPoint& p, int n) const 
   }
 }
 
+namespace {
+
+// x^n for a small whole n >= 0 (std::pow's general path is the cost otherwise).
+double Power(double x, int n) {
+  double out = 1.0;
+  for (int j = 0; j < n; ++j) out *= x;
+  return out;
+}
+
+}  // namespace
+
 double SystemArc::DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int n,
                                   double h) const {
   double bound = 0.0;
-  const Eigen::VectorXcd& lambda = region_.eigenvalues();
   const std::size_t terms = rates_.size();
   for (int k = 0; k < m_; ++k) {
-    const double c = std::abs(f.modal(k));
+    const double c = f.modal_abs(k);
     if (c == 0.0) continue;
-    const double l = std::abs(lambda(k));
-    const double ln = std::pow(l, n);
-    bool secular = lambda(k) == 0.0;
-    for (std::size_t t = 0; t < terms && !secular; ++t) secular = Resonant(k, t) && modal_[t](k) != 0.0;
-    if (secular) {
+    const double l = lambda_abs_(k);
+    const double ln = Power(l, n);
+    if (secular_[static_cast<std::size_t>(k)]) {
       // eta^(n)(s + d) = lambda^n e^(lambda d) eta(s) + sum_tau G e^(mu s) d^n/dd^n E(d):
       // |d^n E| <= sum_j |lambda|^j |mu|^(n-1-j) + |lambda|^n d.
       double mode = ln * std::abs(p.eta[0](k));
       for (std::size_t t = 0; t < terms; ++t) {
-        const double g = std::abs(modal_[t](k));
+        const double g = modal_abs_[t](k);
         if (g == 0.0) continue;
-        const double mu = std::abs(rates_[t]);
+        const double mu = rate_abs_[t];
         double e = ln * h;
-        for (int j = 0; j < n; ++j) e += std::pow(l, j) * std::pow(mu, n - 1 - j);
+        for (int j = 0; j < n; ++j) e += Power(l, j) * Power(mu, n - 1 - j);
         mode += g * e;
       }
       bound += c * mode;
@@ -195,14 +227,14 @@ double SystemArc::DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int
     // The transient e^(lambda s) (eta(s) - forced part at s), which only decays.
     Complexd transient = p.eta[0](k);
     for (std::size_t t = 0; t < terms; ++t) {
-      transient -= modal_[t](k) * std::exp(rates_[t] * p.s) / (rates_[t] - lambda(k));
+      transient -= modal_[t](k) * p.e_mu[t] * inverse_gap_[t](k);
     }
     bound += c * ln * std::abs(transient);
   }
   for (std::size_t t = 0; t < terms; ++t) {
-    const double mu = std::abs(rates_[t]);
-    bound += std::pow(mu, n) * f.forced[t];
-    if (r_ > 0 && n >= 2) bound += std::pow(mu, n - 2) * f.free_forced[t];
+    const double mu = rate_abs_[t];
+    bound += Power(mu, n) * f.forced[t];
+    if (r_ > 0 && n >= 2) bound += Power(mu, n - 2) * f.free_forced[t];
   }
   return bound;
 }

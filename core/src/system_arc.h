@@ -31,6 +31,7 @@ struct ArcPoint {
   std::array<Eigen::VectorXcd, 4> eta;  // eta and its first three derivatives
   Eigen::VectorXd delta_a, delta_a_rate;
   std::array<Eigen::VectorXd, 4> a;     // a'' and a''' in [2] and [3] ([0] and [1] unused)
+  std::vector<Complexd> e_mu;           // e^(mu s) per forcing term
 };
 
 // c^T q on an arc, with what its bounds need: its coefficients on the modes and the free
@@ -38,6 +39,7 @@ struct ArcPoint {
 // forced response.
 struct ArcFunctional {
   Eigen::RowVectorXcd modal;       // c^T W V_b
+  Eigen::RowVectorXd modal_abs;    // |modal|, for the bounds
   Eigen::RowVectorXcd modal_rate;  // c^T W V_v (the rows of V for b')
   Eigen::RowVectorXd free;         // c^T Z
   double value0 = 0.0, rate0 = 0.0;  // c^T q(0), c^T q'(0)
@@ -84,6 +86,14 @@ class SystemArc {
   std::vector<Eigen::VectorXcd> modal_;
   std::vector<Eigen::VectorXcd> free_;
   Eigen::MatrixXcd v_rows_;  // the first N - r rows of V (b), then the last (b')
+  // What the derivative bounds use at every call, constant over the arc: |lambda_k|,
+  // |mu_t|, |G_tk|, 1 / (mu_t - lambda_k) (0 where they are equal) and whether mode k grows
+  // secularly (lambda_k = 0, or resonant with a term that drives it).
+  Eigen::VectorXd lambda_abs_;
+  std::vector<double> rate_abs_;
+  std::vector<Eigen::VectorXd> modal_abs_;
+  std::vector<Eigen::VectorXcd> inverse_gap_;
+  std::vector<bool> secular_;
 };
 
 }  // namespace gearrattle::core::internal
