@@ -292,6 +292,31 @@ class Tracer {
   }
   std::size_t reported() const { return reported_; }
 
+  // Every event between two accepted points located, then reported in branch order (up
+  // to `max_points` points in all).
+  RunOutcome ReportEvents(const Node& from, const Node& to, double step, std::size_t max_points) {
+    struct Found {
+      double s;
+      BranchEvent event;
+      Node node;
+    };
+    std::vector<Found> found;
+    for (const BranchEvent event : EventsBetween(from.tests, to.tests)) {
+      std::optional<Node> located;
+      double at = step;
+      const RunOutcome outcome = Locate(event, from, to, step, &located, &at);
+      if (outcome != RunOutcome::kCompleted) return outcome;
+      found.push_back({at, event, std::move(*located)});
+    }
+    std::stable_sort(found.begin(), found.end(),
+                     [](const Found& a, const Found& b) { return a.s < b.s; });
+    for (const Found& f : found) {
+      if (reported_ >= max_points) break;
+      Report(f.node, f.event);
+    }
+    return RunOutcome::kCompleted;
+  }
+
   // Bisection on the arclength s in (0, step) from `from` for where `event`'s test changes.
   // `located` is the first point found past the change, and `at` its arclength.
   RunOutcome Locate(BranchEvent event, const Node& from, const Node& to, double step,
@@ -331,6 +356,24 @@ class Tracer {
   const SystemBranchCallback& on_point_;
   std::size_t reported_ = 0;
 };
+
+// The branch's first point: the steady state at the start polished at fixed lambda (the
+// tangent e_lambda holds it) and described. False when it does not correct (`outcome`
+// says whether a map failed).
+bool StartNode(const SystemContinuationSpec& spec, const SystemSteadyResult& first,
+               SystemBranch* branch, Tracer* tracer, const CancellationToken* cancel,
+               Tracer::Node* node, RunOutcome* outcome) {
+  const int d = branch->dimension();
+  const std::vector<double>& strobe = first.strobe_states.back();
+  const Vector z0 = Eigen::Map<const Vector>(strobe.data(), d);
+  Vector along = Vector::Zero(d + 1);
+  along(d) = spec.stop > spec.start ? 1.0 : -1.0;
+  const std::optional<Corrected> c =
+      branch->Correct(branch->Scale(z0, spec.start), along, cancel, outcome, spec.max_step);
+  if (!c) return false;
+  *outcome = tracer->Describe(c->y, branch->Tangent(c->linearization.jacobian, along), *c, node);
+  return *outcome == RunOutcome::kCompleted;
+}
 
 BranchEnd EndOf(RunOutcome outcome) {
   return outcome == RunOutcome::kCancelled ? BranchEnd::kCancelled : BranchEnd::kSolverFailure;
@@ -372,24 +415,15 @@ ContinuationSummary ContinueSystem(const SystemContinuationSpec& spec,
   auto dynamics_propagator = internal::MakeSystemPropagator(at_start, spec.steady.solver);
   SystemBranch branch(spec, k, length, internal::FastestNaturalRate(dynamics_propagator->dynamics()));
   Tracer tracer(spec, &branch, k, length, cancel, on_point);
-  const int d = branch.dimension();
 
-  const std::vector<double>& strobe = first.strobe_states.back();
-  const Vector z0 = Eigen::Map<const Vector>(strobe.data(), d);
-  Vector along = Vector::Zero(d + 1);
-  along(d) = spec.stop > spec.start ? 1.0 : -1.0;
+  Tracer::Node node;
   RunOutcome outcome = RunOutcome::kCompleted;
-  // The start polished at fixed lambda (the tangent e_lambda holds it).
-  std::optional<Corrected> c = branch.Correct(branch.Scale(z0, spec.start), along, cancel, &outcome,
-                                              spec.max_step);
-  if (!c) {
+  if (!StartNode(spec, first, &branch, &tracer, cancel, &node, &outcome)) {
     if (outcome != RunOutcome::kCompleted) return finish(EndOf(outcome), branch.failure(), 0);
     return finish(BranchEnd::kNoStartingOrbit, "the start's orbit does not correct", 0);
   }
-  Tracer::Node node;
-  outcome = tracer.Describe(c->y, branch.Tangent(c->linearization.jacobian, along), *c, &node);
-  if (outcome != RunOutcome::kCompleted) return finish(EndOf(outcome), branch.failure(), 0);
   tracer.Report(node, BranchEvent::kNone);
+  std::optional<Corrected> c;
 
   double step = spec.initial_step;
   while (tracer.reported() < static_cast<std::size_t>(spec.max_points)) {
@@ -420,27 +454,9 @@ ContinuationSummary ContinueSystem(const SystemContinuationSpec& spec,
     if (outcome != RunOutcome::kCompleted) {
       return finish(EndOf(outcome), branch.failure(), tracer.reported());
     }
-    // Every event of the step located, then reported in branch order.
-    struct Found {
-      double s;
-      BranchEvent event;
-      Tracer::Node node;
-    };
-    std::vector<Found> found;
-    for (const BranchEvent event : EventsBetween(node.tests, next.tests)) {
-      std::optional<Tracer::Node> located;
-      double at = step;
-      outcome = tracer.Locate(event, node, next, step, &located, &at);
-      if (outcome != RunOutcome::kCompleted) {
-        return finish(EndOf(outcome), branch.failure(), tracer.reported());
-      }
-      found.push_back({at, event, std::move(*located)});
-    }
-    std::stable_sort(found.begin(), found.end(),
-                     [](const Found& a, const Found& b) { return a.s < b.s; });
-    for (const Found& f : found) {
-      if (tracer.reported() >= static_cast<std::size_t>(spec.max_points)) break;
-      tracer.Report(f.node, f.event);
+    outcome = tracer.ReportEvents(node, next, step, static_cast<std::size_t>(spec.max_points));
+    if (outcome != RunOutcome::kCompleted) {
+      return finish(EndOf(outcome), branch.failure(), tracer.reported());
     }
     if (tracer.reported() >= static_cast<std::size_t>(spec.max_points)) break;
     tracer.Report(next, BranchEvent::kNone);
