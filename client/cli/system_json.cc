@@ -106,6 +106,28 @@ Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& pa
   return out;
 }
 
+Json SystemSweepPointToJson(const v1::SweepPoint& point, const std::string& parameter) {
+  Json out = Json::object();
+  out["index"] = point.index();
+  out["value"] = point.inner_value();
+  out["parameter"] = parameter;
+  out[parameter] = point.inner_value();
+  out["valid"] = !point.has_invalid();
+  if (point.has_invalid()) {
+    Json violations = Json::array();
+    for (const v1::FieldViolation& v : point.invalid().violations()) {
+      violations.push_back({{"field", v.field()}, {"description", v.description()}});
+    }
+    out["violations"] = std::move(violations);
+    return out;
+  }
+  Json orbit = SystemSteadyResultToJson(point.system_result());  // alive through the loop
+  for (auto& [key, value] : orbit.items()) out[key] = std::move(value);
+  out["cache_key"] = point.cache_key();
+  out["cache_hit"] = point.cache_hit();
+  return out;
+}
+
 Json SystemLyapunovResponseToJson(const v1::LyapunovResponse& response,
                                   const v1::SystemSpec& system) {
   const v1::AttractorResult& r = response.result();

@@ -21,6 +21,11 @@ Json SystemSteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& respo
 // (stable, multiplicity, floquet_multipliers, strobe_state, coordinates, clearances, ...).
 Json SystemBranchPointToJson(const gearrattle::v1::BranchPoint& point, const std::string& parameter);
 
+// A system's sweep point (`sweep --system F --json`, one per line): index, value,
+// parameter, <parameter>, valid, then the orbit's keys (or "violations"), cache_key and
+// cache_hit.
+Json SystemSweepPointToJson(const gearrattle::v1::SweepPoint& point, const std::string& parameter);
+
 // A system's Lyapunov answer: exponents (2N), exponent_uncertainty, verdict,
 // multiplicity, periods_averaged, final_state (2N), statistics, wall_time_s, cache_key,
 // cache_hit and the system.

@@ -22,42 +22,28 @@ std::uint64_t SaturatingProduct(std::uint64_t a, std::uint64_t b) {
 
 std::string Quoted(SweepParameter p) { return std::string(ToString(p)); }
 
-// The axis's own rules: one form of values, finite values, integer teeth, a parameter
-// that exists in the loading form of the base model.
+// The axis's own rules: its values' (CheckAxisValues), integer teeth, a parameter that
+// exists in the loading form of the base model.
 void CheckAxis(const SweepAxis& axis, const std::string& path, const LoadingSpec& loading,
                ViolationCollector* v) {
   if (const std::optional<std::string> conflict = FormConflict(axis.parameter, loading)) {
     v->Add(path + ".parameter", Quoted(axis.parameter), *conflict);
   }
+  const std::size_t before = v->violations().size();
+  CheckAxisValues(axis, path, v);
+  if (!IsIntegerParameter(axis.parameter)) return;
   if (axis.range.has_value()) {
-    if (!axis.values.empty()) {
-      v->Add(path + ".values", std::to_string(axis.values.size()) + " values",
-             "empty when a range is given (give a list or a range)");
-    }
-    v->RequireFinite(path + ".range.start", axis.range->start);
-    v->RequireFinite(path + ".range.stop", axis.range->stop);
-    if (axis.range->steps < 1) v->Add(path + ".range.steps", "0", "at least 1");
-    if (IsIntegerParameter(axis.parameter)) {
-      v->Add(path + ".range", Quoted(axis.parameter),
-             "a list of values: a range does not give whole numbers of teeth");
-    }
+    v->Add(path + ".range", Quoted(axis.parameter),
+           "a list of values: a range does not give whole numbers of teeth");
     return;
   }
-  if (axis.values.empty()) {
-    v->Add(path + ".values", "[]", "at least one value (or a range)");
-    return;
-  }
+  if (v->violations().size() != before) return;  // a non-finite value was named already
   for (std::size_t i = 0; i < axis.values.size(); ++i) {
     const double value = axis.values[i];
-    const std::string field = path + ".values[" + std::to_string(i) + "]";
-    if (!std::isfinite(value)) {
-      v->Add(field, FormatDouble(value), "a finite number");
-      return;
-    }
     // Checked before the conversion to int, which is undefined outside int's range.
-    if (IsIntegerParameter(axis.parameter) &&
-        (value != std::round(value) || value < 1.0 || value > kMaxTeeth)) {
-      v->Add(field, FormatDouble(value), "an integer number of teeth in [1, 100000]");
+    if (value != std::round(value) || value < 1.0 || value > kMaxTeeth) {
+      v->Add(path + ".values[" + std::to_string(i) + "]", FormatDouble(value),
+             "an integer number of teeth in [1, 100000]");
       return;
     }
   }
@@ -109,6 +95,33 @@ void CheckSelection(const SweepSpec& spec, std::uint64_t grid, std::uint64_t inn
   }
 }
 
+
+}  // namespace
+
+void CheckAxisValues(const SweepAxis& axis, const std::string& path, ViolationCollector* v) {
+  if (axis.range.has_value()) {
+    if (!axis.values.empty()) {
+      v->Add(path + ".values", std::to_string(axis.values.size()) + " values",
+             "empty when a range is given (give a list or a range)");
+    }
+    v->RequireFinite(path + ".range.start", axis.range->start);
+    v->RequireFinite(path + ".range.stop", axis.range->stop);
+    if (axis.range->steps < 1) v->Add(path + ".range.steps", "0", "at least 1");
+    return;
+  }
+  if (axis.values.empty()) {
+    v->Add(path + ".values", "[]", "at least one value (or a range)");
+    return;
+  }
+  for (std::size_t i = 0; i < axis.values.size(); ++i) {
+    if (!std::isfinite(axis.values[i])) {
+      v->Add(path + ".values[" + std::to_string(i) + "]", FormatDouble(axis.values[i]),
+             "a finite number");
+      return;
+    }
+  }
+}
+
 std::vector<double> AxisValues(const SweepAxis& axis) {
   if (!axis.range.has_value()) return axis.values;
   const LinearGrid& g = *axis.range;
@@ -120,8 +133,6 @@ std::vector<double> AxisValues(const SweepAxis& axis) {
   }
   return values;
 }
-
-}  // namespace
 
 SweepAxis SweepAxis::List(SweepParameter parameter, std::vector<double> values) {
   SweepAxis axis;

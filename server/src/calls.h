@@ -22,6 +22,10 @@ grpc::ServerUnaryReactor* StartSystemSteadyStateCall(ServiceContext* service,
                                                      const v1::SteadyStateRequest& request,
                                                      v1::SteadyStateResponse* response);
 
+// The Sweep of a request whose `of` is a system (system_sweep_call.cc).
+grpc::ServerWriteReactor<v1::SweepPoint>* StartSystemSweepCall(ServiceContext* service,
+                                                               const v1::SweepRequest& request);
+
 grpc::ServerWriteReactor<v1::SweepPoint>* StartSweepCall(ServiceContext* service,
                                                          const v1::SweepRequest& request);
 

@@ -89,6 +89,16 @@ void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
   }
 }
 
+void CheckSystemSweepLimits(const core::SweepAxis& axis, const core::SystemSteadyOptions& options,
+                            const ServiceLimits& limits) {
+  if (axis.size() > limits.max_sweep_points) {
+    Exceeded(axis.range ? "inner.range.steps" : "inner.values", "sweep points",
+             std::to_string(axis.size()),
+             std::to_string(limits.max_sweep_points) + " points per sweep (max_sweep_points)");
+  }
+  CheckSystemSteadyLimits(options, limits);
+}
+
 void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options,
                                const ServiceLimits& limits) {
   CheckLyapunovPeriods(options.transient_periods, options.periods, limits);

@@ -77,6 +77,9 @@ void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
                              const ServiceLimits& limits);
 void CheckSystemContinuationLimits(const core::SystemContinuationSpec& spec,
                                    const ServiceLimits& limits);
+// The axis counted without building it, and the steady options.
+void CheckSystemSweepLimits(const core::SweepAxis& axis, const core::SystemSteadyOptions& options,
+                            const ServiceLimits& limits);
 void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options,
                                const ServiceLimits& limits);
 // Counts the grid without building it, so an oversized one costs nothing.

@@ -158,6 +158,7 @@ class SweepCall final : public StreamWriter<v1::SweepPoint>, private SweepExecut
 
 grpc::ServerWriteReactor<v1::SweepPoint>* StartSweepCall(ServiceContext* service,
                                                          const v1::SweepRequest& request) {
+  if (request.has_system()) return StartSystemSweepCall(service, request);
   return new SweepCall(service, request);
 }
 

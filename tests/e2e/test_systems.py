@@ -130,6 +130,24 @@ def test_continue_streams_the_branch_with_its_events_in_both_clients(client):
     assert refused.returncode == 3 and "continuation.parameter" in refused.stderr
 
 
+def test_sweep_gives_each_point_in_both_clients():
+    completed = cli("sweep", "--system", NLVIB, "--param", "excitation_scale", "--values",
+                    "0.5,1,1.5", "--frequency-hz", IMPACTING_HZ, "--json")
+    assert completed.returncode == 0, completed.stderr
+    lines = [json.loads(line) for line in completed.stdout.splitlines()]
+    assert [p["excitation_scale"] for p in lines] == [0.5, 1.0, 1.5]
+    assert all(p["valid"] and "coordinates" in p for p in lines)
+    # The point at scale 1 is the file's system at that frequency: SteadyState's answer.
+    steady = cli_json("steady", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ, "--json")
+    assert lines[1]["cache_key"] == steady["cache_key"]
+    assert lines[1]["strobe_state"] == steady["strobe_state"]
+    with gearrattle.Client(ADDRESS) as client:
+        points = list(client.sweep("excitation_scale", values=[0.5, 1, 1.5],
+                                   system=gearrattle.System.from_file(NLVIB),
+                                   frequency_hz=IMPACTING_HZ))
+    assert [p["strobe_state"] for p in points] == [p["strobe_state"] for p in lines]
+
+
 def bad_system(tmp_path, spoil):
     with open(NLVIB, encoding="utf-8") as f:
         system = json.load(f)

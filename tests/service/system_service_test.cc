@@ -287,5 +287,59 @@ TEST(SystemContinue, StreamsCoresBranchAndRefusesAGearPairParameter) {
   EXPECT_THAT(BadRequestFields(negative.status), Contains("continuation.stop"));
 }
 
+struct SweepStream {
+  grpc::Status status;
+  std::vector<v1::SweepPoint> points;
+};
+
+SweepStream RunSweep(TestServer& server, const v1::SweepRequest& request) {
+  grpc::ClientContext context;
+  SweepStream out;
+  auto reader = server.stub().Sweep(&context, request);
+  v1::SweepPoint point;
+  while (reader->Read(&point)) out.points.push_back(point);
+  out.status = reader->Finish();
+  return out;
+}
+
+// Forward continuation: each point is the steady state from its predecessor's strobe
+// state, as SteadyState computes it from there (the same cache key: hits); a value where
+// the system is invalid is a point with its violations; a second axis is refused.
+TEST(SystemSweep, EachPointIsTheSteadyStateFromItsNeighbour) {
+  TestServer server;
+  v1::SweepRequest request;
+  *request.mutable_system() = TwoDof();
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_FREQUENCY_HZ);
+  for (const double w : {0.64, 0.65, 0.66, -0.1}) request.mutable_inner()->add_values(w / (2.0 * M_PI));
+  request.set_continuation(v1::CONTINUATION_FORWARD);
+  const SweepStream sweep = RunSweep(server, request);
+  ASSERT_TRUE(sweep.status.ok()) << sweep.status.error_message();
+  ASSERT_EQ(sweep.points.size(), 4u);
+  v1::SystemSpec from = TwoDof();
+  for (int i = 0; i < 3; ++i) {
+    const v1::SweepPoint& p = sweep.points[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(p.has_system_result()) << i;
+    ASSERT_TRUE(p.system_result().converged()) << i;
+    from.mutable_forcing()->set_frequency_hz(p.inner_value());
+    const Answer steady = Steady(server, from);
+    ASSERT_TRUE(steady.status.ok());
+    EXPECT_TRUE(steady.response.cache_hit()) << i;  // the sweep stored exactly this
+    EXPECT_EQ(steady.response.cache_key(), p.cache_key());
+    const auto& z = p.system_result().strobe_state();
+    from.mutable_initial_state()->clear_q();
+    from.mutable_initial_state()->clear_v();
+    for (int j = 0; j < 2; ++j) from.mutable_initial_state()->add_q(z[j]);
+    for (int j = 2; j < 4; ++j) from.mutable_initial_state()->add_v(z[j]);
+  }
+  ASSERT_TRUE(sweep.points[3].has_invalid());
+  EXPECT_EQ(sweep.points[3].invalid().violations(0).field(), "system.forcing.frequency_hz");
+
+  request.mutable_outer()->set_parameter(v1::SWEEP_PARAMETER_EXCITATION_SCALE);
+  request.mutable_outer()->add_values(1.0);
+  const SweepStream refused = RunSweep(server, request);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(refused.status), Contains("outer"));
+}
+
 }  // namespace
 }  // namespace gearrattle::server

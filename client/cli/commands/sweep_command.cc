@@ -24,6 +24,8 @@
 #include "../result_json.h"
 #include "../sharded_sweep.h"
 #include "../sweep_shards.h"
+#include "../system_json.h"
+#include "../system_request.h"
 #include "../axis_flags.h"
 #include "gearrattle/v1/options.pb.h"
 #include "../text_table.h"
@@ -44,6 +46,7 @@ struct SweepCommandOptions {
   std::string continuation = "none";
   bool json = false;
   int shards = 1;
+  std::string system_file;
 };
 
 v1::Continuation ParseContinuation(const std::string& name) {
@@ -79,13 +82,20 @@ class OrderedSweepPrinter {
 
  private:
   void Print(const v1::SweepPoint& point) {
+    const v1::SteadyOutcome outcome =
+        point.has_system_result() ? point.system_result().outcome() : point.result().outcome();
     if (point.has_invalid()) {
       invalid_points_.push_back(point.index());
-    } else if (point.result().outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
-               point.result().outcome() == v1::STEADY_OUTCOME_CANCELLED) {
+    } else if (outcome == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
+               outcome == v1::STEADY_OUTCOME_CANCELLED) {
       failed_points_.push_back(point.index());
     }
-    if (json_) {
+    if (json_ && request_.has_system()) {
+      std::cout << SystemSweepPointToJson(point, ParameterName(request_.inner().parameter())).dump()
+                << '\n';
+    } else if (request_.has_system()) {
+      PrintSystemRow(point);
+    } else if (json_) {
       std::cout << PointToJson(point).dump() << '\n';
     } else {
       PrintRow(point);
@@ -114,6 +124,35 @@ class OrderedSweepPrinter {
   static std::string Cell(std::string text, std::size_t width) {
     if (text.size() < width) text.resize(width, ' ');
     return text + ' ';
+  }
+
+  // A system's point: outcome, k, stability and each coordinate's |Q_1|.
+  void PrintSystemRow(const v1::SweepPoint& point) {
+    if (next_index_ == 0) {
+      std::cout << Cell("index", 6) << Cell("value", 12) << Cell("outcome", 15) << Cell("k", 3)
+                << Cell("stable", 7);
+      for (const std::string& name : request_.system().coordinates()) {
+        std::cout << Cell(name + " |Q_1|", 13);
+      }
+      std::cout << "cache\n";
+    }
+    std::string row = Cell(std::to_string(point.index()), 6) +
+                      Cell(FormatForReading(point.inner_value()), 12);
+    if (point.has_invalid()) {
+      std::string why;
+      for (const v1::FieldViolation& v : point.invalid().violations()) {
+        why += (why.empty() ? "" : "; ") + v.field() + " " + v.description();
+      }
+      std::cout << row << "invalid: " << why << '\n';
+      return;
+    }
+    const v1::SystemSteadyResult& r = point.system_result();
+    row += Cell(SteadyOutcomeName(r.outcome()), 15) + Cell(std::to_string(r.multiplicity()), 3) +
+           Cell(r.stable() ? "yes" : "no", 7);
+    for (const v1::SystemCoordinateResult& c : r.coordinates()) {
+      row += Cell(FormatForReading(c.fourier_amplitudes_size() > 1 ? c.fourier_amplitudes(1) : 0.0), 13);
+    }
+    std::cout << row << (point.cache_hit() ? "hit" : "miss") << '\n';
   }
 
   void PrintRow(const v1::SweepPoint& point) {
@@ -178,7 +217,12 @@ v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
     throw UsageError("--param is required (e.g. load_ratio; `gearrattle describe` lists them)");
   }
   v1::SweepRequest request;
-  *request.mutable_model() = ToModelSpec(options.inputs);
+  if (!options.system_file.empty()) {
+    if (options.shards > 1) throw UsageError("--shards: not with --system (one call per system sweep)");
+    *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  } else {
+    *request.mutable_model() = ToModelSpec(options.inputs);
+  }
   *request.mutable_options() = ToSteadyOptions(options.inputs);
   FillAxis(options.inner, "", request.mutable_inner());
   const bool outer_given =
@@ -284,6 +328,9 @@ Command AddSweepCommand(CLI::App* app, const GlobalOptions* global) {
                    "--server by round_robin; a failed shard is retried elsewhere")
       ->type_name("N")
       ->check(CLI::Range(1, 1024));
+  command->add_option("--system", options->system_file,
+                      "a coupled system as JSON (docs/systems.md) instead of the gear pair: "
+                      "--param frequency_hz or excitation_scale, one axis, solved in order");
   command->add_flag("--json", options->json,
                     "one JSON object per point and line (steady keys plus index and value)");
   return {command, [options, global] { return RunSweep(*options, *global); }};

@@ -21,7 +21,7 @@ from gearrattle.dynamics import DynamicsCalls
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
 from gearrattle.flat_json import add_flat_fields, flat_fields
-from gearrattle.system import steady_system_result, system_request_parts
+from gearrattle.system import steady_system_result, system_request_parts, system_sweep_point
 
 DEFAULT_ADDRESS = "127.0.0.1:50051"
 _CONTINUATION = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWARD,
@@ -225,7 +225,7 @@ class Client(DynamicsCalls):
 
     def sweep(self, param, values=None, from_=None, to=None, steps=None, outer_param=None,
               outer_values=None, outer_from=None, outer_to=None, outer_steps=None,
-              continuation="none", timeout_s=None, **inputs):
+              continuation="none", timeout_s=None, system=None, **inputs):
         """Steady states over a 1-D or 2-D grid: yields one dict per point as the server
         finishes it (any order; "index" = outer_index * len(inner) + inner_index), with
         the keys of a `gearrattle sweep --json` line. collect_sweep() turns them into
@@ -236,26 +236,38 @@ class Client(DynamicsCalls):
         from_/to/steps as the CLI's --values or --from/--to/--steps (the server lays the
         range out). A point whose inputs the server rejects comes with "valid": False and
         its "violations"; a rejected request raises GearRattleError.
+
+        system: a gearrattle.System (or its dict) instead of the gear pair: one axis,
+        frequency_hz or excitation_scale, the points solved in order; each dict has the
+        keys of a `sweep --system F --json` line.
         """
-        spec = model_inputs.model_spec(**inputs)
-        options = model_inputs.steady_options(**inputs)
         if continuation not in _CONTINUATION:
             raise ValueError(f"continuation = {continuation!r} is not one of: "
                              f"{', '.join(_CONTINUATION)}")
-        request = pb.SweepRequest(model=spec, options=options,
-                                  continuation=_CONTINUATION[continuation])
+        options = model_inputs.steady_options(**inputs)
+        if system is not None:
+            spec, _ = system_request_parts(system, inputs)
+            request = pb.SweepRequest(system=spec, options=options,
+                                      continuation=_CONTINUATION[continuation])
+        else:
+            request = pb.SweepRequest(model=model_inputs.model_spec(**inputs), options=options,
+                                      continuation=_CONTINUATION[continuation])
         _fill_axis(request.inner, param, values, from_, to, steps, "values")
         if outer_param is not None:
             _fill_axis(request.outer, outer_param, outer_values, outer_from, outer_to,
                        outer_steps, "outer_values")
         elif (outer_values, outer_from, outer_to, outer_steps) != (None,) * 4:
             raise TypeError("outer_values/outer_from/outer_to/outer_steps need outer_param")
-        defaults = self._server_defaults()
+        defaults = None if system is not None else self._server_defaults()
+        name = schema.sweep_parameter_name(request.inner.parameter)
 
         stream = raise_as_gearrattle_error(lambda: self._stub.Sweep(request, timeout=timeout_s))
         try:
             for point in stream:
-                yield sweep_point(point, request, defaults, self._loose_gear_defaults)
+                if system is not None:
+                    yield system_sweep_point(point, name)
+                else:
+                    yield sweep_point(point, request, defaults, self._loose_gear_defaults)
         except grpc.RpcError as error:
             raise error_from_rpc(error) from error
         finally:

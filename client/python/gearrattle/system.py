@@ -151,6 +151,19 @@ def system_branch_point(point, parameter):
     return result
 
 
+def system_sweep_point(point, parameter):
+    """A system's SweepPoint as the dict of its `sweep --system F --json` line."""
+    result = {"index": point.index, "value": point.inner_value, "parameter": parameter,
+              parameter: point.inner_value, "valid": not point.HasField("invalid")}
+    if point.HasField("invalid"):
+        result["violations"] = [{"field": v.field, "description": v.description}
+                                for v in point.invalid.violations]
+        return result
+    result.update(system_orbit_dict(point.system_result))
+    result.update({"cache_key": point.cache_key, "cache_hit": point.cache_hit})
+    return result
+
+
 def system_orbit_dict(r):
     """A SystemSteadyResult as the dict of the CLI's keys."""
     outcome = pb.SteadyOutcome.Name(r.outcome)

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "gearrattle/input_error.h"
@@ -37,6 +38,14 @@ struct SweepAxis {
   // The number of values, without building them.
   std::uint64_t size() const;
 };
+
+// The rules of an axis's values, whatever its parameter: a list or a range (not both),
+// at least one value, finite values and bounds, steps >= 1; named under `path`.
+void CheckAxisValues(const SweepAxis& axis, const std::string& path, ViolationCollector* v);
+
+// The axis's values in order: the list, or the range's grid (value i = start + (stop -
+// start) i / (steps - 1), the last one stop itself).
+std::vector<double> AxisValues(const SweepAxis& axis);
 
 enum class ContinuationDirection { kNone, kForward, kBackward };
 
