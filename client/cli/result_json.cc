@@ -23,6 +23,7 @@ void AddFields(const gp::Message* message, const gp::Descriptor* type, const std
 void AddField(const gp::Message* m, const gp::FieldDescriptor* f, const std::string& prefix,
               Json* out) {
   const std::string key = prefix + f->name();
+  if (f->options().GetExtension(gearrattle::v1::output).omit()) return;
   if (f->is_repeated()) {
     Json list = Json::array();
     const int size = m != nullptr ? m->GetReflection()->FieldSize(*m, f) : 0;

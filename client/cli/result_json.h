@@ -9,7 +9,9 @@
 //   - a nested message with (output).flatten joins with the same prefix; one with
 //     (output).nest becomes an object of its own; any other adds its fields with the
 //     prefix "<name>_" (StrobePoint strobe -> strobe_x_m, strobe_v_m_s). An unset
-//     nested message gives its keys as null.
+//     nested message gives its keys as null;
+//   - a field with (output).omit (a coupled system's part of a shared message) is left
+//     out: the system commands print their answers by their own keys (system_json.h).
 #pragma once
 
 #include <google/protobuf/message.h>

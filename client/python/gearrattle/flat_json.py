@@ -7,7 +7,8 @@ CLI applies (client/cli/result_json.h), read off the proto rather than a list of
   values in field order;
 - a nested message with (output).flatten joins with the same prefix; one with
   (output).nest becomes a dict of its own; any other adds its fields with the prefix
-  "<name>_". An unset nested message gives its keys as None.
+  "<name>_". An unset nested message gives its keys as None;
+- a field with (output).omit (a coupled system's part of a shared message) is left out.
 """
 
 from google.protobuf.descriptor import FieldDescriptor
@@ -29,6 +30,8 @@ def _tuple(message):
 def _add_fields(message, descriptor, prefix, out):
     for field in descriptor.fields:
         key = prefix + field.name
+        if field.GetOptions().Extensions[options_pb2.output].omit:
+            continue  # a system's part of a shared message
         if field.label == FieldDescriptor.LABEL_REPEATED:
             values = getattr(message, field.name) if message is not None else []
             if field.type == FieldDescriptor.TYPE_MESSAGE:
