@@ -117,7 +117,9 @@ void CheckClearances(ViolationCollector* v, const SystemModel& s, int n) {
 
 void CheckForcing(ViolationCollector* v, const SystemForcing& f, int n,
                   const SystemLimits& limits) {
-  v->RequirePositive("system.forcing.frequency_hz", f.frequency_hz);
+  // Periods of 1e-12 to 1e12 time units: the period, its multiples and the phases of the
+  // forcing stay finite and well scaled (a subnormal frequency had an infinite period).
+  v->RequireInRange("system.forcing.frequency_hz", f.frequency_hz, 1e-12, 1e12, true);
   CheckVector(v, "system.forcing.mean", f.mean, n, true);
   v->RequireIntInRange("system.forcing.harmonics", static_cast<long long>(f.harmonics.size()), 0,
                        limits.max_harmonics);

@@ -221,6 +221,8 @@ TEST(SystemValidation, NamesEveryBadFieldOfASystem) {
       {"system.clearances[1].direction", [](SystemModel* s) { s->clearances[1].direction = {0, 0, 0}; }},
       {"system.clearances[1].direction", [](SystemModel* s) { s->clearances[1].direction = {1, 0}; }},
       {"system.forcing.frequency_hz", [](SystemModel* s) { s->forcing.frequency_hz = 0.0; }},
+      // Found by the request fuzzer: positive, but its period 1 / f overflows.
+      {"system.forcing.frequency_hz", [](SystemModel* s) { s->forcing.frequency_hz = 2.4e-309; }},
       {"system.forcing.harmonics[1].order", [](SystemModel* s) { s->forcing.harmonics[1].order = 1; }},
       {"system.forcing.mean", [](SystemModel* s) { s->forcing.mean = {1.0}; }},
       {"system.coordinates", [](SystemModel* s) { s->coordinates.assign(33, "q"); }},

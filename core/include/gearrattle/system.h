@@ -34,7 +34,7 @@ struct SystemHarmonic {
 };
 
 struct SystemForcing {
-  double frequency_hz = 0.0;  // f = w / 2 pi > 0: the period of the steady state is 1 / f
+  double frequency_hz = 0.0;  // f = w / 2 pi in [1e-12, 1e12]: the steady period is k / f
   std::vector<double> mean;   // N entries (empty: all zero)
   std::vector<SystemHarmonic> harmonics;
 };
