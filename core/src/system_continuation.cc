@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -157,15 +158,16 @@ class SystemBranch {
   // Newton on [F(y) = 0, t . (y - prediction) = 0].
   std::optional<Corrected> Correct(const Vector& prediction, const Vector& tangent,
                                    const CancellationToken* cancel, RunOutcome* outcome,
-                                   double max_distance) {
+                                   double max_distance, int iterations = kCorrectorIterations,
+                                   double tolerance = kCorrectorTolerance) {
     Corrected c;
     c.y = prediction;
-    for (c.iterations = 0; c.iterations < kCorrectorIterations; ++c.iterations) {
+    for (c.iterations = 0; c.iterations < iterations; ++c.iterations) {
       *outcome = Linearize(c.y, &c.linearization, cancel);
       if (*outcome != RunOutcome::kCompleted) return std::nullopt;
       const Vector& f = c.linearization.residual;
       if (!f.allFinite()) return std::nullopt;
-      if (f.lpNorm<Eigen::Infinity>() < kCorrectorTolerance && c.iterations > 0) return c;
+      if (f.lpNorm<Eigen::Infinity>() < tolerance && c.iterations > 0) return c;
       Matrix a(d_ + 1, d_ + 1);
       a.topRows(d_) = c.linearization.jacobian;
       a.row(d_) = tangent.transpose();
@@ -380,6 +382,70 @@ BranchEnd EndOf(RunOutcome outcome) {
 }
 
 }  // namespace
+
+void SystemShootingOptions::CheckInto(ViolationCollector* v, int coordinates) const {
+  internal::CheckSystemStart(v, solver, guess_q, guess_v, coordinates);
+  v->RequireIntInRange("options.multiplicity", multiplicity, 1, 64);
+  v->RequireIntInRange("options.max_iterations", max_iterations, 1, 1000);
+  v->RequireInRange("options.tolerance", tolerance, 1e-15, 1e-2, true);
+}
+
+SystemSteadyResult FindSystemPeriodicOrbit(const SystemModel& system,
+                                           const SystemShootingOptions& options,
+                                           const CancellationToken* cancel) {
+  internal::ValidateSystemRun(system, options);
+  const auto started = std::chrono::steady_clock::now();
+  // The continuation's machinery at a fixed frequency: the parameter axis only scales.
+  SystemContinuationSpec spec;
+  spec.system = system;
+  spec.steady.solver = options.solver;
+  spec.start = system.forcing.frequency_hz;
+  spec.stop = 2.0 * spec.start;
+  const double length = SystemLengthScale(system);
+  auto propagator = internal::MakeSystemPropagator(system, options.solver);
+  SystemBranch branch(spec, options.multiplicity, length,
+                      internal::FastestNaturalRate(propagator->dynamics()));
+  const SystemBranchCallback none = [](const SystemBranchPoint&) {};
+  Tracer tracer(spec, &branch, options.multiplicity, length, cancel, none);
+  const int n = system.size();
+  const Eigen::Index d = 2 * static_cast<Eigen::Index>(n);
+  Vector z(d);
+  z << internal::SystemEntries(options.guess_q, n), internal::SystemEntries(options.guess_v, n);
+  Vector along = Vector::Zero(d + 1);
+  along(d) = 1.0;  // holds the frequency
+  RunOutcome outcome = RunOutcome::kCompleted;
+  const std::optional<Corrected> c =
+      branch.Correct(branch.Scale(z, spec.start), along, cancel, &outcome,
+                     std::numeric_limits<double>::infinity(), options.max_iterations,
+                     options.tolerance);
+  SystemSteadyResult result;
+  auto finish = [&]() {
+    result.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+  };
+  if (!c) {
+    result.outcome = outcome == RunOutcome::kCancelled      ? SteadyOutcome::kCancelled
+                     : outcome == RunOutcome::kSolverFailure ? SteadyOutcome::kSolverFailure
+                                                             : SteadyOutcome::kNotConverged;
+    result.message = outcome == RunOutcome::kCompleted
+                         ? "Newton did not converge within " +
+                               std::to_string(options.max_iterations) +
+                               " iterations from this guess"
+                         : branch.failure();
+    return finish();
+  }
+  Tracer::Node node;
+  outcome = tracer.Describe(c->y, along, *c, &node);
+  if (outcome != RunOutcome::kCompleted) {
+    result.outcome = outcome == RunOutcome::kCancelled ? SteadyOutcome::kCancelled
+                                                       : SteadyOutcome::kSolverFailure;
+    result.message = branch.failure();
+    return finish();
+  }
+  result = std::move(node.orbit);
+  return finish();
+}
 
 ContinuationSummary ContinueSystem(const SystemContinuationSpec& spec,
                                    const CancellationToken* cancel,

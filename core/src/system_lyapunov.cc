@@ -41,10 +41,7 @@ void Stretch(const internal::ScaledMatrix& jacobian, Eigen::MatrixXd* frame,
 SystemLyapunovResult ComputeSystemLyapunov(const SystemModel& system,
                                            const SystemLyapunovOptions& options,
                                            const CancellationToken* cancel) {
-  ValidateSystem(system);
-  ViolationCollector violations;
-  options.CheckInto(&violations, system.size());
-  violations.ThrowIfAny();
+  internal::ValidateSystemRun(system, options);
 
   const auto started = std::chrono::steady_clock::now();
   SystemLyapunovResult result;

@@ -40,10 +40,7 @@ double SystemLengthScale(const SystemModel& system) {
 SystemSteadyResult SolveSystemSteadyState(const SystemModel& system,
                                           const SystemSteadyOptions& options,
                                           const CancellationToken* cancel) {
-  ValidateSystem(system);
-  ViolationCollector violations;
-  options.CheckInto(&violations, system.size());
-  violations.ThrowIfAny();
+  internal::ValidateSystemRun(system, options);
 
   const auto started = std::chrono::steady_clock::now();
   SystemSteadyResult result;

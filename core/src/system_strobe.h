@@ -39,6 +39,16 @@ void CheckSystemStart(ViolationCollector* violations, const SolverOptions& solve
                       const std::vector<double>& initial_q, const std::vector<double>& initial_v,
                       int coordinates);
 
+// Throws InvalidInputError naming every bad field of a run's system and options (any
+// options type with CheckInto(ViolationCollector*, int coordinates)).
+template <typename Options>
+void ValidateSystemRun(const SystemModel& system, const Options& options) {
+  ValidateSystem(system);
+  ViolationCollector violations;
+  options.CheckInto(&violations, system.size());
+  violations.ThrowIfAny();
+}
+
 // The N entries given, zeros when none are (validation has checked the length).
 Eigen::VectorXd SystemEntries(const std::vector<double>& x, int n);
 

@@ -20,6 +20,7 @@ constexpr std::string_view kOrbitTag = "gearrattle-orbit-key";
 constexpr std::string_view kLyapunovTag = "gearrattle-lyapunov-key";
 constexpr std::string_view kSystemSteadyTag = "gearrattle-system-steady-key";
 constexpr std::string_view kSystemLyapunovTag = "gearrattle-system-lyapunov-key";
+constexpr std::string_view kSystemOrbitTag = "gearrattle-system-orbit-key";
 
 // Enums are written as codes fixed here rather than as their underlying values, so
 // that reordering an enum in core cannot silently change (or alias) keys.
@@ -255,6 +256,21 @@ std::string SystemLyapunovCacheKey(const core::SystemModel& system,
   encoder.AppendInt64(options.transient_periods);
   encoder.AppendInt64(options.periods);
   encoder.AppendInt64(options.max_multiplicity);
+  return Sha256Hex(encoder.bytes());
+}
+
+std::string SystemPeriodicOrbitCacheKey(const core::SystemModel& system,
+                                        const core::SystemShootingOptions& options,
+                                        std::string_view salt) {
+  CanonicalEncoder encoder;
+  AppendHeader(kSystemOrbitTag, salt, &encoder);
+  AppendSystem(system, &encoder);
+  AppendVector("system.initial_state.q", options.guess_q, system.size(), &encoder);
+  AppendVector("system.initial_state.v", options.guess_v, system.size(), &encoder);
+  AppendSolver(options.solver, &encoder);
+  encoder.AppendInt64(options.multiplicity);
+  encoder.AppendInt64(options.max_iterations);
+  encoder.AppendDouble("options.tolerance", options.tolerance);
   return Sha256Hex(encoder.bytes());
 }
 

@@ -10,6 +10,7 @@
 #include "gearrattle/periodic_orbit.h"
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
+#include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_steady_state.h"
 
@@ -74,6 +75,13 @@ std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptio
 std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
                                       const core::SystemSteadyOptions& options,
                                       std::string_view salt);
+
+// Key of a system's periodic orbit by shooting: the header under
+// "gearrattle-system-orbit-key", the system, the guess (q, v), the solver, then
+// multiplicity, max_iterations and tolerance.
+std::string SystemPeriodicOrbitCacheKey(const core::SystemModel& system,
+                                        const core::SystemShootingOptions& options,
+                                        std::string_view salt);
 
 // Key of a system's Lyapunov spectrum: the header under "gearrattle-system-lyapunov-key",
 // the system as above, the initial q and v, the solver, then transient_periods, periods

@@ -23,6 +23,11 @@ grpc::ServerUnaryReactor* StartSystemSteadyStateCall(ServiceContext* service,
                                                      v1::SteadyStateResponse* response);
 
 // The Sweep of a request whose `of` is a system (system_sweep_call.cc).
+// The PeriodicOrbit of a request whose `of` is a system (system_steady_state_call.cc).
+grpc::ServerUnaryReactor* StartSystemPeriodicOrbitCall(ServiceContext* service,
+                                                       const v1::PeriodicOrbitRequest& request,
+                                                       v1::SteadyStateResponse* response);
+
 grpc::ServerWriteReactor<v1::SweepPoint>* StartSystemSweepCall(ServiceContext* service,
                                                                const v1::SweepRequest& request);
 

@@ -93,6 +93,8 @@ core::SystemModel FromProto(const v1::SystemSpec& spec);
 core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options,
                                                 const v1::SystemSpec& spec);
 core::SystemContinuationSpec ToSystemContinuationSpec(const v1::ContinueRequest& request);
+core::SystemShootingOptions ToSystemShootingOptions(const v1::ShootingOptions& options,
+                                                    const v1::SystemSpec& spec);
 core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
                                                     const v1::SystemSpec& spec);
 

@@ -83,6 +83,20 @@ core::SystemContinuationSpec ToSystemContinuationSpec(const v1::ContinueRequest&
   return spec;
 }
 
+core::SystemShootingOptions ToSystemShootingOptions(const v1::ShootingOptions& options,
+                                                    const v1::SystemSpec& spec) {
+  std::vector<core::FieldViolation> violations;
+  core::SystemShootingOptions out;
+  out.solver = FromProto(spec.solver(), "system.solver", &violations);
+  if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
+  out.guess_q = Numbers(spec.initial_state().q());
+  out.guess_v = Numbers(spec.initial_state().v());
+  if (options.has_multiplicity()) out.multiplicity = options.multiplicity();
+  if (options.has_max_iterations()) out.max_iterations = options.max_iterations();
+  if (options.has_tolerance()) out.tolerance = options.tolerance();
+  return out;
+}
+
 void ToProto(const core::SystemBranchPoint& point, v1::BranchPoint* out) {
   out->set_index(point.index);
   out->set_value(point.value);

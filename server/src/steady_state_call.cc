@@ -135,6 +135,7 @@ grpc::ServerUnaryReactor* StartSteadyStateCall(ServiceContext* service,
 grpc::ServerUnaryReactor* StartPeriodicOrbitCall(ServiceContext* service,
                                                  const v1::PeriodicOrbitRequest& request,
                                                  v1::SteadyStateResponse* response) {
+  if (request.has_system()) return StartSystemPeriodicOrbitCall(service, request, response);
   return new PeriodicOrbitCall(service, request, response);
 }
 

@@ -26,10 +26,22 @@ SystemSteadyLookup SolveSystemSteadyStateCached(SingleFlightCache* cache, const 
                                                 const core::SystemSteadyOptions& options,
                                                 const core::CancellationToken* cancel,
                                                 ServerMetrics* metrics) {
+  return SolveSystemThroughCache(
+      cache, key,
+      [&](const core::CancellationToken* token) {
+        return core::SolveSystemSteadyState(system, options, token);
+      },
+      cancel, metrics);
+}
+
+SystemSteadyLookup SolveSystemThroughCache(SingleFlightCache* cache, const std::string& key,
+                                           const SystemSteadySolver& solve,
+                                           const core::CancellationToken* cancel,
+                                           ServerMetrics* metrics) {
   SystemSteadyLookup lookup;
   CachedComputation computation;
   computation.compute = [&]() -> SingleFlightCache::Computed {
-    const core::SystemSteadyResult result = core::SolveSystemSteadyState(system, options, cancel);
+    const core::SystemSteadyResult result = solve(cancel);
     return {Encode(result), result.converged()};
   };
   computation.open = [&](const std::string& bytes) {

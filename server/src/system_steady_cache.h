@@ -3,6 +3,7 @@
 // clearance); only converged results are stored.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -19,6 +20,15 @@ struct SystemSteadyLookup {
   bool cache_hit = false;  // read from the cache backend
   bool shared = false;     // joined a concurrent caller's computation of the key
 };
+
+// Any computation whose answer is a system's steady-state result (a steady state, a
+// periodic orbit by shooting), keyed by the caller; counted in `metrics`.
+using SystemSteadySolver =
+    std::function<core::SystemSteadyResult(const core::CancellationToken*)>;
+SystemSteadyLookup SolveSystemThroughCache(SingleFlightCache* cache, const std::string& key,
+                                           const SystemSteadySolver& solve,
+                                           const core::CancellationToken* cancel,
+                                           ServerMetrics* metrics);
 
 // Throws core::InvalidInputError when core rejects the system or the options. Counts the
 // result's source in `metrics` (as the gear pair's steady states).

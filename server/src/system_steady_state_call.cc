@@ -1,11 +1,13 @@
-// SteadyState for a coupled system (the request's `system`): validated on the gRPC
-// thread, computed on the pool through the cache, answered in `system_result`.
+// SteadyState and PeriodicOrbit for a coupled system (the request's `system`): validated
+// on the gRPC thread, computed on the pool through the cache, answered in
+// `system_result`.
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "cache/cache_key.h"
 #include "gearrattle/system.h"
+#include "gearrattle/system_continuation.h"
 #include "src/calls.h"
 #include "src/conversion.h"
 #include "src/limits.h"
@@ -15,27 +17,23 @@
 namespace gearrattle::server {
 namespace {
 
-class SystemSteadyStateCall final : public PooledUnaryCall {
- public:
-  SystemSteadyStateCall(ServiceContext* service, const v1::SteadyStateRequest& request,
-                        v1::SteadyStateResponse* response)
-      : PooledUnaryCall(service, "SteadyState"), response_(response) {
-    Start([&] {
-      system_ = FromProto(request.system());
-      options_ = ToSystemSteadyOptions(request.options(), request.system());
-      // Every bad field before the key, as for a gear pair; the service's limits on N,
-      // clearances and harmonics are part of what makes a system valid here.
-      core::ValidateSystem(system_, this->service()->limits.system);
-      core::ViolationCollector violations;
-      options_.CheckInto(&violations, system_.size());
-      violations.ThrowIfAny();
-      CheckSystemSteadyLimits(options_, this->service()->limits);
-      key_ = SystemSteadyStateCacheKey(system_, options_, this->service()->cache_salt);
-      log().set_cache_key(key_);
-    });
+// What both calls share: the system, the key and the answer from a lookup.
+class SystemOrbitCall : public PooledUnaryCall {
+ protected:
+  SystemOrbitCall(ServiceContext* service, std::string_view method,
+                  v1::SteadyStateResponse* response)
+      : PooledUnaryCall(service, method), response_(response) {}
+
+  // The system checked under the server's limits (every bad field before the key).
+  void SetSystem(const v1::SystemSpec& spec) {
+    system_ = FromProto(spec);
+    core::ValidateSystem(system_, service()->limits.system);
+  }
+  void SetKey(std::string key) {
+    key_ = std::move(key);
+    log().set_cache_key(key_);
   }
 
- private:
   grpc::Status Answer(SystemSteadyLookup lookup) {
     *response_->mutable_system_result() = std::move(lookup.result);
     response_->set_cache_key(key_);
@@ -56,15 +54,62 @@ class SystemSteadyStateCall final : public PooledUnaryCall {
     return Answer(std::move(*lookup));
   }
 
+  v1::SteadyStateResponse* const response_;  // owned by gRPC, alive until OnDone
+  core::SystemModel system_;
+  std::string key_;
+};
+
+class SystemSteadyStateCall final : public SystemOrbitCall {
+ public:
+  SystemSteadyStateCall(ServiceContext* service, const v1::SteadyStateRequest& request,
+                        v1::SteadyStateResponse* response)
+      : SystemOrbitCall(service, "SteadyState", response) {
+    Start([&] {
+      SetSystem(request.system());
+      options_ = ToSystemSteadyOptions(request.options(), request.system());
+      core::ViolationCollector violations;
+      options_.CheckInto(&violations, system_.size());
+      violations.ThrowIfAny();
+      CheckSystemSteadyLimits(options_, this->service()->limits);
+      SetKey(SystemSteadyStateCacheKey(system_, options_, this->service()->cache_salt));
+    });
+  }
+
+ private:
   grpc::Status Compute() override {
     return Answer(SolveSystemSteadyStateCached(&service()->cache, key_, system_, options_,
                                                cancel_token(), service()->metrics));
   }
 
-  v1::SteadyStateResponse* const response_;  // owned by gRPC, alive until OnDone
-  core::SystemModel system_;
   core::SystemSteadyOptions options_;
-  std::string key_;
+};
+
+class SystemPeriodicOrbitCall final : public SystemOrbitCall {
+ public:
+  SystemPeriodicOrbitCall(ServiceContext* service, const v1::PeriodicOrbitRequest& request,
+                          v1::SteadyStateResponse* response)
+      : SystemOrbitCall(service, "PeriodicOrbit", response) {
+    Start([&] {
+      SetSystem(request.system());
+      options_ = ToSystemShootingOptions(request.options(), request.system());
+      core::ViolationCollector violations;
+      options_.CheckInto(&violations, system_.size());
+      violations.ThrowIfAny();
+      SetKey(SystemPeriodicOrbitCacheKey(system_, options_, this->service()->cache_salt));
+    });
+  }
+
+ private:
+  grpc::Status Compute() override {
+    return Answer(SolveSystemThroughCache(
+        &service()->cache, key_,
+        [this](const core::CancellationToken* token) {
+          return core::FindSystemPeriodicOrbit(system_, options_, token);
+        },
+        cancel_token(), service()->metrics));
+  }
+
+  core::SystemShootingOptions options_;
 };
 
 }  // namespace
@@ -73,6 +118,12 @@ grpc::ServerUnaryReactor* StartSystemSteadyStateCall(ServiceContext* service,
                                                      const v1::SteadyStateRequest& request,
                                                      v1::SteadyStateResponse* response) {
   return new SystemSteadyStateCall(service, request, response);
+}
+
+grpc::ServerUnaryReactor* StartSystemPeriodicOrbitCall(ServiceContext* service,
+                                                       const v1::PeriodicOrbitRequest& request,
+                                                       v1::SteadyStateResponse* response) {
+  return new SystemPeriodicOrbitCall(service, request, response);
 }
 
 }  // namespace gearrattle::server

@@ -148,6 +148,28 @@ def test_sweep_gives_each_point_in_both_clients():
     assert [p["strobe_state"] for p in points] == [p["strobe_state"] for p in lines]
 
 
+def test_orbit_finds_an_unstable_orbit_of_the_branch_in_both_clients(client, tmp_path):
+    # A point of the middle branch (unstable, between the folds) from the continuation,
+    # and a guess 1e-3 off it in q: shooting returns to it.
+    w_from, w_to = 0.8 / (2 * math.pi), 0.5 / (2 * math.pi)
+    branch = client.continuation("frequency_hz", w_from, w_to,
+                                 system=gearrattle.System.from_file(NLVIB))
+    point = next(p for p in branch["points"]
+                 if not p["stable"] and not p["event"] and 0.68 < p["value"] * 2 * math.pi < 0.73)
+    z = point["strobe_state"]
+    system = gearrattle.System.from_file(NLVIB).with_frequency(point["value"])
+    system.initial_state = {"q": [z[0] + 1e-3, z[1] - 1e-3], "v": z[2:]}
+    path = tmp_path / "guess.json"
+    path.write_text(json.dumps(system.to_dict()))
+    from_cli = cli_json("orbit", "--system", path, "--json")
+    assert from_cli["converged"] and not from_cli["stable"]
+    # Both corrected to 1e-10 of the scaled residual (docs/systems.md).
+    assert max(abs(a - b) for a, b in zip(from_cli["strobe_state"], z)) < 1e-8
+    from_python = client.periodic_orbit(system=system)
+    assert from_python["strobe_state"] == from_cli["strobe_state"]
+    assert from_python["cache_hit"]
+
+
 def bad_system(tmp_path, spoil):
     with open(NLVIB, encoding="utf-8") as f:
         system = json.load(f)

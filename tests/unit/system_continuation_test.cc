@@ -129,6 +129,35 @@ TEST(SystemContinuation, StabilityAlongTheBranchIsWhatTheMapDoes) {
   EXPECT_GT(checked_unstable, 1);
 }
 
+// Shooting finds an unstable orbit of the branch from a guess next to it: the orbit the
+// continuation traced, to the corrector's tolerance, with the same multipliers.
+TEST(SystemShooting, FindsAnUnstableOrbitOfTheBranchFromANearbyGuess) {
+  ContinuationSummary summary;
+  const std::vector<SystemBranchPoint> branch = TraceNlvib(&summary);
+  const SystemBranchPoint* unstable = nullptr;
+  for (const SystemBranchPoint& p : branch) {
+    if (p.event == BranchEvent::kNone && !p.orbit.floquet.stable && p.value * kTwoPi > 0.68 &&
+        p.value * kTwoPi < 0.73) {
+      unstable = &p;  // on the middle branch, between the folds
+      break;
+    }
+  }
+  ASSERT_NE(unstable, nullptr);
+  const std::vector<double>& z = unstable->orbit.strobe_states.back();
+  SystemShootingOptions options;
+  options.guess_q = {z[0] + 1e-3, z[1] - 1e-3};  // 1e-3 of the stop distance off the orbit
+  options.guess_v = {z[2], z[3]};
+  const SystemSteadyResult orbit =
+      FindSystemPeriodicOrbit(SystemAt(Nlvib(0.8), SystemParameter::kFrequencyHz, unstable->value), options);
+  ASSERT_TRUE(orbit.converged()) << orbit.message;
+  EXPECT_FALSE(orbit.floquet.stable);
+  // Both are corrected to 1e-10 of the scaled residual; the orbit's sensitivity (its
+  // largest |mu| is about 1.5 here) makes that a few 1e-10 in the state.
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(orbit.strobe_states.back()[i], z[i], 1e-8) << i;
+  EXPECT_NEAR(orbit.floquet.multipliers[0].log_modulus,
+              unstable->orbit.floquet.multipliers[0].log_modulus, 1e-6);
+}
+
 // The gear pair's GSLD resonance at alpha 5 (docs/dynamics.md): both engines find the
 // two folds at the same frequencies. 1e-6 relative: each locates a fold to ~1e-7 of its
 // step by its own search.

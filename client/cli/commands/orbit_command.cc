@@ -11,6 +11,9 @@
 #include "../model_flags.h"
 #include "../output_stream.h"
 #include "../pinned_request.h"
+#include "../system_json.h"
+#include "../system_request.h"
+#include "../system_table.h"
 #include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
@@ -23,6 +26,7 @@ namespace {
 struct OrbitCommandOptions {
   ModelInputs inputs;
   bool json = false;
+  std::string system_file;
 };
 
 void PrintTable(const v1::SteadyStateResponse& response, std::ostream& out) {
@@ -53,10 +57,30 @@ void PrintTable(const v1::SteadyStateResponse& response, std::ostream& out) {
 
 int RunOrbit(const OrbitCommandOptions& options, const GlobalOptions& global) {
   v1::PeriodicOrbitRequest request;
-  *request.mutable_model() = ToModelSpec(options.inputs);
+  if (!options.system_file.empty()) {
+    *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  } else {
+    *request.mutable_model() = ToModelSpec(options.inputs);
+  }
   *request.mutable_options() = options.inputs.ToShootingOptions();
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   const v1::SteadyStateResponse response = CallPeriodicOrbit(*stub, global, request);
+  if (request.has_system()) {
+    if (options.json) {
+      std::cout << SystemSteadyResponseToJson(response, request.system()).dump() << '\n';
+    } else {
+      PrintSystemSteadyTable(response, std::cout);
+    }
+    RequireWritten(std::cout, "stdout");
+    const v1::SystemSteadyResult& r = response.system_result();
+    if (r.outcome() == v1::STEADY_OUTCOME_SOLVER_FAILURE ||
+        r.outcome() == v1::STEADY_OUTCOME_CANCELLED) {
+      std::cerr << "error: periodic orbit " << SteadyOutcomeName(r.outcome()) << ": " << r.message()
+                << '\n';
+      return kExitServer;
+    }
+    return kExitSuccess;
+  }
   if (options.json) {
     const Json params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
     std::cout << OrbitResponseToJson(response, params).dump() << '\n';
@@ -83,6 +107,8 @@ Command AddOrbitCommand(CLI::App* app, const GlobalOptions* global) {
       "finds unstable orbits too; cached");
   AddModelFlags(command, &options->inputs);
   AddShootingFlags(command, &options->inputs);
+  command->add_option("--system", options->system_file,
+                      "a coupled system as JSON (docs/systems.md), its initial_state the guess");
   command->add_flag("--json", options->json, "print one JSON object (the keys of steady --json)");
   return {command, [options, global] { return RunOrbit(*options, *global); }};
 }

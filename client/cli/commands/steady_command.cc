@@ -1,5 +1,4 @@
 // `gearrattle steady`: one SteadyState call; a readable summary or one JSON object.
-#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -10,6 +9,7 @@
 #include "../output_stream.h"
 #include "../server_calls.h"
 #include "../system_json.h"
+#include "../system_table.h"
 #include "../system_request.h"
 #include "../text_table.h"
 #include "command.h"
@@ -23,50 +23,6 @@ struct SteadyCommandOptions {
   std::string system_file;
   bool json = false;
 };
-
-// A coupled system: the result, then a line per coordinate and per clearance.
-void PrintSystemSteadyTable(const v1::SteadyStateResponse& response, std::ostream& out) {
-  const v1::SystemSteadyResult& r = response.system_result();
-  TextTable table({"quantity", "value", "unit"});
-  table.AddRow({"outcome", SteadyOutcomeName(r.outcome()), ""});
-  table.AddRow({"periods to converge", std::to_string(r.periods_to_converge()), ""});
-  table.AddRow({"multiplicity (k)", std::to_string(r.multiplicity()), "periods"});
-  table.AddRow({"stable", r.stable() ? "yes" : "no", ""});
-  table.AddRow({"grazing", r.grazing() ? "yes" : "no", ""});
-  if (r.floquet_log_moduli_size() > 0) {
-    table.AddRow({"largest |multiplier|", FormatForReading(std::exp(r.floquet_log_moduli(0))), ""});
-  }
-  table.AddRow({"input power", FormatForReading(r.input_power_w()), "user units"});
-  table.AddRow({"dissipated power", FormatForReading(r.dissipated_power_w()), "user units"});
-  table.AddRow({"cache hit", response.cache_hit() ? "yes" : "no", ""});
-  table.AddRow({"cache key", response.cache_key(), ""});
-  table.AddRow({"wall time", FormatForReading(r.wall_time_s(), 3), "s"});
-  table.Print(out);
-  TextTable coordinates({"coordinate", "max", "min", "rms", "|Q_1|"});
-  for (const v1::SystemCoordinateResult& c : r.coordinates()) {
-    coordinates.AddRow({c.name(), FormatForReading(c.max()), FormatForReading(c.min()),
-                        FormatForReading(c.rms()),
-                        c.fourier_amplitudes_size() > 1 ? FormatForReading(c.fourier_amplitudes(1))
-                                                        : ""});
-  }
-  out << '\n';
-  coordinates.Print(out);
-  if (r.clearances_size() > 0) {
-    TextTable clearances({"clearance", "entries upper", "entries lower", "contact upper",
-                          "contact lower", "impact rate", "impact v rms"});
-    for (const v1::SystemClearanceResult& c : r.clearances()) {
-      clearances.AddRow({c.name(), std::to_string(c.entries_upper()),
-                         std::to_string(c.entries_lower()),
-                         FormatForReading(c.contact_fraction_upper()),
-                         FormatForReading(c.contact_fraction_lower()),
-                         FormatForReading(c.impact_rate_hz()),
-                         FormatForReading(c.impact_velocity_rms())});
-    }
-    out << '\n';
-    clearances.Print(out);
-  }
-  if (!r.message().empty()) out << "message: " << r.message() << '\n';
-}
 
 // Not converging is a result about the model; failing to compute is not.
 int SteadyExitCode(v1::SteadyOutcome outcome, const std::string& message) {

@@ -84,11 +84,22 @@ def _streamed(call):
 class DynamicsCalls:
     """Mixed into Client (which provides _stub and timeout_s)."""
 
-    def periodic_orbit(self, include_orbit=False, **inputs):
+    def periodic_orbit(self, include_orbit=False, system=None, **inputs):
         """A periodic orbit by shooting from the guess x0_m/v0_m_s (stable or not): the
         keys of `gearrattle orbit --json`, and "multipliers" as a complex array.
         Shooting options (multiplicity, max_iterations, shooting_tolerance,
-        samples_per_period) are keyword arguments like the model inputs."""
+        samples_per_period) are keyword arguments like the model inputs.
+
+        system: a gearrattle.System (or its dict), its initial_state the guess: the keys
+        of `orbit --system F --json`."""
+        if system is not None:
+            from gearrattle.system import steady_system_result, system_request_parts
+            spec, system = system_request_parts(system, inputs, schema.SHOOTING_CALL)
+            request = pb.PeriodicOrbitRequest(system=spec,
+                                              options=model_inputs.shooting_options(**inputs))
+            response = raise_as_gearrattle_error(
+                lambda: self._stub.PeriodicOrbit(request, timeout=self.timeout_s))
+            return steady_system_result(response, system)
         request = pb.PeriodicOrbitRequest(
             model=model_inputs.model_spec_for(schema.SHOOTING_CALL, **inputs),
             options=model_inputs.shooting_options(**inputs), include_orbit=include_orbit)

@@ -60,6 +60,29 @@ using SystemBranchCallback = std::function<void(const SystemBranchPoint&)>;
 // The system at a parameter value.
 SystemModel SystemAt(const SystemModel& system, SystemParameter parameter, double value);
 
+// A periodic orbit of a system by shooting: Newton's method on P^k(z) - z = 0 from a
+// guess, with the exact monodromy (the continuation's corrector at a fixed parameter),
+// stable or not.
+struct SystemShootingOptions {
+  SolverOptions solver;
+  std::vector<double> guess_q, guess_v;  // the strobe state at t = 0 (empty: zero)
+  int multiplicity = 1;                  // k, in forcing periods
+  int max_iterations = 12;
+  // Converged when |P^k(z) - z| is below this in units of the length scale (q) and of
+  // it times the fastest natural rate (q'): 1e-10, a thousand times the exact map's
+  // accuracy.
+  double tolerance = 1e-10;
+  // "system.initial_state.*" (the guess), "system.solver.*", "options.*".
+  void CheckInto(ViolationCollector* violations, int coordinates) const;
+};
+
+// The orbit as a steady-state result: kConverged with periods_to_converge the Newton
+// iterations, multiplicity k, its k strobe states ending with the one found, the metrics
+// and the multipliers; kNotConverged when Newton did not converge (message says so).
+SystemSteadyResult FindSystemPeriodicOrbit(const SystemModel& system,
+                                           const SystemShootingOptions& options,
+                                           const CancellationToken* cancel = nullptr);
+
 // Throws InvalidInputError for a bad spec or system.
 ContinuationSummary ContinueSystem(const SystemContinuationSpec& spec,
                                    const CancellationToken* cancel,
