@@ -264,8 +264,8 @@ class Tracer {
     node->tangent = tangent;
     node->corrected = c;
     node->orbit = SystemSteadyResult{};
-    auto propagator = internal::MakeSystemPropagator(
-        SystemAt(spec_.system, spec_.parameter, branch_->ParameterOf(y)), spec_.steady.solver);
+    const SystemModel at = SystemAt(spec_.system, spec_.parameter, branch_->ParameterOf(y));
+    auto propagator = internal::MakeSystemPropagator(at, spec_.steady.solver);
     internal::SystemPhaseState phase;
     const Vector z = branch_->StateOf(y);
     const int n = spec_.system.size();
@@ -279,7 +279,7 @@ class Tracer {
     node->orbit.outcome = SteadyOutcome::kConverged;
     node->orbit.multiplicity = k_;
     node->orbit.periods_to_converge = c.iterations;
-    node->orbit.duration_s = k_ * SystemAt(spec_.system, spec_.parameter, branch_->ParameterOf(y)).Period();
+    node->orbit.duration_s = k_ * at.Period();
     node->tests = TestsAt(tangent, c.linearization.monodromy, node->orbit);
     return RunOutcome::kCompleted;
   }

@@ -20,6 +20,7 @@
 #include "propagator.h"
 #include "gearrattle/system_steady_state.h"
 #include "system_propagator.h"
+#include "system_strobe.h"
 
 namespace gearrattle::core::internal {
 namespace {
@@ -125,11 +126,10 @@ std::vector<Exit> ExitsOf(const SystemDynamics& dynamics, RegionKey key) {
 
 // The largest natural rate with every element in contact (sqrt of the largest eigenvalue
 // of M^-1 K_all), or the forcing's highest rate if that is larger.
+// The fastest rate of the motion: the natural one with every element in contact, or the
+// forcing's highest harmonic.
 double FastestRate(const SystemDynamics& dynamics) {
-  Eigen::MatrixXd k = dynamics.stiffness();
-  for (const SystemElement& e : dynamics.elements()) k += e.stiffness * e.direction * e.direction.transpose();
-  const double largest = (dynamics.inverse_mass() * k).eigenvalues().cwiseAbs().maxCoeff();
-  return std::max(dynamics.highest_forcing_rate(), largest > 0.0 ? std::sqrt(largest) : 0.0);
+  return std::max(dynamics.highest_forcing_rate(), FastestNaturalRate(dynamics));
 }
 
 class SystemCvodePropagator final : public SystemPropagator {

@@ -164,6 +164,17 @@ void AppendSystem(const core::SystemModel& s, CanonicalEncoder* out) {
   }
 }
 
+// What every system key starts with: the header, the system, the start and the solver.
+void AppendSystemRun(std::string_view tag, std::string_view salt, const core::SystemModel& system,
+                     const std::vector<double>& q, const std::vector<double>& v,
+                     const core::SolverOptions& solver, CanonicalEncoder* out) {
+  AppendHeader(tag, salt, out);
+  AppendSystem(system, out);
+  AppendVector("system.initial_state.q", q, system.size(), out);
+  AppendVector("system.initial_state.v", v, system.size(), out);
+  AppendSolver(solver, out);
+}
+
 }  // namespace
 
 std::string SteadyStateCacheKey(const core::Model& model, const core::SteadyStateOptions& options,
@@ -232,11 +243,8 @@ std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
                                       const core::SystemSteadyOptions& options,
                                       std::string_view salt) {
   CanonicalEncoder encoder;
-  AppendHeader(kSystemSteadyTag, salt, &encoder);
-  AppendSystem(system, &encoder);
-  AppendVector("system.initial_state.q", options.initial_q, system.size(), &encoder);
-  AppendVector("system.initial_state.v", options.initial_v, system.size(), &encoder);
-  AppendSolver(options.solver, &encoder);
+  AppendSystemRun(kSystemSteadyTag, salt, system, options.initial_q, options.initial_v,
+                  options.solver, &encoder);
   encoder.AppendInt64(options.max_periods);
   encoder.AppendInt64(options.max_multiplicity);
   encoder.AppendDouble("options.x_tolerance_m", options.tolerance);
@@ -248,11 +256,8 @@ std::string SystemLyapunovCacheKey(const core::SystemModel& system,
                                    const core::SystemLyapunovOptions& options,
                                    std::string_view salt) {
   CanonicalEncoder encoder;
-  AppendHeader(kSystemLyapunovTag, salt, &encoder);
-  AppendSystem(system, &encoder);
-  AppendVector("system.initial_state.q", options.initial_q, system.size(), &encoder);
-  AppendVector("system.initial_state.v", options.initial_v, system.size(), &encoder);
-  AppendSolver(options.solver, &encoder);
+  AppendSystemRun(kSystemLyapunovTag, salt, system, options.initial_q, options.initial_v,
+                  options.solver, &encoder);
   encoder.AppendInt64(options.transient_periods);
   encoder.AppendInt64(options.periods);
   encoder.AppendInt64(options.max_multiplicity);
@@ -263,11 +268,8 @@ std::string SystemPeriodicOrbitCacheKey(const core::SystemModel& system,
                                         const core::SystemShootingOptions& options,
                                         std::string_view salt) {
   CanonicalEncoder encoder;
-  AppendHeader(kSystemOrbitTag, salt, &encoder);
-  AppendSystem(system, &encoder);
-  AppendVector("system.initial_state.q", options.guess_q, system.size(), &encoder);
-  AppendVector("system.initial_state.v", options.guess_v, system.size(), &encoder);
-  AppendSolver(options.solver, &encoder);
+  AppendSystemRun(kSystemOrbitTag, salt, system, options.guess_q, options.guess_v,
+                  options.solver, &encoder);
   encoder.AppendInt64(options.multiplicity);
   encoder.AppendInt64(options.max_iterations);
   encoder.AppendDouble("options.tolerance", options.tolerance);

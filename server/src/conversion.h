@@ -152,6 +152,23 @@ void ToProto(const core::SystemLyapunovResult& result, v1::AttractorResult* out)
 void ToProto(const core::SystemBranchPoint& point, v1::BranchPoint* out);
 v1::AttractorVerdict ToProto(core::AttractorVerdict verdict);
 v1::BranchEvent ToProto(core::BranchEvent event);
+// What a gear pair's and a system's Lyapunov results share: outcome, message, exponents
+// and their uncertainty (verdict with them, when completed), multiplicity, periods,
+// statistics and wall time.
+template <typename LyapunovResult>
+void AttractorCommonToProto(const LyapunovResult& r, v1::AttractorResult* out) {
+  out->set_outcome(ToProto(r.outcome));
+  out->set_message(r.message);
+  if (r.outcome == core::RunOutcome::kCompleted) {
+    out->mutable_exponents()->Assign(r.exponents.begin(), r.exponents.end());
+    out->mutable_exponent_uncertainty()->Assign(r.uncertainty.begin(), r.uncertainty.end());
+    out->set_verdict(ToProto(r.verdict));
+  }
+  out->set_multiplicity(r.multiplicity);
+  out->set_periods_averaged(r.periods_averaged);
+  ToProto(r.statistics, out->mutable_statistics());
+  out->set_wall_time_s(r.wall_time_s);
+}
 
 // Appends samples [begin, end) of `block` to `out`: t_s always, the rest as selected.
 void AppendSamples(const core::SampleBlock& block, std::size_t begin, std::size_t end,

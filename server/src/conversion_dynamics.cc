@@ -161,23 +161,13 @@ void ToProto(const core::ContinuationSummary& summary, v1::BranchSummary* out) {
 }
 
 void ToProto(const core::LyapunovResult& r, v1::AttractorResult* out) {
-  out->set_outcome(ToProto(r.outcome));
-  out->set_message(r.message);
-  if (r.outcome == core::RunOutcome::kCompleted) {
-    out->mutable_exponents()->Assign(r.exponents.begin(), r.exponents.end());
-    out->mutable_exponent_uncertainty()->Assign(r.uncertainty.begin(), r.uncertainty.end());
-    out->set_verdict(ToProto(r.verdict));
-  }
-  out->set_multiplicity(r.multiplicity);
+  AttractorCommonToProto(r, out);
   out->set_contact_fraction(r.contact_fraction);
   for (const core::State& s : r.strobe_points) {
     out->add_strobe_x_m(s.x_m);
     out->add_strobe_v_m_s(s.v_m_s);
   }
   ToProto(r.final_state, out->mutable_final_state());
-  out->set_periods_averaged(r.periods_averaged);
-  ToProto(r.statistics, out->mutable_statistics());
-  out->set_wall_time_s(r.wall_time_s);
 }
 
 v1::DiagramDirection ToProto(core::DiagramDirection direction) {

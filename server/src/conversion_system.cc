@@ -119,18 +119,8 @@ core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& o
 }
 
 void ToProto(const core::SystemLyapunovResult& r, v1::AttractorResult* out) {
-  out->set_outcome(ToProto(r.outcome));
-  out->set_message(r.message);
-  if (r.outcome == core::RunOutcome::kCompleted) {
-    out->mutable_exponents()->Assign(r.exponents.begin(), r.exponents.end());
-    out->mutable_exponent_uncertainty()->Assign(r.uncertainty.begin(), r.uncertainty.end());
-    out->set_verdict(ToProto(r.verdict));
-  }
-  out->set_multiplicity(r.multiplicity);
+  AttractorCommonToProto(r, out);
   out->mutable_final_system_state()->Assign(r.final_state.begin(), r.final_state.end());
-  out->set_periods_averaged(r.periods_averaged);
-  ToProto(r.statistics, out->mutable_statistics());
-  out->set_wall_time_s(r.wall_time_s);
 }
 
 void ToProto(const core::SystemSteadyResult& r, v1::SystemSteadyResult* out) {
