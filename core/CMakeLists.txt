@@ -22,6 +22,7 @@ add_library(gearrattle_core
   src/stroboscopic_map.cc
   src/propagator.cc
   src/sample_grid.cc
+  src/sample_schedule.cc
   src/simulate.cc
   src/solver_options.cc
   src/steady_state.cc
@@ -38,6 +39,7 @@ add_library(gearrattle_core
   src/system_continuation.cc
   src/system_lyapunov.cc
   src/system_orbit_observer.cc
+  src/system_simulate.cc
   src/system_steady_state.cc
   src/system_strobe.cc
   src/system_validation.cc

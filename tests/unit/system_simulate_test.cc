@@ -1,0 +1,205 @@
+// Time histories of coupled systems (SimulateSystem): a gear pair written as a system
+// samples the gear pair's own Simulate; the exact engine's samples agree with CVODE's on
+// an impacting two-DOF motion; the sampling rules are the gear pair's; the events
+// alternate at the stops; bad options name their fields.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "gearrattle/model.h"
+#include "gearrattle/simulate.h"
+#include "gearrattle/system_simulate.h"
+#include "system_test_models.h"
+#include "test_support.h"
+
+namespace gearrattle::core {
+namespace {
+
+class CollectingSystemSink final : public SystemTrajectorySink {
+ public:
+  void OnSamples(const SystemSampleBlock& block) override {
+    ++blocks;
+    largest_block = std::max(largest_block, block.size());
+    samples.coordinates = block.coordinates;
+    samples.clearances = block.clearances;
+    samples.t_s.insert(samples.t_s.end(), block.t_s.begin(), block.t_s.end());
+    samples.q.insert(samples.q.end(), block.q.begin(), block.q.end());
+    samples.v.insert(samples.v.end(), block.v.begin(), block.v.end());
+    samples.a.insert(samples.a.end(), block.a.begin(), block.a.end());
+    samples.contact.insert(samples.contact.end(), block.contact.begin(), block.contact.end());
+  }
+  void OnClearanceEvent(const ClearanceEvent& event) override { events.push_back(event); }
+
+  SystemSampleBlock samples;
+  std::vector<ClearanceEvent> events;
+  int blocks = 0;
+  std::size_t largest_block = 0;
+};
+
+ClearanceContact ContactOf(std::int8_t region) {
+  return region > 0 ? ClearanceContact::kUpper
+                    : region < 0 ? ClearanceContact::kLower : ClearanceContact::kFree;
+}
+
+// Ten forcing periods of the paper's GSND and GSLD cases from rest, every sample and
+// event of both engines. 1e-10 b and 1e-10 b w_n: two exact solutions of one motion whose
+// switch times come from different searches (a few ulps each); rounding grows through
+// the impacts of a transient from rest before the contraction wins, measured at ~1e-13.
+TEST(SystemSimulate, AGearPairAsASystemSamplesTheGearPairsSimulation) {
+  for (const DampingLaw law : {DampingLaw::kNonlinear, DampingLaw::kLinear}) {
+    SCOPED_TRACE(std::string(ToString(law)));
+    const Model model = testing::PaperModel(0.5, law);
+    SimulationOptions pair_options;
+    pair_options.t_end_s = 10.0 * model.Period();
+    pair_options.sample_dt_s = model.Period() / 64.0;
+    CollectingSink pair;
+    ASSERT_EQ(Simulate(model, pair_options, &pair).outcome, RunOutcome::kCompleted);
+
+    SystemSimulationOptions options;
+    options.t_end_s = pair_options.t_end_s;
+    options.sample_dt_s = pair_options.sample_dt_s;
+    CollectingSystemSink system;
+    const SystemSimulationSummary summary = SimulateSystem(GearPairAsSystem(model), options, &system);
+    ASSERT_EQ(summary.outcome, RunOutcome::kCompleted) << summary.message;
+
+    ASSERT_EQ(system.samples.size(), pair.samples.size());
+    ASSERT_EQ(system.samples.coordinates, 1);
+    ASSERT_EQ(system.samples.clearances, 1);
+    const double b = model.half_backlash_m;
+    const double wn = model.NaturalFrequency();
+    double worst = 0.0;
+    for (std::size_t i = 0; i < pair.samples.size(); ++i) {
+      const Sample p = pair.samples.at(i);
+      ASSERT_EQ(system.samples.t_s[i], p.t_s);
+      EXPECT_NEAR(system.samples.q[i], p.x_m, 1e-10 * b) << "t = " << p.t_s;
+      EXPECT_NEAR(system.samples.v[i], p.v_m_s, 1e-10 * b * wn) << "t = " << p.t_s;
+      EXPECT_NEAR(system.samples.a[i], p.a_m_s2, 1e-10 * b * wn * wn) << "t = " << p.t_s;
+      EXPECT_EQ(system.samples.contact[i], ContactOf(static_cast<std::int8_t>(p.region)))
+          << "t = " << p.t_s;
+      worst = std::max(worst, std::abs(system.samples.q[i] - p.x_m) / b);
+    }
+    ASSERT_EQ(system.events.size(), pair.events.size());
+    for (std::size_t i = 0; i < pair.events.size(); ++i) {
+      const ContactEvent& p = pair.events[i];
+      const ClearanceEvent& s = system.events[i];
+      EXPECT_NEAR(s.t_s, p.t_s, 1e-9 * model.Period());
+      EXPECT_EQ(s.upper, p.side == ContactSide::kDriving);
+      EXPECT_EQ(s.transition, p.transition);
+      EXPECT_NEAR(s.gap_rate, p.v_m_s, 1e-9 * b * wn);
+    }
+    EXPECT_NEAR(summary.final_q[0], pair.samples.x_m.back(), 1e-10 * b);
+    std::printf("[ measured ] %s: %zu samples, %zu events, worst |dq| %.1e b\n",
+                std::string(ToString(law)).c_str(), pair.samples.size(), pair.events.size(), worst);
+  }
+}
+
+// NLvib's two-DOF oscillator from rest over 20 periods at W = 0.65 rad/s (it hits the
+// stop once a period after the transient): CVODE at rtol 1e-13 (atol 1e-17 m, i.e.
+// 2e-13 of the stop distance) is the independent solution. 1e-8 of the stop distance:
+// CVODE's global error over 20 periods with 16 impacts at those tolerances, measured at
+// 8e-10 (7e-8 at rtol 1e-12; the exact samples also match scipy's DOP853 and Radau at
+// rtol 1e-13 to 1e-14 at the first two period ends).
+TEST(SystemSimulate, TheExactSamplesAgreeWithCvodesOnAnImpactingMotion) {
+  const SystemModel system = Nlvib(0.65);
+  SystemSimulationOptions options;
+  options.t_end_s = 20.0 * system.Period();
+  options.sample_dt_s = system.Period() / 50.0;
+  CollectingSystemSink exact;
+  ASSERT_EQ(SimulateSystem(system, options, &exact).outcome, RunOutcome::kCompleted);
+  options.solver.kind = SolverKind::kCvode;
+  options.solver.cvode.relative_tolerance = 1e-13;
+  options.solver.cvode.absolute_tolerance_m = 1e-17;
+  CollectingSystemSink cvode;
+  ASSERT_EQ(SimulateSystem(system, options, &cvode).outcome, RunOutcome::kCompleted);
+
+  ASSERT_EQ(exact.samples.size(), cvode.samples.size());
+  ASSERT_GT(exact.events.size(), 10u) << "the motion must impact for this check to mean anything";
+  ASSERT_EQ(exact.events.size(), cvode.events.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < exact.samples.q.size(); ++i) {
+    EXPECT_NEAR(exact.samples.q[i], cvode.samples.q[i], 1e-8) << "entry " << i;
+    EXPECT_NEAR(exact.samples.v[i], cvode.samples.v[i], 1e-8 * 10.0) << "entry " << i;  // rate ~10
+    worst = std::max(worst, std::abs(exact.samples.q[i] - cvode.samples.q[i]));
+  }
+  for (std::size_t i = 0; i < exact.events.size(); ++i) {
+    EXPECT_NEAR(exact.events[i].t_s, cvode.events[i].t_s, 1e-7) << "event " << i;
+  }
+  std::printf("[ measured ] exact vs CVODE: %zu samples, %zu events, worst |dq| %.1e\n",
+              exact.samples.size(), exact.events.size(), worst);
+}
+
+// The gear pair's sampling rules: the grid with both ends, listed times merged once,
+// blocks no larger than asked, the count CountSystemSamples predicts; between the events
+// the stop's side is the one the samples show.
+TEST(SystemSimulate, SamplesTheGridAndTheListedTimesAndAlternatesItsEvents) {
+  const SystemModel system = Nlvib(0.65);
+  SystemSimulationOptions options;
+  options.t_end_s = 7.3 * system.Period();
+  options.sample_dt_s = system.Period() / 10.0;
+  options.sample_times_s = {0.0, 0.123, 0.123, options.t_end_s / 2.0, options.t_end_s};
+  options.block_size = 7;
+  CollectingSystemSink sink;
+  const SystemSimulationSummary summary = SimulateSystem(system, options, &sink);
+  ASSERT_EQ(summary.outcome, RunOutcome::kCompleted);
+  EXPECT_EQ(static_cast<std::uint64_t>(summary.samples_written), CountSystemSamples(options));
+  EXPECT_EQ(sink.samples.size(), static_cast<std::size_t>(summary.samples_written));
+  EXPECT_EQ(sink.largest_block, 7u);
+  EXPECT_EQ(sink.samples.t_s.front(), 0.0);
+  EXPECT_EQ(sink.samples.t_s.back(), options.t_end_s);
+  EXPECT_EQ(summary.t_reached_s, options.t_end_s);
+  for (std::size_t i = 1; i < sink.samples.size(); ++i) {
+    ASSERT_LT(sink.samples.t_s[i - 1], sink.samples.t_s[i]);
+  }
+  // The last sample is the final state.
+  EXPECT_EQ(sink.samples.q[sink.samples.q.size() - 2], summary.final_q[0]);
+  EXPECT_EQ(sink.samples.v.back(), summary.final_v[1]);
+
+  ASSERT_FALSE(sink.events.empty());
+  EXPECT_EQ(static_cast<std::size_t>(summary.events_written), sink.events.size());
+  for (std::size_t i = 0; i < sink.events.size(); ++i) {
+    const ClearanceEvent& e = sink.events[i];
+    EXPECT_TRUE(e.upper);  // a unilateral stop: only the upper one exists
+    EXPECT_EQ(e.transition, i % 2 == 0 ? ContactTransition::kEnter : ContactTransition::kLeave);
+    EXPECT_EQ(e.gap_rate > 0.0, e.transition == ContactTransition::kEnter);
+  }
+  // A sample between the first entry and the next leave is in contact; q1 is past the stop.
+  for (std::size_t i = 0; i < sink.samples.size(); ++i) {
+    const double t = sink.samples.t_s[i];
+    if (t > sink.events[0].t_s && t < sink.events[1].t_s) {
+      EXPECT_EQ(sink.samples.contact[i], ClearanceContact::kUpper);
+      EXPECT_GT(sink.samples.q[2 * i], 1.0);
+    }
+  }
+  options.report_events = false;
+  CollectingSystemSink quiet;
+  EXPECT_EQ(SimulateSystem(system, options, &quiet).events_written, 0);
+  EXPECT_TRUE(quiet.events.empty());
+}
+
+TEST(SystemSimulate, BadOptionsNameTheirFields) {
+  const SystemModel system = Nlvib(0.65);
+  CollectingSystemSink sink;
+  SystemSimulationOptions options;
+  options.t_end_s = -1.0;
+  options.initial_q = {0.0};
+  options.sample_times_s = {0.5, 0.1};
+  try {
+    SimulateSystem(system, options, &sink);
+    FAIL() << "accepted";
+  } catch (const InvalidInputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("t_end_s"), std::string::npos) << what;
+    EXPECT_NE(what.find("system.initial_state.q"), std::string::npos) << what;
+    EXPECT_NE(what.find("sample_times_s[0]"), std::string::npos) << what;
+  }
+  options = SystemSimulationOptions{};
+  options.t_end_s = 1e300;
+  EXPECT_THROW(ValidateSystemSimulation(system, options), InvalidInputError);  // > 2^53 periods
+  options.t_end_s = 1.0;
+  EXPECT_THROW(SimulateSystem(system, options, nullptr), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace gearrattle::core
