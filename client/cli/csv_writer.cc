@@ -68,4 +68,80 @@ void EventCsvWriter::WriteEvents(
   rows_written_ += static_cast<std::uint64_t>(events.size());
 }
 
+std::string CsvField(const std::string& name) {
+  if (name.find_first_of(",\"\r\n") == std::string::npos) return name;
+  std::string quoted = "\"";
+  for (const char c : name) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+
+void SystemSampleCsvWriter::WriteHeader(bool q, bool v, bool a, bool contact) {
+  q_ = q, v_ = v, a_ = a, contact_ = contact;
+  std::string line = "t";
+  const auto columns = [&line](bool wanted, const std::vector<std::string>& names,
+                               const char* prefix) {
+    if (!wanted) return;
+    for (const std::string& name : names) line += "," + CsvField(prefix + name);
+  };
+  columns(q_, coordinates_, "");
+  columns(v_, coordinates_, "v_");
+  columns(a_, coordinates_, "a_");
+  columns(contact_, clearances_, "contact_");
+  *out_ << line << '\n';
+}
+
+void SystemSampleCsvWriter::WriteChunk(const gearrattle::v1::SystemSampleColumns& samples) {
+  const int rows = samples.t_s_size();
+  const int n = static_cast<int>(coordinates_.size());
+  const int e = static_cast<int>(clearances_.size());
+  const auto width = [rows](bool wanted, int per_row) { return wanted ? rows * per_row : 0; };
+  if (samples.q_size() != width(q_, n) || samples.v_size() != width(v_, n) ||
+      samples.a_size() != width(a_, n) || samples.contact_size() != width(contact_, e)) {
+    throw std::runtime_error("the server sent a system chunk whose columns do not match its " +
+                             std::to_string(n) + " coordinates and " + std::to_string(e) +
+                             " clearances (t has " + std::to_string(rows) + " values)");
+  }
+  std::string text;
+  text.reserve(static_cast<std::size_t>(rows) * static_cast<std::size_t>(24 * (3 * n + 1) + 3 * e));
+  const auto append = [&text](const google::protobuf::RepeatedField<double>& column, int begin,
+                              int count) {
+    for (int j = begin; j < begin + count; ++j) {
+      text += ',';
+      AppendDouble(column.Get(j), &text);
+    }
+  };
+  for (int i = 0; i < rows; ++i) {
+    AppendDouble(samples.t_s(i), &text);
+    if (q_) append(samples.q(), i * n, n);
+    if (v_) append(samples.v(), i * n, n);
+    if (a_) append(samples.a(), i * n, n);
+    if (contact_) {
+      for (int j = i * e; j < (i + 1) * e; ++j) text += ',' + std::to_string(samples.contact(j));
+    }
+    text += '\n';
+  }
+  out_->write(text.data(), static_cast<std::streamsize>(text.size()));
+}
+
+void SystemEventCsvWriter::WriteHeader() { *out_ << kHeader << '\n'; }
+
+void SystemEventCsvWriter::WriteEvents(
+    const google::protobuf::RepeatedPtrField<gearrattle::v1::SystemClearanceEvent>& events) {
+  std::string text;
+  for (const gearrattle::v1::SystemClearanceEvent& event : events) {
+    AppendDouble(event.t_s(), &text);
+    text += ',';
+    const auto index = static_cast<std::size_t>(event.clearance());
+    text += index < clearances_.size() ? CsvField(clearances_[index]) : std::to_string(index);
+    text += event.upper() ? ",upper" : ",lower";
+    text += event.enter() ? ",enter," : ",leave,";
+    AppendDouble(event.gap_rate(), &text);
+    text += '\n';
+  }
+  out_->write(text.data(), static_cast<std::streamsize>(text.size()));
+}
+
 }  // namespace gearrattle::cli

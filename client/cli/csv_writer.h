@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include "gearrattle/v1/gearrattle.pb.h"
 
@@ -40,5 +42,43 @@ class EventCsvWriter {
   std::ostream* out_;
   std::uint64_t rows_written_ = 0;
 };
+
+// A system's samples: "t,<q names>,v_<q names>,a_<q names>,contact_<clearance names>"
+// (units the system's own; contact +1 upper stop, -1 lower stop, 0 between), the columns
+// the request's channels selected.
+class SystemSampleCsvWriter {
+ public:
+  SystemSampleCsvWriter(std::ostream* out, std::vector<std::string> coordinates,
+                        std::vector<std::string> clearances)
+      : out_(out), coordinates_(std::move(coordinates)), clearances_(std::move(clearances)) {}
+  // The header of the columns a chunk will carry.
+  void WriteHeader(bool q, bool v, bool a, bool contact);
+  // Throws std::runtime_error when a chunk's columns do not match the header.
+  void WriteChunk(const gearrattle::v1::SystemSampleColumns& samples);
+
+ private:
+  std::ostream* out_;
+  std::vector<std::string> coordinates_, clearances_;
+  bool q_ = true, v_ = true, a_ = true, contact_ = true;
+};
+
+// A system's events: "t,clearance,stop,transition,gap_rate" (stop: upper | lower).
+class SystemEventCsvWriter {
+ public:
+  static constexpr const char* kHeader = "t,clearance,stop,transition,gap_rate";
+  SystemEventCsvWriter(std::ostream* out, std::vector<std::string> clearances)
+      : out_(out), clearances_(std::move(clearances)) {}
+  void WriteHeader();
+  void WriteEvents(
+      const google::protobuf::RepeatedPtrField<gearrattle::v1::SystemClearanceEvent>& events);
+
+ private:
+  std::ostream* out_;
+  std::vector<std::string> clearances_;
+};
+
+// A name as one CSV field: quoted (inner quotes doubled) when it holds a comma, a quote
+// or a line break.
+std::string CsvField(const std::string& name);
 
 }  // namespace gearrattle::cli

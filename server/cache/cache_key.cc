@@ -19,6 +19,7 @@ constexpr std::string_view kSimulationTag = "gearrattle-simulation-key";
 constexpr std::string_view kOrbitTag = "gearrattle-orbit-key";
 constexpr std::string_view kLyapunovTag = "gearrattle-lyapunov-key";
 constexpr std::string_view kSystemSteadyTag = "gearrattle-system-steady-key";
+constexpr std::string_view kSystemSimulationTag = "gearrattle-system-simulation-key";
 constexpr std::string_view kSystemLyapunovTag = "gearrattle-system-lyapunov-key";
 constexpr std::string_view kSystemOrbitTag = "gearrattle-system-orbit-key";
 
@@ -175,6 +176,17 @@ void AppendSystemRun(std::string_view tag, std::string_view salt, const core::Sy
   AppendSolver(solver, out);
 }
 
+// A time history's sampling. block_size only cuts the same samples into different
+// pieces, and report_events only selects whether the events are delivered: neither
+// changes the motion, so neither is in the key.
+void AppendSampling(double t_end_s, double sample_dt_s, const std::vector<double>& times,
+                    CanonicalEncoder* out) {
+  out->AppendDouble("t_end_s", t_end_s);
+  out->AppendDouble("sample_dt_s", sample_dt_s);
+  out->AppendUint64(times.size());
+  for (const double t : times) out->AppendDouble("sample_times_s", t);
+}
+
 }  // namespace
 
 std::string SteadyStateCacheKey(const core::Model& model, const core::SteadyStateOptions& options,
@@ -202,12 +214,17 @@ std::string SimulationCacheKey(const core::Model& model, const core::SimulationO
   AppendModel(model, &encoder);
   AppendInitialState(options.initial_state, &encoder);
   AppendSolver(options.solver, &encoder);
-  encoder.AppendDouble("t_end_s", options.t_end_s);
-  encoder.AppendDouble("sample_dt_s", options.sample_dt_s);
-  encoder.AppendUint64(options.sample_times_s.size());
-  for (const double t : options.sample_times_s) encoder.AppendDouble("sample_times_s", t);
-  // block_size only cuts the same samples into different pieces, and report_events
-  // only selects whether the events are delivered: neither changes the motion.
+  AppendSampling(options.t_end_s, options.sample_dt_s, options.sample_times_s, &encoder);
+  return Sha256Hex(encoder.bytes());
+}
+
+std::string SystemSimulationCacheKey(const core::SystemModel& system,
+                                     const core::SystemSimulationOptions& options,
+                                     std::string_view salt) {
+  CanonicalEncoder encoder;
+  AppendSystemRun(kSystemSimulationTag, salt, system, options.initial_q, options.initial_v,
+                  options.solver, &encoder);
+  AppendSampling(options.t_end_s, options.sample_dt_s, options.sample_times_s, &encoder);
   return Sha256Hex(encoder.bytes());
 }
 

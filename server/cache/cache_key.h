@@ -12,6 +12,7 @@
 #include "gearrattle/steady_state.h"
 #include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
+#include "gearrattle/system_simulate.h"
 #include "gearrattle/system_steady_state.h"
 
 namespace gearrattle::server {
@@ -72,6 +73,13 @@ std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptio
 // phases as N numbers each); the initial q and v as N numbers each; the solver; then
 // max_periods, max_multiplicity, the tolerance as given (0 for the default) and
 // compute_floquet. Names are in the key because they are in the result.
+// Key of a system's time history: the header under "gearrattle-system-simulation-key",
+// the system, the initial q and v, the solver, then t_end_s, sample_dt_s and the sample
+// times as the gear pair's simulation key has them.
+std::string SystemSimulationCacheKey(const core::SystemModel& system,
+                                     const core::SystemSimulationOptions& options,
+                                     std::string_view salt);
+
 std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
                                       const core::SystemSteadyOptions& options,
                                       std::string_view salt);

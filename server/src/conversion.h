@@ -23,6 +23,7 @@
 #include "gearrattle/sweep_plan.h"
 #include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
+#include "gearrattle/system_simulate.h"
 #include "gearrattle/system_steady_state.h"
 #include "gearrattle/v1/gearrattle.pb.h"
 
@@ -97,6 +98,9 @@ core::SystemShootingOptions ToSystemShootingOptions(const v1::ShootingOptions& o
                                                     const v1::SystemSpec& spec);
 core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
                                                     const v1::SystemSpec& spec);
+// As ToSimulationOptions, for the request's system (its initial state and solver).
+core::SystemSimulationOptions ToSystemSimulationOptions(const v1::SimulateRequest& request,
+                                                        std::size_t default_chunk_samples);
 
 // The dynamics requests (conversion_dynamics.cc). Unset optional fields take core's
 // defaults; the solver and initial state (the guess, the start) come from the model.
@@ -173,6 +177,13 @@ void AttractorCommonToProto(const LyapunovResult& r, v1::AttractorResult* out) {
 // Appends samples [begin, end) of `block` to `out`: t_s always, the rest as selected.
 void AppendSamples(const core::SampleBlock& block, std::size_t begin, std::size_t end,
                    const ChannelSelection& channels, v1::SampleColumns* out);
+// The same for a system's samples: t_s always; q, v, a and contact for the channels X,
+// V, A and REGION (the force channels have no system column).
+void AppendSystemSamples(const core::SystemSampleBlock& block, std::size_t begin,
+                         std::size_t end, const ChannelSelection& channels,
+                         v1::SystemSampleColumns* out);
+void ToProto(const core::ClearanceEvent& event, v1::SystemClearanceEvent* out);
+void ToProto(const core::SystemSimulationSummary& summary, v1::SimulateSummary* out);
 
 // The inputs as a ModelSpec with every field set (the load given as its load ratio).
 v1::ModelSpec ToProto(const ModelInputs& inputs);

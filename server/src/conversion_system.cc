@@ -20,6 +20,20 @@ core::SystemModel::Matrix MatrixFromProto(
   return out;
 }
 
+// The spec's solver (its violations thrown) and start state, into options of any kind
+// (the shooting's start is its guess).
+template <typename Options>
+Options WithSystemStart(const v1::SystemSpec& spec, std::vector<double> Options::*q,
+                        std::vector<double> Options::*v) {
+  std::vector<core::FieldViolation> violations;
+  Options out;
+  out.solver = FromProto(spec.solver(), "system.solver", &violations);
+  if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
+  out.*q = Numbers(spec.initial_state().q());
+  out.*v = Numbers(spec.initial_state().v());
+  return out;
+}
+
 }  // namespace
 
 core::SystemModel FromProto(const v1::SystemSpec& spec) {
@@ -48,15 +62,23 @@ core::SystemModel FromProto(const v1::SystemSpec& spec) {
 
 core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options,
                                                 const v1::SystemSpec& spec) {
-  std::vector<core::FieldViolation> violations;
-  core::SystemSteadyOptions out;
-  out.solver = FromProto(spec.solver(), "system.solver", &violations);
-  if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
-  out.initial_q = Numbers(spec.initial_state().q());
-  out.initial_v = Numbers(spec.initial_state().v());
+  auto out = WithSystemStart<core::SystemSteadyOptions>(spec, &core::SystemSteadyOptions::initial_q, &core::SystemSteadyOptions::initial_v);
   if (options.has_max_periods()) out.max_periods = options.max_periods();
   if (options.has_max_multiplicity()) out.max_multiplicity = options.max_multiplicity();
   if (options.has_x_tolerance_m()) out.tolerance = options.x_tolerance_m();
+  return out;
+}
+
+core::SystemSimulationOptions ToSystemSimulationOptions(const v1::SimulateRequest& request,
+                                                        std::size_t default_chunk_samples) {
+  const v1::SystemSpec& spec = request.system();
+  auto out = WithSystemStart<core::SystemSimulationOptions>(spec, &core::SystemSimulationOptions::initial_q, &core::SystemSimulationOptions::initial_v);
+  out.t_end_s = request.t_end_s();
+  out.sample_dt_s = request.sample_dt_s();
+  out.sample_times_s = Numbers(request.sample_times_s());
+  out.report_events = !request.omit_events();
+  out.block_size =
+      request.chunk_samples() == 0 ? default_chunk_samples : request.chunk_samples();
   return out;
 }
 
@@ -85,12 +107,7 @@ core::SystemContinuationSpec ToSystemContinuationSpec(const v1::ContinueRequest&
 
 core::SystemShootingOptions ToSystemShootingOptions(const v1::ShootingOptions& options,
                                                     const v1::SystemSpec& spec) {
-  std::vector<core::FieldViolation> violations;
-  core::SystemShootingOptions out;
-  out.solver = FromProto(spec.solver(), "system.solver", &violations);
-  if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
-  out.guess_q = Numbers(spec.initial_state().q());
-  out.guess_v = Numbers(spec.initial_state().v());
+  auto out = WithSystemStart<core::SystemShootingOptions>(spec, &core::SystemShootingOptions::guess_q, &core::SystemShootingOptions::guess_v);
   if (options.has_multiplicity()) out.multiplicity = options.multiplicity();
   if (options.has_max_iterations()) out.max_iterations = options.max_iterations();
   if (options.has_tolerance()) out.tolerance = options.tolerance();
@@ -106,12 +123,7 @@ void ToProto(const core::SystemBranchPoint& point, v1::BranchPoint* out) {
 
 core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
                                                     const v1::SystemSpec& spec) {
-  std::vector<core::FieldViolation> violations;
-  core::SystemLyapunovOptions out;
-  out.solver = FromProto(spec.solver(), "system.solver", &violations);
-  if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
-  out.initial_q = Numbers(spec.initial_state().q());
-  out.initial_v = Numbers(spec.initial_state().v());
+  auto out = WithSystemStart<core::SystemLyapunovOptions>(spec, &core::SystemLyapunovOptions::initial_q, &core::SystemLyapunovOptions::initial_v);
   if (options.has_transient_periods()) out.transient_periods = options.transient_periods();
   if (options.has_periods()) out.periods = options.periods();
   if (options.has_max_multiplicity()) out.max_multiplicity = options.max_multiplicity();
@@ -170,6 +182,48 @@ void ToProto(const core::SystemSteadyResult& r, v1::SystemSteadyResult* out) {
   out->set_grazing(r.floquet.grazing);
   ToProto(r.statistics, out->mutable_statistics());
   out->set_wall_time_s(r.wall_time_s);
+}
+
+void AppendSystemSamples(const core::SystemSampleBlock& block, std::size_t begin,
+                         std::size_t end, const ChannelSelection& channels,
+                         v1::SystemSampleColumns* out) {
+  const auto rows = [](std::size_t index, int width) {
+    return static_cast<std::ptrdiff_t>(index) * width;
+  };
+  const auto append = [&](const std::vector<double>& column, int width,
+                          google::protobuf::RepeatedField<double>* field) {
+    field->Add(column.begin() + rows(begin, width), column.begin() + rows(end, width));
+  };
+  append(block.t_s, 1, out->mutable_t_s());
+  if (channels.x) append(block.q, block.coordinates, out->mutable_q());
+  if (channels.v) append(block.v, block.coordinates, out->mutable_v());
+  if (channels.a) append(block.a, block.coordinates, out->mutable_a());
+  if (channels.region) {
+    for (auto c = block.contact.begin() + rows(begin, block.clearances);
+         c != block.contact.begin() + rows(end, block.clearances); ++c) {
+      out->add_contact(static_cast<int>(*c));
+    }
+  }
+}
+
+void ToProto(const core::ClearanceEvent& event, v1::SystemClearanceEvent* out) {
+  out->set_t_s(event.t_s);
+  out->set_clearance(event.clearance);
+  out->set_upper(event.upper);
+  out->set_enter(event.transition == core::ContactTransition::kEnter);
+  out->set_gap_rate(event.gap_rate);
+}
+
+void ToProto(const core::SystemSimulationSummary& s, v1::SimulateSummary* out) {
+  out->set_outcome(ToProto(s.outcome));
+  out->set_message(s.message);
+  out->set_t_reached_s(s.t_reached_s);
+  out->mutable_final_system_state()->Add(s.final_q.begin(), s.final_q.end());
+  out->mutable_final_system_state()->Add(s.final_v.begin(), s.final_v.end());
+  out->set_samples(static_cast<std::uint64_t>(s.samples_written));
+  out->set_events(static_cast<std::uint64_t>(s.events_written));
+  ToProto(s.statistics, out->mutable_statistics());
+  out->set_wall_time_s(s.wall_time_s);
 }
 
 }  // namespace gearrattle::server

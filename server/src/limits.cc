@@ -34,31 +34,45 @@ void CheckLyapunovPeriods(int transient_periods, int periods, const ServiceLimit
   }
 }
 
-}  // namespace
-
-void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
-                           std::uint64_t expected_samples, const ServiceLimits& limits) {
-  if (options.t_end_s > limits.max_simulated_time_s) {
-    Exceeded("t_end_s", "t_end_s", core::FormatDouble(options.t_end_s),
+// A time history's length, samples and chunks (a gear pair's or a system's).
+void CheckRunLimits(double period_s, double t_end_s, double sample_dt_s, std::size_t block_size,
+                    std::uint64_t expected_samples, const ServiceLimits& limits) {
+  if (t_end_s > limits.max_simulated_time_s) {
+    Exceeded("t_end_s", "t_end_s", core::FormatDouble(t_end_s),
              core::FormatDouble(limits.max_simulated_time_s) + " s");
   }
-  const double periods = options.t_end_s / model.Period();
+  const double periods = t_end_s / period_s;
   if (!(periods <= limits.max_simulated_periods)) {
     Exceeded("t_end_s", "t_end_s",
-             core::FormatDouble(options.t_end_s) + " (" + core::FormatDouble(periods) +
+             core::FormatDouble(t_end_s) + " (" + core::FormatDouble(periods) +
                  " forcing periods)",
              core::FormatDouble(limits.max_simulated_periods) + " forcing periods");
   }
   if (expected_samples > limits.max_samples_per_simulation) {
-    Exceeded(options.sample_dt_s > 0.0 ? "sample_dt_s" : "sample_times_s",
+    Exceeded(sample_dt_s > 0.0 ? "sample_dt_s" : "sample_times_s",
              "samples (the sample_dt_s grid over [0, t_end_s], both ends, plus sample_times_s)",
              std::to_string(expected_samples),
              std::to_string(limits.max_samples_per_simulation) + " samples per simulation");
   }
-  if (options.block_size > limits.max_chunk_samples) {
-    Exceeded("chunk_samples", "chunk_samples", std::to_string(options.block_size),
+  if (block_size > limits.max_chunk_samples) {
+    Exceeded("chunk_samples", "chunk_samples", std::to_string(block_size),
              std::to_string(limits.max_chunk_samples));
   }
+}
+
+}  // namespace
+
+void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
+                           std::uint64_t expected_samples, const ServiceLimits& limits) {
+  CheckRunLimits(model.Period(), options.t_end_s, options.sample_dt_s, options.block_size,
+                 expected_samples, limits);
+}
+
+void CheckSystemSimulationLimits(const core::SystemModel& system,
+                                 const core::SystemSimulationOptions& options,
+                                 std::uint64_t expected_samples, const ServiceLimits& limits) {
+  CheckRunLimits(system.Period(), options.t_end_s, options.sample_dt_s, options.block_size,
+                 expected_samples, limits);
 }
 
 void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits) {

@@ -15,6 +15,7 @@
 #include "gearrattle/system.h"
 #include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
+#include "gearrattle/system_simulate.h"
 #include "gearrattle/system_steady_state.h"
 
 namespace gearrattle::server {
@@ -72,6 +73,9 @@ struct ServiceLimits {
 // Throw ServiceError(kLimit) naming the field, its value and the limit.
 void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
                            std::uint64_t expected_samples, const ServiceLimits& limits);
+void CheckSystemSimulationLimits(const core::SystemModel& system,
+                                 const core::SystemSimulationOptions& options,
+                                 std::uint64_t expected_samples, const ServiceLimits& limits);
 void CheckSteadyLimits(const core::SteadyStateOptions& options, const ServiceLimits& limits);
 void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
                              const ServiceLimits& limits);

@@ -205,3 +205,41 @@ def test_a_malformed_file_and_a_gear_pair_flag_are_usage_errors(tmp_path):
     assert completed.returncode == 2 and "unknown key 'masses'" in completed.stderr
     completed = cli("steady", "--system", NLVIB, "--load-ratio", "0.5")
     assert completed.returncode == 2 and "only --frequency-hz" in completed.stderr
+
+
+def test_simulate_streams_the_same_motion_to_both_clients(client, tmp_path):
+    period = 2 * math.pi / 0.66
+    t_end = 30 * period
+    events = tmp_path / "events.csv"
+    completed = cli("simulate", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ,
+                    "--t-end", t_end, "--sample-dt", period / 8, "--events", events)
+    assert completed.returncode == 0, completed.stderr
+    lines = completed.stdout.splitlines()
+    assert lines[0] == "t,q1,q2,v_q1,v_q2,a_q1,a_q2,contact_stop"
+    rows = [[float(x) for x in line.split(",")] for line in lines[1:]]
+    assert len(rows) == 30 * 8 + 1
+    from_python = client.simulate(t_end, sample_dt=period / 8, frequency_hz=IMPACTING_HZ,
+                                  system=gearrattle.System.from_file(NLVIB))
+    assert from_python["coordinates"] == ["q1", "q2"]
+    assert from_python["q"].shape == (len(rows), 2)
+    # Both clients print the server's doubles; CSV's shortest round-trip text reads back exact.
+    assert [r[1] for r in rows] == list(from_python["q"][:, 0])
+    assert [int(r[7]) for r in rows] == list(from_python["contact"][:, 0])
+    # The stop is reached after the transient, and q1 is past it in contact.
+    event_lines = events.read_text().splitlines()
+    assert event_lines[0] == "t,clearance,stop,transition,gap_rate"
+    assert len(event_lines) - 1 == len(from_python["events"]) > 0
+    first = from_python["events"][0]
+    assert first["clearance"] == "stop" and first["transition"] == "enter" and first["gap_rate"] > 0
+    in_contact = from_python["contact"][:, 0] == 1
+    assert all(from_python["q"][in_contact, 0] > 1.0)
+    # The last sample is at t_end: the final state, up to the rounding of t_end - n T
+    # (the sample may come from the last arc's closed form, a few ulps before its end).
+    assert from_python["summary"]["final_state"][:2] == pytest.approx(list(from_python["q"][-1]),
+                                                                       rel=1e-12)
+    # A bad request is named by field in both.
+    completed = cli("simulate", "--system", NLVIB, "--t-end", 1e13, "--sample-dt", 1e12)
+    assert completed.returncode == 3 and "t_end_s" in completed.stderr, completed.stderr
+    with pytest.raises(gearrattle.GearRattleError) as error:
+        client.simulate(1e13, sample_dt=1e12, system=gearrattle.System.from_file(NLVIB))
+    assert "t_end_s" in error.value.fields

@@ -13,6 +13,7 @@
 #include "cache/cache_key.h"
 #include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
+#include "gearrattle/system_simulate.h"
 #include "gearrattle/system_steady_state.h"
 #include "service/test_server.h"
 #include "src/conversion.h"
@@ -198,6 +199,161 @@ TEST(SystemSteadyState, HoldsTheServersLimits) {
   EXPECT_EQ(describe.limits().max_system_coordinates(), core::SystemLimits{}.max_coordinates);
   EXPECT_EQ(describe.limits().max_system_clearances(), core::SystemLimits{}.max_clearances);
   EXPECT_EQ(describe.limits().max_system_harmonics(), core::SystemLimits{}.max_harmonics);
+}
+
+std::vector<v1::SimulateResponse> SimulateStream(TestServer& server,
+                                                const v1::SimulateRequest& request,
+                                                grpc::Status* status) {
+  grpc::ClientContext context;
+  auto reader = server.stub().Simulate(&context, request);
+  std::vector<v1::SimulateResponse> messages;
+  v1::SimulateResponse message;
+  while (reader->Read(&message)) messages.push_back(message);
+  *status = reader->Finish();
+  return messages;
+}
+
+class Collecting final : public core::SystemTrajectorySink {
+ public:
+  void OnSamples(const core::SystemSampleBlock& b) override {
+    t.insert(t.end(), b.t_s.begin(), b.t_s.end());
+    q.insert(q.end(), b.q.begin(), b.q.end());
+    a.insert(a.end(), b.a.begin(), b.a.end());
+    for (const core::ClearanceContact c : b.contact) contact.push_back(static_cast<int>(c));
+  }
+  void OnClearanceEvent(const core::ClearanceEvent& e) override { events.push_back(e); }
+  std::vector<double> t, q, a;
+  std::vector<int> contact;
+  std::vector<core::ClearanceEvent> events;
+};
+
+// The stream is core's run cut into chunks: header (names, key, count), the samples and
+// events bit for bit in order, the summary with the final state; channels select columns.
+TEST(SystemSimulate, StreamsCoresRunInChunks) {
+  TestServer server;
+  v1::SimulateRequest request;
+  *request.mutable_system() = TwoDof();
+  const double period = 2.0 * M_PI / 0.66;
+  request.set_t_end_s(12.0 * period);
+  request.set_sample_dt_s(period / 40.0);
+  request.set_chunk_samples(64);
+  grpc::Status status;
+  const std::vector<v1::SimulateResponse> messages = SimulateStream(server, request, &status);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_GE(messages.size(), 3u);
+  const v1::SimulateHeader& header = messages.front().header();
+  EXPECT_THAT(header.system_coordinates(), ::testing::ElementsAre("q1", "q2"));
+  EXPECT_THAT(header.system_clearances(), ::testing::ElementsAre("stop"));
+  EXPECT_EQ(header.expected_samples(), 12u * 40u + 1u);
+  EXPECT_EQ(header.cache_key().size(), 64u);
+
+  core::SystemSimulationOptions options;
+  options.t_end_s = request.t_end_s();
+  options.sample_dt_s = request.sample_dt_s();
+  Collecting expected;
+  const core::SystemSimulationSummary summary =
+      core::SimulateSystem(FromProto(TwoDof()), options, &expected);
+  std::vector<double> t, q, a;
+  std::vector<int> contact;
+  std::vector<v1::SystemClearanceEvent> events;
+  std::uint64_t index = 0;
+  for (std::size_t i = 1; i + 1 < messages.size(); ++i) {
+    const v1::SimulateChunk& chunk = messages[i].chunk();
+    EXPECT_EQ(chunk.first_sample_index(), index);
+    EXPECT_LE(chunk.system_samples().t_s_size(), 64);
+    index += static_cast<std::uint64_t>(chunk.system_samples().t_s_size());
+    t.insert(t.end(), chunk.system_samples().t_s().begin(), chunk.system_samples().t_s().end());
+    q.insert(q.end(), chunk.system_samples().q().begin(), chunk.system_samples().q().end());
+    a.insert(a.end(), chunk.system_samples().a().begin(), chunk.system_samples().a().end());
+    contact.insert(contact.end(), chunk.system_samples().contact().begin(),
+                   chunk.system_samples().contact().end());
+    events.insert(events.end(), chunk.system_events().begin(), chunk.system_events().end());
+  }
+  EXPECT_EQ(t, expected.t);
+  EXPECT_EQ(q, expected.q);
+  EXPECT_EQ(a, expected.a);
+  EXPECT_EQ(contact, expected.contact);
+  ASSERT_EQ(events.size(), expected.events.size());
+  ASSERT_FALSE(events.empty());
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    EXPECT_EQ(events[i].t_s(), expected.events[i].t_s);
+    EXPECT_EQ(events[i].enter(), expected.events[i].transition == core::ContactTransition::kEnter);
+    EXPECT_TRUE(events[i].upper());
+  }
+  const v1::SimulateSummary& last = messages.back().summary();
+  EXPECT_EQ(last.outcome(), v1::RUN_OUTCOME_COMPLETED);
+  EXPECT_EQ(last.samples(), header.expected_samples());
+  ASSERT_EQ(last.final_system_state_size(), 4);
+  EXPECT_EQ(last.final_system_state(0), summary.final_q[0]);
+  EXPECT_EQ(last.final_system_state(3), summary.final_v[1]);
+
+  // Only q and the contact states, no events.
+  request.add_channels(v1::CHANNEL_X);
+  request.add_channels(v1::CHANNEL_REGION);
+  request.set_omit_events(true);
+  const std::vector<v1::SimulateResponse> narrow = SimulateStream(server, request, &status);
+  ASSERT_TRUE(status.ok());
+  const v1::SystemSampleColumns& columns = narrow[1].chunk().system_samples();
+  EXPECT_EQ(columns.q_size(), 2 * columns.t_s_size());
+  EXPECT_EQ(columns.contact_size(), columns.t_s_size());
+  EXPECT_EQ(columns.v_size(), 0);
+  EXPECT_EQ(columns.a_size(), 0);
+  for (const v1::SimulateResponse& m : narrow) EXPECT_EQ(m.chunk().system_events_size(), 0);
+}
+
+TEST(SystemSimulate, RefusesBadRequestsNamingTheField) {
+  TestServer server;
+  struct Bad {
+    std::string field;
+    grpc::StatusCode code;
+    void (*spoil)(v1::SimulateRequest*);
+  };
+  const std::vector<Bad> cases = {
+      {"t_end_s", grpc::StatusCode::INVALID_ARGUMENT, [](v1::SimulateRequest* r) { r->set_t_end_s(-1); }},
+      {"system.mass", grpc::StatusCode::INVALID_ARGUMENT,
+       [](v1::SimulateRequest* r) { r->mutable_system()->mutable_mass(1)->set_values(1, -1.0); }},
+      {"system.initial_state.v", grpc::StatusCode::INVALID_ARGUMENT,
+       [](v1::SimulateRequest* r) { r->mutable_system()->mutable_initial_state()->add_v(1.0); }},
+      {"sample_times_s[1]", grpc::StatusCode::INVALID_ARGUMENT, [](v1::SimulateRequest* r) {
+         r->add_sample_times_s(2.0);
+         r->add_sample_times_s(1.0);
+       }},
+      {"sample_dt_s", grpc::StatusCode::RESOURCE_EXHAUSTED,
+       [](v1::SimulateRequest* r) { r->set_sample_dt_s(1e-9); }},
+      {"t_end_s", grpc::StatusCode::RESOURCE_EXHAUSTED, [](v1::SimulateRequest* r) { r->set_t_end_s(1e12); }},
+  };
+  for (const Bad& bad : cases) {
+    v1::SimulateRequest request;
+    *request.mutable_system() = TwoDof();
+    request.set_t_end_s(10.0);
+    request.set_sample_dt_s(0.5);
+    bad.spoil(&request);
+    grpc::Status status;
+    SimulateStream(server, request, &status);
+    EXPECT_EQ(status.error_code(), bad.code) << bad.field << ": " << status.error_message();
+    EXPECT_THAT(BadRequestFields(status), Contains(bad.field)) << status.error_message();
+  }
+}
+
+TEST(SystemSimulate, KeysTheMotionAndNotHowItIsCut) {
+  const core::SystemModel system = FromProto(TwoDof());
+  core::SystemSimulationOptions options;
+  options.t_end_s = 10.0;
+  options.sample_dt_s = 0.1;
+  const std::string key = SystemSimulationCacheKey(system, options, "");
+  core::SystemSimulationOptions cut = options;
+  cut.block_size = 7;
+  cut.report_events = false;
+  EXPECT_EQ(SystemSimulationCacheKey(system, cut, ""), key);
+  core::SystemSimulationOptions longer = options;
+  longer.t_end_s = 11.0;
+  EXPECT_NE(SystemSimulationCacheKey(system, longer, ""), key);
+  core::SystemSimulationOptions moved = options;
+  moved.initial_q = {0.1, 0.0};
+  EXPECT_NE(SystemSimulationCacheKey(system, moved, ""), key);
+  core::SystemModel stiffer = system;
+  stiffer.clearances[0].stiffness = 101.0;
+  EXPECT_NE(SystemSimulationCacheKey(stiffer, options, ""), key);
 }
 
 // All 2N exponents, as core computes them, cached; the verdict of this stable orbit.

@@ -1,6 +1,7 @@
 // `gearrattle simulate`: a time history streamed from the server and written as it
 // arrives, as CSV (default) or as JSON Lines (one object per message: header, chunks,
-// summary). Contact events go to --events FILE as CSV.
+// summary). Contact events go to --events FILE as CSV. With --system FILE.json the run is
+// of a coupled system: its coordinates, rates, accelerations and contact states.
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "../number_parsing.h"
 #include "../output_stream.h"
 #include "../rpc_errors.h"
+#include "../system_request.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
 
@@ -31,6 +33,7 @@ struct SimulateCommandOptions {
   std::string format = "csv";
   std::string output_path;  // empty: stdout
   std::string events_path;  // empty: no events file
+  std::string system_file;  // empty: the gear pair
 };
 
 v1::SimulateRequest BuildRequest(const SimulateCommandOptions& options) {
@@ -55,7 +58,11 @@ v1::SimulateRequest BuildRequest(const SimulateCommandOptions& options) {
   }
 
   v1::SimulateRequest request;
-  *request.mutable_model() = ToModelSpec(options.inputs);
+  if (options.system_file.empty()) {
+    *request.mutable_model() = ToModelSpec(options.inputs);
+  } else {
+    *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  }
   request.set_t_end_s(*options.t_end_s);
   if (options.sample_dt_s) request.set_sample_dt_s(*options.sample_dt_s);
   if (options.sample_times_s) {
@@ -82,7 +89,51 @@ Json HeaderToJson(const v1::SimulateHeader& header) {
   json["type"] = "header";
   json["cache_key"] = header.cache_key();
   json["expected_samples"] = header.expected_samples();
-  json["resolved"] = FlatJson(header.model());
+  if (header.system_coordinates_size() > 0) {
+    json["coordinates"] = header.system_coordinates();
+    json["clearances"] = header.system_clearances();
+  } else {
+    json["resolved"] = FlatJson(header.model());
+  }
+  return json;
+}
+
+// Rows of `width` numbers from a flat column (sample-major).
+Json Rows(const google::protobuf::RepeatedField<double>& column, int width) {
+  Json rows = Json::array();
+  for (int i = 0; width > 0 && i + width <= column.size(); i += width) {
+    rows.push_back(std::vector<double>(column.begin() + i, column.begin() + i + width));
+  }
+  return rows;
+}
+
+Json SystemChunkToJson(const v1::SimulateChunk& chunk, const v1::SystemSpec& system) {
+  const v1::SystemSampleColumns& samples = chunk.system_samples();
+  const int n = system.coordinates_size();
+  Json json = Json::object();
+  json["type"] = "chunk";
+  json["first_sample_index"] = chunk.first_sample_index();
+  json["t"] = samples.t_s();
+  json["q"] = Rows(samples.q(), n);
+  json["v"] = Rows(samples.v(), n);
+  json["a"] = Rows(samples.a(), n);
+  Json contact = Json::array();
+  const int e = system.clearances_size();
+  for (int i = 0; e > 0 && i + e <= samples.contact_size(); i += e) {
+    contact.push_back(std::vector<int>(samples.contact().begin() + i, samples.contact().begin() + i + e));
+  }
+  json["contact"] = std::move(contact);
+  Json events = Json::array();
+  for (const v1::SystemClearanceEvent& event : chunk.system_events()) {
+    const bool known = event.clearance() >= 0 && event.clearance() < e;
+    events.push_back({{"t", event.t_s()},
+                      {"clearance", known ? system.clearances(event.clearance()).name()
+                                          : std::to_string(event.clearance())},
+                      {"stop", event.upper() ? "upper" : "lower"},
+                      {"transition", event.enter() ? "enter" : "leave"},
+                      {"gap_rate", event.gap_rate()}});
+  }
+  json["events"] = std::move(events);
   return json;
 }
 
@@ -115,8 +166,12 @@ Json SummaryToJson(const v1::SimulateSummary& summary) {
   json["outcome"] = RunOutcomeName(summary.outcome());
   json["message"] = summary.message();
   json["t_reached_s"] = summary.t_reached_s();
-  json["final_x_m"] = summary.final_state().x_m();
-  json["final_v_m_s"] = summary.final_state().v_m_s();
+  if (summary.final_system_state_size() > 0) {
+    json["final_state"] = summary.final_system_state();
+  } else {
+    json["final_x_m"] = summary.final_state().x_m();
+    json["final_v_m_s"] = summary.final_state().v_m_s();
+  }
   json["samples"] = summary.samples();
   json["events"] = summary.events();
   json["statistics"] = FlatJson(summary.statistics());
@@ -139,16 +194,29 @@ int RunSimulate(const SimulateCommandOptions& options, const GlobalOptions& glob
   const std::string out_name =
       options.output_path.empty() ? "stdout" : "--output '" + options.output_path + "'";
   const std::string events_name = "--events '" + options.events_path + "'";
+  const bool is_system = request.has_system();
+  const v1::SystemSpec& system = request.system();
+  const std::vector<std::string> coordinates(system.coordinates().begin(), system.coordinates().end());
+  std::vector<std::string> clearances;
+  for (const v1::SystemClearance& c : system.clearances()) clearances.push_back(c.name());
   std::ofstream events_file;
   std::optional<EventCsvWriter> events;
+  std::optional<SystemEventCsvWriter> system_events;
   if (!options.events_path.empty()) {
     events_file = OpenForWriting(options.events_path, "--events");
-    events.emplace(&events_file);
-    events->WriteHeader();
+    if (is_system) {
+      system_events.emplace(&events_file, clearances);
+      system_events->WriteHeader();
+    } else {
+      events.emplace(&events_file);
+      events->WriteHeader();
+    }
   }
   const bool csv = options.format == "csv";
   SampleCsvWriter samples(&out);
-  if (csv) samples.WriteHeader();
+  SystemSampleCsvWriter system_samples(&out, coordinates, clearances);
+  if (csv && is_system) system_samples.WriteHeader(true, true, true, true);
+  if (csv && !is_system) samples.WriteHeader();
 
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   grpc::ClientContext context;
@@ -175,18 +243,21 @@ int RunSimulate(const SimulateCommandOptions& options, const GlobalOptions& glob
         if (!csv) out << HeaderToJson(message.header()).dump() << '\n';
         break;
       case v1::SimulateResponse::kChunk:
-        samples_received += static_cast<std::uint64_t>(message.chunk().samples().t_s_size());
-        if (csv) {
+        samples_received += static_cast<std::uint64_t>(message.chunk().samples().t_s_size() +
+                                                       message.chunk().system_samples().t_s_size());
+        if (csv && is_system) {
+          system_samples.WriteChunk(message.chunk().system_samples());
+        } else if (csv) {
           samples.WriteChunk(message.chunk().samples());
         } else {
-          out << ChunkToJson(message.chunk()).dump() << '\n';
+          out << (is_system ? SystemChunkToJson(message.chunk(), system) : ChunkToJson(message.chunk())).dump()
+              << '\n';
         }
         // A reader at the other end of a pipe sees each chunk when it lands.
         require_written(out, out_name);
-        if (events) {
-          events->WriteEvents(message.chunk().events());
-          require_written(events_file, events_name);
-        }
+        if (events) events->WriteEvents(message.chunk().events());
+        if (system_events) system_events->WriteEvents(message.chunk().system_events());
+        if (events || system_events) require_written(events_file, events_name);
         break;
       case v1::SimulateResponse::kSummary:
         summary = message.summary();
@@ -227,6 +298,10 @@ Command AddSimulateCommand(CLI::App* app, const GlobalOptions* global) {
   CLI::App* command = app->add_subcommand(
       "simulate", "Time history over [0, t-end], streamed as CSV (units in the header) or JSON");
   AddModelFlags(command, &options->inputs);
+  command->add_option("--system", options->system_file,
+                      "a coupled system of N coordinates with clearances, as JSON "
+                      "(docs/systems.md), instead of the gear pair")
+      ->type_name("FILE.json");
   command
       ->add_option_function<std::string>(
           "--t-end",
@@ -258,7 +333,8 @@ Command AddSimulateCommand(CLI::App* app, const GlobalOptions* global) {
       ->type_name("FILE");
   command
       ->add_option("--events", options->events_path,
-                   "write contact events to FILE as CSV: t_s,side,transition,v_m_s")
+                   "write contact events to FILE as CSV: t_s,side,transition,v_m_s (a system's: "
+                   "t,clearance,stop,transition,gap_rate)")
       ->type_name("FILE");
   command
       ->add_option_function<std::string>(

@@ -21,7 +21,8 @@ from gearrattle.dynamics import DynamicsCalls
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
 from gearrattle.flat_json import add_flat_fields, flat_fields
-from gearrattle.system import steady_system_result, system_request_parts, system_sweep_point
+from gearrattle.system import (steady_system_result, system_request_parts, system_simulation_result,
+                               system_sweep_point)
 
 DEFAULT_ADDRESS = "127.0.0.1:50051"
 _CONTINUATION = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWARD,
@@ -160,7 +161,7 @@ class Client(DynamicsCalls):
     # -- Simulate --------------------------------------------------------------------
 
     def simulate(self, t_end, sample_dt=None, times=None, events=True, chunk_samples=None,
-                 timeout_s=None, **inputs):
+                 timeout_s=None, system=None, **inputs):
         """A time history over [0, t_end] s, assembled from the streamed chunks: a dict of
         numpy arrays keyed like the CSV of `gearrattle simulate` (t_s, x_m, v_m_s, a_m_s2,
         damping_force_n, stiffness_force_n, region), plus "events" (list of dicts t_s,
@@ -171,11 +172,22 @@ class Client(DynamicsCalls):
         sample_dt: a sample every sample_dt s from t = 0; times: samples at these times
         (ascending); give one of them, as with the CLI's --sample-dt / --times. A run that
         does not complete (solver failure, cancelled) raises GearRattleError.
+
+        system: a gearrattle.System (or its dict) instead of the gear pair; the result then
+        holds "t" (S), "q", "v", "a" (S x N arrays, the columns in the order of
+        "coordinates"), "contact" (S x E: +1 upper stop, -1 lower, 0 between, columns as
+        "clearances"), "events" (dicts t, clearance, stop, transition, gap_rate, as the
+        CLI's --events CSV) and "summary" with "final_state" (q then q').
         """
         if (sample_dt is None) == (times is None):
             raise TypeError("give sample_dt (samples every S seconds) or times=[t1, t2, ...]")
-        request = pb.SimulateRequest(model=model_inputs.model_spec(**inputs),
-                                     t_end_s=float(t_end), omit_events=not events)
+        if system is not None:
+            spec, _ = system_request_parts(system, inputs)
+            request = pb.SimulateRequest(system=spec, t_end_s=float(t_end),
+                                         omit_events=not events)
+        else:
+            request = pb.SimulateRequest(model=model_inputs.model_spec(**inputs),
+                                         t_end_s=float(t_end), omit_events=not events)
         if sample_dt is not None:
             request.sample_dt_s = float(sample_dt)
         if times is not None:
@@ -189,6 +201,8 @@ class Client(DynamicsCalls):
                 kind = message.WhichOneof("payload")
                 if kind == "header":
                     header = message.header
+                elif kind == "chunk" and system is not None:
+                    chunks.append(message.chunk)
                 elif kind == "chunk":
                     chunks.append(results.sample_columns(message.chunk.samples))
                     event_list += results.events_list(message.chunk.events)
@@ -204,6 +218,8 @@ class Client(DynamicsCalls):
         if summary.outcome != pb.RUN_OUTCOME_COMPLETED:
             raise GearRattleError(grpc.StatusCode.INTERNAL,
                                   f"the run did not complete ({outcome}): {summary.message}")
+        if system is not None:
+            return system_simulation_result(header, chunks, summary, outcome)
         result = results.concatenated_columns(chunks)
         result["events"] = event_list
         result["cache_key"] = header.cache_key if header is not None else ""

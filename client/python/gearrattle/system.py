@@ -142,6 +142,42 @@ def steady_system_result(response, system):
     return result
 
 
+def system_simulation_result(header, chunks, summary, outcome):
+    """The dict of Client.simulate(system=...) from a Simulate stream's header, chunks
+    (SimulateChunk messages) and summary."""
+    import numpy as np
+    coordinates = list(header.system_coordinates) if header is not None else []
+    clearances = list(header.system_clearances) if header is not None else []
+    n, e = len(coordinates), len(clearances)
+
+    def column(name, width, dtype):
+        values = [v for chunk in chunks for v in getattr(chunk.system_samples, name)]
+        return np.asarray(values, dtype=dtype).reshape(-1, width) if width else np.zeros((0, 0))
+
+    events = [{"t": ev.t_s,
+               "clearance": clearances[ev.clearance] if 0 <= ev.clearance < e else str(ev.clearance),
+               "stop": "upper" if ev.upper else "lower",
+               "transition": "enter" if ev.enter else "leave",
+               "gap_rate": ev.gap_rate}
+              for chunk in chunks for ev in chunk.system_events]
+    return {
+        "t": np.asarray([t for chunk in chunks for t in chunk.system_samples.t_s]),
+        "q": column("q", n, float), "v": column("v", n, float), "a": column("a", n, float),
+        "contact": column("contact", e, int),
+        "coordinates": coordinates, "clearances": clearances, "events": events,
+        "cache_key": header.cache_key if header is not None else "",
+        "summary": {"outcome": outcome, "message": summary.message,
+                    "t_reached_s": summary.t_reached_s,
+                    "final_state": list(summary.final_system_state),
+                    "samples": summary.samples, "events": summary.events,
+                    "statistics": {"segments": summary.statistics.segments,
+                                   "steps": summary.statistics.steps,
+                                   "rhs_evaluations": summary.statistics.rhs_evaluations,
+                                   "root_returns": summary.statistics.root_returns},
+                    "wall_time_s": summary.wall_time_s},
+    }
+
+
 def system_branch_point(point, parameter):
     """A system's BranchPoint as the dict of its `continue --system F --json` line."""
     event = pb.BranchEvent.Name(point.event)[len("BRANCH_EVENT_"):].lower()
