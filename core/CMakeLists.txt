@@ -39,6 +39,7 @@ add_library(gearrattle_core
   src/system_continuation.cc
   src/system_lyapunov.cc
   src/system_orbit_observer.cc
+  src/system_parameter.cc
   src/system_simulate.cc
   src/system_steady_state.cc
   src/system_strobe.cc

@@ -41,6 +41,10 @@ std::string ParameterName(v1::SweepParameter parameter) {
   return EnumValueName(v1::SweepParameter_descriptor()->FindValueByNumber(parameter));
 }
 
+bool IsSystemParameterPath(const std::string& name) {
+  return name != "frequency_hz" && name != "excitation_scale";
+}
+
 void FillAxis(const AxisFlags& axis, const std::string& flag_prefix, v1::SweepAxis* out) {
   const bool range = axis.from || axis.to || axis.steps;
   if (axis.values && range) {

@@ -39,6 +39,11 @@ std::string ParameterName(gearrattle::v1::SweepParameter parameter);
 // lay out (the grid is computed in one place, the server's plan). Throws UsageError.
 void FillAxis(const AxisFlags& axis, const std::string& flag_prefix, gearrattle::v1::SweepAxis* out);
 
+// Whether a system's --param NAME is a path for the server to parse (system_parameter:
+// "clearances[stop].upper", "stiffness[0][1]") rather than the gear pair's name of the
+// frequency or the excitation scale, which keep their enum (and their requests as before).
+bool IsSystemParameterPath(const std::string& name);
+
 // Registers --<prefix>param, --<prefix>values, --<prefix>from, --<prefix>to and
 // --<prefix>steps in `group`.
 void AddAxisFlags(CLI::App* command, AxisFlags* axis, const std::string& prefix,

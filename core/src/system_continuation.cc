@@ -15,20 +15,9 @@
 
 namespace gearrattle::core {
 
-std::string_view ToString(SystemParameter parameter) {
-  switch (parameter) {
-    case SystemParameter::kFrequencyHz: return "frequency_hz";
-    case SystemParameter::kExcitationScale: return "excitation_scale";
-  }
-  return "unknown";
-}
-
 void SystemContinuationSpec::CheckInto(ViolationCollector* v) const {
-  if (parameter != SystemParameter::kFrequencyHz && parameter != SystemParameter::kExcitationScale) {
-    v->Add("continuation.parameter", std::to_string(static_cast<int>(parameter)),
-           "frequency_hz or excitation_scale");
-  }
-  const bool frequency = parameter == SystemParameter::kFrequencyHz;
+  // The system at either end is checked whole by ContinueSystem; here only the numbers.
+  const bool frequency = parameter.kind == SystemParameter::Kind::kFrequencyHz;
   for (const auto& [field, value] : {std::pair{"continuation.start", start},
                                      std::pair{"continuation.stop", stop}}) {
     if (frequency) {
@@ -47,19 +36,17 @@ void SystemContinuationSpec::CheckInto(ViolationCollector* v) const {
   steady.CheckInto(v, system.size());
 }
 
-SystemModel SystemAt(const SystemModel& system, SystemParameter parameter, double value) {
-  SystemModel out = system;
-  if (parameter == SystemParameter::kFrequencyHz) {
-    out.forcing.frequency_hz = value;
-  } else {
-    for (SystemHarmonic& h : out.forcing.harmonics) {
-      for (double& a : h.amplitude) a *= value;
-    }
-  }
-  return out;
-}
-
 namespace {
+
+// Why the system at a value of the spec's parameter is not valid, or nothing.
+std::optional<std::string> SystemInvalidAt(const SystemContinuationSpec& spec, double value) {
+  try {
+    ValidateSystem(SystemAt(spec.system, spec.parameter, value));
+  } catch (const InvalidInputError& error) {
+    return error.violations().front().Describe();
+  }
+  return std::nullopt;
+}
 
 using Vector = Eigen::VectorXd;
 using Matrix = Eigen::MatrixXd;
@@ -88,7 +75,9 @@ class SystemBranch {
  public:
   SystemBranch(const SystemContinuationSpec& spec, int k, double length, double rate)
       : spec_(spec), k_(k), n_(spec.system.size()), d_(2 * spec.system.size()),
-        range_(std::abs(spec.stop - spec.start)) {
+        range_(std::abs(spec.stop - spec.start)),
+        structural_(spec.parameter.kind != SystemParameter::Kind::kFrequencyHz &&
+                    spec.parameter.kind != SystemParameter::Kind::kExcitationScale) {
     scale_ = Vector::Constant(d_, 1.0 / length);
     scale_.tail(n_) /= rate;
   }
@@ -109,6 +98,15 @@ class SystemBranch {
   // P^k(z) at lambda and, when asked, its monodromy.
   RunOutcome Map(double lambda, const Vector& z, Vector* image, Matrix* monodromy,
                  const CancellationToken* cancel) {
+    // A structural parameter may leave the valid systems a little past the interval's end
+    // (a predictor step, a difference quotient): the branch ends there, nothing is run.
+    if (structural_) {
+      if (const std::optional<std::string> why = SystemInvalidAt(spec_, lambda)) {
+        failure_ = "the system is not valid at " + ToString(spec_.parameter) + " = " +
+                   FormatDouble(lambda) + ": " + *why;
+        return RunOutcome::kSolverFailure;
+      }
+    }
     auto propagator = internal::MakeSystemPropagator(SystemAt(spec_.system, spec_.parameter, lambda),
                                                      spec_.steady.solver);
     const internal::SystemDynamics& dynamics = propagator->dynamics();
@@ -201,6 +199,7 @@ class SystemBranch {
   const SystemContinuationSpec& spec_;
   const int k_, n_, d_;
   const double range_;
+  const bool structural_;  // the parameter changes the system's structure: check each value
   Vector scale_;
   std::string failure_;
 };
@@ -447,15 +446,24 @@ SystemSteadyResult FindSystemPeriodicOrbit(const SystemModel& system,
   return finish();
 }
 
-ContinuationSummary ContinueSystem(const SystemContinuationSpec& spec,
-                                   const CancellationToken* cancel,
-                                   const SystemBranchCallback& on_point) {
+void ValidateSystemContinuation(const SystemContinuationSpec& spec) {
   ValidateSystem(spec.system);
   ViolationCollector violations;
   spec.CheckInto(&violations);
   violations.ThrowIfAny();
-  ValidateSystem(SystemAt(spec.system, spec.parameter, spec.start));
-  ValidateSystem(SystemAt(spec.system, spec.parameter, spec.stop));
+  for (const auto& [field, value] : {std::pair{"continuation.start", spec.start},
+                                     std::pair{"continuation.stop", spec.stop}}) {
+    if (const std::optional<std::string> why = SystemInvalidAt(spec, value)) {
+      violations.Add(field, FormatDouble(value), "a value where the system is valid: " + *why);
+    }
+  }
+  violations.ThrowIfAny();
+}
+
+ContinuationSummary ContinueSystem(const SystemContinuationSpec& spec,
+                                   const CancellationToken* cancel,
+                                   const SystemBranchCallback& on_point) {
+  ValidateSystemContinuation(spec);
 
   const auto started = std::chrono::steady_clock::now();
   ContinuationSummary summary;

@@ -94,6 +94,14 @@ core::SystemModel FromProto(const v1::SystemSpec& spec);
 core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options,
                                                 const v1::SystemSpec& spec);
 core::SystemContinuationSpec ToSystemContinuationSpec(const v1::ContinueRequest& request);
+// A system's sweep or branch parameter: its path (`system_parameter`) when given, else
+// the gear pair's enum where it means the same (the frequency, the excitation scale).
+// Violations are named under `prefix` ("inner", "continuation") and recorded.
+core::SystemParameter SystemParameterFromProto(v1::SweepParameter parameter,
+                                               const std::string& path,
+                                               const core::SystemModel& system,
+                                               const std::string& prefix,
+                                               core::ViolationCollector* violations);
 core::SystemShootingOptions ToSystemShootingOptions(const v1::ShootingOptions& options,
                                                     const v1::SystemSpec& spec);
 core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,

@@ -82,20 +82,43 @@ core::SystemSimulationOptions ToSystemSimulationOptions(const v1::SimulateReques
   return out;
 }
 
+core::SystemParameter SystemParameterFromProto(v1::SweepParameter parameter,
+                                               const std::string& path,
+                                               const core::SystemModel& system,
+                                               const std::string& prefix,
+                                               core::ViolationCollector* violations) {
+  if (!path.empty()) {
+    if (parameter != v1::SWEEP_PARAMETER_UNSPECIFIED) {
+      violations->Add(prefix + ".parameter", v1::SweepParameter_Name(parameter),
+                      "unset when " + prefix + ".system_parameter is given");
+    }
+    try {
+      return core::ParseSystemParameter(path, system, prefix + ".system_parameter");
+    } catch (const core::InvalidInputError& error) {
+      violations->Append(error.violations());
+      return {};
+    }
+  }
+  switch (parameter) {
+    case v1::SWEEP_PARAMETER_FREQUENCY_HZ: return core::SystemParameter::FrequencyHz();
+    case v1::SWEEP_PARAMETER_EXCITATION_SCALE: return core::SystemParameter::ExcitationScale();
+    default:
+      violations->Add(prefix + ".parameter", v1::SweepParameter_Name(parameter),
+                      "SWEEP_PARAMETER_FREQUENCY_HZ or SWEEP_PARAMETER_EXCITATION_SCALE for a "
+                      "system, or a path in " + prefix + ".system_parameter");
+      return {};
+  }
+}
+
 core::SystemContinuationSpec ToSystemContinuationSpec(const v1::ContinueRequest& request) {
   const v1::ContinuationOptions& c = request.continuation();
   core::SystemContinuationSpec spec;
   spec.system = FromProto(request.system());
   spec.steady = ToSystemSteadyOptions(request.options(), request.system());
-  switch (c.parameter()) {
-    case v1::SWEEP_PARAMETER_FREQUENCY_HZ: spec.parameter = core::SystemParameter::kFrequencyHz; break;
-    case v1::SWEEP_PARAMETER_EXCITATION_SCALE:
-      spec.parameter = core::SystemParameter::kExcitationScale;
-      break;
-    default:
-      throw core::InvalidInputError({{"continuation.parameter", std::to_string(c.parameter()),
-                                      "frequency_hz or excitation_scale for a system", {}}});
-  }
+  core::ViolationCollector violations;
+  spec.parameter = SystemParameterFromProto(c.parameter(), c.system_parameter(), spec.system,
+                                            "continuation", &violations);
+  violations.ThrowIfAny();
   spec.start = c.start();
   spec.stop = c.stop();
   if (c.has_max_points()) spec.max_points = c.max_points();

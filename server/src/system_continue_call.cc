@@ -24,12 +24,7 @@ class SystemContinueCall final : public PooledStreamCall<v1::ContinueResponse> {
     Start([&] {
       spec_ = ToSystemContinuationSpec(request);
       core::ValidateSystem(spec_.system, this->service()->limits.system);
-      core::ViolationCollector violations;
-      spec_.CheckInto(&violations);
-      violations.ThrowIfAny();
-      // The system at both ends (a frequency or an excitation scale there): valid too.
-      core::ValidateSystem(core::SystemAt(spec_.system, spec_.parameter, spec_.start));
-      core::ValidateSystem(core::SystemAt(spec_.system, spec_.parameter, spec_.stop));
+      core::ValidateSystemContinuation(spec_);  // the system at both ends valid too
       CheckSystemContinuationLimits(spec_, this->service()->limits);
     });
   }

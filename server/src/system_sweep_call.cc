@@ -1,8 +1,10 @@
 // Sweep for a coupled system (the request's `system`): steady states along one axis in
-// the forcing frequency or the excitation scale, solved in order on one pool thread
+// the forcing frequency, the excitation scale or a parameter named by its path (a
+// clearance's stop, stiffness or damping, a matrix entry), solved in order on one pool thread
 // (under continuation each from its neighbour's strobe state), each through the cache
 // under the key SteadyState would use for that system and start, streamed as it
-// finishes. A value where the system is invalid (a frequency <= 0) is streamed with its
+// finishes. A value where the system is invalid (a frequency <= 0, a lower stop above
+// the upper, a matrix entry that leaves the mass indefinite) is streamed with its
 // violations; a malformed request is rejected whole.
 #include <string>
 #include <utility>
@@ -39,20 +41,16 @@ class SystemSweepCall final : public PooledStreamCall<v1::SweepPoint> {
     options_.CheckInto(&v, system_.size());
     if (HasOuterAxis(request)) v.Add("outer", "an axis", "none for a system (one axis, inner)");
     if (!request.points().empty()) v.Add("points", "ranges", "none for a system (every point)");
-    std::vector<core::FieldViolation> axis_violations;
-    const core::SweepAxis axis = FromProto(request.inner(), "inner", &axis_violations);
-    v.Append(axis_violations);
-    if (axis_violations.empty()) {
-      if (axis.parameter == core::SweepParameter::kFrequencyHz) {
-        parameter_ = core::SystemParameter::kFrequencyHz;
-      } else if (axis.parameter == core::SweepParameter::kExcitationScale) {
-        parameter_ = core::SystemParameter::kExcitationScale;
-      } else {
-        v.Add("inner.parameter", std::string(core::ToString(axis.parameter)),
-              "frequency_hz or excitation_scale for a system");
-      }
-      core::CheckAxisValues(axis, "inner", &v);
+    parameter_ = SystemParameterFromProto(request.inner().parameter(),
+                                          request.inner().system_parameter(), system_, "inner", &v);
+    // The axis's values alone: its parameter is parameter_.
+    core::SweepAxis axis;
+    axis.values.assign(request.inner().values().begin(), request.inner().values().end());
+    if (request.inner().has_range()) {
+      const v1::LinearRange& r = request.inner().range();
+      axis.range = core::LinearGrid{r.start(), r.stop(), r.steps()};
     }
+    core::CheckAxisValues(axis, "inner", &v);
     switch (request.continuation()) {
       case v1::CONTINUATION_NONE: continuation_ = core::ContinuationDirection::kNone; break;
       case v1::CONTINUATION_FORWARD: continuation_ = core::ContinuationDirection::kForward; break;
@@ -113,7 +111,7 @@ class SystemSweepCall final : public PooledStreamCall<v1::SweepPoint> {
 
   core::SystemModel system_;
   core::SystemSteadyOptions options_;
-  core::SystemParameter parameter_ = core::SystemParameter::kFrequencyHz;
+  core::SystemParameter parameter_;
   core::ContinuationDirection continuation_ = core::ContinuationDirection::kNone;
   std::vector<double> values_;
 };

@@ -126,8 +126,9 @@ def test_continue_streams_the_branch_with_its_events_in_both_clients(client):
     assert branch["summary"]["end"] == "left_interval"
     assert list(branch["value"]) == [p["value"] for p in lines]
     assert branch["points"][10]["coordinates"] == lines[10]["coordinates"]
+    # A gear pair's parameter is no path of a system: the server names the field.
     refused = cli("continue", "--system", NLVIB, "--param", "load_ratio", "--from", 1, "--to", 2)
-    assert refused.returncode == 3 and "continuation.parameter" in refused.stderr
+    assert refused.returncode == 3 and "continuation.system_parameter" in refused.stderr
 
 
 def test_sweep_gives_each_point_in_both_clients():
@@ -243,3 +244,22 @@ def test_simulate_streams_the_same_motion_to_both_clients(client, tmp_path):
     with pytest.raises(gearrattle.GearRattleError) as error:
         client.simulate(1e13, sample_dt=1e12, system=gearrattle.System.from_file(NLVIB))
     assert "t_end_s" in error.value.fields
+
+
+def test_a_stops_position_is_swept_and_continued_by_its_path_in_both_clients(client):
+    completed = cli("sweep", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ, "--param",
+                    "clearances[stop].upper", "--values", "0.9,1.1", "--json")
+    assert completed.returncode == 0, completed.stderr
+    points = [json.loads(line) for line in completed.stdout.splitlines()]
+    assert [p["clearances[stop].upper"] for p in points] == [0.9, 1.1]
+    from_python = list(client.sweep("clearances[stop].upper", values=[0.9, 1.1],
+                                    frequency_hz=IMPACTING_HZ,
+                                    system=gearrattle.System.from_file(NLVIB)))
+    assert [p["strobe_state"] for p in from_python] == [p["strobe_state"] for p in points]
+    assert all(p["cache_hit"] for p in from_python)  # the same systems, the same keys
+    branch = list(client.continuation_points("stiffness[0][1]", -1.0, -0.9, frequency_hz=IMPACTING_HZ,
+                                             system=gearrattle.System.from_file(NLVIB)))
+    assert branch[-1]["summary"]["end"] == "left_interval"
+    assert branch[0]["parameter"] == "stiffness[0][1]" and branch[0]["value"] == -1.0
+    refused = cli("sweep", "--system", NLVIB, "--param", "clearances[bump].upper", "--values", "1")
+    assert refused.returncode == 3 and "inner.system_parameter" in refused.stderr

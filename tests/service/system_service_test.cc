@@ -499,3 +499,79 @@ TEST(SystemSweep, EachPointIsTheSteadyStateFromItsNeighbour) {
 
 }  // namespace
 }  // namespace gearrattle::server
+
+namespace gearrattle::server {
+namespace {
+
+// A parameter named by its path: each point is the SteadyState of the system with that
+// value set (the same key, so a cache hit); a value that spoils the system is an invalid
+// point; a path that names nothing, or one given beside the enum, is refused whole.
+TEST(SystemSweep, VariesAParameterNamedByItsPath) {
+  TestServer server;
+  v1::SweepRequest request;
+  *request.mutable_system() = TwoDof();
+  request.mutable_inner()->set_system_parameter("clearances[stop].stiffness");
+  for (const double k : {50.0, 100.0, -1.0}) request.mutable_inner()->add_values(k);
+  const SweepStream sweep = RunSweep(server, request);
+  ASSERT_TRUE(sweep.status.ok()) << sweep.status.error_message();
+  ASSERT_EQ(sweep.points.size(), 3u);
+  for (int i = 0; i < 2; ++i) {
+    const v1::SweepPoint& p = sweep.points[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(p.system_result().converged()) << i;
+    v1::SystemSpec at = TwoDof();
+    at.mutable_clearances(0)->set_stiffness(p.inner_value());
+    const Answer steady = Steady(server, at);
+    ASSERT_TRUE(steady.status.ok());
+    EXPECT_TRUE(steady.response.cache_hit()) << i;
+    EXPECT_EQ(steady.response.cache_key(), p.cache_key());
+  }
+  // The softer stop lets q1 further past it.
+  EXPECT_GT(sweep.points[0].system_result().coordinates(0).max(),
+            sweep.points[1].system_result().coordinates(0).max());
+  ASSERT_TRUE(sweep.points[2].has_invalid());
+  EXPECT_EQ(sweep.points[2].invalid().violations(0).field(), "system.clearances[0].stiffness");
+
+  request.mutable_inner()->set_system_parameter("clearances[bump].stiffness");
+  SweepStream refused = RunSweep(server, request);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(refused.status), Contains("inner.system_parameter"));
+  request.mutable_inner()->set_system_parameter("stiffness[0][1]");
+  request.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_FREQUENCY_HZ);
+  refused = RunSweep(server, request);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(refused.status), Contains("inner.parameter"));
+}
+
+// A branch in a path-named parameter; an end where the system is not valid is named.
+TEST(SystemContinue, FollowsAParameterNamedByItsPath) {
+  TestServer server;
+  v1::ContinueRequest request;
+  *request.mutable_system() = TwoDof();
+  v1::ContinuationOptions* c = request.mutable_continuation();
+  c->set_system_parameter("clearances[0].upper");
+  c->set_start(1.0);
+  c->set_stop(1.1);
+  core::SystemContinuationSpec spec = ToSystemContinuationSpec(request);
+  EXPECT_EQ(core::ToString(spec.parameter), "clearances[0].upper");
+  grpc::ClientContext context;
+  auto reader = server.stub().Continue(&context, request);
+  v1::ContinueResponse message;
+  std::size_t points = 0;
+  while (reader->Read(&message)) points += message.has_point() ? 1 : 0;
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_GT(points, 2u);
+
+  c->set_system_parameter("mass[0][0]");
+  c->set_start(1.0);
+  c->set_stop(-1.0);
+  grpc::ClientContext refused_context;
+  auto refused = server.stub().Continue(&refused_context, request);
+  while (refused->Read(&message)) {
+  }
+  const grpc::Status status = refused->Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(status), Contains("continuation.stop")) << status.error_message();
+}
+
+}  // namespace
+}  // namespace gearrattle::server

@@ -43,14 +43,18 @@ std::vector<double> EventsOf(const std::vector<SystemBranchPoint>& branch, Branc
   return w;
 }
 
-// The contact-free response's amplitude of q1, |Q1(W)| of (K - W^2 M + i W C) Q = F.
-double LinearAmplitudeOfQ1(double w) {
+// The contact-free response q = Re(Q e^(i W t)) to 0.1 cos(W t) on q2:
+// (K - W^2 M + i W C) Q = F.
+Eigen::Vector2cd LinearResponse(double w) {
   Eigen::Matrix2cd a;
   const std::complex<double> iw(0.0, w);
   a << 1.0 - w * w + 0.03 * iw, -1.0 - 0.03 * iw, -1.0 - 0.03 * iw, 2.0 - w * w + 0.06 * iw;
   const Eigen::Vector2cd f(0.0, 0.1);
-  return std::abs(a.partialPivLu().solve(f)(0));
+  return a.partialPivLu().solve(f);
 }
+
+// Its amplitude of q1, |Q1(W)|.
+double LinearAmplitudeOfQ1(double w) { return std::abs(LinearResponse(w)(0)); }
 
 // Where the contact-free q1 first reaches the stop at 1, searched by bisection in
 // [low, high] (where the amplitude crosses 1 once).
@@ -119,7 +123,7 @@ TEST(SystemContinuation, StabilityAlongTheBranchIsWhatTheMapDoes) {
     // A small push off the orbit, 1e-6 of the stop distance.
     options.initial_q[0] += 1e-6;
     options.max_periods = 3000;
-    const SystemSteadyResult settled = SolveSystemSteadyState(SystemAt(Nlvib(0.8), SystemParameter::kFrequencyHz, p.value), options);
+    const SystemSteadyResult settled = SolveSystemSteadyState(SystemAt(Nlvib(0.8), SystemParameter::FrequencyHz(), p.value), options);
     const bool back = settled.converged() && settled.multiplicity == 1 &&
                       std::abs(settled.strobe_states.back()[0] - z[0]) < 1e-8;
     EXPECT_EQ(back, p.orbit.floquet.stable) << "W " << p.value * kTwoPi << ", |mu| " << largest;
@@ -148,7 +152,7 @@ TEST(SystemShooting, FindsAnUnstableOrbitOfTheBranchFromANearbyGuess) {
   options.guess_q = {z[0] + 1e-3, z[1] - 1e-3};  // 1e-3 of the stop distance off the orbit
   options.guess_v = {z[2], z[3]};
   const SystemSteadyResult orbit =
-      FindSystemPeriodicOrbit(SystemAt(Nlvib(0.8), SystemParameter::kFrequencyHz, unstable->value), options);
+      FindSystemPeriodicOrbit(SystemAt(Nlvib(0.8), SystemParameter::FrequencyHz(), unstable->value), options);
   ASSERT_TRUE(orbit.converged()) << orbit.message;
   EXPECT_FALSE(orbit.floquet.stable);
   // Both are corrected to 1e-10 of the scaled residual; the orbit's sensitivity (its
@@ -190,6 +194,129 @@ TEST(SystemContinuation, AGearPairAsASystemHasTheGearPairsFolds) {
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(folds[i], pair_folds[i], 1e-6 * pair_folds[i]);
   std::printf("[ measured ] folds system %.6f %.6f Hz, pair %.6f %.6f Hz\n", folds[0], folds[1],
               pair_folds[0], pair_folds[1]);
+}
+
+}  // namespace
+}  // namespace gearrattle::core
+
+namespace gearrattle::core {
+namespace {
+
+// Continued in the stop's position at a fixed W, NLvib's orbit is the contact-free one
+// until the stop comes down to its amplitude: the grazing is at upper = |Q1(W)| in closed
+// form. Below it the orbit impacts and its amplitude follows the stop. 1e-7: bisection
+// to 2^-30 of a step (as for the frequency branch's grazings).
+TEST(SystemContinuation, InTheStopsPositionGrazesAtTheContactFreeAmplitude) {
+  const double w = 0.5;
+  const double amplitude = LinearAmplitudeOfQ1(w);
+  SystemContinuationSpec spec;
+  spec.system = Nlvib(w);
+  spec.parameter = ParseSystemParameter("clearances[stop].upper", spec.system, "p");
+  spec.start = 1.3 * amplitude;
+  spec.stop = 0.7 * amplitude;
+  // Started on the contact-free orbit: from rest the transient reaches the stop and the
+  // motion settles on a coexisting impacting attractor that does not repeat.
+  const Eigen::Vector2cd q = LinearResponse(w);
+  spec.steady.initial_q = {q(0).real(), q(1).real()};
+  spec.steady.initial_v = {-w * q(0).imag(), -w * q(1).imag()};
+  std::vector<SystemBranchPoint> branch;
+  const ContinuationSummary summary =
+      ContinueSystem(spec, nullptr, [&](const SystemBranchPoint& p) { branch.push_back(p); });
+  EXPECT_EQ(summary.end, BranchEnd::kLeftInterval) << summary.message;
+  std::vector<double> grazings;
+  for (const SystemBranchPoint& p : branch) {
+    if (p.event == BranchEvent::kGrazing) grazings.push_back(p.value);
+    // Above the grazing q1's amplitude is the contact-free one, whatever the stop.
+    if (p.value > amplitude * (1.0 + 1e-6)) {
+      EXPECT_NEAR(p.orbit.coordinates[0].max, amplitude, 1e-9) << "upper " << p.value;
+      EXPECT_EQ(p.orbit.clearances[0].entries_upper, 0);
+    }
+    if (p.value < amplitude * (1.0 - 1e-6)) EXPECT_EQ(p.orbit.clearances[0].entries_upper, 1);
+  }
+  ASSERT_EQ(grazings.size(), 1u);
+  EXPECT_NEAR(grazings[0], amplitude, 1e-7);
+  std::printf("[ measured ] grazing at upper %.9f, |Q1| %.9f in closed form\n", grazings[0], amplitude);
+}
+
+// A branch in a matrix entry is the set of steady states of the systems along it: each
+// point, re-solved from rest as a steady state of SystemAt(value), is the same orbit
+// (1e-8 of the stop distance: the corrector's 1e-10 of the scaled residual and the
+// transient's 1e-13, apart from orbits near |mu| = 1 where both converge slowly).
+TEST(SystemContinuation, InAMatrixEntryEachPointIsTheSteadyStateOfItsSystem) {
+  SystemContinuationSpec spec;
+  spec.system = Nlvib(0.66);
+  spec.parameter = ParseSystemParameter("stiffness[0][1]", spec.system, "p");
+  EXPECT_EQ(ValueIn(spec.system, spec.parameter), -1.0);
+  spec.start = -1.0;
+  spec.stop = -0.8;
+  spec.max_points = 40;
+  std::vector<SystemBranchPoint> branch;
+  ContinueSystem(spec, nullptr, [&](const SystemBranchPoint& p) { branch.push_back(p); });
+  ASSERT_GT(branch.size(), 5u);
+  int compared = 0;
+  for (const SystemBranchPoint& p : branch) {
+    if (!p.orbit.floquet.stable || std::exp(p.orbit.floquet.multipliers[0].log_modulus) > 0.99) continue;
+    const SystemModel at = SystemAt(spec.system, spec.parameter, p.value);
+    EXPECT_EQ(at.stiffness[0][1], p.value);
+    EXPECT_EQ(at.stiffness[1][0], p.value);  // the mirror: K stays symmetric
+    SystemSteadyOptions options;
+    const std::vector<double>& z = p.orbit.strobe_states.back();
+    options.initial_q = {z[0] + 1e-6, z[1]};  // a push off the orbit, which attracts it
+    options.initial_v = {z[2], z[3]};
+    options.max_periods = 5000;
+    const SystemSteadyResult settled = SolveSystemSteadyState(at, options);
+    ASSERT_TRUE(settled.converged()) << settled.message;
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(settled.strobe_states.back()[i], p.orbit.strobe_states.back()[i], 1e-8)
+          << "stiffness[0][1] " << p.value << ", entry " << i;
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 3);
+}
+
+TEST(SystemParameter, ParsesEveryPathAndNamesWhatIsWrong) {
+  SystemModel s = Nlvib(0.66);
+  s.clearances.push_back({"gap", {0.0, 1.0}, 2.0, -2.0, 50.0, 0.1});
+  EXPECT_EQ(ToString(ParseSystemParameter("forcing.frequency_hz", s, "p")), "frequency_hz");
+  EXPECT_EQ(ToString(ParseSystemParameter("excitation_scale", s, "p")), "excitation_scale");
+  EXPECT_EQ(ToString(ParseSystemParameter("clearances[gap].lower", s, "p")), "clearances[1].lower");
+  EXPECT_EQ(ToString(ParseSystemParameter("clearances[0].damping", s, "p")), "clearances[0].damping");
+  EXPECT_EQ(ToString(ParseSystemParameter("mass[1][0]", s, "p")), "mass[1][0]");
+  const SystemParameter damping = ParseSystemParameter("clearances[gap].damping", s, "p");
+  EXPECT_EQ(ValueIn(s, damping), 0.1);
+  EXPECT_EQ(SystemAt(s, damping, 0.4).clearances[1].damping, 0.4);
+  // An omitted matrix is zero: its entry can still be varied.
+  s.damping.clear();
+  const SystemParameter c01 = ParseSystemParameter("damping[0][1]", s, "p");
+  EXPECT_EQ(ValueIn(s, c01), 0.0);
+  EXPECT_EQ(SystemAt(s, c01, 0.2).damping[1][0], 0.2);
+  for (const char* bad : {"clearances[2].upper", "clearances[stop].lower", "clearances[x].upper",
+                          "mass[2][0]", "mass[0]", "stiffness[0][1].x", "load_ratio", ""}) {
+    try {
+      ParseSystemParameter(bad, s, "inner.system_parameter");
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const InvalidInputError& e) {
+      EXPECT_EQ(e.violations().front().field, "inner.system_parameter") << bad;
+    }
+  }
+}
+
+// An end of the interval where the system is not valid is named as that end.
+TEST(SystemContinuation, AnEndWhereTheSystemIsNotValidIsNamed) {
+  SystemContinuationSpec spec;
+  spec.system = Nlvib(0.66);
+  spec.parameter = ParseSystemParameter("mass[0][1]", spec.system, "p");
+  spec.start = 0.0;
+  spec.stop = 2.0;  // M = [[1, 2], [2, 1]] is indefinite
+  try {
+    ValidateSystemContinuation(spec);
+    FAIL() << "accepted";
+  } catch (const InvalidInputError& e) {
+    ASSERT_EQ(e.violations().size(), 1u);
+    EXPECT_EQ(e.violations().front().field, "continuation.stop");
+    EXPECT_NE(e.violations().front().requirement.find("system.mass"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -53,7 +53,11 @@ v1::ContinueRequest BuildRequest(const ContinueCommandOptions& options) {
   }
   *request.mutable_options() = ToSteadyOptions(options.inputs);
   v1::ContinuationOptions* c = request.mutable_continuation();
-  c->set_parameter(ParseSweepParameter(options.parameter, "--param"));
+  if (request.has_system() && IsSystemParameterPath(options.parameter)) {
+    c->set_system_parameter(options.parameter);
+  } else {
+    c->set_parameter(ParseSweepParameter(options.parameter, "--param"));
+  }
   c->set_start(*options.from);
   c->set_stop(*options.to);
   if (options.max_points) c->set_max_points(*options.max_points);
@@ -119,7 +123,9 @@ void PrintRow(const v1::BranchPoint& point, bool first) {
 
 int RunContinue(const ContinueCommandOptions& options, const GlobalOptions& global) {
   const v1::ContinueRequest request = BuildRequest(options);
-  const std::string name = ParameterName(request.continuation().parameter());
+  const std::string name = request.continuation().system_parameter().empty()
+                               ? ParameterName(request.continuation().parameter())
+                               : request.continuation().system_parameter();
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   Json params;
   if (options.json && !request.has_system()) {

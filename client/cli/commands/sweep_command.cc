@@ -91,7 +91,8 @@ class OrderedSweepPrinter {
       failed_points_.push_back(point.index());
     }
     if (json_ && request_.has_system()) {
-      std::cout << SystemSweepPointToJson(point, ParameterName(request_.inner().parameter())).dump()
+      const std::string& path = request_.inner().system_parameter();
+      std::cout << SystemSweepPointToJson(point, path.empty() ? ParameterName(request_.inner().parameter()) : path).dump()
                 << '\n';
     } else if (request_.has_system()) {
       PrintSystemRow(point);
@@ -224,7 +225,15 @@ v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
     *request.mutable_model() = ToModelSpec(options.inputs);
   }
   *request.mutable_options() = ToSteadyOptions(options.inputs);
-  FillAxis(options.inner, "", request.mutable_inner());
+  if (request.has_system() && IsSystemParameterPath(options.inner.parameter)) {
+    AxisFlags values = options.inner;
+    values.parameter = "frequency_hz";  // the values' flags checked as for any axis
+    FillAxis(values, "", request.mutable_inner());
+    request.mutable_inner()->clear_parameter();
+    request.mutable_inner()->set_system_parameter(options.inner.parameter);
+  } else {
+    FillAxis(options.inner, "", request.mutable_inner());
+  }
   const bool outer_given =
       options.outer.values || options.outer.from || options.outer.to || options.outer.steps;
   if (!options.outer.parameter.empty()) {

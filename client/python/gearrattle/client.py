@@ -21,8 +21,8 @@ from gearrattle.dynamics import DynamicsCalls
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
 from gearrattle.flat_json import add_flat_fields, flat_fields
-from gearrattle.system import (steady_system_result, system_request_parts, system_simulation_result,
-                               system_sweep_point)
+from gearrattle.system import (is_system_parameter_path, steady_system_result, system_request_parts,
+                               system_simulation_result, system_sweep_point)
 
 DEFAULT_ADDRESS = "127.0.0.1:50051"
 _CONTINUATION = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWARD,
@@ -254,8 +254,9 @@ class Client(DynamicsCalls):
         its "violations"; a rejected request raises GearRattleError.
 
         system: a gearrattle.System (or its dict) instead of the gear pair: one axis,
-        frequency_hz or excitation_scale, the points solved in order; each dict has the
-        keys of a `sweep --system F --json` line.
+        frequency_hz, excitation_scale or a path ("clearances[stop].stiffness",
+        "mass[0][1]", docs/systems.md), the points solved in order; each dict has the keys
+        of a `sweep --system F --json` line.
         """
         if continuation not in _CONTINUATION:
             raise ValueError(f"continuation = {continuation!r} is not one of: "
@@ -268,14 +269,15 @@ class Client(DynamicsCalls):
         else:
             request = pb.SweepRequest(model=model_inputs.model_spec(**inputs), options=options,
                                       continuation=_CONTINUATION[continuation])
-        _fill_axis(request.inner, param, values, from_, to, steps, "values")
+        _fill_axis(request.inner, param, values, from_, to, steps, "values",
+                   path=system is not None and is_system_parameter_path(param))
         if outer_param is not None:
             _fill_axis(request.outer, outer_param, outer_values, outer_from, outer_to,
                        outer_steps, "outer_values")
         elif (outer_values, outer_from, outer_to, outer_steps) != (None,) * 4:
             raise TypeError("outer_values/outer_from/outer_to/outer_steps need outer_param")
         defaults = None if system is not None else self._server_defaults()
-        name = schema.sweep_parameter_name(request.inner.parameter)
+        name = request.inner.system_parameter or schema.sweep_parameter_name(request.inner.parameter)
 
         stream = raise_as_gearrattle_error(lambda: self._stub.Sweep(request, timeout=timeout_s))
         try:
@@ -345,12 +347,16 @@ class Client(DynamicsCalls):
         return result
 
 
-def _fill_axis(axis, name, values, from_, to, steps, values_name):
-    """One axis of a SweepRequest: a list, or a range for the server to lay out."""
+def _fill_axis(axis, name, values, from_, to, steps, values_name, path=False):
+    """One axis of a SweepRequest: a list, or a range for the server to lay out; `name`
+    a system's parameter path when `path`."""
     ranged = (from_, to, steps) != (None, None, None)
     if values is not None and ranged:
         raise TypeError(f"give {values_name} or from_/to/steps, not both")
-    axis.parameter = schema.sweep_parameter(name)
+    if path:
+        axis.system_parameter = name
+    else:
+        axis.parameter = schema.sweep_parameter(name)
     if values is not None:
         axis.values.extend(float(v) for v in values)
         return

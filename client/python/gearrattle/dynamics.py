@@ -119,9 +119,11 @@ class DynamicsCalls:
         in branch order, then, last, {"summary": {...}} (end, message, points, ...).
 
         system: a gearrattle.System (or its dict) instead of the gear pair; param is then
-        frequency_hz or excitation_scale, and the points have the keys of `continue
+        frequency_hz, excitation_scale or a path ("clearances[stop].upper",
+        "stiffness[0][1]", docs/systems.md), and the points have the keys of `continue
         --system F --json`."""
-        from gearrattle.system import system_branch_point, system_request_parts
+        from gearrattle.system import (is_system_parameter_path, system_branch_point,
+                                       system_request_parts)
         if system is not None:
             spec, _ = system_request_parts(system, inputs)
             request = pb.ContinueRequest(system=spec,
@@ -130,13 +132,16 @@ class DynamicsCalls:
             request = pb.ContinueRequest(model=model_inputs.model_spec(**inputs),
                                          options=model_inputs.steady_options(**inputs))
         c = request.continuation
-        c.parameter = schema.sweep_parameter(param)
+        if system is not None and is_system_parameter_path(param):
+            c.system_parameter = param
+        else:
+            c.parameter = schema.sweep_parameter(param)
         c.start, c.stop = float(from_), float(to)
         for field, value in (("max_points", max_points), ("initial_step", initial_step),
                              ("max_step", max_step), ("min_step", min_step)):
             if value is not None:
                 setattr(c, field, value)
-        name = schema.sweep_parameter_name(c.parameter)
+        name = c.system_parameter or schema.sweep_parameter_name(c.parameter)
         for message in _streamed(lambda: self._stub.Continue(request, timeout=timeout_s)):
             if message.HasField("point") and system is not None:
                 yield system_branch_point(message.point, name)

@@ -111,6 +111,13 @@ class System:
         return spec
 
 
+def is_system_parameter_path(name):
+    """Whether a system's sweep or branch parameter is a path for the server to parse
+    (its system_parameter), not the gear pair's name of the frequency or the excitation
+    scale, which keep their enum, as with the CLI."""
+    return name not in ("frequency_hz", "excitation_scale")
+
+
 def system_request_parts(system, inputs, call=None):
     """(SystemSpec, System) of a call given a System or its dict and the call's keyword
     arguments: frequency_hz and the solver's inputs apply, as with the CLI's --system;

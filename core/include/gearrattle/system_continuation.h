@@ -14,6 +14,7 @@
 
 #include <functional>
 #include <string>
+#include <string_view>
 
 #include "gearrattle/cancellation.h"
 #include "gearrattle/continuation.h"
@@ -22,18 +23,47 @@
 
 namespace gearrattle::core {
 
-enum class SystemParameter {
-  kFrequencyHz,     // forcing.frequency_hz
-  kExcitationScale,  // a factor on every harmonic amplitude (1: the system as given)
+// What a system's sweep or branch varies: the forcing frequency, a factor on every
+// harmonic amplitude, a clearance's stop, stiffness or damping, or one entry of the mass,
+// stiffness or damping matrix (with its mirror, so the matrix stays symmetric).
+struct SystemParameter {
+  enum class Kind {
+    kFrequencyHz,       // forcing.frequency_hz
+    kExcitationScale,   // a factor on every harmonic amplitude (1: the system as given)
+    kClearanceUpper,    // clearances[index].upper
+    kClearanceLower,    // clearances[index].lower
+    kClearanceStiffness,
+    kClearanceDamping,
+    kMass,              // mass[row][column] and mass[column][row]
+    kStiffness,
+    kDamping,
+  };
+  Kind kind = Kind::kFrequencyHz;
+  int index = 0;             // the clearance
+  int row = 0, column = 0;   // the matrix entry
+
+  static SystemParameter FrequencyHz() { return {}; }
+  static SystemParameter ExcitationScale() { return {Kind::kExcitationScale}; }
+  bool operator==(const SystemParameter&) const = default;
 };
-std::string_view ToString(SystemParameter parameter);
+
+// The parameter's path: "forcing.frequency_hz" (or "frequency_hz"), "excitation_scale",
+// "clearances[I].upper|lower|stiffness|damping" with I the clearance's index or name,
+// "mass|stiffness|damping[I][J]". Throws InvalidInputError naming `field` with the forms
+// accepted, an index or name that is not in the system, or a stop its clearance lacks.
+SystemParameter ParseSystemParameter(std::string_view path, const SystemModel& system,
+                                     const std::string& field);
+// The canonical path ("clearances[0].upper", "stiffness[0][1]", "frequency_hz").
+std::string ToString(const SystemParameter& parameter);
+// The parameter's value in the system (1 for the excitation scale).
+double ValueIn(const SystemModel& system, const SystemParameter& parameter);
 
 struct SystemContinuationSpec {
   SystemModel system;
   // The start: the steady state at `start` from steady.initial_q / initial_v (its k is the
   // branch's); steady.solver for every evaluation.
   SystemSteadyOptions steady;
-  SystemParameter parameter = SystemParameter::kFrequencyHz;
+  SystemParameter parameter;
   double start = 0.0;
   double stop = 0.0;
   int max_points = 200;
@@ -57,8 +87,8 @@ struct SystemBranchPoint {
 
 using SystemBranchCallback = std::function<void(const SystemBranchPoint&)>;
 
-// The system at a parameter value.
-SystemModel SystemAt(const SystemModel& system, SystemParameter parameter, double value);
+// The system at a parameter value (its validity is the caller's to check).
+SystemModel SystemAt(const SystemModel& system, const SystemParameter& parameter, double value);
 
 // A periodic orbit of a system by shooting: Newton's method on P^k(z) - z = 0 from a
 // guess, with the exact monodromy (the continuation's corrector at a fixed parameter),
@@ -83,7 +113,11 @@ SystemSteadyResult FindSystemPeriodicOrbit(const SystemModel& system,
                                            const SystemShootingOptions& options,
                                            const CancellationToken* cancel = nullptr);
 
-// Throws InvalidInputError for a bad spec or system.
+// Throws InvalidInputError naming every bad field of the spec: the system, the options,
+// and an end ("continuation.start", "continuation.stop") where the system is not valid.
+void ValidateSystemContinuation(const SystemContinuationSpec& spec);
+
+// Throws InvalidInputError for a bad spec or system (ValidateSystemContinuation).
 ContinuationSummary ContinueSystem(const SystemContinuationSpec& spec,
                                    const CancellationToken* cancel,
                                    const SystemBranchCallback& on_point);
