@@ -36,6 +36,7 @@ add_library(gearrattle_core
   src/system_cvode_propagator.cc
   src/system_dynamics.cc
   src/system_exact_propagator.cc
+  src/system_bifurcation.cc
   src/system_continuation.cc
   src/system_lyapunov.cc
   src/system_orbit_observer.cc

@@ -45,6 +45,18 @@ bool IsSystemParameterPath(const std::string& name) {
   return name != "frequency_hz" && name != "excitation_scale";
 }
 
+void FillSystemAxis(const AxisFlags& axis, v1::SweepAxis* out) {
+  if (!IsSystemParameterPath(axis.parameter)) {
+    FillAxis(axis, "", out);
+    return;
+  }
+  AxisFlags values = axis;
+  values.parameter = "frequency_hz";  // the values' flags checked as for any axis
+  FillAxis(values, "", out);
+  out->clear_parameter();
+  out->set_system_parameter(axis.parameter);
+}
+
 void FillAxis(const AxisFlags& axis, const std::string& flag_prefix, v1::SweepAxis* out) {
   const bool range = axis.from || axis.to || axis.steps;
   if (axis.values && range) {

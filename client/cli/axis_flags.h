@@ -43,6 +43,9 @@ void FillAxis(const AxisFlags& axis, const std::string& flag_prefix, gearrattle:
 // "clearances[stop].upper", "stiffness[0][1]") rather than the gear pair's name of the
 // frequency or the excitation scale, which keep their enum (and their requests as before).
 bool IsSystemParameterPath(const std::string& name);
+// A system's axis: the values as FillAxis checks them, the parameter as its enum or,
+// for a path, in system_parameter.
+void FillSystemAxis(const AxisFlags& axis, gearrattle::v1::SweepAxis* out);
 
 // Registers --<prefix>param, --<prefix>values, --<prefix>from, --<prefix>to and
 // --<prefix>steps in `group`.

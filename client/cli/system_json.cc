@@ -114,11 +114,7 @@ Json SystemSweepPointToJson(const v1::SweepPoint& point, const std::string& para
   out[parameter] = point.inner_value();
   out["valid"] = !point.has_invalid();
   if (point.has_invalid()) {
-    Json violations = Json::array();
-    for (const v1::FieldViolation& v : point.invalid().violations()) {
-      violations.push_back({{"field", v.field()}, {"description", v.description()}});
-    }
-    out["violations"] = std::move(violations);
+    out["violations"] = ViolationsJson(point.invalid());
     return out;
   }
   Json orbit = SystemSteadyResultToJson(point.system_result());  // alive through the loop
@@ -128,9 +124,7 @@ Json SystemSweepPointToJson(const v1::SweepPoint& point, const std::string& para
   return out;
 }
 
-Json SystemLyapunovResponseToJson(const v1::LyapunovResponse& response,
-                                  const v1::SystemSpec& system) {
-  const v1::AttractorResult& r = response.result();
+Json SystemAttractorToJson(const v1::AttractorResult& r) {
   Json out = Json::object();
   out["outcome"] = RunOutcomeName(r.outcome());
   out["message"] = r.message();
@@ -140,11 +134,39 @@ Json SystemLyapunovResponseToJson(const v1::LyapunovResponse& response,
   out["multiplicity"] = r.multiplicity();
   out["periods_averaged"] = r.periods_averaged();
   out["final_state"] = ToJson(r.final_system_state());
+  Json strobe = Json::array();
+  for (const v1::MatrixRow& row : r.system_strobe_states()) strobe.push_back(ToJson(row.values()));
+  out["strobe_states"] = std::move(strobe);
   out["statistics"] = StatisticsJson(r.statistics());
   out["wall_time_s"] = r.wall_time_s();
+  return out;
+}
+
+Json SystemLyapunovResponseToJson(const v1::LyapunovResponse& response,
+                                  const v1::SystemSpec& system) {
+  Json out = SystemAttractorToJson(response.result());
   out["cache_key"] = response.cache_key();
   out["cache_hit"] = response.cache_hit();
   out["system"] = SystemSpecToJson(system);
+  return out;
+}
+
+Json SystemDiagramPointToJson(const v1::DiagramPoint& point, const std::string& parameter) {
+  Json out = Json::object();
+  out["index"] = point.index();
+  out["value_index"] = point.value_index();
+  out["direction"] = EnumValueName(v1::DiagramDirection_descriptor()->FindValueByNumber(point.direction()));
+  out["value"] = point.value();
+  out["parameter"] = parameter;
+  out[parameter] = point.value();
+  out["valid"] = !point.has_invalid();
+  if (point.has_invalid()) {
+    out["violations"] = ViolationsJson(point.invalid());
+    return out;
+  }
+  out.update(SystemAttractorToJson(point.result()));
+  out["cache_key"] = point.cache_key();
+  out["cache_hit"] = point.cache_hit();
   return out;
 }
 

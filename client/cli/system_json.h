@@ -26,9 +26,17 @@ Json SystemBranchPointToJson(const gearrattle::v1::BranchPoint& point, const std
 // cache_hit.
 Json SystemSweepPointToJson(const gearrattle::v1::SweepPoint& point, const std::string& parameter);
 
-// A system's Lyapunov answer: exponents (2N), exponent_uncertainty, verdict,
-// multiplicity, periods_averaged, final_state (2N), statistics, wall_time_s, cache_key,
-// cache_hit and the system.
+// A system's attractor: outcome, message, exponents (2N), exponent_uncertainty, verdict,
+// multiplicity, periods_averaged, final_state (2N), strobe_states (rows of 2N),
+// statistics and wall_time_s.
+Json SystemAttractorToJson(const gearrattle::v1::AttractorResult& result);
+
+// A system's diagram point (`bifurcation --system F --json`, one per line): index,
+// value_index, direction, value, parameter, <parameter>, valid, then the attractor's keys
+// (or "violations"), cache_key and cache_hit.
+Json SystemDiagramPointToJson(const gearrattle::v1::DiagramPoint& point, const std::string& parameter);
+
+// A system's Lyapunov answer: the attractor's keys, cache_key, cache_hit and the system.
 Json SystemLyapunovResponseToJson(const gearrattle::v1::LyapunovResponse& response,
                                   const gearrattle::v1::SystemSpec& system);
 

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "diagram_value.h"
+
 namespace gearrattle::core {
 
 std::string_view ToString(DiagramDirection direction) {
@@ -82,27 +84,14 @@ DiagramSummary TraceBifurcationDiagram(const BifurcationSpec& spec,
                                        const DiagramCallback& on_point) {
   const auto started = std::chrono::steady_clock::now();
   DiagramSummary summary;
-  auto solve = [&](const DiagramValueInputs& inputs) -> std::optional<State> {
-    DiagramPoint point;
-    point.index = inputs.index;
-    point.value_index = inputs.value_index;
-    point.direction = inputs.direction;
-    point.value = inputs.value;
-    try {
-      const Model model = ResolveModel(inputs.gear_pair, inputs.loading, inputs.damping_law).model;
-      point.attractor = ComputeLyapunov(model, inputs.attractor, cancel);
-    } catch (const InvalidInputError& error) {
-      point.valid = false;
-      point.violations = error.violations();
-    }
-    if (point.valid && point.attractor.outcome == RunOutcome::kCancelled) {
-      summary.cancelled = true;
-      return std::nullopt;
-    }
-    ++summary.points;
-    if (on_point) on_point(point);
-    if (!point.valid || point.attractor.outcome != RunOutcome::kCompleted) return std::nullopt;
-    return point.attractor.final_state;
+  auto solve = [&](const DiagramValueInputs& inputs) {
+    return internal::DescribeDiagramValue<DiagramPoint>(
+        inputs,
+        [cancel](const DiagramValueInputs& v) {
+          const Model model = ResolveModel(v.gear_pair, v.loading, v.damping_law).model;
+          return ComputeLyapunov(model, v.attractor, cancel);
+        },
+        &summary, on_point);
   };
   WalkBifurcationDiagram(spec, solve, [&] { return !summary.cancelled && !IsCancelled(cancel); });
   summary.cancelled = summary.cancelled || IsCancelled(cancel);

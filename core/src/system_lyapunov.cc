@@ -20,6 +20,7 @@ void SystemLyapunovOptions::CheckInto(ViolationCollector* v, int coordinates) co
   v->RequireIntInRange("options.transient_periods", transient_periods, 0, 100000000);
   v->RequireIntInRange("options.periods", periods, 2, 100000000);  // two halves
   v->RequireIntInRange("options.max_multiplicity", max_multiplicity, 1, 64);
+  v->RequireIntInRange("options.strobe_points", strobe_points, 0, periods);
 }
 
 namespace {
@@ -88,6 +89,9 @@ SystemLyapunovResult ComputeSystemLyapunov(const SystemModel& system,
     if (i + 1 == half) first_half = sums;
     Eigen::VectorXd strobe(d);
     strobe << phase.q, phase.v;
+    if (options.periods - i <= options.strobe_points) {
+      result.strobe_states.emplace_back(strobe.data(), strobe.data() + d);
+    }
     history.push_back(std::move(strobe));
     if (history.size() > history_size) history.pop_front();
   }

@@ -278,6 +278,7 @@ std::string SystemLyapunovCacheKey(const core::SystemModel& system,
   encoder.AppendInt64(options.transient_periods);
   encoder.AppendInt64(options.periods);
   encoder.AppendInt64(options.max_multiplicity);
+  encoder.AppendInt64(options.strobe_points);
   return Sha256Hex(encoder.bytes());
 }
 

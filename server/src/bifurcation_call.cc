@@ -13,19 +13,16 @@
 #include "src/calls.h"
 #include "src/conversion.h"
 #include "src/limits.h"
+#include "src/diagram_call.h"
 #include "src/lyapunov_cache.h"
-#include "src/pooled_stream_call.h"
 
 namespace gearrattle::server {
 namespace {
 
-// A point holds at most max_strobe_points strobe points (1.6 MB): a couple queued.
-constexpr std::size_t kQueuedMessages = 4;
-
-class BifurcationCall final : public PooledStreamCall<v1::DiagramPoint> {
+class BifurcationCall final : public DiagramCall {
  public:
   BifurcationCall(ServiceContext* service, const v1::BifurcationRequest& request)
-      : PooledStreamCall(service, "Bifurcation", kQueuedMessages) {
+      : DiagramCall(service) {
     Start([&] { Prepare(request); });
   }
 
@@ -44,57 +41,37 @@ class BifurcationCall final : public PooledStreamCall<v1::DiagramPoint> {
     core::WalkBifurcationDiagram(
         spec_, [this](const core::DiagramValueInputs& value) { return Solve(value); },
         [this] { return !cancelled(); });
-    log().set_cache(std::to_string(cache_hits_) + "/" + std::to_string(written_));
-    log().set_detail("points=" + std::to_string(written_) + "/" + std::to_string(total_));
-    if (cancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "the diagram was cancelled");
-    return grpc::Status::OK;
+    return Finished("");
   }
 
   std::optional<core::State> Solve(const core::DiagramValueInputs& value) {
-    v1::DiagramPoint point;
-    point.set_index(value.index);
-    point.set_value_index(value.value_index);
-    point.set_direction(ToProto(value.direction));
-    point.set_value(value.value);
-    point.set_total(total_);
+    v1::DiagramPoint point = PointOf(value);
     core::Model model;
     try {
       model = core::ResolveModel(value.gear_pair, value.loading, value.damping_law).model;
     } catch (const core::InvalidInputError& error) {
-      ToProto(error.violations(), point.mutable_invalid());
-      Send(std::move(point));
+      SendInvalid(std::move(point), error);
       return std::nullopt;
     }
-    const std::string key = LyapunovCacheKey(model, value.attractor, service()->cache_salt);
+    std::string key = LyapunovCacheKey(model, value.attractor, service()->cache_salt);
     AttractorLookup lookup =
         ComputeLyapunovCached(&service()->cache, key, model, value.attractor, &cancel_token());
-    if (lookup.result.outcome() == v1::RUN_OUTCOME_CANCELLED) return std::nullopt;
     std::optional<core::State> next;
     if (lookup.result.outcome() == v1::RUN_OUTCOME_COMPLETED) {
       next = core::State{lookup.result.final_state().x_m(), lookup.result.final_state().v_m_s()};
     }
-    point.set_cache_key(key);
-    point.set_cache_hit(lookup.cache_hit);
-    if (lookup.cache_hit) ++cache_hits_;
-    *point.mutable_result() = std::move(lookup.result);
-    Send(std::move(point));
+    if (!SendAnswer(std::move(point), std::move(key), std::move(lookup))) return std::nullopt;
     return next;
   }
 
-  void Send(v1::DiagramPoint point) {
-    if (Write(std::move(point))) ++written_;
-  }
-
   core::BifurcationSpec spec_;
-  std::uint64_t total_ = 0;
-  std::uint64_t written_ = 0;
-  std::uint64_t cache_hits_ = 0;
 };
 
 }  // namespace
 
 grpc::ServerWriteReactor<v1::DiagramPoint>* StartBifurcationCall(
     ServiceContext* service, const v1::BifurcationRequest& request) {
+  if (request.has_system()) return StartSystemBifurcationCall(service, request);
   return new BifurcationCall(service, request);
 }
 

@@ -56,6 +56,9 @@ grpc::ServerUnaryReactor* StartSystemLyapunovCall(ServiceContext* service,
 
 grpc::ServerWriteReactor<v1::DiagramPoint>* StartBifurcationCall(
     ServiceContext* service, const v1::BifurcationRequest& request);
+// A system's diagram (the request's `system`), dispatched to by StartBifurcationCall.
+grpc::ServerWriteReactor<v1::DiagramPoint>* StartSystemBifurcationCall(
+    ServiceContext* service, const v1::BifurcationRequest& request);
 
 grpc::ServerWriteReactor<v1::GearboxResponse>* StartGearboxCall(
     ServiceContext* service, const v1::GearboxRequest& request);

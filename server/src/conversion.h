@@ -22,6 +22,7 @@
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
 #include "gearrattle/system_continuation.h"
+#include "gearrattle/system_bifurcation.h"
 #include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_simulate.h"
 #include "gearrattle/system_steady_state.h"
@@ -104,8 +105,15 @@ core::SystemParameter SystemParameterFromProto(v1::SweepParameter parameter,
                                                core::ViolationCollector* violations);
 core::SystemShootingOptions ToSystemShootingOptions(const v1::ShootingOptions& options,
                                                     const v1::SystemSpec& spec);
-core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
-                                                    const v1::SystemSpec& spec);
+// Unset options take `defaults` (a Lyapunov call's, or a diagram's).
+core::SystemLyapunovOptions ToSystemLyapunovOptions(
+    const v1::LyapunovOptions& options, const v1::SystemSpec& spec,
+    const core::SystemLyapunovOptions& defaults = core::SystemLyapunovOptions{});
+// A system's axis: its values or range (what varies is SystemParameterFromProto's).
+core::SweepAxis SystemAxisValues(const v1::SweepAxis& axis);
+// A system's diagram: the axis's parameter (SystemParameterFromProto) and values, the
+// direction, the options over a diagram's defaults.
+core::SystemBifurcationSpec ToSystemBifurcationSpec(const v1::BifurcationRequest& request);
 // As ToSimulationOptions, for the request's system (its initial state and solver).
 core::SystemSimulationOptions ToSystemSimulationOptions(const v1::SimulateRequest& request,
                                                         std::size_t default_chunk_samples);

@@ -129,6 +129,23 @@ core::BifurcationSpec ToBifurcationSpec(const v1::BifurcationRequest& request,
   return spec;
 }
 
+core::SystemBifurcationSpec ToSystemBifurcationSpec(const v1::BifurcationRequest& request) {
+  std::vector<FieldViolation> violations;
+  core::SystemBifurcationSpec spec;
+  spec.system = FromProto(request.system());
+  core::ViolationCollector v;
+  spec.parameter = SystemParameterFromProto(request.axis().parameter(),
+                                            request.axis().system_parameter(), spec.system,
+                                            "axis", &v);
+  violations = v.violations();
+  spec.axis = SystemAxisValues(request.axis());
+  spec.direction = FromProto(request.direction(), &violations);
+  spec.attractor = ToSystemLyapunovOptions(request.options(), request.system(),
+                                           core::DefaultSystemDiagramAttractor());
+  if (!violations.empty()) throw InvalidInputError(std::move(violations));
+  return spec;
+}
+
 void ToProto(const core::FloquetAnalysis& floquet, v1::SteadyResult* out) {
   if (!floquet.computed) return;
   for (const core::FloquetMultiplier& mu : floquet.multipliers) {

@@ -110,6 +110,15 @@ core::SystemParameter SystemParameterFromProto(v1::SweepParameter parameter,
   }
 }
 
+core::SweepAxis SystemAxisValues(const v1::SweepAxis& axis) {
+  core::SweepAxis out;
+  out.values.assign(axis.values().begin(), axis.values().end());
+  if (axis.has_range()) {
+    out.range = core::LinearGrid{axis.range().start(), axis.range().stop(), axis.range().steps()};
+  }
+  return out;
+}
+
 core::SystemContinuationSpec ToSystemContinuationSpec(const v1::ContinueRequest& request) {
   const v1::ContinuationOptions& c = request.continuation();
   core::SystemContinuationSpec spec;
@@ -145,17 +154,26 @@ void ToProto(const core::SystemBranchPoint& point, v1::BranchPoint* out) {
 }
 
 core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,
-                                                    const v1::SystemSpec& spec) {
+                                                    const v1::SystemSpec& spec,
+                                                    const core::SystemLyapunovOptions& defaults) {
   auto out = WithSystemStart<core::SystemLyapunovOptions>(spec, &core::SystemLyapunovOptions::initial_q, &core::SystemLyapunovOptions::initial_v);
+  out.transient_periods = defaults.transient_periods;
+  out.periods = defaults.periods;
+  out.max_multiplicity = defaults.max_multiplicity;
+  out.strobe_points = defaults.strobe_points;
   if (options.has_transient_periods()) out.transient_periods = options.transient_periods();
   if (options.has_periods()) out.periods = options.periods();
   if (options.has_max_multiplicity()) out.max_multiplicity = options.max_multiplicity();
+  if (options.has_strobe_points()) out.strobe_points = options.strobe_points();
   return out;
 }
 
 void ToProto(const core::SystemLyapunovResult& r, v1::AttractorResult* out) {
   AttractorCommonToProto(r, out);
   out->mutable_final_system_state()->Assign(r.final_state.begin(), r.final_state.end());
+  for (const std::vector<double>& state : r.strobe_states) {
+    out->add_system_strobe_states()->mutable_values()->Add(state.begin(), state.end());
+  }
 }
 
 void ToProto(const core::SystemSteadyResult& r, v1::SystemSteadyResult* out) {

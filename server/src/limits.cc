@@ -60,6 +60,25 @@ void CheckRunLimits(double period_s, double t_end_s, double sample_dt_s, std::si
   }
 }
 
+// A diagram's values and the forcing periods they cost (a gear pair's or a system's).
+void CheckDiagramSize(std::uint64_t values, bool from_range, core::DiagramDirection direction,
+                      int transient_periods, int periods_per_value, const ServiceLimits& limits) {
+  const std::string path = from_range ? "axis.range.steps" : "axis.values";
+  if (values > limits.max_diagram_values) {
+    Exceeded(path, "axis values", std::to_string(values),
+             std::to_string(limits.max_diagram_values) + " values per diagram");
+  }
+  const std::uint64_t passes = direction == core::DiagramDirection::kBoth ? 2 : 1;
+  const std::uint64_t per_value =
+      static_cast<std::uint64_t>(transient_periods) + static_cast<std::uint64_t>(periods_per_value);
+  const std::uint64_t periods = values * passes * per_value;  // < 2^64: each factor is bounded
+  if (periods > static_cast<std::uint64_t>(limits.max_diagram_periods)) {
+    Exceeded(path, "axis values * passes * (options.transient_periods + options.periods)",
+             std::to_string(periods),
+             std::to_string(limits.max_diagram_periods) + " forcing periods per diagram");
+  }
+}
+
 }  // namespace
 
 void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
@@ -113,9 +132,15 @@ void CheckSystemSweepLimits(const core::SweepAxis& axis, const core::SystemStead
   CheckSystemSteadyLimits(options, limits);
 }
 
-void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options,
+void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options, int coordinates,
                                const ServiceLimits& limits) {
   CheckLyapunovPeriods(options.transient_periods, options.periods, limits);
+  // The gear pair's bound on the numbers returned: N strobe points' worth per state.
+  const std::int64_t weight = std::int64_t{options.strobe_points} * coordinates;
+  if (weight > limits.max_strobe_points) {
+    Exceeded("options.strobe_points", "options.strobe_points * N (the system's coordinates)",
+             std::to_string(weight), std::to_string(limits.max_strobe_points));
+  }
 }
 
 void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits) {
@@ -165,22 +190,15 @@ void CheckLyapunovLimits(const core::LyapunovOptions& options, const ServiceLimi
 }
 
 void CheckDiagramLimits(const core::BifurcationSpec& spec, const ServiceLimits& limits) {
-  const std::uint64_t values = spec.sweep.inner.size();
-  const std::string path = spec.sweep.inner.range ? "axis.range.steps" : "axis.values";
-  if (values > limits.max_diagram_values) {
-    Exceeded(path, "axis values", std::to_string(values),
-             std::to_string(limits.max_diagram_values) + " values per diagram");
-  }
   CheckLyapunovLimits(spec.attractor, limits);
-  const std::uint64_t passes = spec.direction == core::DiagramDirection::kBoth ? 2 : 1;
-  const std::uint64_t per_value =
-      static_cast<std::uint64_t>(spec.attractor.transient_periods) + spec.attractor.periods;
-  const std::uint64_t periods = values * passes * per_value;  // < 2^64: each factor is bounded
-  if (periods > static_cast<std::uint64_t>(limits.max_diagram_periods)) {
-    Exceeded(path, "axis values * passes * (options.transient_periods + options.periods)",
-             std::to_string(periods),
-             std::to_string(limits.max_diagram_periods) + " forcing periods per diagram");
-  }
+  CheckDiagramSize(spec.sweep.inner.size(), spec.sweep.inner.range.has_value(), spec.direction,
+                   spec.attractor.transient_periods, spec.attractor.periods, limits);
+}
+
+void CheckSystemDiagramLimits(const core::SystemBifurcationSpec& spec, const ServiceLimits& limits) {
+  CheckSystemLyapunovLimits(spec.attractor, spec.system.size(), limits);
+  CheckDiagramSize(spec.axis.size(), spec.axis.range.has_value(), spec.direction,
+                   spec.attractor.transient_periods, spec.attractor.periods, limits);
 }
 
 void CheckGearboxLimits(std::uint64_t gears, const ServiceLimits& limits) {

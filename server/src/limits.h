@@ -13,6 +13,7 @@
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
 #include "gearrattle/system.h"
+#include "gearrattle/system_bifurcation.h"
 #include "gearrattle/system_continuation.h"
 #include "gearrattle/system_lyapunov.h"
 #include "gearrattle/system_simulate.h"
@@ -84,7 +85,7 @@ void CheckSystemContinuationLimits(const core::SystemContinuationSpec& spec,
 // The axis counted without building it, and the steady options.
 void CheckSystemSweepLimits(const core::SweepAxis& axis, const core::SystemSteadyOptions& options,
                             const ServiceLimits& limits);
-void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options,
+void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options, int coordinates,
                                const ServiceLimits& limits);
 // Counts the grid without building it, so an oversized one costs nothing.
 void CheckSweepLimits(const core::SweepSpec& spec, const ServiceLimits& limits);
@@ -93,6 +94,7 @@ void CheckContinuationLimits(const core::ContinuationSpec& spec, const ServiceLi
 void CheckLyapunovLimits(const core::LyapunovOptions& options, const ServiceLimits& limits);
 // Counts the axis without building it.
 void CheckDiagramLimits(const core::BifurcationSpec& spec, const ServiceLimits& limits);
+void CheckSystemDiagramLimits(const core::SystemBifurcationSpec& spec, const ServiceLimits& limits);
 void CheckGearboxLimits(std::uint64_t gears, const ServiceLimits& limits);
 
 }  // namespace gearrattle::server

@@ -27,7 +27,7 @@ class SystemLyapunovCall final : public PooledUnaryCall {
       core::ViolationCollector violations;
       options_.CheckInto(&violations, system_.size());
       violations.ThrowIfAny();
-      CheckSystemLyapunovLimits(options_, this->service()->limits);
+      CheckSystemLyapunovLimits(options_, system_.size(), this->service()->limits);
       key_ = SystemLyapunovCacheKey(system_, options_, this->service()->cache_salt);
       log().set_cache_key(key_);
     });

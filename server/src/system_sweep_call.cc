@@ -43,13 +43,7 @@ class SystemSweepCall final : public PooledStreamCall<v1::SweepPoint> {
     if (!request.points().empty()) v.Add("points", "ranges", "none for a system (every point)");
     parameter_ = SystemParameterFromProto(request.inner().parameter(),
                                           request.inner().system_parameter(), system_, "inner", &v);
-    // The axis's values alone: its parameter is parameter_.
-    core::SweepAxis axis;
-    axis.values.assign(request.inner().values().begin(), request.inner().values().end());
-    if (request.inner().has_range()) {
-      const v1::LinearRange& r = request.inner().range();
-      axis.range = core::LinearGrid{r.start(), r.stop(), r.steps()};
-    }
+    const core::SweepAxis axis = SystemAxisValues(request.inner());  // parameter_ is what varies
     core::CheckAxisValues(axis, "inner", &v);
     switch (request.continuation()) {
       case v1::CONTINUATION_NONE: continuation_ = core::ContinuationDirection::kNone; break;

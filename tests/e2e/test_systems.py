@@ -263,3 +263,23 @@ def test_a_stops_position_is_swept_and_continued_by_its_path_in_both_clients(cli
     assert branch[0]["parameter"] == "stiffness[0][1]" and branch[0]["value"] == -1.0
     refused = cli("sweep", "--system", NLVIB, "--param", "clearances[bump].upper", "--values", "1")
     assert refused.returncode == 3 and "inner.system_parameter" in refused.stderr
+
+
+def test_bifurcation_draws_a_systems_diagram_in_both_clients(client):
+    args = ("bifurcation", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ, "--param",
+            "clearances[stop].stiffness", "--values", "100,-1,50", "--transient-periods", 800,
+            "--periods", 100, "--strobe-points", 3, "--json")
+    completed = cli(*args)
+    assert completed.returncode == 3, completed.stderr  # one value is invalid
+    lines = [json.loads(line) for line in completed.stdout.splitlines()]
+    assert [p["valid"] for p in lines] == [True, False, True]
+    assert lines[1]["violations"][0]["field"] == "system.clearances[0].stiffness"
+    assert len(lines[0]["exponents"]) == 4 and len(lines[0]["strobe_states"]) == 3
+    assert all(len(state) == 4 for state in lines[0]["strobe_states"])
+    from_python = list(client.bifurcation("clearances[stop].stiffness", values=[100, -1, 50],
+                                          frequency_hz=IMPACTING_HZ, transient_periods=800,
+                                          periods=100, strobe_points=3,
+                                          system=gearrattle.System.from_file(NLVIB)))
+    assert from_python[0]["strobe_states"].shape == (3, 4)
+    assert list(from_python[2]["exponents"]) == lines[2]["exponents"]
+    assert from_python[2]["cache_hit"]  # the CLI's run stored every value

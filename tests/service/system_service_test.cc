@@ -575,3 +575,60 @@ TEST(SystemContinue, FollowsAParameterNamedByItsPath) {
 
 }  // namespace
 }  // namespace gearrattle::server
+
+namespace gearrattle::server {
+namespace {
+
+// Each value of a system's diagram is the Lyapunov call of its system from the state
+// carried to it (the same key: a cache hit), with its strobe states; the strobe states'
+// numbers count against the server's limit N times.
+TEST(SystemBifurcation, EachValueIsTheLyapunovCallOfItsSystem) {
+  TestServer server;
+  v1::BifurcationRequest request;
+  *request.mutable_system() = TwoDof();
+  request.mutable_axis()->set_parameter(v1::SWEEP_PARAMETER_EXCITATION_SCALE);
+  request.mutable_axis()->add_values(0.9);
+  request.mutable_axis()->add_values(1.0);
+  request.mutable_options()->set_transient_periods(600);
+  request.mutable_options()->set_periods(100);
+  request.mutable_options()->set_strobe_points(2);
+  grpc::ClientContext context;
+  auto reader = server.stub().Bifurcation(&context, request);
+  std::vector<v1::DiagramPoint> points;
+  v1::DiagramPoint point;
+  while (reader->Read(&point)) points.push_back(point);
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0].result().system_strobe_states_size(), 2);
+  EXPECT_EQ(points[0].result().exponents_size(), 4);
+
+  // The second value: the system scaled by 1.0, started where the first ended.
+  v1::LyapunovRequest lyapunov;
+  *lyapunov.mutable_system() = TwoDof();
+  const auto& z = points[0].result().final_system_state();
+  for (int j = 0; j < 2; ++j) lyapunov.mutable_system()->mutable_initial_state()->add_q(z[j]);
+  for (int j = 2; j < 4; ++j) lyapunov.mutable_system()->mutable_initial_state()->add_v(z[j]);
+  *lyapunov.mutable_options() = request.options();
+  lyapunov.mutable_options()->set_max_multiplicity(core::SystemLyapunovOptions{}.max_multiplicity);
+  grpc::ClientContext lyapunov_context;
+  v1::LyapunovResponse response;
+  ASSERT_TRUE(server.stub().Lyapunov(&lyapunov_context, lyapunov, &response).ok());
+  EXPECT_TRUE(response.cache_hit());
+  EXPECT_EQ(response.cache_key(), points[1].cache_key());
+
+  request.mutable_options()->set_strobe_points(100);  // 100 * N = 200
+  request.mutable_options()->set_periods(100);
+  ServiceConfig config = TestServer::DefaultConfig();
+  config.limits.max_strobe_points = 150;
+  TestServer small(config);
+  grpc::ClientContext refused_context;
+  auto refused = small.stub().Bifurcation(&refused_context, request);
+  while (refused->Read(&point)) {
+  }
+  const grpc::Status status = refused->Finish();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(BadRequestFields(status), Contains("options.strobe_points"));
+}
+
+}  // namespace
+}  // namespace gearrattle::server

@@ -15,6 +15,8 @@
 #include "../pinned_request.h"
 #include "../result_json.h"
 #include "../server_calls.h"
+#include "../system_json.h"
+#include "../system_request.h"
 #include "../text_table.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
@@ -28,6 +30,7 @@ struct BifurcationCommandOptions {
   AxisFlags axis;
   std::string direction = "up";
   bool json = false;
+  std::string system_file;  // empty: the gear pair
 };
 
 v1::DiagramDirection ParseDirection(const std::string& name) {
@@ -63,7 +66,12 @@ void PrintRow(const v1::DiagramPoint& point, bool first) {
   row += Cell(Name(v1::AttractorVerdict_descriptor(), r.verdict()), 15);
   row += Cell(std::to_string(r.multiplicity()), 3);
   row += Cell(r.exponents().empty() ? "-" : FormatForReading(r.exponents(0)), 15);
-  row += r.strobe_x_m().empty() ? "-" : FormatForReading(r.strobe_x_m(0));
+  // A system's: its first coordinate's strobe values.
+  if (r.system_strobe_states_size() > 0) {
+    row += FormatForReading(r.system_strobe_states(0).values(0));
+  } else {
+    row += r.strobe_x_m().empty() ? "-" : FormatForReading(r.strobe_x_m(0));
+  }
   std::cout << row << '\n';
 }
 
@@ -72,15 +80,26 @@ int RunBifurcation(const BifurcationCommandOptions& options, const GlobalOptions
     throw UsageError("--param is required (e.g. frequency_hz; `gearrattle describe` lists them)");
   }
   v1::BifurcationRequest request;
-  *request.mutable_model() = ToModelSpec(options.inputs);
+  const bool is_system = !options.system_file.empty();
+  if (is_system) {
+    *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  } else {
+    *request.mutable_model() = ToModelSpec(options.inputs);
+  }
   *request.mutable_options() = options.inputs.ToLyapunovOptions();
-  FillAxis(options.axis, "", request.mutable_axis());
+  if (is_system) {
+    FillSystemAxis(options.axis, request.mutable_axis());
+  } else {
+    FillAxis(options.axis, "", request.mutable_axis());
+  }
   request.set_direction(ParseDirection(options.direction));
-  const std::string name = ParameterName(request.axis().parameter());
+  const std::string name = is_system && IsSystemParameterPath(options.axis.parameter)
+                               ? options.axis.parameter
+                               : ParameterName(request.axis().parameter());
 
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   Json params;
-  if (options.json) {
+  if (options.json && !is_system) {
     params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
   }
   grpc::ClientContext context;
@@ -92,7 +111,9 @@ int RunBifurcation(const BifurcationCommandOptions& options, const GlobalOptions
     if (point.has_invalid()) ++invalid;
     if (point.has_result() && point.result().outcome() != v1::RUN_OUTCOME_COMPLETED) ++failed;
     try {
-      if (options.json) {
+      if (options.json && is_system) {
+        std::cout << SystemDiagramPointToJson(point, name).dump() << '\n';
+      } else if (options.json) {
         std::cout << DiagramPointToJson(point, name, params).dump() << '\n';
       } else {
         PrintRow(point, printed == 0);
@@ -126,6 +147,11 @@ Command AddBifurcationCommand(CLI::App* app, const GlobalOptions* global) {
   AddModelFlags(command, &options->inputs);
   AddLyapunovFlags(command, &options->inputs);
   AddAxisFlags(command, &options->axis, "", "Diagram axis");
+  command->add_option("--system", options->system_file,
+                      "a coupled system as JSON (docs/systems.md) instead of the gear pair; "
+                      "--param frequency_hz, excitation_scale or a path (clearances[stop].upper, "
+                      "stiffness[0][1])")
+      ->type_name("FILE.json");
   command
       ->add_option("--direction", options->direction,
                    "up (default: the values in order) | down | both (up, then back down)")

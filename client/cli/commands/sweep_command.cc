@@ -225,12 +225,8 @@ v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
     *request.mutable_model() = ToModelSpec(options.inputs);
   }
   *request.mutable_options() = ToSteadyOptions(options.inputs);
-  if (request.has_system() && IsSystemParameterPath(options.inner.parameter)) {
-    AxisFlags values = options.inner;
-    values.parameter = "frequency_hz";  // the values' flags checked as for any axis
-    FillAxis(values, "", request.mutable_inner());
-    request.mutable_inner()->clear_parameter();
-    request.mutable_inner()->set_system_parameter(options.inner.parameter);
+  if (request.has_system()) {
+    FillSystemAxis(options.inner, request.mutable_inner());
   } else {
     FillAxis(options.inner, "", request.mutable_inner());
   }

@@ -53,8 +53,9 @@ def attractor(result_message):
     return result
 
 
-def diagram_point(point, name):
-    """A DiagramPoint as the dict of its `gearrattle bifurcation --json` line."""
+def diagram_point(point, name, describe=None):
+    """A DiagramPoint as the dict of its `gearrattle bifurcation --json` line; a system's
+    with describe=system_attractor."""
     result = {"index": point.index, "value_index": point.value_index, "parameter": name,
               name: point.value, "value": point.value,
               "direction": schema.choice_name(
@@ -63,10 +64,24 @@ def diagram_point(point, name):
     if point.HasField("invalid"):
         result["violations"] = [flat_fields(v) for v in point.invalid.violations]
         return result
-    result.update(attractor(point.result))
+    result.update((describe or attractor)(point.result))
     result["cache_key"] = point.cache_key
     result["cache_hit"] = point.cache_hit
     return result
+
+
+def system_attractor(r):
+    """A system's AttractorResult as the dict of `lyapunov --system F --json`'s keys."""
+    return {"outcome": schema.choice_name(pb.RunOutcome.DESCRIPTOR.values_by_number[r.outcome]),
+            "message": r.message,
+            "exponents": np.asarray(r.exponents, dtype=np.float64),
+            "exponent_uncertainty": np.asarray(r.exponent_uncertainty, dtype=np.float64),
+            "verdict": schema.choice_name(pb.AttractorVerdict.DESCRIPTOR.values_by_number[r.verdict]),
+            "multiplicity": r.multiplicity, "periods_averaged": r.periods_averaged,
+            "final_state": list(r.final_system_state),
+            "strobe_states": np.asarray([list(row.values) for row in r.system_strobe_states],
+                                        dtype=np.float64),
+            "wall_time_s": r.wall_time_s}
 
 
 def _streamed(call):
@@ -202,32 +217,37 @@ class DynamicsCalls:
         request = pb.LyapunovRequest(system=spec, options=model_inputs.lyapunov_options(**inputs))
         response = raise_as_gearrattle_error(
             lambda: self._stub.Lyapunov(request, timeout=self.timeout_s))
-        r = response.result
-        return {"outcome": schema.choice_name(pb.RunOutcome.DESCRIPTOR.values_by_number[r.outcome]),
-                "message": r.message,
-                "exponents": np.asarray(r.exponents, dtype=np.float64),
-                "exponent_uncertainty": np.asarray(r.exponent_uncertainty, dtype=np.float64),
-                "verdict": schema.choice_name(
-                    pb.AttractorVerdict.DESCRIPTOR.values_by_number[r.verdict]),
-                "multiplicity": r.multiplicity, "periods_averaged": r.periods_averaged,
-                "final_state": list(r.final_system_state), "wall_time_s": r.wall_time_s,
-                "cache_key": response.cache_key, "cache_hit": response.cache_hit,
-                "system": system.to_dict()}
+        result = system_attractor(response.result)
+        result.update({"cache_key": response.cache_key, "cache_hit": response.cache_hit,
+                       "system": system.to_dict()})
+        return result
 
     def bifurcation(self, param, values=None, from_=None, to=None, steps=None,
-                    direction="up", timeout_s=None, **inputs):
+                    direction="up", timeout_s=None, system=None, **inputs):
         """Yields one dict per value as the server computes them (keys of `gearrattle
-        bifurcation --json`, strobe points as arrays): the up pass first."""
+        bifurcation --json`, strobe points as arrays): the up pass first.
+
+        system: a gearrattle.System (or its dict) instead of the gear pair; param is then
+        frequency_hz, excitation_scale or a path ("clearances[stop].stiffness"), and the
+        dicts have the keys of `bifurcation --system F --json` (strobe_states: an
+        (M, 2N) array)."""
+        from gearrattle.system import is_system_parameter_path, system_request_parts
         if direction not in _DIRECTIONS:
             raise ValueError(f"direction = {direction!r} is not one of: {', '.join(_DIRECTIONS)}")
-        request = pb.BifurcationRequest(
-            model=model_inputs.model_spec_for(schema.LYAPUNOV_CALL, **inputs),
-            options=model_inputs.lyapunov_options(**inputs), direction=_DIRECTIONS[direction])
+        if system is not None:
+            spec, _ = system_request_parts(system, inputs, schema.LYAPUNOV_CALL)
+            request = pb.BifurcationRequest(system=spec, options=model_inputs.lyapunov_options(**inputs),
+                                            direction=_DIRECTIONS[direction])
+        else:
+            request = pb.BifurcationRequest(
+                model=model_inputs.model_spec_for(schema.LYAPUNOV_CALL, **inputs),
+                options=model_inputs.lyapunov_options(**inputs), direction=_DIRECTIONS[direction])
         from gearrattle.client import _fill_axis  # one axis builder for sweep and diagram
-        _fill_axis(request.axis, param, values, from_, to, steps, "values")
-        name = schema.sweep_parameter_name(request.axis.parameter)
+        _fill_axis(request.axis, param, values, from_, to, steps, "values",
+                   path=system is not None and is_system_parameter_path(param))
+        name = request.axis.system_parameter or schema.sweep_parameter_name(request.axis.parameter)
         for point in _streamed(lambda: self._stub.Bifurcation(request, timeout=timeout_s)):
-            yield diagram_point(point, name)
+            yield diagram_point(point, name, system_attractor if system is not None else None)
 
     def bifurcation_arrays(self, *args, **kwargs):
         """bifurcation(...) as numpy arrays in streaming order, with "strobe_x_m" and

@@ -25,6 +25,8 @@ struct SystemLyapunovOptions {
   // Largest k of a periodic verdict (the last 2k strobe states repeat with period k to
   // the steady state's default tolerance).
   int max_multiplicity = 32;
+  // The last this many strobe states (q then q') kept for drawing (0 <= it <= periods).
+  int strobe_points = 0;
   // Records every violation ("system.initial_state.q", "options.periods", ...), given N.
   void CheckInto(ViolationCollector* violations, int coordinates) const;
 };
@@ -40,6 +42,7 @@ struct SystemLyapunovResult {
   AttractorVerdict verdict = AttractorVerdict::kNotSettled;
   int multiplicity = 0;  // k when periodic
   std::vector<double> final_state;  // q then q' at the end
+  std::vector<std::vector<double>> strobe_states;  // the last strobe_points, in time order
   int periods_averaged = 0;
   SolverStatistics statistics;
   double wall_time_s = 0.0;

@@ -1,0 +1,76 @@
+#include "gearrattle/system_bifurcation.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "diagram_value.h"
+
+namespace gearrattle::core {
+
+void SystemBifurcationSpec::CheckInto(ViolationCollector* v) const {
+  CheckAxisValues(axis, "axis", v);
+  attractor.CheckInto(v, system.size());
+}
+
+void WalkSystemBifurcationDiagram(const SystemBifurcationSpec& spec, const SystemDiagramSolver& solve,
+                                  const std::function<bool()>& proceed) {
+  ValidateSystem(spec.system);
+  ViolationCollector violations;
+  spec.CheckInto(&violations);
+  violations.ThrowIfAny();
+
+  const std::size_t n = static_cast<std::size_t>(spec.system.size());
+  std::vector<double> carried(spec.attractor.initial_q);
+  carried.resize(n, 0.0);
+  std::vector<double> carried_v(spec.attractor.initial_v);
+  carried_v.resize(n, 0.0);
+  carried.insert(carried.end(), carried_v.begin(), carried_v.end());
+  const std::vector<double> values = AxisValues(spec.axis);
+  std::size_t index = 0;
+  // A pass starts from the state the previous one ended with; a value that gives no
+  // state sends the next back to the pass's start.
+  auto pass = [&](DiagramDirection direction) {
+    const std::vector<double> start = carried;
+    std::vector<double> state = start;
+    const std::size_t count = values.size();
+    for (std::size_t i = 0; i < count && proceed(); ++i) {
+      SystemDiagramValue value;
+      value.index = index++;
+      value.value_index = direction == DiagramDirection::kUp ? i : count - 1 - i;
+      value.direction = direction;
+      value.value = values[value.value_index];
+      value.system = SystemAt(spec.system, spec.parameter, value.value);
+      value.attractor = spec.attractor;
+      value.attractor.initial_q.assign(state.begin(), state.begin() + static_cast<std::ptrdiff_t>(n));
+      value.attractor.initial_v.assign(state.begin() + static_cast<std::ptrdiff_t>(n), state.end());
+      const std::optional<std::vector<double>> next = solve(value);
+      state = next ? *next : start;
+      if (next) carried = *next;
+    }
+  };
+  if (spec.direction != DiagramDirection::kDown) pass(DiagramDirection::kUp);
+  if (spec.direction != DiagramDirection::kUp && proceed()) pass(DiagramDirection::kDown);
+}
+
+DiagramSummary TraceSystemBifurcationDiagram(
+    const SystemBifurcationSpec& spec, const CancellationToken* cancel,
+    const std::function<void(const SystemDiagramPoint&)>& on_point) {
+  const auto started = std::chrono::steady_clock::now();
+  DiagramSummary summary;
+  auto solve = [&](const SystemDiagramValue& value) {
+    return internal::DescribeDiagramValue<SystemDiagramPoint>(
+        value,
+        [cancel](const SystemDiagramValue& v) {
+          return ComputeSystemLyapunov(v.system, v.attractor, cancel);
+        },
+        &summary, on_point);
+  };
+  WalkSystemBifurcationDiagram(spec, solve, [&] { return !summary.cancelled && !IsCancelled(cancel); });
+  summary.cancelled = summary.cancelled || IsCancelled(cancel);
+  summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return summary;
+}
+
+}  // namespace gearrattle::core
