@@ -28,6 +28,7 @@ add_library(gearrattle_core
   src/steady_state.cc
   src/period_detection.cc
   src/lyapunov.cc
+  src/averaged_orbit.cc
   src/bifurcation.cc
   src/sweep.cc
   src/sweep_parameter.cc

@@ -13,6 +13,20 @@ double RattleIndex(double impact_energy_rate_w) {
   return 10.0 * std::log10(1.0 + impact_energy_rate_w / kRattleReferencePower);
 }
 
+ImpactStatus ImpactStatusOf(const OrbitMetrics& m) {
+  const bool touched_driving = m.fraction_driving_contact > 0.0 || m.entries_driving > 0;
+  const bool touched_driven = m.fraction_driven_contact > 0.0 || m.entries_driven > 0;
+  const bool left_contact = m.fraction_free_flight > 0.0 || m.entries_driving + m.entries_driven > 0;
+  if (touched_driving && touched_driven) return ImpactStatus::kDoubleSided;
+  if (!touched_driving && !touched_driven) return ImpactStatus::kNoContact;
+  if (!left_contact) return ImpactStatus::kNonImpact;
+  return touched_driving ? ImpactStatus::kSingleSidedDriving : ImpactStatus::kSingleSidedDriven;
+}
+
+std::string_view ToString(MetricsBasis basis) {
+  return basis == MetricsBasis::kPeriodic ? "periodic" : "averaged";
+}
+
 }  // namespace gearrattle::core
 
 namespace gearrattle::core::internal {
@@ -154,19 +168,7 @@ OrbitMetrics OrbitObserver::Finish() {
     m.a_rms_m_s2 = std::sqrt(sum_a2_ / rms_count_);
   }
   FinishRattle();
-  const bool touched_driving = time_in_[2] > 0.0 || m.entries_driving > 0;
-  const bool touched_driven = time_in_[0] > 0.0 || m.entries_driven > 0;
-  const bool left_contact = time_in_[1] > 0.0 || m.entries_driving + m.entries_driven > 0;
-  if (touched_driving && touched_driven) {
-    m.status = ImpactStatus::kDoubleSided;
-  } else if (!touched_driving && !touched_driven) {
-    m.status = ImpactStatus::kNoContact;
-  } else if (!left_contact) {
-    m.status = ImpactStatus::kNonImpact;
-  } else {
-    m.status = touched_driving ? ImpactStatus::kSingleSidedDriving
-                               : ImpactStatus::kSingleSidedDriven;
-  }
+  m.status = ImpactStatusOf(m);
   return m;
 }
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "gearrattle/input_error.h"
+#include "averaged_orbit.h"
 #include "orbit_pass.h"
 #include "period_detection.h"
 #include "propagator.h"
@@ -31,6 +32,10 @@ void SteadyStateOptions::CheckInto(ViolationCollector* v) const {
     v->RequireInRange("options.x_tolerance_m", o.x_tolerance_m, 1e-20, 1e-6, true);
   }
   v->RequireIntInRange("options.samples_per_period", o.samples_per_period, 1, 10000000);
+  v->RequireIntInRange("options.average_periods", o.average_periods,
+                       internal::kAveragingBatches, 10000000);
+  v->RequireIntInRange("options.average_transient_periods", o.average_transient_periods, 0,
+                       10000000);
 }
 
 void ValidateSteadyState(const Model& model, const SteadyStateOptions& options) {
@@ -45,6 +50,34 @@ namespace {
 SteadyOutcome FromRunOutcome(RunOutcome outcome) {
   return outcome == RunOutcome::kCancelled ? SteadyOutcome::kCancelled
                                            : SteadyOutcome::kSolverFailure;
+}
+
+// The averaged basis: average_transient_periods more, then batches of a multiple of k
+// periods (so that a periodic orbit's batches are identical) from where the walked orbit
+// ended; the walked orbit's envelopes, samples and events stay for diagnosis.
+RunOutcome Average(const Model& model, const SteadyStateOptions& options, int k,
+                   internal::Propagator* propagator, internal::PhaseState* phase_state,
+                   const CancellationToken* cancel, SteadyStateResult* result) {
+  for (int p = 0; p < options.average_transient_periods; ++p) {
+    const RunOutcome outcome =
+        propagator->Advance(p, 0.0, model.Period(), phase_state, nullptr, cancel);
+    if (outcome != RunOutcome::kCompleted) return outcome;
+  }
+  const int batch_periods =
+      std::max(1, options.average_periods / (internal::kAveragingBatches * k)) * k;
+  internal::AveragedOrbit averaged;
+  const RunOutcome outcome = internal::AverageOrbit(
+      model, propagator, batch_periods,
+      std::min(options.samples_per_period, internal::kAveragingSamplesPerPeriod), phase_state,
+      cancel, &averaged);
+  if (outcome != RunOutcome::kCompleted) return outcome;
+  averaged.metrics.x_envelope = std::move(result->metrics.x_envelope);
+  averaged.metrics.a_envelope = std::move(result->metrics.a_envelope);
+  result->metrics = std::move(averaged.metrics);
+  result->metrics_basis = MetricsBasis::kAveraged;
+  result->averaged_periods = averaged.periods;
+  result->uncertainty = averaged.uncertainty;
+  return RunOutcome::kCompleted;
 }
 
 }  // namespace
@@ -147,7 +180,16 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
                           options.keep_orbit_samples, result.converged() && options.compute_floquet,
                           &phase_state, &result,
                           cancel);
-  if (walked != RunOutcome::kCompleted) result.outcome = FromRunOutcome(walked);
+  if (walked != RunOutcome::kCompleted) {
+    result.outcome = FromRunOutcome(walked);
+  } else if (!result.converged() || options.basis == MetricsBasis::kAveraged) {
+    const RunOutcome averaged = Average(model, options, k, propagator.get(), &phase_state, cancel, &result);
+    if (averaged != RunOutcome::kCompleted) {
+      result.outcome = FromRunOutcome(averaged);
+      result.message = averaged == RunOutcome::kCancelled ? "cancelled by the caller"
+                                                          : propagator->failure_message();
+    }
+  }
   result.statistics = propagator->statistics();
   return finish(result);
 }

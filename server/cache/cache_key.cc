@@ -202,6 +202,9 @@ std::string SteadyStateCacheKey(const core::Model& model, const core::SteadyStat
   // spelled out share a key.
   encoder.AppendDouble("x_tolerance_m", options.EffectiveTolerance());
   encoder.AppendInt64(options.samples_per_period);
+  encoder.AppendInt64(options.basis == core::MetricsBasis::kAveraged ? 1 : 0);
+  encoder.AppendInt64(options.average_periods);
+  encoder.AppendInt64(options.average_transient_periods);
   // keep_orbit_samples is left out: it selects what is returned, not what is computed,
   // and the server stores the orbit and strips it from the answer when not wanted.
   return Sha256Hex(encoder.bytes());

@@ -18,8 +18,9 @@
 namespace gearrattle::server {
 
 // Version of the encoding below; bump on any change to it.
-// 2: harmonics, free-flight damping; 3: the common period and the mesh stiffness wave.
-inline constexpr int kCacheKeySchemaVersion = 3;
+// 2: harmonics, free-flight damping; 3: the common period and the mesh stiffness wave;
+// 4: the steady state's averaging options (and the systems' simulation and strobe keys).
+inline constexpr int kCacheKeySchemaVersion = 4;
 
 // Key of a steady-state computation: the resolved SI model (so that requests that differ
 // only in how they were expressed share a key), the initial state, the solver and
@@ -37,7 +38,9 @@ inline constexpr int kCacheKeySchemaVersion = 3;
 //   the initial state x, v;
 //   the solver kind (a fixed code) and, for CVODE only, its method, relative and
 //   absolute tolerances, max steps per period and the SUNDIALS version;
-//   max_periods, max_multiplicity, EffectiveTolerance(), samples_per_period.
+//   max_periods, max_multiplicity, EffectiveTolerance(), samples_per_period;
+//   (schema 4) the metrics basis asked for (0 periodic, 1 averaged), average_periods,
+//   average_transient_periods.
 // keep_orbit_samples is not part of it: it changes what is returned, not what is
 // computed (the server stores the orbit and strips it).
 std::string SteadyStateCacheKey(const core::Model& model, const core::SteadyStateOptions& options,

@@ -207,6 +207,18 @@ core::SteadyStateOptions ToSteadyStateOptions(const v1::SteadyOptions& options,
   if (options.has_max_multiplicity()) out.max_multiplicity = options.max_multiplicity();
   if (options.has_x_tolerance_m()) out.x_tolerance_m = options.x_tolerance_m();
   if (options.has_samples_per_period()) out.samples_per_period = options.samples_per_period();
+  if (options.has_average_periods()) out.average_periods = options.average_periods();
+  if (options.has_average_transient_periods()) {
+    out.average_transient_periods = options.average_transient_periods();
+  }
+  switch (options.metrics_basis()) {
+    case v1::METRICS_BASIS_UNSPECIFIED:
+    case v1::METRICS_BASIS_PERIODIC: out.basis = core::MetricsBasis::kPeriodic; break;
+    case v1::METRICS_BASIS_AVERAGED: out.basis = core::MetricsBasis::kAveraged; break;
+    default:
+      throw InvalidInputError({UnknownEnum("options.metrics_basis", options.metrics_basis(),
+                                           "METRICS_BASIS_PERIODIC or METRICS_BASIS_AVERAGED")});
+  }
   out.keep_orbit_samples = true;
   return out;
 }
@@ -442,6 +454,18 @@ void ToProto(const core::SteadyStateResult& r, v1::SteadyResult* out) {
   ToProto(r.statistics, out->mutable_statistics());
   out->set_wall_time_s(r.wall_time_s);
   ToProto(r.floquet, out);
+  out->set_metrics_basis(r.metrics_basis == core::MetricsBasis::kAveraged
+                             ? v1::METRICS_BASIS_AVERAGED
+                             : v1::METRICS_BASIS_PERIODIC);
+  out->set_averaged_periods(r.averaged_periods);
+  v1::MetricsUncertainty* u = out->mutable_uncertainty();
+  u->set_impact_rate_driving_hz_uncertainty(r.uncertainty.impact_rate_driving_hz);
+  u->set_impact_rate_driven_hz_uncertainty(r.uncertainty.impact_rate_driven_hz);
+  u->set_impact_velocity_rms_m_s_uncertainty(r.uncertainty.impact_velocity_rms_m_s);
+  u->set_impact_energy_rate_w_uncertainty(r.uncertainty.impact_energy_rate_w);
+  u->set_input_power_w_uncertainty(r.uncertainty.input_power_w);
+  u->set_dissipated_power_w_uncertainty(r.uncertainty.dissipated_power_w);
+  u->set_rattle_index_uncertainty(r.uncertainty.rattle_index);
 }
 
 void ToProto(const core::SteadyStateResult& r, bool with_samples, v1::OrbitDetail* out) {

@@ -13,6 +13,7 @@
 // unknown enum, bad options, too many gears) is rejected whole.
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
@@ -178,15 +179,16 @@ class GearboxCall final : public PooledStreamCall<v1::GearboxResponse> {
   }
 
   // Keeps a gear's metrics for the totals: a periodic one's exact metrics, one that did
-  // not settle by the metrics of its last forcing period (rattle is often chaotic; an
-  // estimate, counted apart in `converged`).
+  // not settle by its averaged metrics with their standard errors (rattle is often
+  // chaotic; counted apart in `averaged`).
   void Record(std::size_t index, const v1::SteadyResult& result) {
     if (result.outcome() != v1::STEADY_OUTCOME_CONVERGED &&
         result.outcome() != v1::STEADY_OUTCOME_NOT_CONVERGED) {
       return;
     }
     std::lock_guard lock(totals_mutex_);
-    recorded_[index] = Contribution{result.converged(), result.metrics()};
+    recorded_[index] = Contribution{result.converged(), result.metrics(), result.uncertainty(),
+                                    result.metrics_basis() == v1::METRICS_BASIS_AVERAGED};
   }
 
   // The totals, summed in the order of the request's gears, not in the order the workers
@@ -195,9 +197,17 @@ class GearboxCall final : public PooledStreamCall<v1::GearboxResponse> {
     std::lock_guard lock(totals_mutex_);
     v1::GearboxTotal t;
     double loudest_energy_rate_w = 0.0;
+    double rate2 = 0.0, energy2 = 0.0, input2 = 0.0, dissipated2 = 0.0;  // squared errors
     for (std::size_t i = 0; i < recorded_.size(); ++i) {
       if (!recorded_[i]) continue;
       const v1::OrbitMetrics& m = recorded_[i]->metrics;
+      const v1::MetricsUncertainty& u = recorded_[i]->uncertainty;
+      if (recorded_[i]->averaged) t.set_averaged(t.averaged() + 1);
+      rate2 += u.impact_rate_driving_hz_uncertainty() * u.impact_rate_driving_hz_uncertainty() +
+               u.impact_rate_driven_hz_uncertainty() * u.impact_rate_driven_hz_uncertainty();
+      energy2 += u.impact_energy_rate_w_uncertainty() * u.impact_energy_rate_w_uncertainty();
+      input2 += u.input_power_w_uncertainty() * u.input_power_w_uncertainty();
+      dissipated2 += u.dissipated_power_w_uncertainty() * u.dissipated_power_w_uncertainty();
       t.set_included(t.included() + 1);
       if (recorded_[i]->converged) t.set_converged(t.converged() + 1);
       t.set_impact_rate_hz(t.impact_rate_hz() + m.impact_rate_driving_hz() +
@@ -212,6 +222,14 @@ class GearboxCall final : public PooledStreamCall<v1::GearboxResponse> {
     }
     t.set_gears(gears_.size());
     t.set_rattle_index(core::RattleIndex(t.impact_energy_rate_w()));
+    t.set_metrics_basis(t.averaged() > 0 ? v1::METRICS_BASIS_AVERAGED : v1::METRICS_BASIS_PERIODIC);
+    t.set_impact_rate_hz_uncertainty(std::sqrt(rate2));
+    t.set_impact_energy_rate_w_uncertainty(std::sqrt(energy2));
+    t.set_input_power_w_uncertainty(std::sqrt(input2));
+    t.set_dissipated_power_w_uncertainty(std::sqrt(dissipated2));
+    // d(10 log10(1 + P / P0)) / dP = 10 / (ln 10 (P0 + P)), P0 = 1 pW.
+    t.set_rattle_index_uncertainty(10.0 / std::log(10.0) * std::sqrt(energy2) /
+                                   (1e-12 + t.impact_energy_rate_w()));
     return t;
   }
 
@@ -229,6 +247,8 @@ class GearboxCall final : public PooledStreamCall<v1::GearboxResponse> {
   struct Contribution {
     bool converged;
     v1::OrbitMetrics metrics;
+    v1::MetricsUncertainty uncertainty;
+    bool averaged;
   };
   std::mutex totals_mutex_;
   std::vector<std::optional<Contribution>> recorded_;

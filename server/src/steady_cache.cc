@@ -24,7 +24,10 @@ SteadyLookup SolveThroughCache(SingleFlightCache* cache, const std::string& key,
   CachedComputation computation;
   computation.compute = [&]() -> SingleFlightCache::Computed {
     const core::SteadyStateResult result = solve(cancel);
-    return {SteadyValue::Encode(result), result.converged()};
+    // Motion that did not repeat is stored too: its averaged metrics are as
+    // deterministic as an orbit's, and cost more periods.
+    const bool store = result.converged() || result.outcome == core::SteadyOutcome::kNotConverged;
+    return {SteadyValue::Encode(result), store};
   };
   computation.open = [&](std::string bytes) {
     std::optional<SteadyValue> value = SteadyValue::Decode(std::move(bytes));

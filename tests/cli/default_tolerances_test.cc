@@ -189,6 +189,22 @@ TEST(SteadyTolerances, ATrajectoryThatDidNotSettleIsComparedByItsOutcomeAlone) {
   }
 }
 
+// Averaged metrics (metrics_basis averaged) are compared within 4 sqrt(2) of their own
+// standard error; what has no error of its own stays not compared.
+TEST(SteadyTolerances, AveragedMetricsAgreeWithinTheirOwnUncertainty) {
+  const Json averaged = Json::parse(R"({"outcome": "not_converged", "converged": false,
+      "metrics_basis": "averaged", "averaged_periods": 1000,
+      "impact_energy_rate_w": 235.0, "impact_energy_rate_w_uncertainty": 2.0,
+      "x_max_m": 6.8e-05})");
+  const double bound = 4.0 * std::sqrt(2.0) * 2.0;
+  EXPECT_EQ(CompareOne(Kind("steady"), averaged, "impact_energy_rate_w", 235.0 + 0.99 * bound).verdict,
+            FieldComparison::Verdict::kOk);
+  EXPECT_EQ(CompareOne(Kind("steady"), averaged, "impact_energy_rate_w", 235.0 + 1.01 * bound).verdict,
+            FieldComparison::Verdict::kMismatch);
+  EXPECT_EQ(CompareOne(Kind("steady"), averaged, "x_max_m", 7e-05).verdict,
+            FieldComparison::Verdict::kNotComparable);
+}
+
 TEST(GearboxTotalTolerances, SumsWithAGearThatDidNotSettleAreNotComparedButTheCountsAre) {
   const ResultKind& gearbox = Kind("gearbox");
   const auto compare = [&](const Json& total, const char* field, const Json& value) {
@@ -207,6 +223,12 @@ TEST(GearboxTotalTolerances, SumsWithAGearThatDidNotSettleAreNotComparedButTheCo
             FieldComparison::Verdict::kNotComparable);
   EXPECT_EQ(compare(total, "loudest_gear", "2nd"), FieldComparison::Verdict::kNotComparable);
   EXPECT_EQ(compare(total, "converged", 3), FieldComparison::Verdict::kMismatch);
+  // With the averaged gear's standard error, the sum is compared within 4 sqrt(2) of it.
+  Json averaged = total;
+  averaged["metrics_basis"] = "averaged";
+  averaged["impact_energy_rate_w_uncertainty"] = 1e-4;
+  EXPECT_EQ(compare(averaged, "impact_energy_rate_w", 0.1334 + 5e-4), FieldComparison::Verdict::kOk);
+  EXPECT_EQ(compare(averaged, "impact_energy_rate_w", 0.1334 + 6e-4), FieldComparison::Verdict::kMismatch);
   total["converged"] = 5;  // every gear settled: the sums are compared
   EXPECT_EQ(compare(total, "impact_energy_rate_w", 0.1334 * (1 + 2e-6)),
             FieldComparison::Verdict::kMismatch);

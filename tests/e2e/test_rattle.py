@@ -167,3 +167,40 @@ def test_the_rattle_figures_are_drawn_through_the_service(server, tmp_path):
     for first, onset in zip(summary["rattle_map"]["first_impacting_scale"],
                             summary["rattle_map"]["onset_scale"]):
         assert onset <= first + 1e-12 <= onset + step + 1e-12
+
+
+AVERAGED_KEYS = ("impact_rate_driving_hz", "impact_rate_driven_hz", "impact_velocity_rms_m_s",
+                 "impact_energy_rate_w", "input_power_w", "dissipated_power_w", "rattle_index")
+
+
+def test_motion_that_never_settles_is_averaged_with_uncertainties_in_both_clients(cli, server):
+    # 1 kHz, alpha 0.3, GSND: chaotic (docs/rattle.md, "Averaged metrics").
+    args = ("steady", "--json", "--frequency-hz", "1000", "--load-ratio", "0.3",
+            "--average-periods", "200")
+    [steady] = json_lines(cli(*args, server=server.address))
+    assert steady["outcome"] == "not_converged" and steady["metrics_basis"] == "averaged"
+    assert steady["averaged_periods"] == 200
+    for key in AVERAGED_KEYS:
+        assert steady[key + "_uncertainty"] > 0, key
+    with Client(server.address) as client:
+        again = client.steady(frequency_hz=1000, load_ratio=0.3, average_periods=200)
+    assert again["cache_hit"]  # the same request, the same key
+    assert [again[k] for k in AVERAGED_KEYS] == [steady[k] for k in AVERAGED_KEYS]
+    # A periodic orbit keeps its exact metrics unless averaging is asked for.
+    [periodic] = json_lines(cli("steady", "--json", server=server.address))
+    assert periodic["metrics_basis"] == "periodic"
+    assert periodic["impact_energy_rate_w_uncertainty"] == 0.0
+    [forced] = json_lines(cli("steady", "--json", "--metrics-basis", "averaged",
+                              "--average-periods", "40", server=server.address))
+    assert forced["metrics_basis"] == "averaged" and forced["averaged_periods"] == 40
+    assert forced["impact_energy_rate_w"] == pytest.approx(periodic["impact_energy_rate_w"], rel=1e-9)
+
+
+def test_the_gearbox_total_carries_the_averaged_gears_uncertainty(cli, server):
+    lines = json_lines(cli("gearbox", "--file", GEARBOX, "--json", server=server.address))
+    total = lines[-1]
+    averaged = [g for g in lines[:-1] if g.get("metrics_basis") == "averaged"]
+    assert total["averaged"] == len(averaged) > 0
+    assert total["metrics_basis"] == "averaged"
+    assert total["impact_energy_rate_w_uncertainty"] == pytest.approx(
+        math.sqrt(sum(g["impact_energy_rate_w_uncertainty"] ** 2 for g in averaged)), rel=1e-12)

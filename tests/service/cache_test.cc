@@ -118,8 +118,9 @@ TEST(SteadyStateCacheKey, IsTheSameForTheSameInputs) {
 // out in cache_key.h. If this fails, the encoding or a version in the header changed:
 // bump kCacheKeySchemaVersion (or the version that moved) and update the expected key
 // in the same change. (Schema 2 appended the free-flight damping as it acts and the
-// harmonics, schema 3 the forcing cycles and the mesh wave; the key below was
-// recomputed the same independent way, which reproduced schema 2's key first.)
+// harmonics, schema 3 the forcing cycles and the mesh wave, schema 4 the averaging
+// options; the key below was recomputed the same independent way, which reproduced
+// the previous schema's key first.)
 TEST(SteadyStateCacheKey, OfAFixedModelIsPinned) {
   core::Model model;
   model.mass_kg = 0.125;
@@ -131,7 +132,7 @@ TEST(SteadyStateCacheKey, OfAFixedModelIsPinned) {
   model.omega_rad_s = 125.0;
   model.phase_rad = 0.0;
   EXPECT_EQ(SteadyKey(model, {}, "pinned"),
-            "d647a1344eb0d57544d19b60872403baf5c3e2f5b413eb9c60a224b4ace5de2b");
+            "5f8fde4934ec1ba3546a2f084a08bd90faa3e3feda9c7f692f4ae7c084e6df57");
 }
 
 TEST(SteadyStateCacheKey, SeparatesEveryInputOfTheMeshWave) {
@@ -1123,6 +1124,26 @@ TEST(SolveSteadyStateCached, AJoinerWhoseTokenFiresIsCancelledAtOnceAndTheOwnerC
 
 TEST(SingleFlightCache, RejectsANullBackend) {
   EXPECT_THROW(SingleFlightCache(nullptr), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gearrattle::server
+
+namespace gearrattle::server {
+namespace {
+
+// The averaging options change what a result holds when the motion does not repeat (and
+// always, for the averaged basis): each one separates the key.
+TEST(SteadyStateCacheKey, DiffersForEachAveragingOption) {
+  const core::Model model = DefaultModel();
+  const std::string key = SteadyStateCacheKey(model, {}, "");
+  core::SteadyStateOptions changed[3];
+  changed[0].basis = core::MetricsBasis::kAveraged;
+  changed[1].average_periods = 2000;
+  changed[2].average_transient_periods = 10;
+  for (const core::SteadyStateOptions& options : changed) {
+    EXPECT_NE(SteadyStateCacheKey(model, options, ""), key);
+  }
 }
 
 }  // namespace

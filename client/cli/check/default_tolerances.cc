@@ -1,5 +1,8 @@
 #include "default_tolerances.h"
 
+#include <cmath>
+#include <initializer_list>
+
 namespace gearrattle::cli {
 namespace {
 
@@ -30,6 +33,20 @@ void AddEnergyRules(std::vector<ToleranceRule>* rules) {
   rules->push_back(powers);
 }
 
+// Averages over motion that does not repeat, each with its standard error in the row: a
+// re-run from another start (or on another machine, whose rounding sends a chaotic
+// trajectory elsewhere) differs by about sqrt(2) errors; 4 sqrt(2) errors makes a false
+// mismatch a 5e-5 event per field (the estimate of the error from 20 batches itself
+// scatters by ~16 %).
+void AddAveragedRules(std::vector<ToleranceRule>* rules, std::initializer_list<const char*> fields) {
+  for (const char* field : fields) {
+    rules->push_back({Match::kName, field, Unit::kOwnUncertainty, 4.0 * std::sqrt(2.0),
+                      "an average with its own standard error (batch means): 4 sqrt(2) of it, "
+                      "two independent estimates' difference at 4 sigma",
+                      When::kAveraged});
+  }
+}
+
 // The rules every steady orbit shares, in the order they are tried.
 std::vector<ToleranceRule> SteadyRules() {
   // A trajectory that did not settle within max_periods (chaotic rattle, a long
@@ -38,15 +55,20 @@ std::vector<ToleranceRule> SteadyRules() {
   // of examples/gearbox/idle_5speed.json, started 1e-12 m away, had another strobe point
   // (2.3e-05 against 3.6e-05 m) and another number of entries (6 against 7). Its outcome
   // is compared; the statistics of such a trajectory are Lyapunov's (lyapunov).
-  std::vector<ToleranceRule> rules = {
+  std::vector<ToleranceRule> rules;
+  AddAveragedRules(&rules, {"impact_rate_driving_hz", "impact_rate_driven_hz",
+                            "impact_velocity_rms_m_s", "impact_energy_rate_w", "input_power_w",
+                            "dissipated_power_w", "rattle_index"});
+  const std::vector<ToleranceRule> settled = {
       {Match::kName, "outcome", Unit::kExact, 0.0, kDiscrete, When::kNotConverged},
       {Match::kName, "converged", Unit::kExact, 0.0, kDiscrete, When::kNotConverged},
       {Match::kAny, "", Unit::kNotCompared, 0.0,
        "the last forcing period of a trajectory that did not settle: one sample, which any "
        "change of the solver moves (runs started 1e-12 m apart differed in their contact "
-       "entries); pin a lyapunov run for its statistics",
+       "entries); its averaged rattle metrics are compared above",
        When::kNotConverged},
   };
+  rules.insert(rules.end(), settled.begin(), settled.end());
   for (const char* name : {"status", "outcome", "converged", "periods_to_converge",
                            "multiplicity", "stable", "grazing"}) {
     rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
@@ -101,6 +123,8 @@ std::vector<ToleranceRule> GearboxTotalRules() {
   // examples/gearbox/idle_5speed.json, whose reverse idler does not settle, between runs
   // started 1e-12 m apart: the total impact energy rate moved by 1 %, the impact rate by
   // 1.6 %); its own case compares its outcome, the gears that settled theirs.
+  AddAveragedRules(&rules, {"impact_rate_hz", "impact_energy_rate_w", "input_power_w",
+                            "dissipated_power_w", "rattle_index"});
   rules.push_back({Match::kAny, "", Unit::kNotCompared, 0.0,
                    "a sum with the last forcing period of a gear that did not settle, which "
                    "any change of the solver moves (1 % of the impact energy rate between "

@@ -34,6 +34,10 @@ bool AppliesTo(ToleranceRule::When when, const Json& row) {
       const auto outcome = row.find("outcome");
       return outcome != row.end() && *outcome == "not_converged";
     }
+    case When::kAveraged: {
+      const auto basis = row.find("metrics_basis");
+      return basis != row.end() && *basis == "averaged";
+    }
     case When::kPartlyConverged: {
       const auto included = row.find("included");
       const auto converged = row.find("converged");
@@ -104,6 +108,11 @@ Tolerance ToleranceRule::Resolve(const ToleranceContext& context, const Json& ex
     }
     case Unit::kAveragedFraction:
       return {Tolerance::Form::kBound, factor / RootPeriods(expected_row), 0.0, basis};
+    case Unit::kOwnUncertainty: {
+      const Json& error = expected_row.value(pattern + "_uncertainty", Json());
+      return {Tolerance::Form::kBound, error.is_number() ? factor * error.get<double>() : 0.0,
+              0.0, basis};
+    }
     case Unit::kLogModulus: {
       const Json moduli = expected_row.value("floquet_log_moduli", Json());
       if (!moduli.is_array() || element >= moduli.size() || !moduli[element].is_number()) {
@@ -140,6 +149,7 @@ std::string ToleranceRule::Description() const {
     case Unit::kAveragedExponent:
       return f + " exponent_uncertainty[i], >= " + Number(spread) + " |lambda_1| / sqrt(N)";
     case Unit::kAveragedFraction: return f + " / sqrt(N)";
+    case Unit::kOwnUncertainty: return f + " " + pattern + "_uncertainty";
     case Unit::kLogModulus: return f + " (1 + |mu_max| / |mu_i|)";
     case Unit::kLargestOf: {
       std::string names;
@@ -165,6 +175,7 @@ std::string ToleranceRule::FieldsDescription() const {
     case When::kNotPeriodic: return fields + " (verdict not periodic)";
     case When::kNotConverged: return fields + " (outcome not_converged)";
     case When::kPartlyConverged: return fields + " (some gears not converged)";
+    case When::kAveraged: return fields + " (metrics averaged)";
   }
   return fields;
 }

@@ -34,7 +34,8 @@ struct ToleranceRule {
   // Which rows a rule is for: all; an attractor whose verdict is not periodic; a steady
   // orbit whose outcome is not_converged; a gearbox total that includes gears that did
   // not converge (included > converged).
-  enum class When { kAlways, kNotPeriodic, kNotConverged, kPartlyConverged };
+  // metrics averaged over motion that does not repeat (metrics_basis averaged).
+  enum class When { kAlways, kNotPeriodic, kNotConverged, kPartlyConverged, kAveraged };
   enum class Unit {
     kExact,
     kAbsolute,                  // factor
@@ -51,6 +52,9 @@ struct ToleranceRule {
     kAveragedExponent,  // the larger of factor x exponent_uncertainty[i] (i the element, 0
                         // for a scalar) and spread x |exponents[0]| / sqrt(N)
     kAveragedFraction,  // factor / sqrt(N), for a fraction in [0, 1]
+    // An average with its own standard error in the row (<field>_uncertainty, the field
+    // the rule names): factor x that error
+    kOwnUncertainty,
     kNotCompared,       // not comparable at all (the reason says why)
   };
   Match match;

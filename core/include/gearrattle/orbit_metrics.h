@@ -1,6 +1,7 @@
 // Metrics of one steady orbit (k forcing periods), as used by the paper's figures.
 #pragma once
 
+#include <string_view>
 #include <vector>
 
 #include "gearrattle/types.h"
@@ -71,6 +72,26 @@ struct OrbitMetrics {
   std::vector<Extremum> x_envelope;
   std::vector<Extremum> a_envelope;
 };
+
+// What a steady result's metrics are: exact over one period-k orbit, or averaged over
+// many periods of motion that does not repeat (docs/rattle.md, "Averaged metrics").
+enum class MetricsBasis { kPeriodic, kAveraged };
+std::string_view ToString(MetricsBasis basis);
+
+// One standard error of each averaged rattle metric, by batch means: the spread of the
+// metric over equal batches of the averaged periods, over sqrt(batches).
+struct MetricsUncertainty {
+  double impact_rate_driving_hz = 0.0;
+  double impact_rate_driven_hz = 0.0;
+  double impact_velocity_rms_m_s = 0.0;
+  double impact_energy_rate_w = 0.0;
+  double input_power_w = 0.0;
+  double dissipated_power_w = 0.0;
+  double rattle_index = 0.0;
+};
+
+// The impact status of an orbit from its entries and its time fractions (docs/model.md).
+ImpactStatus ImpactStatusOf(const OrbitMetrics& metrics);
 
 // The rattle index of an impact energy rate P (W): 10 log10(1 + P / 1 pW) dB, a level
 // of the kinetic energy brought into the contacts per second (docs/rattle.md). 0 for an

@@ -39,6 +39,13 @@ struct SteadyStateOptions {
   // pass; docs/performance.md has its cost). Services always compute them: a cached
   // result must hold everything a request can ask for.
   bool compute_floquet = true;
+  // Motion that does not repeat (docs/rattle.md, "Averaged metrics"): when no period-k
+  // repetition is found within max_periods, or always with basis kAveraged, the metrics
+  // are averaged over average_periods periods (rounded down to whole batches of k) that
+  // follow average_transient_periods more, with a standard error by batch means.
+  MetricsBasis basis = MetricsBasis::kPeriodic;  // kPeriodic: averaged only when needed
+  int average_periods = 1000;
+  int average_transient_periods = 0;
 
   bool IsValid(std::string* error) const;
   // Records every violation (field names "options.*", "model.initial_state.*",
@@ -65,6 +72,12 @@ struct SteadyStateResult {
   // Metrics over the k periods that follow t = n T (for a converged orbit, the steady
   // orbit; otherwise the last period reached, for diagnosis).
   OrbitMetrics metrics;
+  // kAveraged: `metrics` are averages over `averaged_periods` periods after the orbit
+  // above (its envelopes, samples and events stay those of the walked k periods; the
+  // impact velocity lists are empty), `uncertainty` their standard errors.
+  MetricsBasis metrics_basis = MetricsBasis::kPeriodic;
+  int averaged_periods = 0;
+  MetricsUncertainty uncertainty;
   // The multipliers of the orbit's k-period monodromy (exact: closed-form arcs and
   // saltations); computed for a converged orbit only.
   FloquetAnalysis floquet;
