@@ -101,7 +101,9 @@ def rattle_map(client, out):
     index = points["rattle_index"].reshape(shape)
     write_columns(out / "rattle_map.csv", {
         "shaft_speed_rpm": points["shaft_speed_rpm"], "excitation_scale": points["excitation_scale"],
-        "rattle_index": points["rattle_index"], "status": points["status"],
+        "rattle_index": points["rattle_index"],
+        "rattle_index_uncertainty": points["rattle_index_uncertainty"],
+        "metrics_basis": points["metrics_basis"], "status": points["status"],
         "outcome": points["outcome"]})
     probe = client.steady(**LOOSE_GEAR)
     gear_inertia = client.describe()["defaults"]["gear_inertia"]
@@ -110,9 +112,18 @@ def rattle_map(client, out):
     impacting = points["status"].reshape(shape) != "non_impact"
     first = [MAP_SCALES[np.argmax(impacting[:, j])] if impacting[:, j].any() else math.nan
              for j in range(len(MAP_SPEEDS))]
-    fig, ax = plt.subplots(figsize=(8, 5))
+    fig, (ax, spread) = plt.subplots(1, 2, figsize=(13, 5))
     mesh = ax.pcolormesh(MAP_SPEEDS, MAP_SCALES, index, shading="nearest", cmap="magma")
     fig.colorbar(mesh, ax=ax, label="rattle index (dB re 1 pW)")
+    # Where the motion never settles the index is an average: its standard error.
+    averaged = (points["metrics_basis"] == "averaged").reshape(shape)
+    error = np.where(averaged, points["rattle_index_uncertainty"].reshape(shape), np.nan)
+    shown = spread.pcolormesh(MAP_SPEEDS, MAP_SCALES, error, shading="nearest", cmap="viridis")
+    fig.colorbar(shown, ax=spread, label="standard error of the averaged index (dB)")
+    spread.set_xlabel("pinion shaft speed (rpm)")
+    spread.set_ylabel("excitation scale (x the three harmonics)")
+    spread.set_title(f"{int(averaged.sum())} points averaged (motion never settles); "
+                     "blank: periodic, exact")
     ax.plot(MAP_SPEEDS, onset, color="cyan", lw=2,
             label=r"rigid-tooth onset $J_g (R_p/R_g)\,\max(-a) = T_{drag} + c_d \Omega_g$")
     ax.set_xlabel("pinion shaft speed (rpm)")
@@ -125,6 +136,8 @@ def rattle_map(client, out):
     plt.close(fig)
     return {"points": int(len(points["index"])),
             "not_converged": int(np.sum(points["outcome"] != "converged")),
+            "averaged": int(np.sum(points["metrics_basis"] == "averaged")),
+            "largest_index_uncertainty_db": float(np.nanmax(error)) if averaged.any() else 0.0,
             "onset_scale_at_600_rpm": float(onset[0]), "onset_scale_at_3000_rpm": float(onset[-1]),
             "first_impacting_scale": [float(s) for s in first],
             "onset_scale": [float(s) for s in onset]}
@@ -145,24 +158,31 @@ def gearbox_bars(client, out, gearbox_file):
     fig, (left, right) = plt.subplots(1, 2, figsize=(9, 4))
     x = np.arange(len(names))
     colours = ["tab:blue" if g["outcome"] == "converged" else "tab:orange" for g in gears]
-    left.bar(x, [g["impact_energy_rate_w"] * 1e3 for g in gears], color=colours)
+    # Error bars: two standard errors of the averaged gears (zero for periodic ones).
+    left.bar(x, [g["impact_energy_rate_w"] * 1e3 for g in gears], color=colours,
+             yerr=[2e3 * g["impact_energy_rate_w_uncertainty"] for g in gears], capsize=4)
     left.set_ylabel("impact energy rate (mW)")
-    right.bar(x, [g["rattle_index"] for g in gears], color=colours)
+    right.bar(x, [g["rattle_index"] for g in gears], color=colours,
+              yerr=[2 * g["rattle_index_uncertainty"] for g in gears], capsize=4)
     right.axhline(total["rattle_index"], color="tab:red", ls="--",
-                  label=f"gearbox total {total['rattle_index']:.1f} dB")
+                  label=f"gearbox total {total['rattle_index']:.2f} +- "
+                        f"{total['rattle_index_uncertainty']:.2g} dB")
     right.set_ylabel("rattle index (dB re 1 pW)")
     right.set_ylim(min(g["rattle_index"] for g in gears) - 5, total["rattle_index"] + 2)
     right.legend(fontsize=8, loc="lower right")
     for axis in (left, right):
         axis.set_xticks(x, names, rotation=20)
-    fig.suptitle(f"{Path(gearbox_file).name}: blue periodic, orange not settled (last period)")
+    fig.suptitle(f"{Path(gearbox_file).name}: blue periodic, orange never settles (averaged, "
+                 "bars of two standard errors)")
     fig.tight_layout()
     fig.savefig(out / "gearbox_bars.png", dpi=DPI)
     plt.close(fig)
     return {"gears": [{key: g[key] for key in ("name", "outcome", "status", "impact_rate_driving_hz",
                                                "impact_rate_driven_hz", "impact_velocity_rms_m_s",
                                                "impact_energy_rate_w", "input_power_w",
-                                               "dissipated_power_w", "rattle_index")}
+                                               "dissipated_power_w", "rattle_index", "metrics_basis",
+                                               "impact_energy_rate_w_uncertainty",
+                                               "rattle_index_uncertainty")}
                       for g in gears],
             "total": total}
 
