@@ -114,5 +114,28 @@ void Lyapunov(benchmark::State& state, double alpha) {
 BENCHMARK_CAPTURE(Lyapunov, 1kHz_alpha0.5_periodic, 0.5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Lyapunov, 1kHz_alpha0.3_chaotic, 0.3)->Unit(benchmark::kMillisecond);
 
+// Motion that never settles (1 kHz, alpha 0.3): the 2000 periods of the strobe iteration,
+// then its metrics averaged over `periods` (docs/rattle.md, "Averaged metrics"); 20 is
+// the least averaging, 1000 the default. And a periodic orbit (alpha 0.5) forced to the
+// averaged basis over 1000 periods, against SteadyState/1kHz_alpha0.5_floquet.
+void AveragedSteadyState(benchmark::State& state, double alpha, int periods, bool always) {
+  const Model model = At(DampingLaw::kNonlinear, alpha, 1000.0);
+  SteadyStateOptions options;
+  options.keep_orbit_samples = false;
+  options.average_periods = periods;
+  if (always) options.basis = MetricsBasis::kAveraged;
+  for (auto _ : state) {
+    const SteadyStateResult r = SolveSteadyState(model, options);
+    if (r.metrics_basis != MetricsBasis::kAveraged) state.SkipWithError("not averaged");
+    benchmark::DoNotOptimize(r.uncertainty.impact_energy_rate_w);
+  }
+}
+BENCHMARK_CAPTURE(AveragedSteadyState, 1kHz_alpha0.3_chaotic_avg20, 0.3, 20, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(AveragedSteadyState, 1kHz_alpha0.3_chaotic_avg1000, 0.3, 1000, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(AveragedSteadyState, 1kHz_alpha0.5_periodic_avg1000, 0.5, 1000, true)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace gearrattle::core

@@ -19,7 +19,7 @@ namespace gearrattle::core::internal {
 inline constexpr int kAveragingBatches = 20;
 // Orbit samples per period for the RMS of x and a over the averaged periods: the
 // statistical error of a few hundred periods dwarfs the rule's.
-inline constexpr int kAveragingSamplesPerPeriod = 256;
+inline constexpr int kAveragingSamplesPerPeriod = 64;
 
 struct AveragedOrbit {
   OrbitMetrics metrics;

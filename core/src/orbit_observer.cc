@@ -32,9 +32,9 @@ std::string_view ToString(MetricsBasis basis) {
 namespace gearrattle::core::internal {
 
 OrbitObserver::OrbitObserver(const Model& model, double duration, int sample_count,
-                             bool keep_samples)
+                             bool keep_samples, bool with_tangent)
     : model_(model), duration_(duration), sample_count_(sample_count),
-      keep_samples_(keep_samples) {
+      keep_samples_(keep_samples), with_tangent_(with_tangent) {
   metrics_.duration_s = duration;
   metrics_.grazing_margin_m = model.half_backlash_m;  // "at least b" until a turning point says less
   if (keep_samples_) samples_.reserve(static_cast<std::size_t>(sample_count) + 1);

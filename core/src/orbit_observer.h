@@ -15,7 +15,9 @@ class OrbitObserver final : public PropagationObserver {
  public:
   // duration = k T; samples at j duration / sample_count for j < sample_count (the
   // closing sample at `duration` is added by AddClosingSample).
-  OrbitObserver(const Model& model, double duration, int sample_count, bool keep_samples);
+  // with_tangent: carry the monodromy (an averaging pass has no use for it).
+  OrbitObserver(const Model& model, double duration, int sample_count, bool keep_samples,
+                bool with_tangent = true);
 
   double NextSampleTime() const override;
   void OnSample(const Sample& sample) override;
@@ -24,7 +26,7 @@ class OrbitObserver final : public PropagationObserver {
   bool WantsCriticalPoints() const override { return true; }
   void OnCriticalPoint(CriticalKind kind, const Sample& sample, bool is_maximum) override;
   // The orbit's monodromy comes with its metrics: a few closed forms per arc.
-  bool WantsTangent() const override { return true; }
+  bool WantsTangent() const override { return with_tangent_; }
   void OnArcTransition(const ScaledMatrix2& transition) override {
     tangent_.OnArcTransition(transition);
   }
@@ -52,6 +54,7 @@ class OrbitObserver final : public PropagationObserver {
   double duration_;
   int sample_count_;
   bool keep_samples_;
+  bool with_tangent_;
   int next_sample_ = 0;
 
   OrbitMetrics metrics_;

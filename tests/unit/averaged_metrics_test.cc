@@ -20,7 +20,7 @@ TEST(AveragedMetrics, OnAPeriodicOrbitTheyAreTheExactMetrics) {
     SCOPED_TRACE(std::string(ToString(law)));
     const Model model = testing::PaperModel(0.5, law);
     SteadyStateOptions options;
-    options.samples_per_period = 256;  // the averaged basis's RMS density, for equal RMS
+    options.samples_per_period = 64;  // the averaged basis's RMS density, for equal RMS
     options.keep_orbit_samples = false;
     const SteadyStateResult exact = SolveSteadyState(model, options);
     ASSERT_TRUE(exact.converged());
