@@ -25,6 +25,7 @@ add_library(gearrattle_core
   src/sample_schedule.cc
   src/simulate.cc
   src/solver_options.cc
+  src/spectrum.cc
   src/steady_state.cc
   src/period_detection.cc
   src/lyapunov.cc

@@ -25,7 +25,7 @@ int RunCommandLine(CLI::App& app, const std::vector<Command>& commands, int argc
       if (command.subcommand->parsed()) return command.run();
     }
     std::cerr << "error: no command given; one of: simulate, steady, sweep, orbit, continue, "
-                 "lyapunov, bifurcation, check, pin, describe, health\n(see `gearrattle --help`)\n";
+                 "lyapunov, bifurcation, gearbox, spectrum, check, pin, describe, health\n(see `gearrattle --help`)\n";
     return kExitUsage;
   } catch (const CLI::ParseError& error) {
     // --help and --version arrive here too, with exit code 0.
@@ -88,7 +88,7 @@ int Main(int argc, char** argv) {
       AddDescribeCommand(&app, &global), AddHealthCommand(&app, &global),
       AddOrbitCommand(&app, &global),    AddContinueCommand(&app, &global),
       AddLyapunovCommand(&app, &global), AddBifurcationCommand(&app, &global),
-      AddGearboxCommand(&app, &global),
+      AddGearboxCommand(&app, &global), AddSpectrumCommand(&app, &global),
   };
 
   int code = RunCommandLine(app, commands, argc, argv);

@@ -9,6 +9,7 @@
 #include "period_detection.h"
 #include "propagator.h"
 #include "tangent.h"
+#include "validate_run.h"
 
 namespace gearrattle::core {
 
@@ -77,10 +78,7 @@ std::array<double, 2> Exponents(const StretchSums& sums, double time) {
 
 LyapunovResult ComputeLyapunov(const Model& model, const LyapunovOptions& options,
                                const CancellationToken* cancel) {
-  ValidateModel(model);
-  ViolationCollector violations;
-  options.CheckInto(&violations);
-  violations.ThrowIfAny();
+  internal::ValidateRun(model, options);
 
   const auto started = std::chrono::steady_clock::now();
   LyapunovResult result;

@@ -8,6 +8,7 @@
 #include "orbit_pass.h"
 #include "shooting.h"
 #include "stroboscopic_map.h"
+#include "validate_run.h"
 
 namespace gearrattle::core {
 
@@ -23,10 +24,7 @@ void ShootingOptions::CheckInto(ViolationCollector* v) const {
 
 SteadyStateResult FindPeriodicOrbit(const Model& model, const ShootingOptions& options,
                                     const CancellationToken* cancel) {
-  ValidateModel(model);
-  ViolationCollector violations;
-  options.CheckInto(&violations);
-  violations.ThrowIfAny();
+  internal::ValidateRun(model, options);
 
   const auto started = std::chrono::steady_clock::now();
   SteadyStateResult result;

@@ -54,6 +54,9 @@ grpc::ServerUnaryReactor* StartSystemLyapunovCall(ServiceContext* service,
                                                   const v1::LyapunovRequest& request,
                                                   v1::LyapunovResponse* response);
 
+grpc::ServerUnaryReactor* StartSpectrumCall(ServiceContext* service,
+                                           const v1::SpectrumRequest& request,
+                                           v1::SpectrumResponse* response);
 grpc::ServerWriteReactor<v1::DiagramPoint>* StartBifurcationCall(
     ServiceContext* service, const v1::BifurcationRequest& request);
 // A system's diagram (the request's `system`), dispatched to by StartBifurcationCall.

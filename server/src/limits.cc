@@ -201,6 +201,28 @@ void CheckSystemDiagramLimits(const core::SystemBifurcationSpec& spec, const Ser
                    spec.attractor.transient_periods, spec.attractor.periods, limits);
 }
 
+void CheckSpectrumLimits(const core::SpectrumOptions& options, int order_samples_per_period,
+                         const ServiceLimits& limits) {
+  if (options.periods > limits.max_simulated_periods) {
+    Exceeded("spectrum.periods", "spectrum.periods", std::to_string(options.periods),
+             core::FormatDouble(limits.max_simulated_periods) + " forcing periods");
+  }
+  const std::int64_t samples = std::int64_t{options.periods} * options.samples_per_period;
+  if (static_cast<std::uint64_t>(samples) > limits.max_samples_per_simulation) {
+    Exceeded("spectrum.samples_per_period", "spectrum.periods * spectrum.samples_per_period",
+             std::to_string(samples),
+             std::to_string(limits.max_samples_per_simulation) + " samples per simulation");
+  }
+  const std::int64_t orbit = std::int64_t{options.steady.max_multiplicity} * order_samples_per_period;
+  if (static_cast<std::uint64_t>(orbit) > limits.max_samples_per_simulation) {
+    Exceeded("options.max_multiplicity",
+             "options.max_multiplicity * the order spectrum's samples per period (64 per "
+             "natural period)",
+             std::to_string(orbit),
+             std::to_string(limits.max_samples_per_simulation) + " samples per simulation");
+  }
+}
+
 void CheckGearboxLimits(std::uint64_t gears, const ServiceLimits& limits) {
   if (gears > limits.max_gearbox_gears) {
     Exceeded("gears", "gears", std::to_string(gears),

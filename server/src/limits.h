@@ -12,6 +12,7 @@
 #include "gearrattle/simulate.h"
 #include "gearrattle/steady_state.h"
 #include "gearrattle/sweep_plan.h"
+#include "gearrattle/spectrum.h"
 #include "gearrattle/system.h"
 #include "gearrattle/system_bifurcation.h"
 #include "gearrattle/system_continuation.h"
@@ -94,6 +95,11 @@ void CheckContinuationLimits(const core::ContinuationSpec& spec, const ServiceLi
 void CheckLyapunovLimits(const core::LyapunovOptions& options, const ServiceLimits& limits);
 // Counts the axis without building it.
 void CheckDiagramLimits(const core::BifurcationSpec& spec, const ServiceLimits& limits);
+// A spectrum's samples against the simulation limits: the periods analysed times
+// samples_per_period, and the order spectrum's orbit (max_multiplicity times
+// order_samples_per_period, core::OrderSamplesPerPeriod).
+void CheckSpectrumLimits(const core::SpectrumOptions& options, int order_samples_per_period,
+                         const ServiceLimits& limits);
 void CheckSystemDiagramLimits(const core::SystemBifurcationSpec& spec, const ServiceLimits& limits);
 void CheckGearboxLimits(std::uint64_t gears, const ServiceLimits& limits);
 

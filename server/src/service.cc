@@ -96,6 +96,12 @@ grpc::ServerWriteReactor<v1::ContinueResponse>* GearRattleService::Continue(
   return StartContinueCall(context_.get(), *request);
 }
 
+grpc::ServerUnaryReactor* GearRattleService::Spectrum(grpc::CallbackServerContext* /*context*/,
+                                                      const v1::SpectrumRequest* request,
+                                                      v1::SpectrumResponse* response) {
+  return StartSpectrumCall(context_.get(), *request, response);
+}
+
 grpc::ServerUnaryReactor* GearRattleService::Lyapunov(grpc::CallbackServerContext* /*context*/,
                                                       const v1::LyapunovRequest* request,
                                                       v1::LyapunovResponse* response) {

@@ -61,6 +61,9 @@ class GearRattleService final : public gearrattle::v1::GearRattle::CallbackServi
   grpc::ServerUnaryReactor* Lyapunov(grpc::CallbackServerContext* context,
                                      const v1::LyapunovRequest* request,
                                      v1::LyapunovResponse* response) override;
+  grpc::ServerUnaryReactor* Spectrum(grpc::CallbackServerContext* context,
+                                     const v1::SpectrumRequest* request,
+                                     v1::SpectrumResponse* response) override;
   grpc::ServerWriteReactor<v1::DiagramPoint>* Bifurcation(
       grpc::CallbackServerContext* context, const v1::BifurcationRequest* request) override;
   grpc::ServerWriteReactor<v1::GearboxResponse>* Gearbox(

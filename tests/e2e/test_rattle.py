@@ -204,3 +204,21 @@ def test_the_gearbox_total_carries_the_averaged_gears_uncertainty(cli, server):
     assert total["metrics_basis"] == "averaged"
     assert total["impact_energy_rate_w_uncertainty"] == pytest.approx(
         math.sqrt(sum(g["impact_energy_rate_w_uncertainty"] ** 2 for g in averaged)), rel=1e-12)
+
+
+def test_spectrum_of_a_periodic_orbit_and_of_chaos_in_both_clients(cli, server):
+    result = cli("spectrum", "--json", "--max-order", "8", server=server.address)
+    [periodic] = json_lines(result)
+    assert periodic["basis"] == "orders" and periodic["outcome"] == "converged"
+    assert periodic["order"] == [float(m) for m in range(9)]
+    assert periodic["mesh_force_n"][0] == pytest.approx(600.0, rel=1e-9)  # the mean load
+    with Client(server.address) as client:
+        again = client.spectrum(max_order=8)
+        chaotic = client.spectrum(frequency_hz=1000, load_ratio=0.3, max_order=4,
+                                  spectrum_periods=64, segment_periods=8)
+    assert list(again["acceleration_m_s2"]) == periodic["acceleration_m_s2"]
+    assert chaotic["basis"] == "welch" and chaotic["window"].startswith("hann")
+    assert chaotic["resolution_hz"] == pytest.approx(1000.0 / 8)
+    assert chaotic["segments"] == 15 and len(chaotic["order"]) == 4 * 8 + 1
+    refused = cli("spectrum", "--max-order", "1000", server=server.address)
+    assert refused.returncode == 3 and "spectrum.max_order" in refused.stderr

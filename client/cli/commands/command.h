@@ -27,5 +27,6 @@ Command AddContinueCommand(CLI::App* app, const GlobalOptions* global);
 Command AddLyapunovCommand(CLI::App* app, const GlobalOptions* global);
 Command AddBifurcationCommand(CLI::App* app, const GlobalOptions* global);
 Command AddGearboxCommand(CLI::App* app, const GlobalOptions* global);
+Command AddSpectrumCommand(CLI::App* app, const GlobalOptions* global);
 
 }  // namespace gearrattle::cli

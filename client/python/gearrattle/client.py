@@ -237,6 +237,36 @@ class Client(DynamicsCalls):
         }
         return result
 
+    # -- Spectrum --------------------------------------------------------------------
+
+    def spectrum(self, max_order=None, spectrum_samples=None, spectrum_periods=None,
+                 segment_periods=None, timeout_s=None, **inputs):
+        """The spectrum of the model's steady motion (`gearrattle spectrum --json`): the
+        exact order spectrum of a periodic orbit (basis "orders") or Welch's estimate of
+        motion that never settles (basis "welch", with its window, resolution_hz and
+        segments); "frequency_hz", "order", "acceleration_m_s2" and "mesh_force_n" as
+        numpy arrays (amplitudes; the mean at 0)."""
+        import numpy as np
+        request = pb.SpectrumRequest(model=model_inputs.model_spec(**inputs),
+                                     options=model_inputs.steady_options(**inputs))
+        for field, value in (("max_order", max_order), ("samples_per_period", spectrum_samples),
+                             ("periods", spectrum_periods), ("segment_periods", segment_periods)):
+            if value is not None:
+                setattr(request.spectrum, field, int(value))
+        r = raise_as_gearrattle_error(lambda: self._stub.Spectrum(request, timeout=timeout_s))
+        lines = r.lines
+        return {
+            "outcome": results.enum_name(pb.SteadyOutcome, r.outcome, "STEADY_OUTCOME_"),
+            "message": r.message, "multiplicity": r.multiplicity,
+            "basis": results.enum_name(pb.SpectrumBasis, r.basis, "SPECTRUM_BASIS_"),
+            "window": r.window, "resolution_hz": r.resolution_hz, "segments": r.segments,
+            "frequency_hz": np.asarray([x.frequency_hz for x in lines]),
+            "order": np.asarray([x.order for x in lines]),
+            "acceleration_m_s2": np.asarray([x.acceleration_m_s2 for x in lines]),
+            "mesh_force_n": np.asarray([x.mesh_force_n for x in lines]),
+            "wall_time_s": r.wall_time_s, "resolved": flat_fields(r.model),
+        }
+
     # -- Sweep -----------------------------------------------------------------------
 
     def sweep(self, param, values=None, from_=None, to=None, steps=None, outer_param=None,

@@ -187,6 +187,37 @@ def gearbox_bars(client, out, gearbox_file):
             "total": total}
 
 
+def spectra(client, out):
+    """The loose gear's periodic orbit as an order spectrum, and the default pair at 1 kHz,
+    alpha 0.3 (never settles) by Welch's estimate."""
+    periodic = client.spectrum(max_order=24, **LOOSE_GEAR)
+    chaotic = client.spectrum(frequency_hz=1000, load_ratio=0.3, max_order=16,
+                              spectrum_periods=512, segment_periods=16)
+    write_columns(out / "spectrum_periodic.csv", {key: periodic[key] for key in (
+        "order", "frequency_hz", "acceleration_m_s2", "mesh_force_n")})
+    write_columns(out / "spectrum_chaotic.csv", {key: chaotic[key] for key in (
+        "order", "frequency_hz", "acceleration_m_s2", "mesh_force_n")})
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+    left.stem(periodic["order"][1:], periodic["acceleration_m_s2"][1:], basefmt=" ")
+    left.set_yscale("log")
+    left.set_xlabel("order of the firing frequency")
+    left.set_ylabel("|a| (m/s^2)")
+    left.set_title(f"loose gear, periodic: exact lines ({periodic['resolution_hz']:.3g} Hz apart)")
+    right.semilogy(chaotic["order"][1:], chaotic["acceleration_m_s2"][1:], lw=1)
+    right.set_xlabel("frequency / forcing frequency")
+    right.set_ylabel("|a| (m/s^2)")
+    right.set_title(f"1 kHz, alpha 0.3, never settles: Welch, {chaotic['window']},\n"
+                    f"{chaotic['segments']} segments, resolution {chaotic['resolution_hz']:.4g} Hz")
+    fig.tight_layout()
+    fig.savefig(out / "spectra.png", dpi=DPI)
+    plt.close(fig)
+    return {"periodic": {"basis": periodic["basis"], "multiplicity": periodic["multiplicity"],
+                         "resolution_hz": periodic["resolution_hz"]},
+            "chaotic": {"basis": chaotic["basis"], "window": chaotic["window"],
+                        "segments": chaotic["segments"], "resolution_hz": chaotic["resolution_hz"],
+                        "peak_order": float(chaotic["order"][1 + int(np.argmax(chaotic["acceleration_m_s2"][1:]))])}}
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--address", required=True)
@@ -197,7 +228,7 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     with Client(args.address, timeout_s=300) as client:
         summary = {"time_history": time_history(client, out), "rattle_map": rattle_map(client, out),
-                   "gearbox": gearbox_bars(client, out, args.gearbox)}
+                   "gearbox": gearbox_bars(client, out, args.gearbox), "spectra": spectra(client, out)}
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(json.dumps({"time_history": summary["time_history"],
                       "gearbox_total": summary["gearbox"]["total"]}, indent=1))
