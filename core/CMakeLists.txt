@@ -22,6 +22,7 @@ add_library(gearrattle_core
   src/stroboscopic_map.cc
   src/propagator.cc
   src/sample_grid.cc
+  src/run_up.cc
   src/sample_schedule.cc
   src/simulate.cc
   src/solver_options.cc

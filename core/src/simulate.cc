@@ -8,6 +8,7 @@
 
 #include "gearrattle/input_error.h"
 #include "propagator.h"
+#include "run_up.h"
 #include "sample_schedule.h"
 
 namespace gearrattle::core {
@@ -65,12 +66,19 @@ void SimulationOptions::CheckInto(ViolationCollector* v) const {
   v->RequireFinite("model.initial_state.x_m", o.initial_state.x_m);
   v->RequireFinite("model.initial_state.v_m_s", o.initial_state.v_m_s);
   internal::CheckSampling(v, o.t_end_s, o.sample_dt_s, o.sample_times_s, o.block_size);
+  if (o.ramp_to_frequency_hz) {
+    v->RequireInRange("ramp_to_frequency_hz", *o.ramp_to_frequency_hz, 1e-6, 1e9, true);
+  }
 }
 
 void ValidateSimulation(const Model& model, const SimulationOptions& options) {
   ValidateModel(model);
   ViolationCollector violations;
   options.CheckInto(&violations);
+  if (options.ramp_to_frequency_hz && model.mesh) {
+    violations.Add("ramp_to_frequency_hz", FormatDouble(*options.ramp_to_frequency_hz),
+                   "unset with a mesh stiffness wave (a run-up ramps the forcing alone)");
+  }
   if (violations.empty()) internal::CheckPeriodCount(&violations, options.t_end_s, model.Period());
   violations.ThrowIfAny();
 }
@@ -117,6 +125,22 @@ SimulationSummary Simulate(const Model& model, const SimulationOptions& options,
       internal::InitialRegion(model, options.initial_state, model.phase_rad)};
 
   SimulationSummary summary;
+  if (options.ramp_to_frequency_hz) {
+    const internal::RunUpOutcome run = internal::IntegrateRunUp(model, options, &observer, cancel);
+    observer.Flush();
+    summary.outcome = run.outcome;
+    summary.message = run.outcome == RunOutcome::kCompleted
+                          ? "run-up by CVODE (a chirp has no closed form here)"
+                          : run.message;
+    summary.t_reached_s = run.t_reached_s;
+    summary.final_state = run.final_state;
+    summary.samples_written = observer.samples_written();
+    summary.events_written = observer.events_written();
+    summary.statistics = run.statistics;
+    summary.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return summary;
+  }
   const internal::PeriodWalk walk =
       internal::WalkPeriods(options.t_end_s, model.Period(), [&](std::int64_t n, double tau_end) {
         return propagator->Advance(n, 0.0, tau_end, &phase_state, &observer, cancel);

@@ -218,6 +218,10 @@ std::string SimulationCacheKey(const core::Model& model, const core::SimulationO
   AppendInitialState(options.initial_state, &encoder);
   AppendSolver(options.solver, &encoder);
   AppendSampling(options.t_end_s, options.sample_dt_s, options.sample_times_s, &encoder);
+  encoder.AppendUint64(options.ramp_to_frequency_hz ? 1 : 0);
+  if (options.ramp_to_frequency_hz) {
+    encoder.AppendDouble("ramp_to_frequency_hz", *options.ramp_to_frequency_hz);
+  }
   return Sha256Hex(encoder.bytes());
 }
 

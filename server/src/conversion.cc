@@ -235,6 +235,7 @@ core::SimulationOptions ToSimulationOptions(const v1::SimulateRequest& request,
   out.report_events = !request.omit_events();
   out.block_size =
       request.chunk_samples() == 0 ? default_chunk_samples : request.chunk_samples();
+  if (request.has_ramp_to_frequency_hz()) out.ramp_to_frequency_hz = request.ramp_to_frequency_hz();
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "src/limits.h"
 
+#include <algorithm>
 #include <string>
 
 #include "gearrattle/input_error.h"
@@ -83,7 +84,11 @@ void CheckDiagramSize(std::uint64_t values, bool from_range, core::DiagramDirect
 
 void CheckSimulationLimits(const core::Model& model, const core::SimulationOptions& options,
                            std::uint64_t expected_samples, const ServiceLimits& limits) {
-  CheckRunLimits(model.Period(), options.t_end_s, options.sample_dt_s, options.block_size,
+  // A run-up counts its periods at the higher of its two frequencies.
+  const double period = options.ramp_to_frequency_hz
+                            ? std::min(model.Period(), 1.0 / *options.ramp_to_frequency_hz)
+                            : model.Period();
+  CheckRunLimits(period, options.t_end_s, options.sample_dt_s, options.block_size,
                  expected_samples, limits);
 }
 

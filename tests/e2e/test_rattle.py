@@ -222,3 +222,18 @@ def test_spectrum_of_a_periodic_orbit_and_of_chaos_in_both_clients(cli, server):
     assert chaotic["segments"] == 15 and len(chaotic["order"]) == 4 * 8 + 1
     refused = cli("spectrum", "--max-order", "1000", server=server.address)
     assert refused.returncode == 3 and "spectrum.max_order" in refused.stderr
+
+
+def test_a_run_up_streams_through_both_clients(cli, server):
+    result = cli("simulate", "--frequency-hz", "1000", "--ramp-to-frequency-hz", "1200",
+                 "--t-end", "0.01", "--sample-dt", "1e-4", server=server.address)
+    assert result.returncode == 0, result.stderr
+    rows = result.stdout.splitlines()[1:]
+    assert len(rows) == 101
+    with Client(server.address) as client:
+        run = client.simulate(0.01, sample_dt=1e-4, frequency_hz=1000, ramp_to_frequency_hz=1200)
+    assert run["summary"]["message"].startswith("run-up by CVODE")
+    assert [float(r.split(",")[1]) for r in rows] == list(run["x_m"])
+    refused = cli("simulate", "--ramp-to-frequency-hz", "-1", "--t-end", "0.01",
+                  "--sample-dt", "1e-3", server=server.address)
+    assert refused.returncode == 3 and "ramp_to_frequency_hz" in refused.stderr

@@ -34,6 +34,7 @@ struct SimulateCommandOptions {
   std::string output_path;  // empty: stdout
   std::string events_path;  // empty: no events file
   std::string system_file;  // empty: the gear pair
+  std::optional<double> ramp_to_frequency_hz;
 };
 
 v1::SimulateRequest BuildRequest(const SimulateCommandOptions& options) {
@@ -79,6 +80,7 @@ v1::SimulateRequest BuildRequest(const SimulateCommandOptions& options) {
   }
   if (options.chunk_samples)
     request.set_chunk_samples(static_cast<unsigned>(*options.chunk_samples));
+  if (options.ramp_to_frequency_hz) request.set_ramp_to_frequency_hz(*options.ramp_to_frequency_hz);
   // Events cost the server little, but they are skipped unless someone will read them.
   request.set_omit_events(options.events_path.empty() && options.format != "json");
   return request;
@@ -344,6 +346,15 @@ Command AddSimulateCommand(CLI::App* app, const GlobalOptions* global) {
           },
           "samples per streamed chunk (server default 4096)")
       ->type_name("N");
+  command
+      ->add_option_function<std::string>(
+          "--ramp-to-frequency-hz",
+          [options](const std::string& text) {
+            options->ramp_to_frequency_hz = ParseFiniteDouble("--ramp-to-frequency-hz", text);
+          },
+          "a run-up: the forcing frequency ramped linearly from --frequency-hz to this over "
+          "[0, t-end] (CVODE)")
+      ->type_name("HZ");
   return {command, [options, global] { return RunSimulate(*options, *global); }};
 }
 

@@ -161,7 +161,7 @@ class Client(DynamicsCalls):
     # -- Simulate --------------------------------------------------------------------
 
     def simulate(self, t_end, sample_dt=None, times=None, events=True, chunk_samples=None,
-                 timeout_s=None, system=None, **inputs):
+                 timeout_s=None, system=None, ramp_to_frequency_hz=None, **inputs):
         """A time history over [0, t_end] s, assembled from the streamed chunks: a dict of
         numpy arrays keyed like the CSV of `gearrattle simulate` (t_s, x_m, v_m_s, a_m_s2,
         damping_force_n, stiffness_force_n, region), plus "events" (list of dicts t_s,
@@ -194,6 +194,8 @@ class Client(DynamicsCalls):
             request.sample_times_s.extend(float(t) for t in times)
         if chunk_samples is not None:
             request.chunk_samples = int(chunk_samples)
+        if ramp_to_frequency_hz is not None:  # a run-up (docs/rattle.md, "Run-ups")
+            request.ramp_to_frequency_hz = float(ramp_to_frequency_hz)
 
         def run():
             chunks, event_list, header, summary = [], [], None, None

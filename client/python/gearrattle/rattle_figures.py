@@ -218,6 +218,38 @@ def spectra(client, out):
                         "peak_order": float(chaotic["order"][1 + int(np.argmax(chaotic["acceleration_m_s2"][1:]))])}}
 
 
+def waterfall(client, out):
+    """A run-up of the default pair (GSND, alpha 0.5) from 500 to 5000 Hz over 2 s: the
+    acceleration's spectrum in windows of 40 ms against the order of the instantaneous
+    forcing frequency."""
+    f0, f1, duration, dt = 500.0, 5000.0, 2.0, 1.0 / 320000.0
+    run = client.simulate(duration, sample_dt=dt, events=False, frequency_hz=f0, load_ratio=0.5,
+                          ramp_to_frequency_hz=f1)
+    t, a = run["t_s"], run["a_m_s2"]
+    window = int(0.04 / dt)
+    hann = 0.5 * (1 - np.cos(2 * np.pi * np.arange(window) / window))
+    orders = np.linspace(0.0, 8.0, 161)
+    columns, speeds = [], []
+    for start in range(0, len(a) - window, window // 2):
+        segment = a[start:start + window]
+        amplitude = 2 * np.abs(np.fft.rfft((segment - segment.mean()) * hann)) / hann.sum()
+        frequency = np.fft.rfftfreq(window, dt)
+        f_now = f0 + (f1 - f0) * t[start + window // 2] / duration
+        columns.append(np.interp(orders * f_now, frequency, amplitude))
+        speeds.append(f_now)
+    table = np.array(columns).T
+    fig, ax = plt.subplots(figsize=(8, 5))
+    mesh = ax.pcolormesh(speeds, orders, np.log10(table + 1e-3), shading="nearest", cmap="inferno")
+    fig.colorbar(mesh, ax=ax, label="log10 |a| (m/s^2), Hann windows of 40 ms")
+    ax.set_xlabel("forcing frequency (Hz), ramped 500 -> 5000 Hz over 2 s")
+    ax.set_ylabel("order of the forcing frequency")
+    ax.set_title("Run-up (GSND, alpha 0.5, CVODE): waterfall of the acceleration")
+    fig.tight_layout()
+    fig.savefig(out / "run_up_waterfall.png", dpi=DPI)
+    plt.close(fig)
+    return {"samples": int(len(t)), "windows": len(columns), "message": run["summary"]["message"]}
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--address", required=True)
@@ -228,7 +260,8 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     with Client(args.address, timeout_s=300) as client:
         summary = {"time_history": time_history(client, out), "rattle_map": rattle_map(client, out),
-                   "gearbox": gearbox_bars(client, out, args.gearbox), "spectra": spectra(client, out)}
+                   "gearbox": gearbox_bars(client, out, args.gearbox), "spectra": spectra(client, out),
+                   "run_up": waterfall(client, out)}
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(json.dumps({"time_history": summary["time_history"],
                       "gearbox_total": summary["gearbox"]["total"]}, indent=1))

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ struct SimulationOptions {
   std::vector<double> sample_times_s;  // extra sample times (sorted, in [0, t_end])
   bool report_events = true;    // send contact events to the sink
   std::size_t block_size = 4096;  // samples per SampleBlock handed to the sink
+  // A run-up (docs/rattle.md, "Run-ups"): the forcing frequency ramped linearly from the
+  // model's to this over [0, t_end], every harmonic with it; integrated by CVODE (with the
+  // solver's CVODE settings whatever its kind: the exact engine's closed forms are for one
+  // frequency). Not with a mesh stiffness wave.
+  std::optional<double> ramp_to_frequency_hz;
 
   bool IsValid(std::string* error) const;
   // Records every violation of the options alone (field names those of
