@@ -68,7 +68,7 @@ bool IsRequestFieldPath(const std::string& field) {
   static const std::set<std::string, std::less<>> kTopLevel = {
       "model",   "t_end_s",       "sample_dt_s", "sample_times_s", "channels", "omit_events",
       "chunk_samples", "options", "include_orbit", "inner", "outer", "continuation", "points",
-      "system"};
+      "system", "ramp_to_frequency_hz"};
   const std::size_t end = field.find_first_of(".[");
   return kTopLevel.count(std::string_view(field).substr(0, end)) == 1;
 }
