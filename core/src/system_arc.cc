@@ -8,6 +8,25 @@
 namespace gearrattle::core::internal {
 namespace {
 
+// phi_1(x) = (e^x - 1) / x inside the series radius, by Horner in real arithmetic (no
+// NaN-recovery branch of complex multiplication) with as many terms as |x| needs: the
+// first neglected term, |x|^K / (K + 1)!, is below 2^-56 of phi_1 (>= 0.43 for |x| < 2)
+// at K = 11, 15, 18 and 23 for |x| up to 1/8, 1/2, 1 and 2. The 1-DOF engine keeps its
+// fixed 30 terms (phi_functions.h), so that its results stay bit for bit.
+Complexd Phi1Series(Complexd x) {
+  const double r2 = std::norm(x);
+  const int terms = r2 <= 1.0 / 64.0 ? 11 : r2 <= 0.25 ? 15 : r2 <= 1.0 ? 18 : 23;
+  const double xr = x.real(), xi = x.imag();
+  // sum_(j < terms) x^j / (j + 1)!, from its last coefficient down.
+  double re = phi_detail::kInverseFactorial[terms], im = 0.0;
+  for (int k = terms - 2; k >= 0; --k) {
+    const double next_re = re * xr - im * xi + phi_detail::kInverseFactorial[k + 1];
+    im = re * xi + im * xr;
+    re = next_re;
+  }
+  return {re, im};
+}
+
 // int_0^s e^(lambda (s - u)) e^(mu u) du, given e^(lambda s), e^(mu s) and
 // 1 / (mu - lambda) (any value where mu - lambda is too small to divide by: the series
 // is taken there).
@@ -16,7 +35,7 @@ Complexd Convolution(Complexd lambda, Complexd mu, double s, Complexd e_lambda, 
   const Complexd x = (mu - lambda) * s;
   // |x| < R, without the hypot of std::abs.
   if (std::norm(x) < phi_detail::kSeriesRadius * phi_detail::kSeriesRadius) {
-    return s * e_lambda * phi_detail::Series(x, 1);
+    return s * e_lambda * Phi1Series(x);
   }
   return (e_mu - e_lambda) * inverse_gap;
 }
@@ -45,6 +64,29 @@ SystemArc::SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& 
   }
   v_rows_ = region.V();
   const Eigen::VectorXcd& lambda = region.eigenvalues();
+  // Conjugate pairs: the state is real, so a mode whose eigenvalue and eigenvector are the
+  // conjugates of an earlier one's (Eigen's solver returns them so, adjacent) moves as
+  // that mode's conjugate, given that the forcing's terms come in conjugate pairs as well
+  // (SystemDynamics writes each harmonic as e^(+i w t) and e^(-i w t)). Half the work.
+  term_conjugate_of_.assign(terms.size(), -1);
+  bool forcing_paired = true;
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    if (terms[t].rate.imag() == 0.0) continue;
+    if (t > 0 && terms[t].rate == std::conj(terms[t - 1].rate) &&
+        term_conjugate_of_[t - 1] < 0 && terms[t - 1].rate.imag() != 0.0) {
+      term_conjugate_of_[t] = static_cast<int>(t - 1);
+    } else if (t + 1 >= terms.size() || terms[t + 1].rate != std::conj(terms[t].rate)) {
+      forcing_paired = false;
+    }
+  }
+  conjugate_of_.assign(static_cast<std::size_t>(m_), -1);
+  for (int k = 1; forcing_paired && k < m_; ++k) {
+    if (lambda(k).imag() != 0.0 && conjugate_of_[static_cast<std::size_t>(k - 1)] < 0 &&
+        lambda(k) == std::conj(lambda(k - 1)) &&
+        region.V().col(k) == region.V().col(k - 1).conjugate()) {
+      conjugate_of_[static_cast<std::size_t>(k)] = k - 1;
+    }
+  }
   lambda_abs_ = lambda.cwiseAbs();
   secular_.assign(static_cast<std::size_t>(m_), false);
   for (int k = 0; k < m_; ++k) secular_[static_cast<std::size_t>(k)] = lambda(k) == 0.0;
@@ -61,32 +103,41 @@ SystemArc::SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& 
   }
 }
 
-ArcPoint SystemArc::At(double s) const {
-  ArcPoint p;
+void SystemArc::At(double s, ArcPoint* point) const {
+  ArcPoint& p = *point;
   p.s = s;
   const std::size_t terms = rates_.size();
-  p.e_mu.resize(terms);
-  std::vector<Complexd>& e_mu = p.e_mu;
-  for (std::size_t t = 0; t < terms; ++t) e_mu[t] = std::exp(rates_[t] * s);
+  p.e_mu.resize(static_cast<Eigen::Index>(terms));
+  Eigen::VectorXcd& e_mu = p.e_mu;
+  for (std::size_t t = 0; t < terms; ++t) {
+    const int partner = term_conjugate_of_[t];
+    e_mu(t) = partner >= 0 ? std::conj(e_mu(partner))
+                           : std::exp(rates_[t] * s);
+  }
   if (m_ > 0) {
     const Eigen::VectorXcd& lambda = region_.eigenvalues();
     p.delta_eta.resize(m_);
     for (int d = 0; d < 4; ++d) p.eta[d].resize(m_);
     for (int k = 0; k < m_; ++k) {
+      if (const int j = conjugate_of_[static_cast<std::size_t>(k)]; j >= 0) {
+        p.delta_eta(k) = std::conj(p.delta_eta(j));
+        for (int d = 0; d < 4; ++d) p.eta[d](k) = std::conj(p.eta[d](j));
+        continue;
+      }
       const Complexd x = lambda(k) * s;
       const Complexd e_lambda = std::exp(x);
       // e^(lambda s) - 1 without cancellation for a small lambda s.
       const Complexd e_lambda_minus_one =
           std::norm(x) < phi_detail::kSeriesRadius * phi_detail::kSeriesRadius
-              ? x * phi_detail::Series(x, 1)
+              ? x * Phi1Series(x)
               : e_lambda - 1.0;
       Complexd delta = e_lambda_minus_one * eta0_(k);
       Complexd forced[3] = {0.0, 0.0, 0.0};  // sum G e^(mu s) mu^j, j = 0..2
       for (std::size_t t = 0; t < terms; ++t) {
         const Complexd g = modal_[t](k);
         if (g == 0.0) continue;
-        delta += g * Convolution(lambda(k), rates_[t], s, e_lambda, e_mu[t], inverse_gap_[t](k));
-        const Complexd ge = g * e_mu[t];
+        delta += g * Convolution(lambda(k), rates_[t], s, e_lambda, e_mu(t), inverse_gap_[t](k));
+        const Complexd ge = g * e_mu(t);
         forced[0] += ge;
         forced[1] += ge * rates_[t];
         forced[2] += ge * rates_[t] * rates_[t];
@@ -98,24 +149,30 @@ ArcPoint SystemArc::At(double s) const {
   }
   if (r_ > 0) {
     p.delta_a = a0_rate_ * s;
-    p.delta_a_rate = Eigen::VectorXd::Zero(r_);
-    p.a[2] = Eigen::VectorXd::Zero(r_);
-    p.a[3] = Eigen::VectorXd::Zero(r_);
+    p.delta_a_rate.setZero(r_);
+    p.a[2].setZero(r_);
+    p.a[3].setZero(r_);
+    Complexd phi1 = 1.0, phi2 = 0.5;
     for (std::size_t t = 0; t < terms; ++t) {
       const Complexd mu = rates_[t];
-      Complexd phi1 = 1.0, phi2 = 0.5;
-      if (mu != 0.0) {
+      if (term_conjugate_of_[t] >= 0) {
+        // The conjugate term's phi, computed just before (pairs are adjacent).
+        phi1 = std::conj(phi1);
+        phi2 = std::conj(phi2);
+      } else if (mu == 0.0) {
+        phi1 = 1.0;
+        phi2 = 0.5;
+      } else {
         const PhiAndExponential<Complexd> phi = EvaluatePhiAndExponentialImaginary(mu.imag() * s);
         phi1 = phi.phi1;
         phi2 = phi.phi2;
       }
       p.delta_a += (free_[t] * (s * s * phi2)).real();
       p.delta_a_rate += (free_[t] * (s * phi1)).real();
-      p.a[2] += (free_[t] * e_mu[t]).real();
-      p.a[3] += (free_[t] * (e_mu[t] * mu)).real();
+      p.a[2] += (free_[t] * e_mu(t)).real();
+      p.a[3] += (free_[t] * (e_mu(t) * mu)).real();
     }
   }
-  return p;
 }
 
 Eigen::VectorXd SystemArc::Displacement(const ArcPoint& p) const {
@@ -191,6 +248,13 @@ double SystemArc::Value(const ArcFunctional& f, const ArcPoint& p, int n) const 
 
 namespace {
 
+// |z| by the square root of its norm: hypot's care for overflow is std::abs's cost, and
+// it is only needed outside 1e+-145, where std::abs takes over.
+double Modulus(Complexd z) {
+  const double norm = std::norm(z);
+  return norm > 1e-290 && norm < 1e290 ? std::sqrt(norm) : std::abs(z);
+}
+
 // x^n for a small whole n >= 0 (std::pow's general path is the cost otherwise).
 double Power(double x, int n) {
   double out = 1.0;
@@ -212,7 +276,7 @@ double SystemArc::DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int
     if (secular_[static_cast<std::size_t>(k)]) {
       // eta^(n)(s + d) = lambda^n e^(lambda d) eta(s) + sum_tau G e^(mu s) d^n/dd^n E(d):
       // |d^n E| <= sum_j |lambda|^j |mu|^(n-1-j) + |lambda|^n d.
-      double mode = ln * std::abs(p.eta[0](k));
+      double mode = ln * Modulus(p.eta[0](k));
       for (std::size_t t = 0; t < terms; ++t) {
         const double g = modal_abs_[t](k);
         if (g == 0.0) continue;
@@ -227,9 +291,9 @@ double SystemArc::DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int
     // The transient e^(lambda s) (eta(s) - forced part at s), which only decays.
     Complexd transient = p.eta[0](k);
     for (std::size_t t = 0; t < terms; ++t) {
-      transient -= modal_[t](k) * p.e_mu[t] * inverse_gap_[t](k);
+      transient -= modal_[t](k) * p.e_mu(t) * inverse_gap_[t](k);
     }
-    bound += c * ln * std::abs(transient);
+    bound += c * ln * Modulus(transient);
   }
   for (std::size_t t = 0; t < terms; ++t) {
     const double mu = rate_abs_[t];

@@ -31,7 +31,7 @@ struct ArcPoint {
   std::array<Eigen::VectorXcd, 4> eta;  // eta and its first three derivatives
   Eigen::VectorXd delta_a, delta_a_rate;
   std::array<Eigen::VectorXd, 4> a;     // a'' and a''' in [2] and [3] ([0] and [1] unused)
-  std::vector<Complexd> e_mu;           // e^(mu s) per forcing term
+  Eigen::VectorXcd e_mu;                // e^(mu s) per forcing term
 };
 
 // c^T q on an arc, with what its bounds need: its coefficients on the modes and the free
@@ -53,7 +53,15 @@ class SystemArc {
   SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& region, double tau0,
             const Eigen::VectorXd& q0, const Eigen::VectorXd& v0);
 
-  ArcPoint At(double s) const;
+  // The point at s, written into `p`: its vectors keep their storage when they already
+  // have the arc's sizes, so that a caller reusing points allocates nothing (malloc and
+  // free were a fifth of the engine's time with a fresh point per evaluation).
+  void At(double s, ArcPoint* p) const;
+  ArcPoint At(double s) const {
+    ArcPoint p;
+    At(s, &p);
+    return p;
+  }
   // q, v and q'' at a point.
   Eigen::VectorXd Displacement(const ArcPoint& p) const;
   Eigen::VectorXd Velocity(const ArcPoint& p) const;
@@ -94,6 +102,9 @@ class SystemArc {
   std::vector<Eigen::VectorXd> modal_abs_;
   std::vector<Eigen::VectorXcd> inverse_gap_;
   std::vector<bool> secular_;
+  // Per mode, the earlier mode it is the conjugate of (-1: computed itself); per forcing
+  // term, likewise.
+  std::vector<int> conjugate_of_, term_conjugate_of_;
 };
 
 }  // namespace gearrattle::core::internal

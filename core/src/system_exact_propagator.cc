@@ -48,7 +48,9 @@ struct Watched {
 
 class SystemExactPropagator final : public SystemPropagator {
  public:
-  explicit SystemExactPropagator(const SystemModel& model) : dynamics_(model) {
+  explicit SystemExactPropagator(const SystemModel& model)
+      : dynamics_(model), crossing_points_(kMaxSubdivisions + 1),
+        turning_points_(kMaxSubdivisions + 1) {
     statistics_.evaluations = 0;
     statistics_.root_searches = 0;
   }
@@ -66,9 +68,12 @@ class SystemExactPropagator final : public SystemPropagator {
     std::vector<int> watched;  // those that cross at s (within the root tolerance)
   };
 
-  ArcPoint At(const SystemArc& arc, double s) {
+  // The point at s into `p`, one of the scratch points below (an evaluation then
+  // allocates nothing once they have the arc's sizes).
+  const ArcPoint& At(const SystemArc& arc, double s, ArcPoint* p) {
     ++statistics_.evaluations;
-    return arc.At(s);
+    arc.At(s, p);
+    return *p;
   }
   std::vector<Watched> WatchedFunctions(const SystemArc& arc, RegionKey key) const;
   double Phi(const SystemArc& arc, const Watched& w, const ArcPoint& p, int n) const {
@@ -95,6 +100,10 @@ class SystemExactPropagator final : public SystemPropagator {
   SystemDynamics dynamics_;
   SolverStatistics statistics_;
   std::string failure_;
+  // Scratch points: the scan's two ends, one per subdivision depth of the crossing and
+  // the turning-point searches, the root finder's iterate and the arc's end.
+  ArcPoint scan_left_, scan_right_, scan_end_, root_point_, end_point_;
+  std::vector<ArcPoint> crossing_points_, turning_points_;
 };
 
 std::vector<Watched> SystemExactPropagator::WatchedFunctions(const SystemArc& arc,
@@ -134,7 +143,7 @@ double SystemExactPropagator::LocateZero(const SystemArc& arc, const ArcFunction
   }
   return FindSignChangeWithSlope(
       [&](double s) {
-        const ArcPoint p = At(arc, s);
+        const ArcPoint& p = At(arc, s, &root_point_);
         return std::pair(value(p), sign * arc.Value(f, p, n + 1));
       },
       left.s, right.s, lo_value, sign * arc.Value(f, left, n + 1), TimeTolerance(tau0 + right.s));
@@ -164,7 +173,7 @@ std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, co
     // One turning point of phi: split there, phi is monotone on each side.
     const double turn = LocateZero(arc, w.functional, 0.0, w.sign, 1, left, right, arc.tau0());
     if (turn > left.s && turn < right.s) {
-      const ArcPoint middle = At(arc, turn);
+      const ArcPoint& middle = At(arc, turn, &crossing_points_[depth]);
       if (auto first = CrossingIn(arc, w, left, middle, depth + 1)) return first;
       return CrossingIn(arc, w, middle, right, depth + 1);
     }
@@ -173,7 +182,7 @@ std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, co
     if (!(phi_right < 0.0)) return std::nullopt;
     return LocateZero(arc, w.functional, -w.sign * w.stop, w.sign, 0, left, right, arc.tau0());
   }
-  const ArcPoint middle = At(arc, left.s + 0.5 * h);
+  const ArcPoint& middle = At(arc, left.s + 0.5 * h, &crossing_points_[depth]);
   if (auto first = CrossingIn(arc, w, left, middle, depth + 1)) return first;
   return CrossingIn(arc, w, middle, right, depth + 1);
 }
@@ -191,12 +200,12 @@ void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int coordinate
   if (simple || depth >= kMaxSubdivisions) {
     if (!(rate_left * rate_right < 0.0)) return;
     const double s = LocateZero(arc, f, 0.0, 1.0, 1, left, right, arc.tau0());
-    const ArcPoint p = At(arc, s);
+    const ArcPoint& p = At(arc, s, &root_point_);
     observer->OnTurningPoint(time_origin + (arc.tau0() + s), coordinate, arc.Value(f, p, 0),
                              rate_left > 0.0);
     return;
   }
-  const ArcPoint middle = At(arc, left.s + 0.5 * h);
+  const ArcPoint& middle = At(arc, left.s + 0.5 * h, &turning_points_[depth]);
   TurningPointsIn(arc, coordinate, f, left, middle, time_origin, observer, depth + 1);
   TurningPointsIn(arc, coordinate, f, middle, right, time_origin, observer, depth + 1);
 }
@@ -230,9 +239,11 @@ SystemExactPropagator::Crossing SystemExactPropagator::Scan(const SystemArc& arc
   const double piece = kPieceRadians / FastestRate(dynamics_, arc.region());
   const bool turning = observer != nullptr && observer->WantsTurningPoints();
   Crossing crossing;
-  ArcPoint left = At(arc, 0.0);
+  ArcPoint& left = scan_left_;
+  ArcPoint& right = scan_right_;
+  At(arc, 0.0, &left);
   while (left.s < s_max) {
-    const ArcPoint right = At(arc, std::min(left.s + piece, s_max));
+    At(arc, std::min(left.s + piece, s_max), &right);
     for (int i = 0; i < static_cast<int>(watched.size()); ++i) {
       const std::optional<double> s = CrossingIn(arc, watched[i], left, right, 0);
       if (!s) continue;
@@ -246,10 +257,12 @@ SystemExactPropagator::Crossing SystemExactPropagator::Scan(const SystemArc& arc
     }
     if (crossing.watched.empty()) {
       if (turning) ReportTurningPoints(arc, left, right, time_origin, observer);
-      left = right;
+      std::swap(left, right);
       continue;
     }
-    if (turning) ReportTurningPoints(arc, left, At(arc, crossing.s), time_origin, observer);
+    if (turning) {
+      ReportTurningPoints(arc, left, At(arc, crossing.s, &scan_end_), time_origin, observer);
+    }
     return crossing;
   }
   crossing.s = s_max;
@@ -262,13 +275,13 @@ void SystemExactPropagator::Deliver(const SystemArc& arc, RegionKey key, double 
     const double t = observer->NextSampleTime();
     const double s = (t - time_origin) - arc.tau0();
     if (!(s < s_end)) break;
-    const ArcPoint p = At(arc, std::max(s, 0.0));
+    const ArcPoint& p = At(arc, std::max(s, 0.0), &root_point_);
     observer->OnSample(t, key, arc.Displacement(p), arc.Velocity(p), arc.Acceleration(p));
   }
   if (observer->WantsQuadrature()) {
     const double piece = 1.0 / (kQuadraturePiecesPerRadian * FastestRate(dynamics_, arc.region()));
     ForEachQuadratureNode(0.0, s_end, piece, [&](double s, double weight) {
-      const ArcPoint p = At(arc, s);
+      const ArcPoint& p = At(arc, s, &root_point_);
       observer->OnQuadratureNode(key, arc.tau0() + s, weight, arc.Displacement(p), arc.Velocity(p));
     });
   }
@@ -318,7 +331,7 @@ RunOutcome SystemExactPropagator::Advance(std::int64_t period_index, double tau_
     const bool switched = !crossing.watched.empty();
     const double s_end = crossing.s;
     const double tau_next = switched ? tau + s_end : tau_end;
-    const ArcPoint end = At(arc, s_end);
+    const ArcPoint& end = At(arc, s_end, &end_point_);
     state->q = arc.Displacement(end);
     state->v = arc.Velocity(end);
     if (observer != nullptr) {
