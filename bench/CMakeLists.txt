@@ -3,7 +3,9 @@
 add_executable(gearrattle-bench gearrattle_bench.cc dynamics_bench.cc peer_orbits.cc system_bench.cc)
 target_link_libraries(gearrattle-bench PRIVATE gearrattle::core benchmark::benchmark
                       gearrattle::warnings)
-target_include_directories(gearrattle-bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# The test models (tests/unit/system_test_models.h) are the benchmarks' systems too.
+target_include_directories(gearrattle-bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src
+                           ${PROJECT_SOURCE_DIR}/tests/unit)
 
 # gearrattle-metrics-bench: the cost of the server's /metrics counting (server/src/metrics.h).
 if(TARGET gearrattle::server)

@@ -11,22 +11,10 @@
 #include "gearrattle/system.h"
 #include "gearrattle/system_continuation.h"
 #include "gearrattle/system_steady_state.h"
+#include "system_test_models.h"  // IdlerTrain: examples/systems/idler_train.json in code
 
 namespace gearrattle::core {
 namespace {
-
-// examples/systems/idler_train.json (the benchmark must not read files: the same numbers).
-SystemModel IdlerTrain(double frequency_hz) {
-  SystemModel s;
-  s.coordinates = {"idler", "output"};
-  s.mass = {{0.111, 0.0}, {0.0, 0.2}};
-  s.clearances = {{"input-idler mesh", {-1.0, 0.0}, 50e-6, -50e-6, 1e8, 300.0},
-                  {"idler-output mesh", {1.0, -1.0}, 50e-6, -50e-6, 1e8, 300.0}};
-  s.forcing.frequency_hz = frequency_hz;
-  s.forcing.mean = {0.0, -60.0};
-  s.forcing.harmonics = {{1, {-5.55, -10.0}, {0.0, 0.0}}};
-  return s;
-}
 
 void IdlerTrainSteadyState(benchmark::State& state, SolverKind kind) {
   const SystemModel system = IdlerTrain(2400.0);

@@ -46,6 +46,7 @@ add_library(gearrattle_core
   src/system_parameter.cc
   src/system_simulate.cc
   src/system_steady_state.cc
+  src/strobe_accelerator.cc
   src/system_strobe.cc
   src/system_validation.cc
   src/tangent.cc

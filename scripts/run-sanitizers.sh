@@ -25,7 +25,7 @@ asan_tests=(sweep_test sweep_plan_test steady_state_test exact_solver_test cvode
             floquet_test periodic_orbit_test continuation_test lyapunov_test bifurcation_test
             rattle_test mesh_stiffness_test power_integrals_test system_arc_test system_engine_test
             system_lyapunov_test system_continuation_test system_simulate_test system_bifurcation_test averaged_metrics_test
-            spectrum_test
+            spectrum_test strobe_accelerator_test
             system_service_test
             service_test dynamics_service_test
             gearbox_service_test)

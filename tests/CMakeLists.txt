@@ -24,6 +24,7 @@ endforeach()
 target_link_libraries(mesh_stiffness_test PRIVATE Eigen3::Eigen)
 # The system engine's internals are Eigen types.
 foreach(test system_arc_test system_engine_test system_lyapunov_test system_continuation_test
+             strobe_accelerator_test
              system_simulate_test system_bifurcation_test spectrum_test)
   if(TARGET ${test})
     target_link_libraries(${test} PRIVATE Eigen3::Eigen)

@@ -82,9 +82,11 @@ int TruePeriod(const std::deque<State>& history, int k, const StrobeTest<State>&
   return k;
 }
 
-// The stroboscopic iteration: x_0 = initial, x_(n+1) = P(x_n) by `advance(n, &x)` (a
-// RunOutcome), until the last strobe points repeat with a period k <= max_multiplicity
-// (reported as its TruePeriod), or max_periods.
+// The stroboscopic iteration: x_0 = initial, x_(n+1) = P(x_n) by `advance(n, &x, &restart)`
+// (a RunOutcome), until the last strobe points repeat with a period k <= max_multiplicity
+// (reported as its TruePeriod), or max_periods. An advance that puts x somewhere other
+// than P(x) (a Newton step) sets `restart`: the points before it say nothing of the new
+// sequence's period, and the history starts again from x.
 template <typename State>
 struct StrobeIteration {
   RunOutcome outcome = RunOutcome::kCompleted;
@@ -101,9 +103,11 @@ StrobeIteration<State> IterateStrobes(const State& initial, int max_periods, int
   const std::size_t history_size = 2 * static_cast<std::size_t>(max_multiplicity);
   State state = initial;
   while (it.periods < max_periods) {
-    it.outcome = advance(it.periods, &state);
+    bool restart = false;
+    it.outcome = advance(it.periods, &state, &restart);
     if (it.outcome != RunOutcome::kCompleted) return it;
     ++it.periods;
+    if (restart) it.history.clear();
     it.history.push_back(state);
     if (it.history.size() > history_size) it.history.pop_front();
     if (it.periods < 2) continue;

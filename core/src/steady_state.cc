@@ -141,7 +141,7 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
   const internal::StrobeIteration<State> iterated = internal::IterateStrobes(
       options.initial_state, options.max_periods, options.max_multiplicity,
       internal::GearPairStrobeTest(x_tolerance, v_tolerance, model.NaturalFrequency()),
-      [&](int n, State* state) {
+      [&](int n, State* state, bool* /*restart: never, plain iteration*/) {
         const RunOutcome outcome = propagator->Advance(n, 0.0, period, &phase_state, nullptr, cancel);
         *state = phase_state.state;
         return outcome;

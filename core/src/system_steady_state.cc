@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "system_orbit_observer.h"
 #include "system_propagator.h"
 #include "system_strobe.h"
+#include "strobe_accelerator.h"
 
 namespace gearrattle::core {
 namespace {
@@ -65,12 +67,32 @@ SystemSteadyResult SolveSystemSteadyState(const SystemModel& system,
   const internal::StrobeTest<Vector> test = internal::SystemStrobeTest(tolerance, rate, n);
   Vector initial(2 * n);
   initial << phase.q, phase.v;
+  internal::StrobeAccelerator accelerator(test, tolerance, length, options.newton_acceleration);
   const internal::StrobeIteration<Vector> iterated = internal::IterateStrobes(
-      initial, options.max_periods, options.max_multiplicity, test, [&](int p, Vector* y) {
-        const RunOutcome outcome = propagator->Advance(p, 0.0, period, &phase, nullptr, cancel);
+      initial, options.max_periods, options.max_multiplicity, test,
+      [&](int p, Vector* y, bool* restart) {
+        const Vector before = *y;
+        if (!accelerator.WantsJump()) {
+          const RunOutcome outcome = propagator->Advance(p, 0.0, period, &phase, nullptr, cancel);
+          *y << phase.q, phase.v;
+          accelerator.Observe(before, *y);
+          return outcome;
+        }
+        // One period with its tangent map, then the Newton step on x = P(x) from it.
+        internal::SystemTangentObserver tangent(2 * n);
+        const RunOutcome outcome = propagator->Advance(p, 0.0, period, &phase, &tangent, cancel);
         *y << phase.q, phase.v;
+        if (outcome != RunOutcome::kCompleted) return outcome;
+        if (const std::optional<Vector> jumped = accelerator.Jump(before, *y, tangent.map())) {
+          *y = *jumped;
+          phase.q = y->head(n);
+          phase.v = y->tail(n);
+          phase.region = dynamics.RegionOf(phase.q, phase.v);
+          *restart = true;
+        }
         return outcome;
       });
+  result.newton_steps = accelerator.jumps();
   result.statistics = propagator->statistics();
   if (iterated.outcome != RunOutcome::kCompleted) {
     result.outcome = FromRun(iterated.outcome);
@@ -93,14 +115,26 @@ SystemSteadyResult SolveSystemSteadyState(const SystemModel& system,
     result.strobe_states.emplace_back(y.data(), y.data() + y.size());
   }
 
+  // An orbit reached through Newton steps is checked for stability whether or not the
+  // caller asked for the multipliers: Newton lands on unstable orbits as readily, and the
+  // plain iteration (the definition of this result) only reaches attracting ones.
+  const bool check_stability = result.converged() && result.newton_steps > 0;
   const RunOutcome described = internal::DescribeSystemOrbit(
-      propagator.get(), length, k, &phase, options.compute_floquet && result.converged(), cancel,
-      &result);
+      propagator.get(), length, k, &phase,
+      (options.compute_floquet || check_stability) && result.converged(), cancel, &result);
   if (described != RunOutcome::kCompleted) {
     result.outcome = FromRun(described);
     result.message = described == RunOutcome::kCancelled ? "cancelled by the caller"
                                                          : propagator->failure_message();
+  } else if (check_stability && !result.floquet.stable) {
+    SystemSteadyOptions plain = options;
+    plain.newton_acceleration = false;
+    SystemSteadyResult rerun = SolveSystemSteadyState(system, plain, cancel);
+    rerun.newton_steps = -result.newton_steps;
+    result = std::move(rerun);
+    return finish();
   }
+  if (!options.compute_floquet) result.floquet = SystemFloquet{};
   result.statistics = propagator->statistics();
   return finish();
 }

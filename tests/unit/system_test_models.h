@@ -44,4 +44,18 @@ inline SystemModel Nlvib(double w) {
   return s;
 }
 
+// The two-mesh idler train of examples/systems/idler_train.json (idler and output on
+// two backlashes of +-50 um, the input's motion prescribed), forced at `frequency_hz`.
+inline SystemModel IdlerTrain(double frequency_hz) {
+  SystemModel s;
+  s.coordinates = {"idler", "output"};
+  s.mass = {{0.111, 0.0}, {0.0, 0.2}};
+  s.clearances = {{"input-idler mesh", {-1.0, 0.0}, 50e-6, -50e-6, 1e8, 300.0},
+                  {"idler-output mesh", {1.0, -1.0}, 50e-6, -50e-6, 1e8, 300.0}};
+  s.forcing.frequency_hz = frequency_hz;
+  s.forcing.mean = {0.0, -60.0};
+  s.forcing.harmonics = {{1, {-5.55, -10.0}, {0.0, 0.0}}};
+  return s;
+}
+
 }  // namespace gearrattle::core

@@ -27,6 +27,10 @@ struct SystemSteadyOptions {
   // (CVODE) of the clearances' length scale (SystemLengthScale).
   double tolerance = 0.0;
   bool compute_floquet = true;
+  // Newton steps on the stroboscopic map once it contracts onto a period-1 orbit
+  // (strobe_accelerator.h): the same orbit in a third of the periods. false: plain
+  // iteration only.
+  bool newton_acceleration = true;
   // Records every violation ("options.*", "initial_state.q[i]", ...), given N.
   void CheckInto(ViolationCollector* violations, int coordinates) const;
 };
@@ -67,6 +71,9 @@ struct SystemSteadyResult {
   SteadyOutcome outcome = SteadyOutcome::kNotConverged;
   std::string message;
   int periods_to_converge = -1;
+  // Newton steps taken on the way (SystemSteadyOptions); -k when k steps led to an
+  // unstable orbit and the result is the plain iteration's, run again from the start.
+  int newton_steps = 0;
   int multiplicity = -1;
   // The k strobe states (q then q', 2N each), the last at t = n T.
   std::vector<std::vector<double>> strobe_states;
