@@ -42,84 +42,137 @@ Complexd Convolution(Complexd lambda, Complexd mu, double s, Complexd e_lambda, 
 
 }  // namespace
 
-SystemArc::SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& region,
-                     double tau0, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0)
-    : region_(region), tau0_(tau0), n_(dynamics.size()),
-      r_(region.free_directions()), m_(region.modes()), q0_(q0), v0_(v0) {
-  const Eigen::MatrixXd& split = region.SplitOf();
-  const int nw = n_ - r_;
-  a0_ = split.topRows(r_) * q0;
-  a0_rate_ = split.topRows(r_) * v0;
-  if (m_ > 0) {
-    Eigen::VectorXd y(m_);
-    y << split.bottomRows(nw) * q0, split.bottomRows(nw) * v0;
-    eta0_ = region.V_inverse() * y.cast<Complexd>();
-  }
+RegionArcConstants::RegionArcConstants(const SystemDynamics& dynamics,
+                                       const RegionDecomposition& region_)
+    : region(region_), n(dynamics.size()), r(region_.free_directions()), m(region_.modes()) {
   const std::vector<ForcingTerm>& terms = dynamics.forcing();
-  for (std::size_t t = 0; t < terms.size(); ++t) {
-    const Complexd phase = std::exp(terms[t].rate * tau0);
-    rates_.push_back(terms[t].rate);
-    modal_.push_back(region.modal_forcing()[t] * phase);
-    free_.push_back(region.free_forcing()[t] * phase);
-  }
-  v_rows_ = region.V();
+  for (const ForcingTerm& term : terms) rates.push_back(term.rate);
   const Eigen::VectorXcd& lambda = region.eigenvalues();
   // Conjugate pairs: the state is real, so a mode whose eigenvalue and eigenvector are the
   // conjugates of an earlier one's (Eigen's solver returns them so, adjacent) moves as
   // that mode's conjugate, given that the forcing's terms come in conjugate pairs as well
   // (SystemDynamics writes each harmonic as e^(+i w t) and e^(-i w t)). Half the work.
-  term_conjugate_of_.assign(terms.size(), -1);
+  term_conjugate_of.assign(terms.size(), -1);
   bool forcing_paired = true;
   for (std::size_t t = 0; t < terms.size(); ++t) {
     if (terms[t].rate.imag() == 0.0) continue;
     if (t > 0 && terms[t].rate == std::conj(terms[t - 1].rate) &&
-        term_conjugate_of_[t - 1] < 0 && terms[t - 1].rate.imag() != 0.0) {
-      term_conjugate_of_[t] = static_cast<int>(t - 1);
+        term_conjugate_of[t - 1] < 0 && terms[t - 1].rate.imag() != 0.0) {
+      term_conjugate_of[t] = static_cast<int>(t - 1);
     } else if (t + 1 >= terms.size() || terms[t + 1].rate != std::conj(terms[t].rate)) {
       forcing_paired = false;
     }
   }
-  conjugate_of_.assign(static_cast<std::size_t>(m_), -1);
-  for (int k = 1; forcing_paired && k < m_; ++k) {
-    if (lambda(k).imag() != 0.0 && conjugate_of_[static_cast<std::size_t>(k - 1)] < 0 &&
+  conjugate_of.assign(static_cast<std::size_t>(m), -1);
+  for (int k = 1; forcing_paired && k < m; ++k) {
+    if (lambda(k).imag() != 0.0 && conjugate_of[static_cast<std::size_t>(k - 1)] < 0 &&
         lambda(k) == std::conj(lambda(k - 1)) &&
         region.V().col(k) == region.V().col(k - 1).conjugate()) {
-      conjugate_of_[static_cast<std::size_t>(k)] = k - 1;
+      conjugate_of[static_cast<std::size_t>(k)] = k - 1;
     }
   }
-  lambda_abs_ = lambda.cwiseAbs();
-  secular_.assign(static_cast<std::size_t>(m_), false);
-  for (int k = 0; k < m_; ++k) secular_[static_cast<std::size_t>(k)] = lambda(k) == 0.0;
-  for (std::size_t t = 0; t < rates_.size(); ++t) {
-    rate_abs_.push_back(std::abs(rates_[t]));
-    modal_abs_.push_back(modal_[t].cwiseAbs());
-    Eigen::VectorXcd inverse = Eigen::VectorXcd::Zero(m_);
-    for (int k = 0; k < m_; ++k) {
-      const Complexd gap = rates_[t] - lambda(k);
+  lambda_abs = lambda.cwiseAbs();
+  secular.assign(static_cast<std::size_t>(m), false);
+  for (int k = 0; k < m; ++k) secular[static_cast<std::size_t>(k)] = lambda(k) == 0.0;
+  for (std::size_t t = 0; t < rates.size(); ++t) {
+    const Complexd mu = rates[t];
+    rate_abs.push_back(std::abs(mu));
+    modal_abs.push_back(region.modal_forcing()[t].cwiseAbs());
+    Eigen::VectorXcd inverse = Eigen::VectorXcd::Zero(m);
+    std::vector<bool> with(static_cast<std::size_t>(m), false);
+    for (int k = 0; k < m; ++k) {
+      const Complexd gap = mu - lambda(k);
       if (gap != 0.0) inverse(k) = 1.0 / gap;
-      if (Resonant(k, t) && modal_[t](k) != 0.0) secular_[static_cast<std::size_t>(k)] = true;
+      with[static_cast<std::size_t>(k)] =
+          lambda(k) == 0.0 || std::abs(mu - lambda(k)) < 1e-9 * (std::abs(mu) + std::abs(lambda(k)));
+      if (with[static_cast<std::size_t>(k)] && region.modal_forcing()[t](k) != 0.0) {
+        secular[static_cast<std::size_t>(k)] = true;
+      }
     }
-    inverse_gap_.push_back(std::move(inverse));
+    inverse_gap.push_back(std::move(inverse));
+    resonant.push_back(std::move(with));
+  }
+  for (const SystemElement& e : dynamics.elements()) elements.push_back(Shape(e.direction));
+  for (int i = 0; i < n; ++i) coordinates.push_back(Shape(Eigen::VectorXd::Unit(n, i)));
+}
+
+ArcFunctionalShape RegionArcConstants::Shape(const Eigen::VectorXd& c) const {
+  ArcFunctionalShape f;
+  f.direction = c;
+  const int nw = n - r;
+  if (m > 0) {
+    const Eigen::RowVectorXcd cw = (c.transpose() * region.W()).cast<Complexd>();
+    f.modal = cw * region.V().topRows(nw);
+    f.modal_abs = f.modal.cwiseAbs();
+    f.modal_rate = cw * region.V().bottomRows(nw);
+  }
+  if (r > 0) f.free = c.transpose() * region.Z();
+  const Eigen::VectorXcd& lambda = region.eigenvalues();
+  for (std::size_t t = 0; t < rates.size(); ++t) {
+    Complexd forced = 0.0;
+    for (int k = 0; k < m; ++k) {
+      if (resonant[t][static_cast<std::size_t>(k)]) continue;
+      forced += f.modal(k) * region.modal_forcing()[t](k) / (rates[t] - lambda(k));
+    }
+    f.forced.push_back(std::abs(forced));
+    f.free_forced.push_back(
+        r > 0 ? std::abs((f.free.cast<Complexd>() * region.free_forcing()[t]).value()) : 0.0);
+  }
+  return f;
+}
+
+SystemArc::SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& region,
+                     double tau0, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0)
+    : owned_(std::make_shared<RegionArcConstants>(dynamics, region)) {
+  Restart(*owned_, tau0, q0, v0);
+}
+
+void SystemArc::Restart(const RegionArcConstants& constants, double tau0,
+                        const Eigen::VectorXd& q0, const Eigen::VectorXd& v0) {
+  c_ = &constants;
+  const RegionDecomposition& region = constants.region;
+  tau0_ = tau0;
+  n_ = constants.n;
+  r_ = constants.r;
+  m_ = constants.m;
+  q0_ = q0;
+  v0_ = v0;
+  const Eigen::MatrixXd& split = region.SplitOf();
+  const int nw = n_ - r_;
+  a0_.noalias() = split.topRows(r_) * q0;
+  a0_rate_.noalias() = split.topRows(r_) * v0;
+  if (m_ > 0) {
+    eta0_.resize(m_);
+    eta0_.noalias() = region.V_inverse().leftCols(nw) * (split.bottomRows(nw) * q0).cast<Complexd>();
+    eta0_.noalias() += region.V_inverse().rightCols(nw) * (split.bottomRows(nw) * v0).cast<Complexd>();
+  }
+  const std::size_t terms = constants.rates.size();
+  modal_.resize(terms);
+  free_.resize(terms);
+  for (std::size_t t = 0; t < terms; ++t) {
+    const Complexd phase = std::exp(constants.rates[t] * tau0);
+    modal_[t] = region.modal_forcing()[t] * phase;
+    free_[t] = region.free_forcing()[t] * phase;
   }
 }
 
 void SystemArc::At(double s, ArcPoint* point) const {
   ArcPoint& p = *point;
   p.s = s;
-  const std::size_t terms = rates_.size();
+  const std::size_t terms = c_->rates.size();
   p.e_mu.resize(static_cast<Eigen::Index>(terms));
   Eigen::VectorXcd& e_mu = p.e_mu;
   for (std::size_t t = 0; t < terms; ++t) {
-    const int partner = term_conjugate_of_[t];
+    const int partner = c_->term_conjugate_of[t];
     e_mu(t) = partner >= 0 ? std::conj(e_mu(partner))
-                           : std::exp(rates_[t] * s);
+                           : std::exp(c_->rates[t] * s);
   }
   if (m_ > 0) {
-    const Eigen::VectorXcd& lambda = region_.eigenvalues();
+    const Eigen::VectorXcd& lambda = c_->region.eigenvalues();
     p.delta_eta.resize(m_);
     for (int d = 0; d < 4; ++d) p.eta[d].resize(m_);
     for (int k = 0; k < m_; ++k) {
-      if (const int j = conjugate_of_[static_cast<std::size_t>(k)]; j >= 0) {
+      if (const int j = c_->conjugate_of[static_cast<std::size_t>(k)]; j >= 0) {
         p.delta_eta(k) = std::conj(p.delta_eta(j));
         for (int d = 0; d < 4; ++d) p.eta[d](k) = std::conj(p.eta[d](j));
         continue;
@@ -136,11 +189,11 @@ void SystemArc::At(double s, ArcPoint* point) const {
       for (std::size_t t = 0; t < terms; ++t) {
         const Complexd g = modal_[t](k);
         if (g == 0.0) continue;
-        delta += g * Convolution(lambda(k), rates_[t], s, e_lambda, e_mu(t), inverse_gap_[t](k));
+        delta += g * Convolution(lambda(k), c_->rates[t], s, e_lambda, e_mu(t), c_->inverse_gap[t](k));
         const Complexd ge = g * e_mu(t);
         forced[0] += ge;
-        forced[1] += ge * rates_[t];
-        forced[2] += ge * rates_[t] * rates_[t];
+        forced[1] += ge * c_->rates[t];
+        forced[2] += ge * c_->rates[t] * c_->rates[t];
       }
       p.delta_eta(k) = delta;
       p.eta[0](k) = eta0_(k) + delta;
@@ -154,8 +207,8 @@ void SystemArc::At(double s, ArcPoint* point) const {
     p.a[3].setZero(r_);
     Complexd phi1 = 1.0, phi2 = 0.5;
     for (std::size_t t = 0; t < terms; ++t) {
-      const Complexd mu = rates_[t];
-      if (term_conjugate_of_[t] >= 0) {
+      const Complexd mu = c_->rates[t];
+      if (c_->term_conjugate_of[t] >= 0) {
         // The conjugate term's phi, computed just before (pairs are adjacent).
         phi1 = std::conj(phi1);
         phi2 = std::conj(phi2);
@@ -178,71 +231,55 @@ void SystemArc::At(double s, ArcPoint* point) const {
 Eigen::VectorXd SystemArc::Displacement(const ArcPoint& p) const {
   const int nw = n_ - r_;
   Eigen::VectorXd q = q0_;
-  if (r_ > 0) q += region_.Z() * p.delta_a;
-  if (m_ > 0) q += region_.W() * (v_rows_.topRows(nw) * p.delta_eta).real();
+  if (r_ > 0) q += c_->region.Z() * p.delta_a;
+  if (m_ > 0) q += c_->region.W() * (c_->region.V().topRows(nw) * p.delta_eta).real();
   return q;
 }
 
 Eigen::VectorXd SystemArc::Velocity(const ArcPoint& p) const {
   const int nw = n_ - r_;
   Eigen::VectorXd v = v0_;
-  if (r_ > 0) v += region_.Z() * p.delta_a_rate;
-  if (m_ > 0) v += region_.W() * (v_rows_.bottomRows(nw) * p.delta_eta).real();
+  if (r_ > 0) v += c_->region.Z() * p.delta_a_rate;
+  if (m_ > 0) v += c_->region.W() * (c_->region.V().bottomRows(nw) * p.delta_eta).real();
   return v;
 }
 
 Eigen::VectorXd SystemArc::Acceleration(const ArcPoint& p) const {
   const int nw = n_ - r_;
   Eigen::VectorXd a = Eigen::VectorXd::Zero(n_);
-  if (r_ > 0) a += region_.Z() * p.a[2];
-  if (m_ > 0) a += region_.W() * (v_rows_.bottomRows(nw) * p.eta[1]).real();
+  if (r_ > 0) a += c_->region.Z() * p.a[2];
+  if (m_ > 0) a += c_->region.W() * (c_->region.V().bottomRows(nw) * p.eta[1]).real();
   return a;
 }
 
-bool SystemArc::Resonant(int k, std::size_t term) const {
-  const Complexd lambda = region_.eigenvalues()(k);
-  if (lambda == 0.0) return true;
-  const Complexd mu = rates_[term];
-  return std::abs(mu - lambda) < 1e-9 * (std::abs(mu) + std::abs(lambda));
+ArcFunctional SystemArc::Functional(const ArcFunctionalShape& shape) const {
+  ArcFunctional f;
+  f.shape = &shape;
+  f.value0 = shape.direction.dot(q0_);
+  f.rate0 = shape.direction.dot(v0_);
+  return f;
 }
 
 ArcFunctional SystemArc::Functional(const Eigen::VectorXd& c) const {
   ArcFunctional f;
-  const int nw = n_ - r_;
-  if (m_ > 0) {
-    const Eigen::RowVectorXcd cw = (c.transpose() * region_.W()).cast<Complexd>();
-    f.modal = cw * v_rows_.topRows(nw);
-    f.modal_abs = f.modal.cwiseAbs();
-    f.modal_rate = cw * v_rows_.bottomRows(nw);
-  }
-  if (r_ > 0) f.free = c.transpose() * region_.Z();
+  f.owned = std::make_shared<const ArcFunctionalShape>(c_->Shape(c));
+  f.shape = f.owned.get();
   f.value0 = c.dot(q0_);
   f.rate0 = c.dot(v0_);
-  const Eigen::VectorXcd& lambda = region_.eigenvalues();
-  for (std::size_t t = 0; t < rates_.size(); ++t) {
-    Complexd forced = 0.0;
-    for (int k = 0; k < m_; ++k) {
-      if (Resonant(k, t)) continue;
-      forced += f.modal(k) * modal_[t](k) / (rates_[t] - lambda(k));
-    }
-    f.forced.push_back(std::abs(forced));
-    f.free_forced.push_back(
-        r_ > 0 ? std::abs((f.free.cast<Complexd>() * free_[t]).value()) : 0.0);
-  }
   return f;
 }
 
 double SystemArc::Value(const ArcFunctional& f, const ArcPoint& p, int n) const {
   switch (n) {
     case 0:
-      return f.value0 + (m_ > 0 ? (f.modal * p.delta_eta).value().real() : 0.0) +
-             (r_ > 0 ? f.free.dot(p.delta_a) : 0.0);
+      return f.value0 + (m_ > 0 ? (f.shape->modal * p.delta_eta).value().real() : 0.0) +
+             (r_ > 0 ? f.shape->free.dot(p.delta_a) : 0.0);
     case 1:
-      return f.rate0 + (m_ > 0 ? (f.modal_rate * p.delta_eta).value().real() : 0.0) +
-             (r_ > 0 ? f.free.dot(p.delta_a_rate) : 0.0);
+      return f.rate0 + (m_ > 0 ? (f.shape->modal_rate * p.delta_eta).value().real() : 0.0) +
+             (r_ > 0 ? f.shape->free.dot(p.delta_a_rate) : 0.0);
     default:  // b^(n) = V_v eta^(n-1)
-      return (m_ > 0 ? (f.modal_rate * p.eta[n - 1]).value().real() : 0.0) +
-             (r_ > 0 ? f.free.dot(p.a[n]) : 0.0);
+      return (m_ > 0 ? (f.shape->modal_rate * p.eta[n - 1]).value().real() : 0.0) +
+             (r_ > 0 ? f.shape->free.dot(p.a[n]) : 0.0);
   }
 }
 
@@ -267,20 +304,20 @@ double Power(double x, int n) {
 double SystemArc::DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int n,
                                   double h) const {
   double bound = 0.0;
-  const std::size_t terms = rates_.size();
+  const std::size_t terms = c_->rates.size();
   for (int k = 0; k < m_; ++k) {
-    const double c = f.modal_abs(k);
+    const double c = f.shape->modal_abs(k);
     if (c == 0.0) continue;
-    const double l = lambda_abs_(k);
+    const double l = c_->lambda_abs(k);
     const double ln = Power(l, n);
-    if (secular_[static_cast<std::size_t>(k)]) {
+    if (c_->secular[static_cast<std::size_t>(k)]) {
       // eta^(n)(s + d) = lambda^n e^(lambda d) eta(s) + sum_tau G e^(mu s) d^n/dd^n E(d):
       // |d^n E| <= sum_j |lambda|^j |mu|^(n-1-j) + |lambda|^n d.
       double mode = ln * Modulus(p.eta[0](k));
       for (std::size_t t = 0; t < terms; ++t) {
-        const double g = modal_abs_[t](k);
+        const double g = c_->modal_abs[t](k);
         if (g == 0.0) continue;
-        const double mu = rate_abs_[t];
+        const double mu = c_->rate_abs[t];
         double e = ln * h;
         for (int j = 0; j < n; ++j) e += Power(l, j) * Power(mu, n - 1 - j);
         mode += g * e;
@@ -291,34 +328,34 @@ double SystemArc::DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int
     // The transient e^(lambda s) (eta(s) - forced part at s), which only decays.
     Complexd transient = p.eta[0](k);
     for (std::size_t t = 0; t < terms; ++t) {
-      transient -= modal_[t](k) * p.e_mu(t) * inverse_gap_[t](k);
+      transient -= modal_[t](k) * p.e_mu(t) * c_->inverse_gap[t](k);
     }
     bound += c * ln * Modulus(transient);
   }
   for (std::size_t t = 0; t < terms; ++t) {
-    const double mu = rate_abs_[t];
-    bound += Power(mu, n) * f.forced[t];
-    if (r_ > 0 && n >= 2) bound += Power(mu, n - 2) * f.free_forced[t];
+    const double mu = c_->rate_abs[t];
+    bound += Power(mu, n) * f.shape->forced[t];
+    if (r_ > 0 && n >= 2) bound += Power(mu, n - 2) * f.shape->free_forced[t];
   }
   return bound;
 }
 
 Eigen::MatrixXd SystemArc::Transition(double s) const {
   const int nw = n_ - r_;
-  const Eigen::MatrixXd& split = region_.SplitOf();
+  const Eigen::MatrixXd& split = c_->region.SplitOf();
   const Eigen::Index states = 2 * static_cast<Eigen::Index>(n_);
   Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(states, states);
   if (r_ > 0) {
-    const Eigen::MatrixXd zs = region_.Z() * split.topRows(r_);
+    const Eigen::MatrixXd zs = c_->region.Z() * split.topRows(r_);
     phi.topLeftCorner(n_, n_) += zs;
     phi.topRightCorner(n_, n_) += s * zs;
     phi.bottomRightCorner(n_, n_) += zs;
   }
   if (m_ > 0) {
-    const Eigen::VectorXcd exponentials = (region_.eigenvalues() * s).array().exp();
+    const Eigen::VectorXcd exponentials = (c_->region.eigenvalues() * s).array().exp();
     const Eigen::MatrixXd e =
-        (region_.V() * exponentials.asDiagonal() * region_.V_inverse()).real();
-    const Eigen::MatrixXd& w = region_.W();
+        (c_->region.V() * exponentials.asDiagonal() * c_->region.V_inverse()).real();
+    const Eigen::MatrixXd& w = c_->region.W();
     const Eigen::MatrixXd sb = split.bottomRows(nw);
     phi.topLeftCorner(n_, n_) += w * e.topLeftCorner(nw, nw) * sb;
     phi.topRightCorner(n_, n_) += w * e.topRightCorner(nw, nw) * sb;

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <Eigen/Dense>
 #include <vector>
 
@@ -34,24 +35,67 @@ struct ArcPoint {
   Eigen::VectorXcd e_mu;                // e^(mu s) per forcing term
 };
 
-// c^T q on an arc, with what its bounds need: its coefficients on the modes and the free
-// directions, its value and rate at the start, and per forcing term the amplitude of its
-// forced response.
-struct ArcFunctional {
+// c^T q on a region, with what its bounds need: its coefficients on the modes and the
+// free directions and, per forcing term, the amplitude of its forced response. The same
+// for every arc of the region.
+struct ArcFunctionalShape {
+  Eigen::VectorXd direction;       // c
   Eigen::RowVectorXcd modal;       // c^T W V_b
   Eigen::RowVectorXd modal_abs;    // |modal|, for the bounds
   Eigen::RowVectorXcd modal_rate;  // c^T W V_v (the rows of V for b')
   Eigen::RowVectorXd free;         // c^T Z
-  double value0 = 0.0, rate0 = 0.0;  // c^T q(0), c^T q'(0)
   std::vector<double> forced;  // |forced response amplitude| per term (non-resonant modes)
   std::vector<double> free_forced;  // |c^T Z R_tau| per term
 };
 
+// c^T q on one arc: its region's shape and its value and rate at the arc's start.
+struct ArcFunctional {
+  const ArcFunctionalShape* shape = nullptr;
+  std::shared_ptr<const ArcFunctionalShape> owned;  // set when the arc made the shape
+  double value0 = 0.0, rate0 = 0.0;  // c^T q(0), c^T q'(0)
+};
+
+// What the arcs of a region share and no arc changes, computed once per region (the
+// exact propagator keeps one per region it visits; building it per arc, with its
+// allocations and moduli, was a quarter of the engine's time): the rates and moduli the
+// bounds use, the conjugate pairs, and the shapes of the elements' gaps and of the
+// coordinates. |G_tk e^(mu tau0)| = |G_tk|: every forcing rate is imaginary or zero.
+struct RegionArcConstants {
+  RegionArcConstants(const SystemDynamics& dynamics, const RegionDecomposition& region);
+  ArcFunctionalShape Shape(const Eigen::VectorXd& c) const;
+
+  const RegionDecomposition& region;
+  int n = 0, r = 0, m = 0;
+  std::vector<Complexd> rates;
+  // |lambda_k|, |mu_t|, |G_tk|, 1 / (mu_t - lambda_k) (0 where they are equal), whether
+  // mode k is resonant with term t, and whether it grows secularly (lambda_k = 0, or
+  // resonant with a term that drives it).
+  Eigen::VectorXd lambda_abs;
+  std::vector<double> rate_abs;
+  std::vector<Eigen::VectorXd> modal_abs;
+  std::vector<Eigen::VectorXcd> inverse_gap;
+  std::vector<std::vector<bool>> resonant;
+  std::vector<bool> secular;
+  // Per mode, the earlier mode it is the conjugate of (-1: computed itself); per forcing
+  // term, likewise.
+  std::vector<int> conjugate_of, term_conjugate_of;
+  std::vector<ArcFunctionalShape> elements, coordinates;
+};
+
 class SystemArc {
  public:
-  // The region must be usable (RegionDecomposition::failure() empty).
+  // The region must be usable (RegionDecomposition::failure() empty). This form builds
+  // the region's constants for the one arc.
   SystemArc(const SystemDynamics& dynamics, const RegionDecomposition& region, double tau0,
             const Eigen::VectorXd& q0, const Eigen::VectorXd& v0);
+  SystemArc(const RegionArcConstants& constants, double tau0, const Eigen::VectorXd& q0,
+            const Eigen::VectorXd& v0) {
+    Restart(constants, tau0, q0, v0);
+  }
+  SystemArc() = default;
+  // A new arc in place, keeping this one's storage where the sizes match.
+  void Restart(const RegionArcConstants& constants, double tau0, const Eigen::VectorXd& q0,
+               const Eigen::VectorXd& v0);
 
   // The point at s, written into `p`: its vectors keep their storage when they already
   // have the arc's sizes, so that a caller reusing points allocates nothing (malloc and
@@ -67,6 +111,9 @@ class SystemArc {
   Eigen::VectorXd Velocity(const ArcPoint& p) const;
   Eigen::VectorXd Acceleration(const ArcPoint& p) const;
 
+  // c^T q on this arc: of a shape the region's constants hold (nothing is copied), or of
+  // any c (its shape made here).
+  ArcFunctional Functional(const ArcFunctionalShape& shape) const;
   ArcFunctional Functional(const Eigen::VectorXd& c) const;
   // The n-th derivative (0..3) of a functional at a point.
   double Value(const ArcFunctional& f, const ArcPoint& p, int n) const;
@@ -79,32 +126,19 @@ class SystemArc {
   Eigen::MatrixXd Transition(double s) const;
 
   double tau0() const { return tau0_; }
-  const RegionDecomposition& region() const { return region_; }
+  const RegionDecomposition& region() const { return c_->region; }
+  const RegionArcConstants& constants() const { return *c_; }
 
  private:
-  bool Resonant(int k, std::size_t term) const;
-
-  const RegionDecomposition& region_;
-  double tau0_;
-  int n_, r_, m_;
+  const RegionArcConstants* c_ = nullptr;
+  std::shared_ptr<const RegionArcConstants> owned_;
+  double tau0_ = 0.0;
+  int n_ = 0, r_ = 0, m_ = 0;
   Eigen::VectorXcd eta0_;
   Eigen::VectorXd q0_, v0_, a0_, a0_rate_;
-  // Per forcing term: its rate, and G and R with the phase e^(mu tau0) of the arc's start.
-  std::vector<Complexd> rates_;
+  // Per forcing term, G and R with the phase e^(mu tau0) of the arc's start.
   std::vector<Eigen::VectorXcd> modal_;
   std::vector<Eigen::VectorXcd> free_;
-  Eigen::MatrixXcd v_rows_;  // the first N - r rows of V (b), then the last (b')
-  // What the derivative bounds use at every call, constant over the arc: |lambda_k|,
-  // |mu_t|, |G_tk|, 1 / (mu_t - lambda_k) (0 where they are equal) and whether mode k grows
-  // secularly (lambda_k = 0, or resonant with a term that drives it).
-  Eigen::VectorXd lambda_abs_;
-  std::vector<double> rate_abs_;
-  std::vector<Eigen::VectorXd> modal_abs_;
-  std::vector<Eigen::VectorXcd> inverse_gap_;
-  std::vector<bool> secular_;
-  // Per mode, the earlier mode it is the conjugate of (-1: computed itself); per forcing
-  // term, likewise.
-  std::vector<int> conjugate_of_, term_conjugate_of_;
 };
 
 }  // namespace gearrattle::core::internal
