@@ -61,12 +61,15 @@ double FindSignChange(F&& f, double lo, double hi, double f_lo, double f_hi,
 // from one side. Any step that leaves the bracket, or fails to halve the step before the
 // last, is replaced by bisection; the bracket always holds a sign change, so what is found is what
 // FindSignChange would find, in about half the evaluations.
+// The same from a given first point of [lo, hi] (its value and slope): the search's
+// Newton steps start there instead of at lo, which pays where lo sits at a turning point
+// of f (zero slope: every step from it would be refused for bisection) and the far end
+// is close to the root.
 template <typename FD>
-double FindSignChangeWithSlope(FD&& fd, double lo, double hi, double f_lo, double slope_lo,
-                               double tolerance) {
+double FindSignChangeWithSlopeFrom(FD&& fd, double lo, double hi, double f_lo, double point,
+                                   double value, double slope, double tolerance) {
   const ReachedSignOfHi crossed{f_lo > 0.0};
   if (crossed(f_lo)) return lo;
-  double point = lo, value = f_lo, slope = slope_lo;
   // As in rtsafe: a Newton step is taken only while steps at least halve, step after step
   // (Newton converging from one side never halves the bracket, so that is not the test).
   double step_before = hi - lo, last_step = hi - lo;
@@ -96,6 +99,12 @@ double FindSignChangeWithSlope(FD&& fd, double lo, double hi, double f_lo, doubl
     slope = df;
   }
   return hi;
+}
+
+template <typename FD>
+double FindSignChangeWithSlope(FD&& fd, double lo, double hi, double f_lo, double slope_lo,
+                               double tolerance) {
+  return FindSignChangeWithSlopeFrom(fd, lo, hi, f_lo, lo, f_lo, slope_lo, tolerance);
 }
 
 // A few ulps of a time value (never zero, so the loop above ends).
