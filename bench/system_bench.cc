@@ -16,10 +16,11 @@
 namespace gearrattle::core {
 namespace {
 
-void IdlerTrainSteadyState(benchmark::State& state, SolverKind kind) {
+void IdlerTrainSteadyState(benchmark::State& state, SolverKind kind, bool newton) {
   const SystemModel system = IdlerTrain(2400.0);
   SystemSteadyOptions options;
   options.solver.kind = kind;
+  options.newton_acceleration = newton;
   SolverStatistics statistics;
   for (auto _ : state) {
     const SystemSteadyResult r = SolveSystemSteadyState(system, options);
@@ -30,8 +31,11 @@ void IdlerTrainSteadyState(benchmark::State& state, SolverKind kind) {
   state.counters["segments"] = static_cast<double>(statistics.segments);
   state.counters["evaluations"] = static_cast<double>(statistics.evaluations);
 }
-BENCHMARK_CAPTURE(IdlerTrainSteadyState, exact, SolverKind::kExact)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(IdlerTrainSteadyState, cvode, SolverKind::kCvode)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(IdlerTrainSteadyState, exact, SolverKind::kExact, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(IdlerTrainSteadyState, cvode, SolverKind::kCvode, true)->Unit(benchmark::kMillisecond);
+// The plain stroboscopic iteration, as the scipy peer iterates (no Newton steps).
+BENCHMARK_CAPTURE(IdlerTrainSteadyState, exact_plain, SolverKind::kExact, false)
+    ->Unit(benchmark::kMillisecond);
 
 // 200 points of the idler train's branch from 3.5 kHz down (max_step 0.002: the 200
 // points end before 1 kHz), events located on the way.

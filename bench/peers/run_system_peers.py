@@ -39,7 +39,10 @@ def main():
          "--frequency-hz", str(FREQUENCY_HZ), "--repetitions", str(args.peer_repetitions),
          "--json"], check=True, capture_output=True, text=True).stdout)
     exact = ours["IdlerTrainSteadyState/exact"]
+    plain = ours.get("IdlerTrainSteadyState/exact_plain")
     result = {"gearrattle_exact_s": exact, "gearrattle_cvode_s": ours["IdlerTrainSteadyState/cvode"],
+              "gearrattle_exact_plain_iteration_s": plain,
+              "ratio_scipy_over_exact_plain": peer["median_s"] / plain if plain else None,
               "continuation_200_points_s": ours.get("IdlerTrainContinuation"),
               "scipy_dop853_s": peer["median_s"], "scipy_periods": peer["periods"],
               "ratio_scipy_over_exact": peer["median_s"] / exact,
