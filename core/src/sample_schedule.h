@@ -42,6 +42,53 @@ class SampleSchedule {
   std::size_t listed_index_ = 0;
 };
 
+// The sampling half of a run's observer, shared by Simulate and SimulateSystem: the
+// schedule of sample times, the block filled between flushes and the counts. The observer
+// appends a sample to block() and calls Added(); an event is handed over through Event(),
+// which flushes first so that the sink sees samples and events in time order.
+template <typename Block, typename Sink>
+class BlockedSampleWriter {
+ public:
+  // `sample_times_s` and `sink` must outlive the writer.
+  BlockedSampleWriter(double t_end_s, double sample_dt_s,
+                      const std::vector<double>* sample_times_s, std::size_t block_size,
+                      Sink* sink)
+      : schedule_(t_end_s, sample_dt_s, sample_times_s), block_size_(block_size), sink_(sink) {}
+
+  double next() const { return schedule_.next(); }
+  Block& block() { return block_; }
+
+  void Added() {
+    ++samples_written_;
+    if (block_.size() >= block_size_) Flush();
+    schedule_.Pop();
+  }
+
+  template <typename Forward>
+  void Event(Forward forward) {
+    Flush();
+    forward(sink_);
+    ++events_written_;
+  }
+
+  void Flush() {
+    if (block_.empty()) return;
+    sink_->OnSamples(block_);
+    block_.clear();
+  }
+
+  std::int64_t samples_written() const { return samples_written_; }
+  std::int64_t events_written() const { return events_written_; }
+
+ private:
+  SampleSchedule schedule_;
+  std::size_t block_size_;
+  Sink* sink_;
+  Block block_;
+  std::int64_t samples_written_ = 0;
+  std::int64_t events_written_ = 0;
+};
+
 // Forcing periods are counted in doubles and int64; 2^53 keeps every count exact.
 inline constexpr double kMaxPeriodsPerRun = 9007199254740992.0;
 

@@ -18,44 +18,31 @@ namespace {
 class SinkObserver final : public internal::PropagationObserver {
  public:
   SinkObserver(const SimulationOptions& options, TrajectorySink* sink)
-      : options_(options),
-        schedule_(options.t_end_s, options.sample_dt_s, &options.sample_times_s),
-        sink_(sink) {
-    block_.reserve(options.block_size);
+      : report_events_(options.report_events),
+        writer_(options.t_end_s, options.sample_dt_s, &options.sample_times_s,
+                options.block_size, sink) {
+    writer_.block().reserve(options.block_size);
   }
 
-  double NextSampleTime() const override { return schedule_.next(); }
+  double NextSampleTime() const override { return writer_.next(); }
 
   void OnSample(const Sample& sample) override {
-    block_.push_back(sample);
-    ++samples_written_;
-    if (block_.size() >= options_.block_size) Flush();
-    schedule_.Pop();
+    writer_.block().push_back(sample);
+    writer_.Added();
   }
 
   void OnContactEvent(const ContactEvent& event) override {
-    if (!options_.report_events) return;
-    Flush();  // keep samples and events in time order for the sink
-    sink_->OnContactEvent(event);
-    ++events_written_;
+    if (!report_events_) return;
+    writer_.Event([&](TrajectorySink* sink) { sink->OnContactEvent(event); });
   }
 
-  void Flush() {
-    if (block_.empty()) return;
-    sink_->OnSamples(block_);
-    block_.clear();
-  }
-
-  std::int64_t samples_written() const { return samples_written_; }
-  std::int64_t events_written() const { return events_written_; }
+  void Flush() { writer_.Flush(); }
+  std::int64_t samples_written() const { return writer_.samples_written(); }
+  std::int64_t events_written() const { return writer_.events_written(); }
 
  private:
-  const SimulationOptions& options_;
-  internal::SampleSchedule schedule_;
-  TrajectorySink* sink_;
-  SampleBlock block_;
-  std::int64_t samples_written_ = 0;
-  std::int64_t events_written_ = 0;
+  bool report_events_;
+  internal::BlockedSampleWriter<SampleBlock, TrajectorySink> writer_;
 };
 
 }  // namespace

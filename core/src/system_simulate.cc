@@ -27,33 +27,31 @@ class SystemSinkObserver final : public internal::SystemObserver {
  public:
   SystemSinkObserver(const SystemSimulationOptions& options, int coordinates, int clearances,
                      SystemTrajectorySink* sink)
-      : options_(options),
-        schedule_(options.t_end_s, options.sample_dt_s, &options.sample_times_s),
-        sink_(sink) {
-    block_.coordinates = coordinates;
-    block_.clearances = clearances;
+      : report_events_(options.report_events),
+        writer_(options.t_end_s, options.sample_dt_s, &options.sample_times_s,
+                options.block_size, sink) {
+    writer_.block().coordinates = coordinates;
+    writer_.block().clearances = clearances;
   }
 
-  double NextSampleTime() const override { return schedule_.next(); }
+  double NextSampleTime() const override { return writer_.next(); }
 
   void OnSample(double t, RegionKey region, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                 const Eigen::VectorXd& a) override {
-    block_.t_s.push_back(t);
-    block_.q.insert(block_.q.end(), q.data(), q.data() + q.size());
-    block_.v.insert(block_.v.end(), v.data(), v.data() + v.size());
-    block_.a.insert(block_.a.end(), a.data(), a.data() + a.size());
-    for (int e = 0; e < block_.clearances; ++e) {
-      block_.contact.push_back(ContactOf(internal::StateOf(region, e)));
+    SystemSampleBlock& block = writer_.block();
+    block.t_s.push_back(t);
+    block.q.insert(block.q.end(), q.data(), q.data() + q.size());
+    block.v.insert(block.v.end(), v.data(), v.data() + v.size());
+    block.a.insert(block.a.end(), a.data(), a.data() + a.size());
+    for (int e = 0; e < block.clearances; ++e) {
+      block.contact.push_back(ContactOf(internal::StateOf(region, e)));
     }
-    ++samples_written_;
-    if (block_.size() >= options_.block_size) Flush();
-    schedule_.Pop();
+    writer_.Added();
   }
 
   void OnSwitch(double t, int element, ElementState before, ElementState after,
                 double gap_rate) override {
-    if (!options_.report_events) return;
-    Flush();  // samples and events reach the sink in time order
+    if (!report_events_) return;
     ClearanceEvent event;
     event.t_s = t;
     event.clearance = element;
@@ -61,26 +59,16 @@ class SystemSinkObserver final : public internal::SystemObserver {
     event.upper = (entering ? after : before) == ElementState::kUpper;
     event.transition = entering ? ContactTransition::kEnter : ContactTransition::kLeave;
     event.gap_rate = gap_rate;
-    sink_->OnClearanceEvent(event);
-    ++events_written_;
+    writer_.Event([&](SystemTrajectorySink* sink) { sink->OnClearanceEvent(event); });
   }
 
-  void Flush() {
-    if (block_.empty()) return;
-    sink_->OnSamples(block_);
-    block_.clear();
-  }
-
-  std::int64_t samples_written() const { return samples_written_; }
-  std::int64_t events_written() const { return events_written_; }
+  void Flush() { writer_.Flush(); }
+  std::int64_t samples_written() const { return writer_.samples_written(); }
+  std::int64_t events_written() const { return writer_.events_written(); }
 
  private:
-  const SystemSimulationOptions& options_;
-  internal::SampleSchedule schedule_;
-  SystemTrajectorySink* sink_;
-  SystemSampleBlock block_;
-  std::int64_t samples_written_ = 0;
-  std::int64_t events_written_ = 0;
+  bool report_events_;
+  internal::BlockedSampleWriter<SystemSampleBlock, SystemTrajectorySink> writer_;
 };
 
 // q'' of a state in its region at time t: M^-1 (f(t) + d_R - K_R q - C_R q').
