@@ -30,6 +30,7 @@ void IdlerTrainSteadyState(benchmark::State& state, SolverKind kind, bool newton
   }
   state.counters["segments"] = static_cast<double>(statistics.segments);
   state.counters["evaluations"] = static_cast<double>(statistics.evaluations);
+  state.counters["root_searches"] = static_cast<double>(statistics.root_searches);
 }
 BENCHMARK_CAPTURE(IdlerTrainSteadyState, exact, SolverKind::kExact, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(IdlerTrainSteadyState, cvode, SolverKind::kCvode, true)->Unit(benchmark::kMillisecond);

@@ -107,6 +107,40 @@ double FindSignChangeWithSlope(FD&& fd, double lo, double hi, double f_lo, doubl
   return FindSignChangeWithSlopeFrom(fd, lo, hi, f_lo, lo, f_lo, slope_lo, tolerance);
 }
 
+// A first guess at the sign change of f in [lo, hi] from the values and slopes at both
+// ends: the root of the cubic Hermite interpolant there, found on the cubic alone
+// (safeguarded Newton on [0, 1], no evaluation of f). The interpolant is within
+// h^4 max|f''''| / 384 of f, so on the short pieces of a scan the guess is good to many
+// digits where a Newton step from one end gains only a square. Needs f_lo and f_hi of
+// opposite signs; returns a point strictly inside (lo, hi), or NaN when there is none.
+inline double HermiteRootGuess(double lo, double hi, double f_lo, double d_lo, double f_hi,
+                               double d_hi) {
+  const double h = hi - lo;
+  if (!(h > 0.0) || !(f_lo * f_hi < 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  // p(t) = f_lo + b t + c t^2 + d t^3 on t in [0, 1].
+  const double b = h * d_lo;
+  const double c = 3.0 * (f_hi - f_lo) - 2.0 * h * d_lo - h * d_hi;
+  const double d = 2.0 * (f_lo - f_hi) + h * d_lo + h * d_hi;
+  const bool positive_first = f_lo > 0.0;
+  double t_lo = 0.0, t_hi = 1.0;
+  double t = f_lo / (f_lo - f_hi);  // the secant's root, inside (0, 1)
+  for (int iteration = 0; iteration < 12; ++iteration) {
+    const double p = f_lo + t * (b + t * (c + t * d));
+    if (p == 0.0) break;
+    ((p > 0.0) == positive_first ? t_lo : t_hi) = t;
+    const double dp = b + t * (2.0 * c + t * 3.0 * d);
+    double next = dp != 0.0 ? t - p / dp : 0.5 * (t_lo + t_hi);
+    if (!(next > t_lo && next < t_hi)) next = 0.5 * (t_lo + t_hi);
+    if (std::abs(next - t) <= 1e-15) {
+      t = next;
+      break;
+    }
+    t = next;
+  }
+  const double guess = lo + t * h;
+  return guess > lo && guess < hi ? guess : std::numeric_limits<double>::quiet_NaN();
+}
+
 // A few ulps of a time value (never zero, so the loop above ends).
 inline double TimeTolerance(double t) {
   return 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t) +

@@ -157,6 +157,10 @@ void SystemArc::Restart(const RegionArcConstants& constants, double tau0,
 }
 
 void SystemArc::At(double s, ArcPoint* point) const {
+  if (s == 0.0) {
+    AtStart(point);
+    return;
+  }
   ArcPoint& p = *point;
   p.s = s;
   const std::size_t terms = c_->rates.size();
@@ -224,6 +228,46 @@ void SystemArc::At(double s, ArcPoint* point) const {
       p.delta_a_rate += (free_[t] * (s * phi1)).real();
       p.a[2] += (free_[t] * e_mu(t)).real();
       p.a[3] += (free_[t] * (e_mu(t) * mu)).real();
+    }
+  }
+}
+
+// The arc's start, where every exponential is 1 and every increment 0: what At(0) gives,
+// without its exponentials and series (every arc's scan begins here).
+void SystemArc::AtStart(ArcPoint* point) const {
+  ArcPoint& p = *point;
+  p.s = 0.0;
+  const std::size_t terms = c_->rates.size();
+  p.e_mu.setOnes(static_cast<Eigen::Index>(terms));
+  if (m_ > 0) {
+    const Eigen::VectorXcd& lambda = c_->region.eigenvalues();
+    p.delta_eta.setZero(m_);
+    p.eta[0] = eta0_;
+    for (int d = 1; d < 4; ++d) p.eta[d].resize(m_);
+    for (int k = 0; k < m_; ++k) {
+      if (const int j = c_->conjugate_of[static_cast<std::size_t>(k)]; j >= 0) {
+        for (int d = 0; d < 4; ++d) p.eta[d](k) = std::conj(p.eta[d](j));
+        continue;
+      }
+      Complexd forced[3] = {0.0, 0.0, 0.0};  // sum G mu^j, j = 0..2
+      for (std::size_t t = 0; t < terms; ++t) {
+        const Complexd g = modal_[t](k);
+        if (g == 0.0) continue;
+        forced[0] += g;
+        forced[1] += g * c_->rates[t];
+        forced[2] += g * c_->rates[t] * c_->rates[t];
+      }
+      for (int d = 1; d < 4; ++d) p.eta[d](k) = lambda(k) * p.eta[d - 1](k) + forced[d - 1];
+    }
+  }
+  if (r_ > 0) {
+    p.delta_a.setZero(r_);
+    p.delta_a_rate.setZero(r_);
+    p.a[2].setZero(r_);
+    p.a[3].setZero(r_);
+    for (std::size_t t = 0; t < terms; ++t) {
+      p.a[2] += free_[t].real();
+      p.a[3] += (free_[t] * c_->rates[t]).real();
     }
   }
 }

@@ -117,7 +117,7 @@ class SystemArc {
   ArcFunctional Functional(const Eigen::VectorXd& c) const;
   // The n-th derivative (0..3) of a functional at a point.
   double Value(const ArcFunctional& f, const ArcPoint& p, int n) const;
-  // A bound on |d^n/ds^n f| over [p.s, p.s + h] (n = 2, 3, 4). Every mode has Re lambda
+  // A bound on |d^n/ds^n f| over [p.s, p.s + h] (n = 2 to 5). Every mode has Re lambda
   // <= 0 (the region is passive) and every forcing rate is imaginary or zero, which the
   // bounds use.
   double DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int n, double h) const;
@@ -132,6 +132,8 @@ class SystemArc {
  private:
   const RegionArcConstants* c_ = nullptr;
   std::shared_ptr<const RegionArcConstants> owned_;
+  void AtStart(ArcPoint* p) const;
+
   double tau0_ = 0.0;
   int n_ = 0, r_ = 0, m_ = 0;
   Eigen::VectorXcd eta0_;

@@ -4,12 +4,13 @@
 //
 // In a region every watched function phi = sign (w_e . q - stop) is >= 0 (the element
 // stays as it is while phi >= 0): between the stops u - g and g - l, in contact g - u or
-// l - g. The arc is walked in pieces no longer than 0.6 / (its fastest rate), and on each
-// piece each phi is shown either to stay positive (it cannot fall below its chord minus
-// h^2 max|phi''| / 8), or to be monotone (the same test on phi'), when a crossing is a sign
-// change; otherwise the zero of phi' is located first if phi'' keeps its sign, or the
-// piece is halved. A turning point of phi that just reaches zero (a grazing contact) thus
-// shows as a sign change on one side of the split.
+// l - g. The arc is walked in pieces no longer than 1.2 / (its fastest rate), and on each
+// piece each phi is shown either to stay positive (it cannot fall below the minimum of
+// its cubic Hermite interpolant minus h^4 max|phi''''| / 384), or to be monotone (the
+// same test on phi'), when a crossing is a sign change; otherwise the zero of phi' is
+// located first if phi'' keeps its sign, or the piece is halved. A turning point of phi
+// that just reaches zero (a grazing contact) thus shows as a sign change on one side of
+// the split.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,13 +33,59 @@ constexpr int kMaxArcsWithoutProgress = 64;
 // Halvings of a piece whose bounds cannot yet decide (2^-30 of a piece: far below any
 // contact phase of the motion).
 constexpr int kMaxSubdivisions = 30;
-// Pieces of at most this many radians of the region's fastest rate: 0.6 took the fewest
-// evaluations and the least time on the idler train (3,023 against 3,291 at 0.4, 3,147 at
-// 0.8), longer pieces failing the chord test more often near a stop.
-constexpr double kPieceRadians = 0.6;
+// Pieces of at most this many radians of the region's fastest rate. With the Hermite
+// tests below, 1.0 to 1.4 took the fewest evaluations on the idler train (1,532 to 1,563
+// against 1,782 at 0.6 and 1,774 at 1.8: longer pieces hold more turning points, each
+// located before the piece is split).
+constexpr double kPieceRadians = 1.2;
 
 bool CannotVanish(double left, double right, double h, double curvature) {
   return left * right > 0.0 && std::min(std::abs(left), std::abs(right)) > 0.125 * h * h * curvature;
+}
+
+// Whether f > 0 on a piece of length h, from f and f' at both ends (both f > 0) and a
+// bound on |f''''| over it: f is within h^4 max|f''''| / 384 of the cubic Hermite
+// interpolant of those four values, so f > 0 where the cubic's minimum over the piece
+// exceeds that. For a piece of rho radians of the fastest rate this margin is
+// rho^2 / 48 of the chord test's (h^2 max|f''| / 8 below the smaller end), which lets
+// the scan take pieces several times longer.
+bool StaysPositive(double f0, double d0, double f1, double d1, double h, double fourth) {
+  if (!(f0 > 0.0 && f1 > 0.0)) return false;
+  const double margin = h * h * h * h * fourth / 384.0;
+  if (std::min(f0, f1) <= margin) return false;
+  // p(t) = f0 + b t + c t^2 + d t^3 on t in [0, 1]; its interior minima where p' = 0.
+  const double b = h * d0;
+  const double c = 3.0 * (f1 - f0) - 2.0 * h * d0 - h * d1;
+  const double d = 2.0 * (f0 - f1) + h * d0 + h * d1;
+  double minimum = std::min(f0, f1);
+  auto consider = [&](double t) {
+    if (t > 0.0 && t < 1.0) minimum = std::min(minimum, f0 + t * (b + t * (c + t * d)));
+  };
+  // 3 d t^2 + 2 c t + b = 0.
+  const double qa = 3.0 * d, qb = 2.0 * c, qc = b;
+  if (qa == 0.0) {
+    if (qb != 0.0) consider(-qc / qb);
+  } else {
+    const double discriminant = qb * qb - 4.0 * qa * qc;
+    if (discriminant >= 0.0) {
+      const double root = std::sqrt(discriminant);
+      // The stable pair of roots (no cancellation in -qb +- root).
+      const double q = -0.5 * (qb + std::copysign(root, qb));
+      if (q != 0.0) {
+        consider(q / qa);
+        consider(qc / q);
+      } else {
+        consider(0.0);
+      }
+    }
+  }
+  return minimum > margin;
+}
+
+// The same for a function of either sign: whether it keeps the sign of its ends.
+bool KeepsSign(double f0, double d0, double f1, double d1, double h, double fourth) {
+  return f0 < 0.0 ? StaysPositive(-f0, -d0, -f1, -d1, h, fourth)
+                  : StaysPositive(f0, d0, f1, d1, h, fourth);
 }
 
 // One function the arc must watch: phi = sign (g_e - stop) >= 0 while element e stays.
@@ -79,6 +126,27 @@ class SystemExactPropagator final : public SystemPropagator {
     arc.At(s, p);
     return *p;
   }
+  // The point at s of this arc: one already evaluated (a root search's last two
+  // iterates, the scan's ends, the point where the turning-point search stopped) when
+  // one is at s, so that a search's root is not evaluated again, else evaluated into
+  // `scratch`.
+  const ArcPoint& PointAt(const SystemArc& arc, double s, ArcPoint* scratch) {
+    for (const ArcPoint* known : {&root_points_[0], &root_points_[1], &scan_end_, &scan_left_,
+                                  &scan_right_}) {
+      if (known->s == s) return *known;
+    }
+    return At(arc, s, scratch);
+  }
+  // The same into `dest`, which must persist (a known point is copied).
+  void PointInto(const SystemArc& arc, double s, ArcPoint* dest) {
+    if (const ArcPoint& known = PointAt(arc, s, dest); &known != dest) *dest = known;
+  }
+  // Marks the points of the last arc unknown (no time is NaN).
+  void ForgetPoints() {
+    for (ArcPoint* p : {&root_points_[0], &root_points_[1], &scan_end_, &scan_left_, &scan_right_}) {
+      p->s = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
   void WatchedFunctions(const SystemArc& arc, RegionKey key, std::vector<Watched>* watched) const;
   const RegionArcConstants& Constants(RegionKey key, const RegionDecomposition& region) {
     std::unique_ptr<RegionArcConstants>& c = constants_[key];
@@ -110,8 +178,11 @@ class SystemExactPropagator final : public SystemPropagator {
   SolverStatistics statistics_;
   std::string failure_;
   // Scratch points: the scan's two ends, one per subdivision depth of the crossing and
-  // the turning-point searches, the root finder's iterate and the arc's end.
-  ArcPoint scan_left_, scan_right_, scan_end_, root_point_, end_point_;
+  // the turning-point searches, the root finder's last two iterates (alternately), the
+  // samples' and the arc's end.
+  ArcPoint scan_left_, scan_right_, scan_end_, sample_point_, end_point_;
+  ArcPoint root_points_[2];
+  int root_slot_ = 0;
   // The regions' constants, built on first visit; the arc and its watched functions,
   // restarted in place for each arc.
   std::map<RegionKey, std::unique_ptr<RegionArcConstants>> constants_;
@@ -159,15 +230,34 @@ double SystemExactPropagator::LocateZero(const SystemArc& arc, const ArcFunction
   // at hand): a left end at a turning point of the function has no slope to step with.
   const double lo_slope = sign * arc.Value(f, left, n + 1);
   const double hi_value = value(right), hi_slope = sign * arc.Value(f, right, n + 1);
+  auto value_and_slope = [&](double s) {
+    root_slot_ ^= 1;
+    const ArcPoint& p = At(arc, s, &root_points_[root_slot_]);
+    return std::pair(value(p), sign * arc.Value(f, p, n + 1));
+  };
+  const double tolerance = TimeTolerance(tau0 + right.s);
+  // The search starts at the root of the Hermite cubic through both ends; the bracket
+  // closes onto the side of it that holds the sign change.
+  double lo = left.s, hi = right.s;
+  const double guess = HermiteRootGuess(lo, hi, lo_value, lo_slope, hi_value, hi_slope);
+  if (hi - lo > tolerance && guess == guess) {
+    const auto [guess_value, guess_slope] = value_and_slope(guess);
+    if (guess_value == 0.0) return guess;
+    const bool crossed = lo_value > 0.0 ? guess_value <= 0.0 : guess_value >= 0.0;
+    if (crossed) {
+      hi = guess;
+    } else {
+      lo = guess;
+      lo_value = guess_value;
+    }
+    return FindSignChangeWithSlopeFrom(value_and_slope, lo, hi, lo_value, guess, guess_value,
+                                       guess_slope, tolerance);
+  }
   const bool from_right =
       hi_slope != 0.0 && std::abs(hi_value) * std::abs(lo_slope) < std::abs(lo_value) * std::abs(hi_slope);
-  return FindSignChangeWithSlopeFrom(
-      [&](double s) {
-        const ArcPoint& p = At(arc, s, &root_point_);
-        return std::pair(value(p), sign * arc.Value(f, p, n + 1));
-      },
-      left.s, right.s, lo_value, from_right ? right.s : left.s, from_right ? hi_value : lo_value,
-      from_right ? hi_slope : lo_slope, TimeTolerance(tau0 + right.s));
+  return FindSignChangeWithSlopeFrom(value_and_slope, lo, hi, lo_value,
+                                     from_right ? hi : lo, from_right ? hi_value : lo_value,
+                                     from_right ? hi_slope : lo_slope, tolerance);
 }
 
 std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, const Watched& w,
@@ -177,24 +267,27 @@ std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, co
   // At the start of an arc every watched phi is >= 0 (the region says so), up to rounding.
   const double phi_left = left.s == 0.0 ? std::max(Phi(arc, w, left, 0), 0.0) : Phi(arc, w, left, 0);
   const double phi_right = Phi(arc, w, right, 0);
+  const double rate_left = Phi(arc, w, left, 1), rate_right = Phi(arc, w, right, 1);
   if (phi_left > 0.0 && phi_right > 0.0 &&
-      CannotVanish(phi_left, phi_right, h, arc.DerivativeBound(w.functional, left, 2, h))) {
+      StaysPositive(phi_left, rate_left, phi_right, rate_right, h,
+                    arc.DerivativeBound(w.functional, left, 4, h))) {
     return std::nullopt;
   }
-  const double rate_left = Phi(arc, w, left, 1), rate_right = Phi(arc, w, right, 1);
-  if (CannotVanish(rate_left, rate_right, h, arc.DerivativeBound(w.functional, left, 3, h))) {
+  const double curvature_left = Phi(arc, w, left, 2), curvature_right = Phi(arc, w, right, 2);
+  if (KeepsSign(rate_left, curvature_left, rate_right, curvature_right, h,
+                arc.DerivativeBound(w.functional, left, 5, h))) {
     // Monotone: a crossing is a sign change.
     if (!(phi_left >= 0.0 && phi_right < 0.0)) return std::nullopt;
     return LocateZero(arc, w.functional, -w.sign * w.stop, w.sign, 0, left, right, arc.tau0());
   }
-  const double curvature_left = Phi(arc, w, left, 2), curvature_right = Phi(arc, w, right, 2);
   if (rate_left * rate_right < 0.0 &&
       CannotVanish(curvature_left, curvature_right, h,
                    arc.DerivativeBound(w.functional, left, 4, h))) {
     // One turning point of phi: split there, phi is monotone on each side.
     const double turn = LocateZero(arc, w.functional, 0.0, w.sign, 1, left, right, arc.tau0());
     if (turn > left.s && turn < right.s) {
-      const ArcPoint& middle = At(arc, turn, &crossing_points_[depth]);
+      ArcPoint& middle = crossing_points_[depth];
+      PointInto(arc, turn, &middle);
       if (auto first = CrossingIn(arc, w, left, middle, depth + 1)) return first;
       return CrossingIn(arc, w, middle, right, depth + 1);
     }
@@ -214,14 +307,17 @@ void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int coordinate
                                             SystemObserver* observer, int depth) {
   const double h = right.s - left.s;
   const double rate_left = arc.Value(f, left, 1), rate_right = arc.Value(f, right, 1);
-  if (CannotVanish(rate_left, rate_right, h, arc.DerivativeBound(f, left, 3, h))) return;
   const double curvature_left = arc.Value(f, left, 2), curvature_right = arc.Value(f, right, 2);
+  if (KeepsSign(rate_left, curvature_left, rate_right, curvature_right, h,
+                arc.DerivativeBound(f, left, 5, h))) {
+    return;
+  }
   const bool simple = CannotVanish(curvature_left, curvature_right, h,
                                    arc.DerivativeBound(f, left, 4, h));
   if (simple || depth >= kMaxSubdivisions) {
     if (!(rate_left * rate_right < 0.0)) return;
     const double s = LocateZero(arc, f, 0.0, 1.0, 1, left, right, arc.tau0());
-    const ArcPoint& p = At(arc, s, &root_point_);
+    const ArcPoint& p = PointAt(arc, s, &sample_point_);
     observer->OnTurningPoint(time_origin + (arc.tau0() + s), coordinate, arc.Value(f, p, 0),
                              rate_left > 0.0);
     return;
@@ -282,7 +378,8 @@ SystemExactPropagator::Crossing SystemExactPropagator::Scan(const SystemArc& arc
       continue;
     }
     if (turning) {
-      ReportTurningPoints(arc, left, At(arc, crossing.s, &scan_end_), time_origin, observer);
+      PointInto(arc, crossing.s, &scan_end_);
+      ReportTurningPoints(arc, left, scan_end_, time_origin, observer);
     }
     return crossing;
   }
@@ -296,13 +393,13 @@ void SystemExactPropagator::Deliver(const SystemArc& arc, RegionKey key, double 
     const double t = observer->NextSampleTime();
     const double s = (t - time_origin) - arc.tau0();
     if (!(s < s_end)) break;
-    const ArcPoint& p = At(arc, std::max(s, 0.0), &root_point_);
+    const ArcPoint& p = At(arc, std::max(s, 0.0), &sample_point_);
     observer->OnSample(t, key, arc.Displacement(p), arc.Velocity(p), arc.Acceleration(p));
   }
   if (observer->WantsQuadrature()) {
     const double piece = 1.0 / (kQuadraturePiecesPerRadian * FastestRate(dynamics_, arc.region()));
     ForEachQuadratureNode(0.0, s_end, piece, [&](double s, double weight) {
-      const ArcPoint& p = At(arc, s, &root_point_);
+      const ArcPoint& p = At(arc, s, &sample_point_);
       observer->OnQuadratureNode(key, arc.tau0() + s, weight, arc.Displacement(p), arc.Velocity(p));
     });
   }
@@ -348,13 +445,14 @@ RunOutcome SystemExactPropagator::Advance(std::int64_t period_index, double tau_
     arc_.Restart(Constants(key, region), tau, state->q, state->v);
     const SystemArc& arc = arc_;
     WatchedFunctions(arc, key, &watched_);
+    ForgetPoints();
     std::vector<Watched>& watched = watched_;
     const Crossing crossing = Scan(arc, watched, tau_end - tau, time_origin, observer);
     ++statistics_.segments;
     const bool switched = !crossing.watched.empty();
     const double s_end = crossing.s;
     const double tau_next = switched ? tau + s_end : tau_end;
-    const ArcPoint& end = At(arc, s_end, &end_point_);
+    const ArcPoint& end = PointAt(arc, s_end, &end_point_);
     state->q = arc.Displacement(end);
     state->v = arc.Velocity(end);
     if (observer != nullptr) {

@@ -53,4 +53,22 @@ TEST(BracketedRoot, SlopeFinderReturnsLoWhenItAlreadyHasTheFarSign) {
 }
 
 }  // namespace
+// The Hermite guess is the root of the cubic through both ends' values and slopes: exact
+// (to the cubic solve's 1e-15 of the bracket) when f is itself a cubic, and within the
+// interpolant's error when it is not. sin on [3.0, 3.3]: |f - p| <= h^4 max|f''''| / 384 =
+// 2.1e-5 and |f'| >= 0.98 there, so the guess is within 2.2e-5 of pi.
+TEST(BracketedRoot, TheHermiteGuessIsTheRootOfTheInterpolatingCubic) {
+  auto cubic = [](double t) { return (t - 0.3) * (t + 1.0) * (t - 2.0); };
+  auto cubic_slope = [](double t) { return 3.0 * t * t - 2.6 * t - 1.7; };
+  const double exact = HermiteRootGuess(0.0, 1.0, cubic(0.0), cubic_slope(0.0), cubic(1.0),
+                                        cubic_slope(1.0));
+  EXPECT_NEAR(exact, 0.3, 1e-14);
+  const double h = 0.3;
+  const double guess =
+      HermiteRootGuess(3.0, 3.0 + h, std::sin(3.0), std::cos(3.0), std::sin(3.0 + h), std::cos(3.0 + h));
+  EXPECT_NEAR(guess, std::numbers::pi, h * h * h * h / 384.0 / 0.98);
+  // No sign change, no guess: the caller starts Newton from an end instead.
+  EXPECT_TRUE(std::isnan(HermiteRootGuess(0.0, 1.0, 1.0, -1.0, 0.5, 1.0)));
+}
+
 }  // namespace gearrattle::core::internal

@@ -133,6 +133,36 @@ TEST(SystemArc, TheClosedFormFollowsAnIndependentIntegrationInEveryKindOfRegion)
   }
 }
 
+// f(arc, gap) for an arc of every kind of region from one start state at tau0, with the
+// functional of the gap q1 - q2.
+template <typename F>
+void ForEachRegionsGap(double tau0, F f) {
+  for (const RegionCase& c : Regions()) {
+    SCOPED_TRACE(c.name);
+    const SystemModel model = Chain(c.full);
+    const SystemDynamics d(model);
+    const SystemArc arc(d, d.Region(c.key), tau0, Eigen::Vector3d(0.01, -0.015, 0.04),
+                        Eigen::Vector3d(0.2, -0.1, 0.05));
+    f(arc, arc.Functional(Eigen::Vector3d(1.0, -1.0, 0.0)));
+  }
+}
+
+// The arc's start is evaluated by a shortcut (every exponential 1, every increment 0);
+// its value and first three derivatives of a gap must be the general formula's in the
+// limit s -> 0. At s = 1e-12 the general formula differs from the start by the next
+// derivative times 1e-12 (below 1e-8 of each value's scale here) plus its rounding.
+TEST(SystemArc, TheStartOfAnArcIsTheLimitOfTheGeneralFormula) {
+  ForEachRegionsGap(0.137, [](const SystemArc& arc, const ArcFunctional& gap) {
+    const ArcPoint start = arc.At(0.0), near = arc.At(1e-12);
+    for (int n = 0; n <= 3; ++n) {
+      const double scale = std::abs(arc.Value(gap, near, n)) + std::abs(arc.Value(gap, near, std::min(n + 1, 3)));
+      EXPECT_NEAR(arc.Value(gap, start, n), arc.Value(gap, near, n), 1e-8 * scale) << "derivative " << n;
+    }
+    EXPECT_LE((arc.Acceleration(start) - arc.Acceleration(near)).cwiseAbs().maxCoeff(),
+              1e-8 * arc.Acceleration(near).cwiseAbs().maxCoeff());
+  });
+}
+
 // exp(A_R s) against central differences of the closed form in each of the 6 start
 // components (step 1e-6 of the state; the map is affine, so the difference is exact but
 // for rounding, ~1e-16 / 1e-6 = 1e-10 of the matrix).
@@ -162,23 +192,18 @@ TEST(SystemArc, TheTransitionMatrixIsTheDerivativeOfTheArcsEndByItsStart) {
   }
 }
 
-// The bounds on the gap's 2nd and 3rd derivatives over a piece hold at 200 points of it
-// (the 3rd derivative from Value, the 4th by differences of the 3rd, 1e-6 of the piece:
-// a bound may not be exceeded by more than that difference's error).
+// The bounds on the gap's 2nd to 5th derivatives over a piece hold at 200 points of it
+// (the 3rd derivative from Value, the 4th and 5th by differences of the 3rd: a bound may
+// not be exceeded by more than that difference's error).
 TEST(SystemArc, TheDerivativeBoundsHoldOverTheWholePiece) {
-  for (const RegionCase& c : Regions()) {
-    SCOPED_TRACE(c.name);
-    const SystemModel model = Chain(c.full);
-    const SystemDynamics d(model);
-    const SystemArc arc(d, d.Region(c.key), 0.05, Eigen::Vector3d(0.01, -0.015, 0.04),
-                        Eigen::Vector3d(0.2, -0.1, 0.05));
-    const ArcFunctional gap = arc.Functional(Eigen::Vector3d(1.0, -1.0, 0.0));
+  ForEachRegionsGap(0.05, [](const SystemArc& arc, const ArcFunctional& gap) {
     for (double start : {0.0, 0.1, 0.4}) {
       const double h = 0.05;
       const ArcPoint left = arc.At(start);
       const double b2 = arc.DerivativeBound(gap, left, 2, h);
       const double b3 = arc.DerivativeBound(gap, left, 3, h);
       const double b4 = arc.DerivativeBound(gap, left, 4, h);
+      const double b5 = arc.DerivativeBound(gap, left, 5, h);
       for (int i = 0; i <= 200; ++i) {
         const double s = start + h * i / 200.0;
         const ArcPoint p = arc.At(s);
@@ -187,9 +212,15 @@ TEST(SystemArc, TheDerivativeBoundsHoldOverTheWholePiece) {
         const double ds = 1e-6 * h;
         const double fourth = (arc.Value(gap, arc.At(s + ds), 3) - arc.Value(gap, arc.At(s - ds), 3)) / (2 * ds);
         EXPECT_LE(std::abs(fourth), b4 * (1 + 1e-4) + 1e-6 * b4) << s;
+        // The 5th by second differences of the 3rd at 1e-3 of the piece: truncation
+        // ~1e-7 of it, rounding 4 eps |f'''| / ds^2 (below 1e-6 b3 / h^2 here).
+        const double d5 = 1e-3 * h;
+        const double fifth = (arc.Value(gap, arc.At(s + d5), 3) - 2.0 * arc.Value(gap, p, 3) +
+                              arc.Value(gap, arc.At(s - d5), 3)) / (d5 * d5);
+        EXPECT_LE(std::abs(fifth), b5 * (1 + 1e-4) + 1e-6 * b3 / (h * h)) << s;
       }
     }
-  }
+  });
 }
 
 std::vector<std::string> Fields(const SystemModel& s) {

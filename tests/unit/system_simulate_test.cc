@@ -4,7 +4,10 @@
 // alternate at the stops; bad options name their fields.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <string>
 #include <vector>
 
@@ -176,6 +179,53 @@ TEST(SystemSimulate, SamplesTheGridAndTheListedTimesAndAlternatesItsEvents) {
   CollectingSystemSink quiet;
   EXPECT_EQ(SimulateSystem(system, options, &quiet).events_written, 0);
   EXPECT_TRUE(quiet.events.empty());
+}
+
+// A stop placed 1e-6 of the amplitude inside (or outside) the contact-free periodic
+// motion of a two-DOF chain, for 12 phases of the forcing so that the motion's turning
+// point falls anywhere in the scan's pieces: a graze that deep is found in every period,
+// one that far away never. The scan's pieces are ~0.7 s here; between the ends of one a
+// cubic misses the motion by up to ~2e-4 of its amplitude, so only the certified margin
+// (not the interpolant alone) finds a 1e-6 graze wherever it falls.
+TEST(SystemSimulate, AGrazeOfAMillionthOfTheAmplitudeIsFoundWhereverItFalls) {
+  const double w = 0.7;  // rad/s, between the chain's two modes (0.62 and 1.62 rad/s)
+  const int periods = 4;
+  for (int k = 0; k < 12; ++k) {
+    const double phase = 2.0 * M_PI * k / 12.0;
+    SystemModel s;
+    s.coordinates = {"q1", "q2"};
+    s.mass = {{1.0, 0.0}, {0.0, 1.0}};
+    s.stiffness = {{1.0, -1.0}, {-1.0, 2.0}};
+    s.damping = {{0.03, -0.03}, {-0.03, 0.06}};
+    s.forcing.frequency_hz = w / (2.0 * M_PI);
+    s.forcing.harmonics = {{1, {0.0, 0.1}, {0.0, phase}}};
+    // The periodic response q = Im(Q e^(i w t)), Q = (K - w^2 M + i w C)^-1 A e^(i phase).
+    Eigen::Matrix2cd dynamic;
+    dynamic << std::complex<double>(1.0 - w * w, 0.03 * w), std::complex<double>(-1.0, -0.03 * w),
+        std::complex<double>(-1.0, -0.03 * w), std::complex<double>(2.0 - w * w, 0.06 * w);
+    const Eigen::Vector2cd q_hat = dynamic.inverse() * Eigen::Vector2cd(0.0, 0.1 * std::exp(std::complex<double>(0.0, phase)));
+    const double amplitude = std::abs(q_hat(0));
+    SystemSimulationOptions options;
+    options.t_end_s = periods * 2.0 * M_PI / w;
+    options.initial_q = {q_hat(0).imag(), q_hat(1).imag()};
+    options.initial_v = {w * q_hat(0).real(), w * q_hat(1).real()};
+    for (const double depth : {1e-6, -1e-6}) {
+      SCOPED_TRACE("phase " + std::to_string(phase) + ", depth " + std::to_string(depth));
+      SystemModel stopped = s;
+      stopped.clearances = {{"stop", {1.0, 0.0}, amplitude * (1.0 - depth), std::nullopt, 100.0, 0.0}};
+      CollectingSystemSink sink;
+      ASSERT_EQ(SimulateSystem(stopped, options, &sink).outcome, RunOutcome::kCompleted);
+      const auto entries = std::count_if(sink.events.begin(), sink.events.end(), [](const ClearanceEvent& e) {
+        return e.transition == ContactTransition::kEnter;
+      });
+      if (depth > 0.0) {
+        // One entry per period at least (a graze may be one short contact or two).
+        EXPECT_GE(entries, periods - 1);
+      } else {
+        EXPECT_EQ(entries, 0);
+      }
+    }
+  }
 }
 
 TEST(SystemSimulate, BadOptionsNameTheirFields) {
