@@ -40,6 +40,22 @@ Complexd Convolution(Complexd lambda, Complexd mu, double s, Complexd e_lambda, 
   return (e_mu - e_lambda) * inverse_gap;
 }
 
+// phi_1 and phi_2 of z = i theta given e^z: by the series inside its radius, else by
+// the recurrence from the e^z at hand (EvaluatePhiAndExponentialImaginary would take
+// e^z twice more there, in its phi_1 and in its own e^z).
+void FreePhi(double theta, Complexd e_z, Complexd* phi1, Complexd* phi2) {
+  if (std::abs(theta) < phi_detail::kSeriesRadius) {
+    const PhiAndExponential<Complexd> phi = EvaluatePhiAndExponentialImaginary(theta);
+    *phi1 = phi.phi1;
+    *phi2 = phi.phi2;
+    return;
+  }
+  // w / (i theta) = (Im w, -Re w) / theta.
+  const double inverse = 1.0 / theta;
+  *phi1 = Complexd(e_z.imag() * inverse, (1.0 - e_z.real()) * inverse);
+  *phi2 = Complexd(phi1->imag() * inverse, (1.0 - phi1->real()) * inverse);
+}
+
 }  // namespace
 
 RegionArcConstants::RegionArcConstants(const SystemDynamics& dynamics,
@@ -220,9 +236,7 @@ void SystemArc::At(double s, ArcPoint* point) const {
         phi1 = 1.0;
         phi2 = 0.5;
       } else {
-        const PhiAndExponential<Complexd> phi = EvaluatePhiAndExponentialImaginary(mu.imag() * s);
-        phi1 = phi.phi1;
-        phi2 = phi.phi2;
+        FreePhi(mu.imag() * s, e_mu(t), &phi1, &phi2);
       }
       p.delta_a += (free_[t] * (s * s * phi2)).real();
       p.delta_a_rate += (free_[t] * (s * phi1)).real();
@@ -269,6 +283,24 @@ void SystemArc::AtStart(ArcPoint* point) const {
       p.a[2] += free_[t].real();
       p.a[3] += (free_[t] * c_->rates[t]).real();
     }
+  }
+}
+
+void SystemArc::StateAt(const ArcPoint& p, Eigen::VectorXd* q, Eigen::VectorXd* v) const {
+  const int nw = n_ - r_;
+  *q = q0_;
+  *v = v0_;
+  if (r_ > 0) {
+    q->noalias() += c_->region.Z() * p.delta_a;
+    v->noalias() += c_->region.Z() * p.delta_a_rate;
+  }
+  if (m_ > 0) {
+    // Re(V_b delta_eta) and Re(V_v delta_eta) in one product, into scratch kept between calls.
+    modal_scratch_.resize(2 * static_cast<Eigen::Index>(nw));
+    modal_scratch_.noalias() = c_->region.V() * p.delta_eta;
+    real_scratch_ = modal_scratch_.real();
+    q->noalias() += c_->region.W() * real_scratch_.head(nw);
+    v->noalias() += c_->region.W() * real_scratch_.tail(nw);
   }
 }
 

@@ -108,6 +108,8 @@ class SystemArc {
   }
   // q, v and q'' at a point.
   Eigen::VectorXd Displacement(const ArcPoint& p) const;
+  // q and v at a point into vectors that keep their storage (the arc's end, every arc).
+  void StateAt(const ArcPoint& p, Eigen::VectorXd* q, Eigen::VectorXd* v) const;
   Eigen::VectorXd Velocity(const ArcPoint& p) const;
   Eigen::VectorXd Acceleration(const ArcPoint& p) const;
 
@@ -141,6 +143,9 @@ class SystemArc {
   // Per forcing term, G and R with the phase e^(mu tau0) of the arc's start.
   std::vector<Eigen::VectorXcd> modal_;
   std::vector<Eigen::VectorXcd> free_;
+  // StateAt's products (an arc is used by one thread, as its propagator is).
+  mutable Eigen::VectorXcd modal_scratch_;
+  mutable Eigen::VectorXd real_scratch_;
 };
 
 }  // namespace gearrattle::core::internal

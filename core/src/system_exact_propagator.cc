@@ -167,12 +167,12 @@ class SystemExactPropagator final : public SystemPropagator {
   void TurningPointsIn(const SystemArc& arc, int coordinate, const ArcFunctional& f,
                        const ArcPoint& left, const ArcPoint& right, double time_origin,
                        SystemObserver* observer, int depth);
-  Crossing Scan(const SystemArc& arc, std::vector<Watched>& watched, double s_max,
+  const Crossing& Scan(const SystemArc& arc, std::vector<Watched>& watched, double s_max,
                 double time_origin, SystemObserver* observer);
   void Deliver(const SystemArc& arc, RegionKey key, double s_end, double time_origin,
                SystemObserver* observer);
   void Switch(const SystemArc& arc, const std::vector<Watched>& watched, const Crossing& crossing,
-              double t, SystemPhaseState* state, SystemObserver* observer) const;
+              double t, SystemPhaseState* state, SystemObserver* observer);
 
   SystemDynamics dynamics_;
   SolverStatistics statistics_;
@@ -188,6 +188,8 @@ class SystemExactPropagator final : public SystemPropagator {
   std::map<RegionKey, std::unique_ptr<RegionArcConstants>> constants_;
   SystemArc arc_;
   std::vector<Watched> watched_;
+  Crossing crossing_;
+  Eigen::VectorXd shift_;  // a switch's correction direction M^-1 w
   std::vector<ArcPoint> crossing_points_, turning_points_;
 };
 
@@ -349,13 +351,15 @@ double FastestRate(const SystemDynamics& dynamics, const RegionDecomposition& re
   return fastest;
 }
 
-SystemExactPropagator::Crossing SystemExactPropagator::Scan(const SystemArc& arc,
+const SystemExactPropagator::Crossing& SystemExactPropagator::Scan(const SystemArc& arc,
                                                             std::vector<Watched>& watched,
                                                             double s_max, double time_origin,
                                                             SystemObserver* observer) {
   const double piece = kPieceRadians / FastestRate(dynamics_, arc.region());
   const bool turning = observer != nullptr && observer->WantsTurningPoints();
-  Crossing crossing;
+  Crossing& crossing = crossing_;  // reused: its list keeps its storage
+  crossing.s = std::numeric_limits<double>::infinity();
+  crossing.watched.clear();
   ArcPoint& left = scan_left_;
   ArcPoint& right = scan_right_;
   At(arc, 0.0, &left);
@@ -367,7 +371,7 @@ SystemExactPropagator::Crossing SystemExactPropagator::Scan(const SystemArc& arc
       const double tolerance = TimeTolerance(arc.tau0() + *s);
       if (*s < crossing.s - tolerance) {
         crossing.s = *s;
-        crossing.watched = {i};
+        crossing.watched.assign(1, i);
       } else if (*s <= crossing.s + tolerance) {
         crossing.watched.push_back(i);
       }
@@ -407,7 +411,7 @@ void SystemExactPropagator::Deliver(const SystemArc& arc, RegionKey key, double 
 
 void SystemExactPropagator::Switch(const SystemArc& arc, const std::vector<Watched>& watched,
                                    const Crossing& crossing, double t, SystemPhaseState* state,
-                                   SystemObserver* observer) const {
+                                   SystemObserver* observer) {
   const Eigen::MatrixXd& inverse_mass = dynamics_.inverse_mass();
   static_cast<void>(arc);
   for (const int i : crossing.watched) {
@@ -415,7 +419,8 @@ void SystemExactPropagator::Switch(const SystemArc& arc, const std::vector<Watch
     const SystemElement& el = dynamics_.elements()[w.element];
     // Put the gap exactly on the stop it crossed (the root is a few ulps of time off),
     // moving q the least in the kinetic-energy norm: along M^-1 w.
-    const Eigen::VectorXd shift = inverse_mass * el.direction;
+    Eigen::VectorXd& shift = shift_;
+    shift.noalias() = inverse_mass * el.direction;
     state->q += (w.stop - el.direction.dot(state->q)) / el.direction.dot(shift) * shift;
     const ElementState before = StateOf(state->region, w.element);
     state->region = WithState(state->region, w.element, w.after);
@@ -447,14 +452,13 @@ RunOutcome SystemExactPropagator::Advance(std::int64_t period_index, double tau_
     WatchedFunctions(arc, key, &watched_);
     ForgetPoints();
     std::vector<Watched>& watched = watched_;
-    const Crossing crossing = Scan(arc, watched, tau_end - tau, time_origin, observer);
+    const Crossing& crossing = Scan(arc, watched, tau_end - tau, time_origin, observer);
     ++statistics_.segments;
     const bool switched = !crossing.watched.empty();
     const double s_end = crossing.s;
     const double tau_next = switched ? tau + s_end : tau_end;
     const ArcPoint& end = PointAt(arc, s_end, &end_point_);
-    state->q = arc.Displacement(end);
-    state->v = arc.Velocity(end);
+    arc.StateAt(end, &state->q, &state->v);
     if (observer != nullptr) {
       Deliver(arc, key, s_end, time_origin, observer);
       observer->OnArc(key, time_origin + tau, time_origin + tau_next, state->q);
