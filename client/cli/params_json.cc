@@ -86,6 +86,15 @@ RequestParts PartsOf(const gp::Descriptor* request) {
   return parts;
 }
 
+// Whether the request's model field holds its inputs: not when the request is of a
+// coupled system (the other member of the model's oneof).
+bool HoldsModel(const RequestParts& parts, const gp::Message& request) {
+  if (parts.model == nullptr) return false;
+  const gp::OneofDescriptor* oneof = parts.model->containing_oneof();
+  const gp::Reflection* r = request.GetReflection();
+  return oneof == nullptr || !r->HasOneof(request, oneof) || r->HasField(request, parts.model);
+}
+
 bool IsOwnArgument(const RequestParts& parts, const gp::FieldDescriptor* f) {
   return f != nullptr && f != parts.model && f != parts.options;
 }
@@ -166,7 +175,7 @@ Json RequestParamsJson(const gp::Message& request) {
   const RequestParts parts = PartsOf(request.GetDescriptor());
   const gp::Reflection* r = request.GetReflection();
   Json params = Json::object();
-  if (parts.model != nullptr)
+  if (HoldsModel(parts, request))
     AddInputs(InputRoot::kModel, r->GetMessage(request, parts.model), &params);
   if (parts.options != nullptr) {
     AddInputs(parts.options_root, r->GetMessage(request, parts.options), &params);
@@ -186,7 +195,8 @@ void RequestFromParamsJson(const Json& params, gp::Message* request, const std::
   const ModelInputs inputs = ReadInputs(params, parts.options_root, request, context);
   const gp::Reflection* r = request->GetReflection();
   try {
-    if (parts.model != nullptr)
+    // A params object with a "system" (read above) is a system's: no model to fill.
+    if (HoldsModel(parts, *request))
       r->MutableMessage(request, parts.model)->CopyFrom(inputs.ToModelSpec());
     if (parts.options != nullptr) {
       inputs.FillOptions(parts.options_root, r->MutableMessage(request, parts.options));

@@ -1,5 +1,7 @@
 #include "system_json.h"
 
+#include "params_json.h"
+
 #include <vector>
 
 #include "json_output.h"
@@ -89,6 +91,14 @@ Json SystemSteadyResponseToJson(const v1::SteadyStateResponse& response,
   out["cache_key"] = response.cache_key();
   out["cache_hit"] = response.cache_hit();
   out["system"] = SystemSpecToJson(system);
+  return out;
+}
+
+Json SystemSteadyPrinted(const v1::SteadyStateResponse& response,
+                         const v1::SteadyStateRequest& request) {
+  Json out = SystemSteadyResponseToJson(response, request.system());
+  out["kind"] = kSystemSteadyKind;
+  out["params"] = RequestParamsJson(request);
   return out;
 }
 

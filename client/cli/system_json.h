@@ -16,6 +16,12 @@ Json SystemSteadyResultToJson(const gearrattle::v1::SystemSteadyResult& result);
 Json SystemSteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& response,
                                 const gearrattle::v1::SystemSpec& system);
 
+// What `steady --system F --json` prints: the response as above with "kind":
+// "system_steady" and "params", the request (RequestParamsJson) that `check` re-runs.
+inline constexpr const char* kSystemSteadyKind = "system_steady";
+Json SystemSteadyPrinted(const gearrattle::v1::SteadyStateResponse& response,
+                         const gearrattle::v1::SteadyStateRequest& request);
+
 // A system's branch point (`continue --system F --json`, one per line): index, value,
 // parameter, <parameter>: value, event, then the orbit's keys as `steady --system`'s
 // (stable, multiplicity, floquet_multipliers, strobe_state, coordinates, clearances, ...).

@@ -235,6 +235,87 @@ TEST(GearboxTotalTolerances, SumsWithAGearThatDidNotSettleAreNotComparedButTheCo
   EXPECT_EQ(compare(total, "loudest_gear", "2nd"), FieldComparison::Verdict::kMismatch);
 }
 
+// steady --system --json of a two-coordinate system (the keys that matter here).
+Json SystemSteady() {
+  return Json::parse(R"({"outcome": "converged", "converged": true, "multiplicity": 1,
+      "strobe_state": [-5e-05, -1e-04, 0.004, 0.0075],
+      "strobe_cycle": [[-5e-05, -1e-04, 0.004, 0.0075]],
+      "grazing_margin": 2e-06, "input_power_w": 4.3e-03, "dissipated_power_w": 4.3e-03,
+      "coordinates": [{"name": "idler", "max": -4.9e-05, "min": -5.1e-05, "rms": 5e-05,
+                       "fourier_amplitudes": [5e-05, 2e-07, 7e-21]}],
+      "clearances": [{"name": "mesh", "entries_upper": 1, "entries_lower": 0,
+                      "contact_fraction_upper": 0.4, "impact_velocity_max": 0.02,
+                      "dissipated_power_w": 2.5e-03}]})");
+}
+
+// The verdict of `field` (a path as check names it) when the re-run differs there.
+FieldComparison::Verdict CompareSystem(const std::string& pointer, const Json& value,
+                                       const std::string& field) {
+  const Json expected = SystemSteady();
+  Json got = expected;
+  got[Json::json_pointer(pointer)] = value;
+  const ResultKind& kind = Kind("system_steady");
+  for (const FieldComparison& row :
+       CompareFields(expected, got, kind.RulesFor(expected, {}, Json::object()))) {
+    if (row.field == field) return row.verdict;
+  }
+  ADD_FAILURE() << field << " was not compared";
+  return FieldComparison::Verdict::kSkipped;
+}
+
+TEST(SystemSteadyTolerances, AStrobeStatesLengthsAndRatesHaveScalesOfTheirOwn) {
+  using Verdict = FieldComparison::Verdict;
+  // q entries within 1e-9 of the largest |q| (1e-4), q' entries of the largest |q'|.
+  EXPECT_EQ(CompareSystem("/strobe_state/0", -5e-05 + 0.9e-13, "strobe_state[0]"), Verdict::kOk);
+  EXPECT_EQ(CompareSystem("/strobe_state/0", -5e-05 + 1.1e-13, "strobe_state[0]"), Verdict::kMismatch);
+  EXPECT_EQ(CompareSystem("/strobe_state/2", 0.004 + 7e-12, "strobe_state[2]"), Verdict::kOk);
+  EXPECT_EQ(CompareSystem("/strobe_state/2", 0.004 + 8e-12, "strobe_state[2]"), Verdict::kMismatch);
+  // The cycle's entries by their place in the state, not by the cycle's row.
+  EXPECT_EQ(CompareSystem("/strobe_cycle/0/3", 0.0075 + 7e-12, "strobe_cycle[0][3]"), Verdict::kOk);
+  EXPECT_EQ(CompareSystem("/strobe_cycle/0/1", -1e-04 + 2e-13, "strobe_cycle[0][1]"), Verdict::kMismatch);
+  // A grazing margin in the strobe points' lengths.
+  EXPECT_EQ(CompareSystem("/grazing_margin", 2e-06 + 0.9e-13, "grazing_margin"), Verdict::kOk);
+  EXPECT_EQ(CompareSystem("/grazing_margin", 2e-06 + 1.1e-13, "grazing_margin"), Verdict::kMismatch);
+}
+
+TEST(SystemSteadyTolerances, CoordinatesAndClearancesAreComparedFieldByField) {
+  using Verdict = FieldComparison::Verdict;
+  // A coordinate's values within 1e-9 of its largest excursion (5.1e-5), small orders too.
+  EXPECT_EQ(CompareSystem("/coordinates/0/rms", 5e-05 + 5e-14, "coordinates[0].rms"), Verdict::kOk);
+  EXPECT_EQ(CompareSystem("/coordinates/0/rms", 5e-05 + 6e-14, "coordinates[0].rms"), Verdict::kMismatch);
+  EXPECT_EQ(CompareSystem("/coordinates/0/fourier_amplitudes/2", 4e-14,
+                          "coordinates[0].fourier_amplitudes[2]"),
+            Verdict::kOk);
+  EXPECT_EQ(CompareSystem("/coordinates/0/name", "other", "coordinates[0].name"), Verdict::kMismatch);
+  // Counts exactly; a clearance's dissipation in the system's input power (4.3e-3).
+  EXPECT_EQ(CompareSystem("/clearances/0/entries_upper", 2, "clearances[0].entries_upper"),
+            Verdict::kMismatch);
+  EXPECT_EQ(CompareSystem("/clearances/0/dissipated_power_w", 2.5e-03 + 4e-12,
+                          "clearances[0].dissipated_power_w"),
+            Verdict::kOk);
+  EXPECT_EQ(CompareSystem("/clearances/0/dissipated_power_w", 2.5e-03 + 5e-12,
+                          "clearances[0].dissipated_power_w"),
+            Verdict::kMismatch);
+  EXPECT_EQ(CompareSystem("/clearances/0/impact_velocity_max", 0.02 + 3e-11,
+                          "clearances[0].impact_velocity_max"),
+            Verdict::kMismatch);
+}
+
+TEST(SystemSteadyTolerances, ANestedObjectThatLostAFieldIsAMismatch) {
+  const Json expected = SystemSteady();
+  Json got = expected;
+  got["coordinates"][0].erase("rms");
+  const ResultKind& kind = Kind("system_steady");
+  bool found = false;
+  for (const FieldComparison& row :
+       CompareFields(expected, got, kind.RulesFor(expected, {}, Json::object()))) {
+    if (row.field != "coordinates[0].rms") continue;
+    found = true;
+    EXPECT_EQ(row.verdict, FieldComparison::Verdict::kMismatch);
+  }
+  EXPECT_TRUE(found);
+}
+
 TEST(KindTable, EveryRuleOfEveryKindSaysWhy) {
   for (const ResultKind& kind : ResultKinds()) {
     std::vector<const std::vector<ToleranceRule>*> tables = {&kind.tolerances()};

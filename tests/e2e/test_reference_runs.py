@@ -19,6 +19,10 @@ BRANCH = ["continue", "--param", "frequency_hz", "--from", "2000", "--to", "9000
           "--damping", "linear", "--load-ratio", "5"]
 CHAOTIC = ["lyapunov", "--frequency-hz", "1000", "--load-ratio", "0.3"]
 
+# The two-mesh idler train of docs/systems.md, a coupled system of two coordinates.
+IDLER_TRAIN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples",
+                           "systems", "idler_train.json")
+
 # One small run of every kind the CLI prints as JSON.
 EVERY_KIND = {
     "steady": ["steady", "--load-ratio", "0.996", "--damping", "linear"],
@@ -28,6 +32,8 @@ EVERY_KIND = {
     "lyapunov": CHAOTIC,
     "bifurcation": ["bifurcation", "--param", "frequency_hz", "--values", "3000,3050",
                     "--strobe-points", "6"],
+    # 2400 Hz: both meshes open and close once a period (impacts on every clearance).
+    "system_steady": ["steady", "--system", IDLER_TRAIN, "--frequency-hz", "2400"],
 }
 
 
@@ -47,6 +53,15 @@ def pin(cli, server, source, path):
 
 def check(cli, server, reference, *flags):
     return cli("check", "--reference", reference, *flags, server=server.address)
+
+
+def assert_one_mismatch(cli, server, reference, field):
+    """Checks `reference`: exit 4 with one mismatch, on `field`."""
+    result = check(cli, server, reference, "--only-failures")
+    assert result.returncode == 4, result.stdout + result.stderr
+    mismatches = [line for line in result.stdout.splitlines() if "MISMATCH" in line]
+    assert len(mismatches) == 1 and field in mismatches[0], result.stdout
+    return result
 
 
 def summary(result):
@@ -97,11 +112,22 @@ def test_a_perturbed_branch_point_fails_with_4_naming_the_field(cli, server, tmp
     point["x_max_m"] *= 1 + 1e-6  # 6e-11 m, far beyond 1e-9 b = 5e-14 m
     reference = tmp_path / "perturbed.json"
     reference.write_text(json.dumps(perturbed))
-    result = check(cli, server, reference, "--only-failures")
-    assert result.returncode == 4, result.stdout + result.stderr
-    mismatches = [line for line in result.stdout.splitlines() if "MISMATCH" in line]
-    assert len(mismatches) == 1 and "point[12].x_max_m" in mismatches[0], result.stdout
+    result = assert_one_mismatch(cli, server, reference, "point[12].x_max_m")
     assert "0 passed, 1 failed" in summary(result)
+
+
+def test_a_perturbed_system_coordinate_fails_with_4_naming_the_nested_field(cli, server,
+                                                                             tmp_path):
+    saved = run_json(cli, server, EVERY_KIND["system_steady"], tmp_path / "saved.json")
+    reference = pin(cli, server, saved, tmp_path / "pinned.json")
+    expected = reference["cases"][0]["expected"]
+    assert expected["clearances"][0]["entries_upper"] + expected["clearances"][0][
+        "entries_lower"] > 0, "the case should impact"
+    # 1e-7 of the idler's excursion, far beyond the 1e-9 of it that the default allows.
+    expected["coordinates"][0]["rms"] *= 1 + 1e-7
+    perturbed = tmp_path / "perturbed.json"
+    perturbed.write_text(json.dumps(reference))
+    assert_one_mismatch(cli, server, perturbed, "coordinates[0].rms")
 
 
 def test_an_event_found_at_another_point_is_a_mismatch(cli, server, tmp_path, pinned_branch):

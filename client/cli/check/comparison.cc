@@ -21,26 +21,30 @@ std::string ValueText(const Json& value) {
 // The tolerance of one field of one row: the file's, else the first matching default.
 class FieldTolerance {
  public:
-  FieldTolerance(const std::string& field, const Json& expected_row, const ComparisonRules& rules)
-      : expected_row_(expected_row), rules_(rules) {
+  // `outer`: the row holding `expected_row` when that is an object nested in it.
+  FieldTolerance(const std::string& field, const Json& expected_row, const ComparisonRules& rules,
+                 const Json* outer = nullptr)
+      : expected_row_(expected_row), outer_(outer), rules_(rules) {
     if (rules.overrides.contains(field)) {
       fixed_ = ToleranceFromJson(rules.overrides[field], field);
       return;
     }
     if (rules.defaults == nullptr) return;
+    // When a rule applies (outcome not converged, ...) is the row's, not a nested object's.
+    const Json& row = outer != nullptr ? *outer : expected_row;
     for (const ToleranceRule& rule : *rules.defaults) {
-      if (rule.Matches(field, expected_row)) {
+      if (rule.Matches(field, row)) {
         rule_ = &rule;
         return;
       }
     }
   }
 
-  // For element `element` of the field (0 for a scalar).
-  Tolerance At(std::size_t element) const {
+  // For element `element` of the field (0 for a scalar), `inner` of its innermost list.
+  Tolerance At(std::size_t element, std::size_t inner) const {
     if (fixed_) return *fixed_;
     if (rule_ == nullptr) return {Tolerance::Form::kExact, 0.0, 0.0, "exact"};
-    Tolerance tolerance = rule_->Resolve(rules_.context, expected_row_, element);
+    Tolerance tolerance = rule_->Resolve(rules_.context, expected_row_, element, inner, outer_);
     if (rules_.widening != 1.0 && tolerance.form == Tolerance::Form::kBound) {
       tolerance.absolute *= rules_.widening;
       tolerance.relative *= rules_.widening;
@@ -55,6 +59,7 @@ class FieldTolerance {
 
  private:
   const Json& expected_row_;
+  const Json* outer_;
   const ComparisonRules& rules_;
   std::optional<Tolerance> fixed_;
   const ToleranceRule* rule_ = nullptr;
@@ -80,10 +85,22 @@ void CompareNumber(FieldComparison row, double expected, double got, const Toler
   results->push_back(row);
 }
 
-// `element`: the index in the field's top-level array, once inside it.
+void CompareObject(const std::string& name, const Json& expected, const Json& got,
+                   const ComparisonRules& rules, const Json* outer,
+                   std::vector<FieldComparison>* results);
+
+// `element`: the index in the field's top-level array, once inside it; `inner`: the
+// index in the innermost array. `rules` and `holder` are the row's, for an object nested
+// in the value (a coordinate of a system), which is compared field by field.
 void CompareValue(const std::string& field, const Json& expected, const Json& got,
                   const FieldTolerance& tolerance, std::optional<std::size_t> element,
-                  double scale, std::vector<FieldComparison>* results) {
+                  std::size_t inner, const ComparisonRules& rules, const Json& holder,
+                  std::vector<FieldComparison>* results) {
+  const double scale = rules.context.scale;
+  if (expected.is_object() && got.is_object()) {
+    CompareObject(field + ".", expected, got, rules, &holder, results);
+    return;
+  }
   if (expected.is_array() || got.is_array()) {
     if (!expected.is_array() || !got.is_array() || expected.size() != got.size()) {
       results->push_back(LengthMismatch(field, expected, got));
@@ -97,11 +114,11 @@ void CompareValue(const std::string& field, const Json& expected, const Json& go
     }
     for (std::size_t i = 0; i < expected.size(); ++i) {
       CompareValue(field + "[" + std::to_string(i) + "]", expected[i], got[i], tolerance,
-                   element.value_or(i), scale, results);
+                   element.value_or(i), i, rules, holder, results);
     }
     return;
   }
-  const Tolerance at = tolerance.At(element.value_or(0));
+  const Tolerance at = tolerance.At(element.value_or(0), inner);
   FieldComparison row{field, ValueText(expected), ValueText(got), "", "exact", Verdict::kOk};
   if (at.form == Tolerance::Form::kBound && expected.is_number() && got.is_number()) {
     CompareNumber(row, expected.get<double>(), got.get<double>(), at, scale, results);
@@ -114,29 +131,40 @@ void CompareValue(const std::string& field, const Json& expected, const Json& go
   results->push_back(row);
 }
 
+// Every field of `expected` with the same field of `got`, each named `prefix` + field;
+// `outer`: the row holding `expected` when it is a nested object (whose fields take the
+// rules by their own names, with that row's scales).
+void CompareObject(const std::string& prefix, const Json& expected, const Json& got,
+                   const ComparisonRules& rules, const Json* outer,
+                   std::vector<FieldComparison>* results) {
+  for (const auto& [field, expected_value] : expected.items()) {
+    if (field.rfind('_', 0) == 0) continue;  // diagnostics, by the reference data's convention
+    const std::string name = prefix + field;
+    if (!got.contains(field)) {
+      // A nested object that lost a field is another result; a row's field that the
+      // server does not return is skipped (an older server, a reference written by hand).
+      results->push_back({name, ValueText(expected_value), "(not returned)", "", "",
+                          outer != nullptr ? Verdict::kMismatch : Verdict::kSkipped});
+      continue;
+    }
+    const FieldTolerance tolerance(field, expected, rules, outer);
+    if (tolerance.NotComparable()) {
+      results->push_back({name, ValueText(expected_value), ValueText(got[field]), "",
+                          "not compared (check --list-tolerances)", Verdict::kNotComparable});
+      continue;
+    }
+    CompareValue(name, expected_value, got[field], tolerance, std::nullopt, 0, rules,
+                 outer != nullptr ? *outer : expected, results);
+  }
+}
+
 }  // namespace
 
 std::vector<FieldComparison> CompareFields(const Json& expected, const Json& got,
                                            const ComparisonRules& rules,
                                            const std::string& prefix) {
   std::vector<FieldComparison> results;
-  for (const auto& [field, expected_value] : expected.items()) {
-    if (field.rfind('_', 0) == 0) continue;  // diagnostics, by the reference data's convention
-    const std::string name = prefix + field;
-    if (!got.contains(field)) {
-      results.push_back(
-          {name, ValueText(expected_value), "(not returned)", "", "", Verdict::kSkipped});
-      continue;
-    }
-    const FieldTolerance tolerance(field, expected, rules);
-    if (tolerance.NotComparable()) {
-      results.push_back({name, ValueText(expected_value), ValueText(got[field]), "",
-                         "not compared (check --list-tolerances)", Verdict::kNotComparable});
-      continue;
-    }
-    CompareValue(name, expected_value, got[field], tolerance, std::nullopt, rules.context.scale,
-                 &results);
-  }
+  CompareObject(prefix, expected, got, rules, nullptr, &results);
   return results;
 }
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <string>
+#include <utility>
 
 namespace gearrattle::cli {
 namespace {
@@ -47,28 +49,53 @@ void AddAveragedRules(std::vector<ToleranceRule>* rules, std::initializer_list<c
   }
 }
 
-// The rules every steady orbit shares, in the order they are tried.
-std::vector<ToleranceRule> SteadyRules() {
-  // A trajectory that did not settle within max_periods (chaotic rattle, a long
-  // transient) has no orbit: what it reports is its last forcing period, one sample of a
-  // trajectory that any change of the solver moves elsewhere. Measured: the reverse idler
-  // of examples/gearbox/idle_5speed.json, started 1e-12 m away, had another strobe point
-  // (2.3e-05 against 3.6e-05 m) and another number of entries (6 against 7). Its outcome
-  // is compared; the statistics of such a trajectory are Lyapunov's (lyapunov).
-  std::vector<ToleranceRule> rules;
-  AddAveragedRules(&rules, {"impact_rate_driving_hz", "impact_rate_driven_hz",
-                            "impact_velocity_rms_m_s", "impact_energy_rate_w", "input_power_w",
-                            "dissipated_power_w", "rattle_index"});
+// 1e-9 of the largest magnitude among a row's `sources`, for the fields `match` and
+// `pattern` name.
+ToleranceRule LargestOf(Match match, const std::string& pattern, std::vector<std::string> sources,
+                        const std::string& reason) {
+  ToleranceRule rule{match, pattern, Unit::kLargestOf, 1e-9, reason};
+  rule.sources = std::move(sources);
+  return rule;
+}
+
+// The Floquet multipliers of an orbit: `what` they are (the eigenvalues of one monodromy
+// matrix, whose rounding is relative to its largest entry), and why their log moduli
+// have the bound they have.
+void AddFloquetRules(std::vector<ToleranceRule>* rules, const std::string& what,
+                     const std::string& log_reason) {
+  rules->push_back(LargestOf(Match::kName, "floquet_multipliers", {"floquet_multipliers"},
+                             what + ", whose rounding is relative to its largest entry: 1e-9 "
+                                    "of the largest modulus bounds each, the smaller included"));
+  rules->push_back({Match::kName, "floquet_log_moduli", Unit::kLogModulus, 1e-9, log_reason});
+}
+
+// A trajectory that did not settle within max_periods (chaotic rattle, a long
+// transient) has no orbit: what it reports is its last forcing period, one sample of a
+// trajectory that any change of the solver moves elsewhere. Measured: the reverse idler
+// of examples/gearbox/idle_5speed.json, started 1e-12 m away, had another strobe point
+// (2.3e-05 against 3.6e-05 m) and another number of entries (6 against 7). Its outcome
+// is compared; the statistics of such a trajectory are Lyapunov's (lyapunov).
+// `instead`: what is compared in its place.
+void AddUnsettledRules(std::vector<ToleranceRule>* rules, const std::string& instead) {
   const std::vector<ToleranceRule> settled = {
       {Match::kName, "outcome", Unit::kExact, 0.0, kDiscrete, When::kNotConverged},
       {Match::kName, "converged", Unit::kExact, 0.0, kDiscrete, When::kNotConverged},
       {Match::kAny, "", Unit::kNotCompared, 0.0,
        "the last forcing period of a trajectory that did not settle: one sample, which any "
        "change of the solver moves (runs started 1e-12 m apart differed in their contact "
-       "entries); its averaged rattle metrics are compared above",
+       "entries); " + instead,
        When::kNotConverged},
   };
-  rules.insert(rules.end(), settled.begin(), settled.end());
+  rules->insert(rules->end(), settled.begin(), settled.end());
+}
+
+// The rules every steady orbit shares, in the order they are tried.
+std::vector<ToleranceRule> SteadyRules() {
+  std::vector<ToleranceRule> rules;
+  AddAveragedRules(&rules, {"impact_rate_driving_hz", "impact_rate_driven_hz",
+                            "impact_velocity_rms_m_s", "impact_energy_rate_w", "input_power_w",
+                            "dissipated_power_w", "rattle_index"});
+  AddUnsettledRules(&rules, "its averaged rattle metrics are compared above");
   for (const char* name : {"status", "outcome", "converged", "periods_to_converge",
                            "multiplicity", "stable", "grazing"}) {
     rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
@@ -93,21 +120,60 @@ std::vector<ToleranceRule> SteadyRules() {
   }
   rules.push_back({Match::kPrefix, "fraction_", Unit::kAbsolute, 1e-9,
                    "time fractions in [0, 1], from switch times good to ~1e-12 of the period"});
-  ToleranceRule multipliers{Match::kName, "floquet_multipliers", Unit::kLargestOf, 1e-9,
-                            "both are eigenvalues of one 2x2 monodromy, whose rounding is "
-                            "relative to its largest entry: 1e-9 of the largest modulus bounds "
-                            "each, the smaller one included"};
-  multipliers.sources = {"floquet_multipliers"};
-  rules.push_back(multipliers);
-  rules.push_back({Match::kName, "floquet_log_moduli", Unit::kLogModulus, 1e-9,
-                   "ln|mu_i| of a multiplier good to 1e-9 |mu_max| (above): 1e-9 relative in "
-                   "the largest, also where ln|mu| = 0 at a fold; a multiplier far smaller "
-                   "than the largest keeps few digits (its determinant cancels): measured, "
-                   "ln|mu_2| = -31.07 beside |mu_1| = 0.48 moved by 2e-4 between runs started "
-                   "1e-12 m apart"});
+  AddFloquetRules(&rules, "both are eigenvalues of one 2x2 monodromy",
+                  "ln|mu_i| of a multiplier good to 1e-9 |mu_max| (above): 1e-9 relative in "
+                  "the largest, also where ln|mu| = 0 at a fold; a multiplier far smaller "
+                  "than the largest keeps few digits (its determinant cancels): measured, "
+                  "ln|mu_2| = -31.07 beside |mu_1| = 0.48 moved by 2e-4 between runs started "
+                  "1e-12 m apart");
   rules.push_back({Match::kPrefix, "impact_velocity_", Unit::kBacklashNaturalFrequency, 1e-9,
                    "contact-entry velocities (RMS, largest), bounded as impact_velocities_*"});
   AddEnergyRules(&rules);
+  rules.push_back({Match::kAny, "", Unit::kRelative, 1e-9, kOtherNumbers});
+  return rules;
+}
+
+// A coupled system's steady orbit (`steady --system`): the same discrete fields, then
+// scales taken from the orbit itself, since a system's units are its user's. Each
+// coordinate's and each clearance's object is compared field by field.
+std::vector<ToleranceRule> SystemSteadyRules() {
+  std::vector<ToleranceRule> rules;
+  AddUnsettledRules(&rules, "the statistics of such a motion are lyapunov --system's");
+  for (const char* name : {"outcome", "converged", "periods_to_converge", "multiplicity",
+                           "stable", "grazing"}) {
+    rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
+  }
+  rules.push_back({Match::kPrefix, "entries_", Unit::kExact, 0.0, "contact counts: discrete"});
+  for (const char* name : {"strobe_state", "strobe_cycle"}) {
+    rules.push_back({Match::kName, name, Unit::kStrobeState, 1e-9,
+                     "the exact engine converges to 1e-13 of the clearances' length scale, "
+                     "the orbit's strobe point to that over 1 - |mu|; 1e-9 of the strobe "
+                     "points' largest coordinate (for q) or rate (for q') leaves room for "
+                     "another root finder and summation order, not for another orbit"});
+  }
+  rules.push_back({Match::kName, "grazing_margin", Unit::kStrobeDisplacement, 1e-9,
+                   "a distance of a gap to its stop, zero at grazing: bounded in the orbit's "
+                   "lengths like the strobe state, never relative to a value that may be 0"});
+  AddFloquetRules(&rules, "the 2N multipliers are eigenvalues of one monodromy matrix",
+                  "ln|mu_i| of a multiplier good to 1e-9 |mu_max| (above)");
+  for (const char* name : {"max", "min", "rms", "fourier_amplitudes"}) {
+    rules.push_back(LargestOf(Match::kName, name, {"max", "min"},
+                              "a coordinate's extrema, RMS and order amplitudes are closed-form "
+                              "values and integrals on the orbit's arcs: 1e-9 of the "
+                              "coordinate's own largest excursion (an order far below it is "
+                              "bounded in that scale, not relative to itself)"));
+  }
+  rules.push_back({Match::kPrefix, "contact_fraction_", Unit::kAbsolute, 1e-9,
+                   "time fractions in [0, 1], from switch times good to a few ulps of the "
+                   "period"});
+  rules.push_back(LargestOf(Match::kPrefix, "impact_velocity_", {"impact_velocity_max"},
+                            "a gap's rate at its entries, closed-form sums at roots good to a "
+                            "few ulps of time: 1e-9 of the clearance's largest impact velocity"));
+  rules.push_back(LargestOf(Match::kSuffix, "_power_w", {"input_power_w", "dissipated_power_w"},
+                            "exact integrals over the orbit; input and dissipated power balance "
+                            "on a periodic orbit, and a clearance's share is part of the "
+                            "dissipation: 1e-9 of the input power (or of the value, if larger) "
+                            "bounds each, also one that is 0"));
   rules.push_back({Match::kAny, "", Unit::kRelative, 1e-9, kOtherNumbers});
   return rules;
 }
@@ -244,6 +310,11 @@ std::vector<ToleranceRule> AttractorRules() {
 
 const std::vector<ToleranceRule>& SteadyResultTolerances() {
   static const std::vector<ToleranceRule> rules = SteadyRules();
+  return rules;
+}
+
+const std::vector<ToleranceRule>& SystemSteadyTolerances() {
+  static const std::vector<ToleranceRule> rules = SystemSteadyRules();
   return rules;
 }
 

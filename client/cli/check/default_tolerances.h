@@ -16,6 +16,9 @@ namespace gearrattle::cli {
 // point of a branch after the branch's own rules.
 const std::vector<ToleranceRule>& SteadyResultTolerances();
 
+// A coupled system's steady orbit: `steady --system`.
+const std::vector<ToleranceRule>& SystemSteadyTolerances();
+
 // A branch point of `continue`: the parameter value and the doubled branch's start,
 // then the orbit's fields as SteadyResultTolerances.
 const std::vector<ToleranceRule>& BranchPointTolerances();

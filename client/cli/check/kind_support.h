@@ -49,5 +49,6 @@ ResultKind ContinueKind();
 ResultKind LyapunovKind();
 ResultKind BifurcationKind();
 ResultKind GearboxKind();
+ResultKind SystemSteadyKind();
 
 }  // namespace gearrattle::cli::kinds

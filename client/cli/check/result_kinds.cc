@@ -12,7 +12,7 @@ namespace {
 std::vector<ResultKind> Table() {
   return {kinds::SteadyKind(),   kinds::SweepKind(),       kinds::OrbitKind(),
           kinds::ContinueKind(), kinds::LyapunovKind(),    kinds::BifurcationKind(),
-          kinds::GearboxKind()};
+          kinds::GearboxKind(),  kinds::SystemSteadyKind()};
 }
 
 std::string KindNames() {

@@ -66,6 +66,27 @@ double RootPeriods(const Json& row) {
   return std::sqrt(periods.get<double>());
 }
 
+// The largest |entry| of one half (q: velocities false; q': true) of the 2N-entry strobe
+// states of a row (strobe_state and every row of strobe_cycle); 0 for none.
+double StrobeHalfScale(const Json& row, bool velocities) {
+  const Json& state = row.value("strobe_state", Json());
+  if (!state.is_array() || state.size() < 2) return 0.0;
+  const std::size_t n = state.size() / 2;
+  double largest = 0.0;
+  auto scan = [&](const Json& entries) {
+    if (!entries.is_array() || entries.size() != 2 * n) return;
+    for (std::size_t i = velocities ? n : 0; i < (velocities ? 2 * n : n); ++i) {
+      if (entries[i].is_number()) largest = std::max(largest, std::abs(entries[i].get<double>()));
+    }
+  };
+  scan(state);
+  const Json& cycle = row.value("strobe_cycle", Json());
+  if (cycle.is_array()) {
+    for (const Json& entries : cycle) scan(entries);
+  }
+  return largest;
+}
+
 }  // namespace
 
 bool ToleranceRule::Matches(const std::string& field, const Json& expected_row) const {
@@ -82,7 +103,8 @@ bool ToleranceRule::Matches(const std::string& field, const Json& expected_row) 
 }
 
 Tolerance ToleranceRule::Resolve(const ToleranceContext& context, const Json& expected_row,
-                                 std::size_t element) const {
+                                 std::size_t element, std::size_t inner,
+                                 const Json* outer) const {
   const std::string basis = Description();
   switch (unit) {
     case Unit::kExact: return {Tolerance::Form::kExact, 0.0, 0.0, "exact"};
@@ -128,10 +150,22 @@ Tolerance ToleranceRule::Resolve(const ToleranceContext& context, const Json& ex
     case Unit::kLargestOf: {
       double largest = 0.0;
       for (const std::string& name : sources) {
-        largest = std::max(largest, LargestMagnitude(expected_row.value(name, Json())));
+        const Json& value = expected_row.contains(name) || outer == nullptr
+                                ? expected_row.value(name, Json())
+                                : outer->value(name, Json());
+        largest = std::max(largest, LargestMagnitude(value));
       }
       return {Tolerance::Form::kBound, factor * largest, 0.0, basis};
     }
+    case Unit::kStrobeState: {
+      const Json& state = expected_row.value("strobe_state", Json());
+      const std::size_t n = state.is_array() ? state.size() / 2 : 0;
+      return {Tolerance::Form::kBound, factor * StrobeHalfScale(expected_row, n > 0 && inner % (2 * n) >= n),
+              0.0, basis};
+    }
+    case Unit::kStrobeDisplacement:
+      return {Tolerance::Form::kBound, factor * StrobeHalfScale(outer != nullptr ? *outer : expected_row, false),
+              0.0, basis};
   }
   return {};
 }
@@ -151,6 +185,8 @@ std::string ToleranceRule::Description() const {
     case Unit::kAveragedFraction: return f + " / sqrt(N)";
     case Unit::kOwnUncertainty: return f + " " + pattern + "_uncertainty";
     case Unit::kLogModulus: return f + " (1 + |mu_max| / |mu_i|)";
+    case Unit::kStrobeState: return f + " max|q_i| (q), max|q'_i| (q') of the strobe points";
+    case Unit::kStrobeDisplacement: return f + " max|q_i| of the strobe points";
     case Unit::kLargestOf: {
       std::string names;
       for (const std::string& name : sources) names += (names.empty() ? "" : ", ") + name;

@@ -55,6 +55,11 @@ struct ToleranceRule {
     // An average with its own standard error in the row (<field>_uncertainty, the field
     // the rule names): factor x that error
     kOwnUncertainty,
+    // The stroboscopic state of a system (2N entries, q then q'): factor x the largest
+    // |entry| of the same half (q or q') over the row's strobe_state and strobe_cycle, so
+    // that a length is bounded in lengths and a rate in rates
+    kStrobeState,
+    kStrobeDisplacement,  // factor x the largest |q_i| of the row's strobe points
     kNotCompared,       // not comparable at all (the reason says why)
   };
   Match match;
@@ -69,7 +74,14 @@ struct ToleranceRule {
   bool Matches(const std::string& field, const Json& expected_row) const;
   // The bound for element `element` of the field (0 for a scalar) in `expected_row`.
   Tolerance Resolve(const ToleranceContext& context, const Json& expected_row,
-                    std::size_t element) const;
+                    std::size_t element) const {
+    return Resolve(context, expected_row, element, element, nullptr);
+  }
+  // The same where the field may sit in an object nested in the row (`outer`: the row
+  // that holds it, whose fields kLargestOf's sources fall back to) and in nested lists
+  // (`inner`: the index in the innermost one).
+  Tolerance Resolve(const ToleranceContext& context, const Json& expected_row,
+                    std::size_t element, std::size_t inner, const Json* outer) const;
   // "1e-9 b", "3 exponent_uncertainty[i], >= 10 |lambda_1| / sqrt(N)", "exact", ...
   std::string Description() const;
   std::string FieldsDescription() const;  // "x_*", "value", "*_m", "other numbers"

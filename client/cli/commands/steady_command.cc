@@ -34,13 +34,14 @@ int SteadyExitCode(v1::SteadyOutcome outcome, const std::string& message) {
 }
 
 int RunSystemSteady(const SteadyCommandOptions& options, const GlobalOptions& global) {
-  const v1::SystemSpec system = SystemSpecFromCommandLine(options.system_file, options.inputs);
-  const v1::SteadyOptions steady_options = ToSteadyOptions(options.inputs);
+  v1::SteadyStateRequest request;
+  *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  *request.mutable_options() = ToSteadyOptions(options.inputs);
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   const v1::SteadyStateResponse response =
-      CallSystemSteadyState(*stub, global, system, steady_options);
+      CallSystemSteadyState(*stub, global, request.system(), request.options());
   if (options.json) {
-    std::cout << SystemSteadyResponseToJson(response, system).dump() << '\n';
+    std::cout << SystemSteadyPrinted(response, request).dump() << '\n';
   } else {
     PrintSystemSteadyTable(response, std::cout);
   }
