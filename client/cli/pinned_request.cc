@@ -14,8 +14,10 @@ Message Merged(const Message& defaults, const Message& given) {
   return merged;
 }
 
+// A coupled system has no server defaults: its file is complete as given.
 template <typename Request>
 void MergeModel(const v1::DescribeResponse& d, Request* request) {
+  if (request->has_system()) return;
   *request->mutable_model() = MergeOverDefaults(d, request->model());
 }
 

@@ -102,7 +102,8 @@ Json SystemSteadyPrinted(const v1::SteadyStateResponse& response,
   return out;
 }
 
-Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& parameter) {
+Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& parameter,
+                             const Json& params) {
   Json out = Json::object();
   out["index"] = point.index();
   out["value"] = point.value();
@@ -113,6 +114,10 @@ Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& pa
                      : Json(EnumValueName(v1::BranchEvent_descriptor()->FindValueByNumber(point.event())));
   Json orbit = SystemSteadyResultToJson(point.system_orbit());  // alive through the loop
   for (auto& [key, value] : orbit.items()) out[key] = std::move(value);
+  if (!params.is_null()) {
+    out["kind"] = kSystemContinueKind;
+    out["params"] = params;
+  }
   return out;
 }
 
@@ -153,11 +158,15 @@ Json SystemAttractorToJson(const v1::AttractorResult& r) {
 }
 
 Json SystemLyapunovResponseToJson(const v1::LyapunovResponse& response,
-                                  const v1::SystemSpec& system) {
+                                  const v1::SystemSpec& system, const Json& params) {
   Json out = SystemAttractorToJson(response.result());
   out["cache_key"] = response.cache_key();
   out["cache_hit"] = response.cache_hit();
   out["system"] = SystemSpecToJson(system);
+  if (!params.is_null()) {
+    out["kind"] = kSystemLyapunovKind;
+    out["params"] = params;
+  }
   return out;
 }
 

@@ -18,14 +18,20 @@ Json SystemSteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& respo
 
 // What `steady --system F --json` prints: the response as above with "kind":
 // "system_steady" and "params", the request (RequestParamsJson) that `check` re-runs.
+// The branch points and the Lyapunov answer carry "system_continue" and
+// "system_lyapunov" with the params the command gives them.
 inline constexpr const char* kSystemSteadyKind = "system_steady";
+inline constexpr const char* kSystemContinueKind = "system_continue";
+inline constexpr const char* kSystemLyapunovKind = "system_lyapunov";
 Json SystemSteadyPrinted(const gearrattle::v1::SteadyStateResponse& response,
                          const gearrattle::v1::SteadyStateRequest& request);
 
 // A system's branch point (`continue --system F --json`, one per line): index, value,
 // parameter, <parameter>: value, event, then the orbit's keys as `steady --system`'s
 // (stable, multiplicity, floquet_multipliers, strobe_state, coordinates, clearances, ...).
-Json SystemBranchPointToJson(const gearrattle::v1::BranchPoint& point, const std::string& parameter);
+// With `params` (not null): "kind": "system_continue" and "params" as well.
+Json SystemBranchPointToJson(const gearrattle::v1::BranchPoint& point, const std::string& parameter,
+                             const Json& params = Json());
 
 // A system's sweep point (`sweep --system F --json`, one per line): index, value,
 // parameter, <parameter>, valid, then the orbit's keys (or "violations"), cache_key and
@@ -43,7 +49,9 @@ Json SystemAttractorToJson(const gearrattle::v1::AttractorResult& result);
 Json SystemDiagramPointToJson(const gearrattle::v1::DiagramPoint& point, const std::string& parameter);
 
 // A system's Lyapunov answer: the attractor's keys, cache_key, cache_hit and the system.
+// With `params` (not null): "kind": "system_lyapunov" and "params" as well.
 Json SystemLyapunovResponseToJson(const gearrattle::v1::LyapunovResponse& response,
-                                  const gearrattle::v1::SystemSpec& system);
+                                  const gearrattle::v1::SystemSpec& system,
+                                  const Json& params = Json());
 
 }  // namespace gearrattle::cli

@@ -316,6 +316,32 @@ TEST(SystemSteadyTolerances, ANestedObjectThatLostAFieldIsAMismatch) {
   EXPECT_TRUE(found);
 }
 
+TEST(SystemAttractorTolerances, StatesAreBoundedInTheirScalesWhenPeriodicAndNotComparedOtherwise) {
+  using Verdict = FieldComparison::Verdict;
+  Json expected = Json::parse(R"({"verdict": "periodic", "exponents": [-50.0, -90.0, -300.0, -310.0],
+      "final_state": [-5e-05, -1e-04, 0.004, 0.0075],
+      "strobe_states": [[-5e-05, -1e-04, 0.004, 0.0075]]})");
+  const ResultKind& kind = Kind("system_lyapunov");
+  auto verdict = [&](const Json& row, const std::string& pointer, double value,
+                     const std::string& field) {
+    Json got = row;
+    got[Json::json_pointer(pointer)] = value;
+    for (const FieldComparison& c : CompareFields(row, got, kind.RulesFor(row, {}, Json::object()))) {
+      if (c.field == field) return c.verdict;
+    }
+    ADD_FAILURE() << field << " was not compared";
+    return Verdict::kSkipped;
+  };
+  // Periodic: q' entries within 1e-9 of the largest |q'| (0.0075), q within 1e-9 of 1e-4.
+  EXPECT_EQ(verdict(expected, "/final_state/2", 0.004 + 7e-12, "final_state[2]"), Verdict::kOk);
+  EXPECT_EQ(verdict(expected, "/final_state/2", 0.004 + 8e-12, "final_state[2]"), Verdict::kMismatch);
+  EXPECT_EQ(verdict(expected, "/strobe_states/0/0", -5e-05 + 2e-13, "strobe_states[0][0]"),
+            Verdict::kMismatch);
+  // Chaotic: the states go anywhere on the attractor, so they are not compared.
+  expected["verdict"] = "chaotic";
+  EXPECT_EQ(verdict(expected, "/final_state/2", 0.1, "final_state"), Verdict::kNotComparable);
+}
+
 TEST(KindTable, EveryRuleOfEveryKindSaysWhy) {
   for (const ResultKind& kind : ResultKinds()) {
     std::vector<const std::vector<ToleranceRule>*> tables = {&kind.tolerances()};

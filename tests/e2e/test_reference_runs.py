@@ -34,6 +34,10 @@ EVERY_KIND = {
                     "--strobe-points", "6"],
     # 2400 Hz: both meshes open and close once a period (impacts on every clearance).
     "system_steady": ["steady", "--system", IDLER_TRAIN, "--frequency-hz", "2400"],
+    "system_continue": ["continue", "--system", IDLER_TRAIN, "--param", "frequency_hz",
+                        "--from", "2400", "--to", "2200"],
+    "system_lyapunov": ["lyapunov", "--system", IDLER_TRAIN, "--frequency-hz", "2400",
+                        "--transient-periods", "200", "--periods", "2000"],
 }
 
 

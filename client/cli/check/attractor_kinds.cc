@@ -8,6 +8,7 @@
 #include "../dynamics_json.h"
 #include "../errors.h"
 #include "../server_calls.h"
+#include "../system_json.h"
 #include "kind_support.h"
 
 namespace gearrattle::cli::kinds {
@@ -15,6 +16,11 @@ namespace v1 = gearrattle::v1;
 namespace {
 
 bool DescribesAttractor(const std::string& key, const Json&) { return DescribesAnyRun(key); }
+
+// "system" is the printed copy of the request's system (its params hold the same).
+bool DescribesSystemAttractor(const std::string& key, const Json&) {
+  return DescribesAnyRun(key) || key == "system";
+}
 
 bool DescribesDiagramRow(const std::string& key, const Json& output) {
   return DescribesAnyRun(key) || key == "index" || key == "parameter" ||
@@ -25,6 +31,10 @@ KindRun RunLyapunov(const google::protobuf::Message& message, v1::GearRattle::St
                     const GlobalOptions& global) {
   const auto& request = static_cast<const v1::LyapunovRequest&>(message);
   const v1::LyapunovResponse response = CallLyapunov(stub, global, request);
+  if (request.has_system()) {
+    // A system's scales come from its own states (default_tolerances.h).
+    return {SystemLyapunovResponseToJson(response, request.system()), ToleranceContext{}};
+  }
   return {LyapunovResponseToJson(response, Json::object()), ContextOf(response.model())};
 }
 
@@ -54,6 +64,15 @@ ResultKind LyapunovKind() {
           .with_defaults = &WithDefaultsAs<v1::LyapunovRequest>,
           .run = &RunLyapunov,
           .tolerances = &AttractorTolerances};
+}
+
+// A system's attractor: the same run, its states compared in their own scales.
+ResultKind SystemLyapunovKind() {
+  ResultKind kind = LyapunovKind();
+  kind.name = kSystemLyapunovKind;
+  kind.describes = &DescribesSystemAttractor;
+  kind.tolerances = &SystemAttractorTolerances;
+  return kind;
 }
 
 ResultKind BifurcationKind() {

@@ -1,10 +1,12 @@
 // A continuation branch: the lines of `continue --json` that share one params object
-// form one result, re-run by Continue and compared point by point (events included).
+// form one result, re-run by Continue and compared point by point (events included); a
+// system's branch (`continue --system`, kind system_continue) likewise.
 #include <cmath>
 
 #include "../axis_flags.h"
 #include "../dynamics_json.h"
 #include "../errors.h"
+#include "../system_json.h"
 #include "kind_support.h"
 
 namespace gearrattle::cli::kinds {
@@ -22,10 +24,14 @@ bool AtEvent(const Json& expected_row) {
   return event != expected_row.end() && !event->is_null();
 }
 
+// A gear pair's or a system's branch (the request says which).
 KindRun RunBranch(const google::protobuf::Message& message, v1::GearRattle::Stub& stub,
                   const GlobalOptions& global) {
   const auto& request = static_cast<const v1::ContinueRequest&>(message);
-  const std::string name = ParameterName(request.continuation().parameter());
+  const bool system = request.has_system();
+  const std::string name = request.continuation().system_parameter().empty()
+                               ? ParameterName(request.continuation().parameter())
+                               : request.continuation().system_parameter();
   grpc::ClientContext context;
   ApplyDeadline(global, kDefaultUnaryTimeoutS, &context);
   auto reader = stub.Continue(&context, request);
@@ -33,7 +39,9 @@ KindRun RunBranch(const google::protobuf::Message& message, v1::GearRattle::Stub
   v1::ContinueResponse response;
   while (reader->Read(&response)) {
     if (response.has_model()) run.context = ContextOf(response.model());
-    if (response.has_point()) run.printed.push_back(BranchPointToJson(response.point(), name, {}));
+    if (!response.has_point()) continue;
+    run.printed.push_back(system ? SystemBranchPointToJson(response.point(), name)
+                                 : BranchPointToJson(response.point(), name, {}));
   }
   const grpc::Status status = reader->Finish();
   if (!status.ok()) throw RpcFailure("Continue on " + global.server, status);
@@ -43,9 +51,7 @@ KindRun RunBranch(const google::protobuf::Message& message, v1::GearRattle::Stub
   return run;
 }
 
-}  // namespace
-
-ResultKind ContinueKind() {
+ResultKind BranchKind() {
   return {.name = kContinueKind,
           .row_noun = "point",
           .describes = &DescribesBranchPoint,
@@ -54,6 +60,18 @@ ResultKind ContinueKind() {
           .run = &RunBranch,
           .tolerances = &BranchPointTolerances,
           .at_event = &AtEvent};
+}
+
+}  // namespace
+
+ResultKind ContinueKind() { return BranchKind(); }
+
+// A system's branch: the same run and events, its points compared as system orbits.
+ResultKind SystemContinueKind() {
+  ResultKind kind = BranchKind();
+  kind.name = kSystemContinueKind;
+  kind.tolerances = &SystemBranchPointTolerances;
+  return kind;
 }
 
 }  // namespace gearrattle::cli::kinds

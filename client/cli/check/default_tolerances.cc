@@ -204,8 +204,9 @@ std::vector<ToleranceRule> GearboxTotalRules() {
   return rules;
 }
 
-std::vector<ToleranceRule> BranchRules() {
-  std::vector<ToleranceRule> rules = {
+// What a branch point has beyond its orbit: its place on the branch and its event.
+std::vector<ToleranceRule> BranchHeadRules() {
+  return {
       {Match::kName, "value", Unit::kParameterSpan, 1e-9,
        "an ordinary point is corrected until the scaled Newton step is below 1e-10 of the "
        "range (core/src/branch_system.cc): 10 times that"},
@@ -221,7 +222,17 @@ std::vector<ToleranceRule> BranchRules() {
       {Match::kName, "doubled_branch_start_v_m_s", Unit::kBacklashNaturalFrequency, 1e-7,
        "as doubled_branch_start_x_m, over the time scale 1/w_n"},
   };
+}
+
+std::vector<ToleranceRule> BranchRules() {
+  std::vector<ToleranceRule> rules = BranchHeadRules();
   for (const ToleranceRule& rule : SteadyRules()) rules.push_back(rule);
+  return rules;
+}
+
+std::vector<ToleranceRule> SystemBranchRules() {
+  std::vector<ToleranceRule> rules = BranchHeadRules();
+  for (const ToleranceRule& rule : SystemSteadyRules()) rules.push_back(rule);
   return rules;
 }
 
@@ -306,6 +317,25 @@ std::vector<ToleranceRule> AttractorRules() {
   return rules;
 }
 
+// A system's attractor: its states (final_state and strobe_states, 2N entries each) in
+// the scales of its own states when it is periodic, not compared when it is not.
+std::vector<ToleranceRule> SystemAttractorRules() {
+  std::vector<ToleranceRule> rules;
+  for (const char* name : {"final_state", "strobe_states"}) {
+    rules.push_back({Match::kName, name, Unit::kNotCompared, 0.0,
+                     "a trajectory that does not repeat amplifies rounding by e^(lambda_1 t): "
+                     "any change of the solver moves these states anywhere on the attractor; "
+                     "its exponents are compared instead",
+                     When::kNotPeriodic});
+    rules.push_back({Match::kName, name, Unit::kStrobeState, 1e-9,
+                     "states of one attracting orbit, which any nearby start reaches: 1e-9 of "
+                     "the states' largest coordinate (for q) or rate (for q'), as a steady "
+                     "system's strobe state"});
+  }
+  for (const ToleranceRule& rule : AttractorRules()) rules.push_back(rule);
+  return rules;
+}
+
 }  // namespace
 
 const std::vector<ToleranceRule>& SteadyResultTolerances() {
@@ -320,6 +350,16 @@ const std::vector<ToleranceRule>& SystemSteadyTolerances() {
 
 const std::vector<ToleranceRule>& BranchPointTolerances() {
   static const std::vector<ToleranceRule> rules = BranchRules();
+  return rules;
+}
+
+const std::vector<ToleranceRule>& SystemBranchPointTolerances() {
+  static const std::vector<ToleranceRule> rules = SystemBranchRules();
+  return rules;
+}
+
+const std::vector<ToleranceRule>& SystemAttractorTolerances() {
+  static const std::vector<ToleranceRule> rules = SystemAttractorRules();
   return rules;
 }
 

@@ -16,8 +16,12 @@ namespace gearrattle::cli {
 // point of a branch after the branch's own rules.
 const std::vector<ToleranceRule>& SteadyResultTolerances();
 
-// A coupled system's steady orbit: `steady --system`.
+// A coupled system's steady orbit (`steady --system`), a point of its branch (`continue
+// --system`: the branch's own rules, then the orbit's) and its attractor (`lyapunov
+// --system`).
 const std::vector<ToleranceRule>& SystemSteadyTolerances();
+const std::vector<ToleranceRule>& SystemBranchPointTolerances();
+const std::vector<ToleranceRule>& SystemAttractorTolerances();
 
 // A branch point of `continue`: the parameter value and the doubled branch's start,
 // then the orbit's fields as SteadyResultTolerances.

@@ -50,5 +50,7 @@ ResultKind LyapunovKind();
 ResultKind BifurcationKind();
 ResultKind GearboxKind();
 ResultKind SystemSteadyKind();
+ResultKind SystemContinueKind();
+ResultKind SystemLyapunovKind();
 
 }  // namespace gearrattle::cli::kinds

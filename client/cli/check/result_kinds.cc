@@ -12,7 +12,8 @@ namespace {
 std::vector<ResultKind> Table() {
   return {kinds::SteadyKind(),   kinds::SweepKind(),       kinds::OrbitKind(),
           kinds::ContinueKind(), kinds::LyapunovKind(),    kinds::BifurcationKind(),
-          kinds::GearboxKind(),  kinds::SystemSteadyKind()};
+          kinds::GearboxKind(),  kinds::SystemSteadyKind(), kinds::SystemContinueKind(),
+          kinds::SystemLyapunovKind()};
 }
 
 std::string KindNames() {

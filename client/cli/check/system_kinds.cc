@@ -1,6 +1,7 @@
-// The coupled systems' results: `steady --system --json` (kind "system_steady"), re-run
-// by SteadyState with the request's system. A system file is complete as given (no
-// server default fills it), so pinning writes the request as it was sent.
+// A coupled system's steady state: `steady --system --json` (kind "system_steady"), re-run
+// by SteadyState with the request's system. A system file is complete as given (no server
+// default fills it). The system's branches and attractors are kinds of branch_kind.cc
+// and attractor_kinds.cc, whose runs take either request.
 #include "../server_calls.h"
 #include "../system_json.h"
 #include "kind_support.h"
@@ -12,10 +13,6 @@ namespace {
 // "system" is the printed copy of the request's system (its params hold the same).
 bool DescribesSystemRun(const std::string& key, const Json&) {
   return DescribesAnyRun(key) || key == "system";
-}
-
-Request AsSent(const v1::DescribeResponse&, const google::protobuf::Message& request) {
-  return std::make_shared<v1::SteadyStateRequest>(static_cast<const v1::SteadyStateRequest&>(request));
 }
 
 KindRun RunSystemSteady(const google::protobuf::Message& message, v1::GearRattle::Stub& stub,
@@ -33,7 +30,7 @@ ResultKind SystemSteadyKind() {
   return {.name = kSystemSteadyKind,
           .describes = &DescribesSystemRun,
           .read_request = &ReadRequestAs<v1::SteadyStateRequest>,
-          .with_defaults = &AsSent,
+          .with_defaults = &WithDefaultsAs<v1::SteadyStateRequest>,
           .run = &RunSystemSteady,
           .tolerances = &SystemSteadyTolerances};
 }

@@ -66,12 +66,22 @@ double RootPeriods(const Json& row) {
   return std::sqrt(periods.get<double>());
 }
 
-// The largest |entry| of one half (q: velocities false; q': true) of the 2N-entry strobe
-// states of a row (strobe_state and every row of strobe_cycle); 0 for none.
+// The 2N of a row's system states: the size of its strobe_state (a steady orbit) or of
+// its final_state (an attractor); 0 for neither.
+std::size_t StateSize(const Json& row) {
+  for (const char* key : {"strobe_state", "final_state"}) {
+    const Json& state = row.value(key, Json());
+    if (state.is_array() && state.size() >= 2) return state.size();
+  }
+  return 0;
+}
+
+// The largest |entry| of one half (q: velocities false; q': true) of the 2N-entry states
+// of a row (strobe_state and the rows of strobe_cycle, or final_state and the rows of
+// strobe_states); 0 for none.
 double StrobeHalfScale(const Json& row, bool velocities) {
-  const Json& state = row.value("strobe_state", Json());
-  if (!state.is_array() || state.size() < 2) return 0.0;
-  const std::size_t n = state.size() / 2;
+  const std::size_t n = StateSize(row) / 2;
+  if (n == 0) return 0.0;
   double largest = 0.0;
   auto scan = [&](const Json& entries) {
     if (!entries.is_array() || entries.size() != 2 * n) return;
@@ -79,10 +89,12 @@ double StrobeHalfScale(const Json& row, bool velocities) {
       if (entries[i].is_number()) largest = std::max(largest, std::abs(entries[i].get<double>()));
     }
   };
-  scan(state);
-  const Json& cycle = row.value("strobe_cycle", Json());
-  if (cycle.is_array()) {
-    for (const Json& entries : cycle) scan(entries);
+  for (const char* key : {"strobe_state", "final_state"}) scan(row.value(key, Json()));
+  for (const char* key : {"strobe_cycle", "strobe_states"}) {
+    const Json& rows = row.value(key, Json());
+    if (rows.is_array()) {
+      for (const Json& entries : rows) scan(entries);
+    }
   }
   return largest;
 }
@@ -158,8 +170,7 @@ Tolerance ToleranceRule::Resolve(const ToleranceContext& context, const Json& ex
       return {Tolerance::Form::kBound, factor * largest, 0.0, basis};
     }
     case Unit::kStrobeState: {
-      const Json& state = expected_row.value("strobe_state", Json());
-      const std::size_t n = state.is_array() ? state.size() / 2 : 0;
+      const std::size_t n = StateSize(expected_row) / 2;
       return {Tolerance::Form::kBound, factor * StrobeHalfScale(expected_row, n > 0 && inner % (2 * n) >= n),
               0.0, basis};
     }

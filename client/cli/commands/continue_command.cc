@@ -128,7 +128,7 @@ int RunContinue(const ContinueCommandOptions& options, const GlobalOptions& glob
                                : request.continuation().system_parameter();
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   Json params;
-  if (options.json && !request.has_system()) {
+  if (options.json) {
     params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
   }
   grpc::ClientContext context;
@@ -143,7 +143,7 @@ int RunContinue(const ContinueCommandOptions& options, const GlobalOptions& glob
     const v1::BranchPoint& point = message.point();
     try {
       if (options.json && request.has_system()) {
-        std::cout << SystemBranchPointToJson(point, name).dump() << '\n';
+        std::cout << SystemBranchPointToJson(point, name, params).dump() << '\n';
       } else if (options.json) {
         std::cout << BranchPointToJson(point, name, params).dump() << '\n';
       } else {

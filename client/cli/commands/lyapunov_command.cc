@@ -72,11 +72,12 @@ int RunLyapunov(const LyapunovCommandOptions& options, const GlobalOptions& glob
   const v1::LyapunovResponse response = CallLyapunov(*stub, global, request);
 
   const v1::AttractorResult& result = response.result();
-  if (options.json && system) {
-    std::cout << SystemLyapunovResponseToJson(response, request.system()).dump() << '\n';
-  } else if (options.json) {
+  if (options.json) {
     const Json params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
-    std::cout << LyapunovResponseToJson(response, params).dump() << '\n';
+    std::cout << (system ? SystemLyapunovResponseToJson(response, request.system(), params)
+                         : LyapunovResponseToJson(response, params))
+                     .dump()
+              << '\n';
   } else {
     PrintTable(response, std::cout);
   }
