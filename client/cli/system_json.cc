@@ -94,11 +94,28 @@ Json SystemSteadyResponseToJson(const v1::SteadyStateResponse& response,
   return out;
 }
 
+namespace {
+
+// The keys `check` reads a printed result back by (none without params).
+void AddKindAndParams(const char* kind, const Json& params, Json* out) {
+  if (params.is_null()) return;
+  (*out)["kind"] = kind;
+  (*out)["params"] = params;
+}
+
+}  // namespace
+
 Json SystemSteadyPrinted(const v1::SteadyStateResponse& response,
                          const v1::SteadyStateRequest& request) {
   Json out = SystemSteadyResponseToJson(response, request.system());
-  out["kind"] = kSystemSteadyKind;
-  out["params"] = RequestParamsJson(request);
+  AddKindAndParams(kSystemSteadyKind, RequestParamsJson(request), &out);
+  return out;
+}
+
+Json SystemOrbitPrinted(const v1::SteadyStateResponse& response, const v1::SystemSpec& system,
+                        const Json& params) {
+  Json out = SystemSteadyResponseToJson(response, system);
+  AddKindAndParams(kSystemOrbitKind, params, &out);
   return out;
 }
 
@@ -114,10 +131,7 @@ Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& pa
                      : Json(EnumValueName(v1::BranchEvent_descriptor()->FindValueByNumber(point.event())));
   Json orbit = SystemSteadyResultToJson(point.system_orbit());  // alive through the loop
   for (auto& [key, value] : orbit.items()) out[key] = std::move(value);
-  if (!params.is_null()) {
-    out["kind"] = kSystemContinueKind;
-    out["params"] = params;
-  }
+  AddKindAndParams(kSystemContinueKind, params, &out);
   return out;
 }
 
@@ -163,15 +177,14 @@ Json SystemLyapunovResponseToJson(const v1::LyapunovResponse& response,
   out["cache_key"] = response.cache_key();
   out["cache_hit"] = response.cache_hit();
   out["system"] = SystemSpecToJson(system);
-  if (!params.is_null()) {
-    out["kind"] = kSystemLyapunovKind;
-    out["params"] = params;
-  }
+  AddKindAndParams(kSystemLyapunovKind, params, &out);
   return out;
 }
 
-Json SystemDiagramPointToJson(const v1::DiagramPoint& point, const std::string& parameter) {
+Json SystemDiagramPointToJson(const v1::DiagramPoint& point, const std::string& parameter,
+                              const Json& params) {
   Json out = Json::object();
+  AddKindAndParams(kSystemBifurcationKind, params, &out);
   out["index"] = point.index();
   out["value_index"] = point.value_index();
   out["direction"] = EnumValueName(v1::DiagramDirection_descriptor()->FindValueByNumber(point.direction()));

@@ -23,8 +23,13 @@ Json SystemSteadyResponseToJson(const gearrattle::v1::SteadyStateResponse& respo
 inline constexpr const char* kSystemSteadyKind = "system_steady";
 inline constexpr const char* kSystemContinueKind = "system_continue";
 inline constexpr const char* kSystemLyapunovKind = "system_lyapunov";
+inline constexpr const char* kSystemOrbitKind = "system_orbit";
+inline constexpr const char* kSystemBifurcationKind = "system_bifurcation";
 Json SystemSteadyPrinted(const gearrattle::v1::SteadyStateResponse& response,
                          const gearrattle::v1::SteadyStateRequest& request);
+// `orbit --system F --json`: the response with "kind": "system_orbit" and `params`.
+Json SystemOrbitPrinted(const gearrattle::v1::SteadyStateResponse& response,
+                        const gearrattle::v1::SystemSpec& system, const Json& params);
 
 // A system's branch point (`continue --system F --json`, one per line): index, value,
 // parameter, <parameter>: value, event, then the orbit's keys as `steady --system`'s
@@ -46,7 +51,9 @@ Json SystemAttractorToJson(const gearrattle::v1::AttractorResult& result);
 // A system's diagram point (`bifurcation --system F --json`, one per line): index,
 // value_index, direction, value, parameter, <parameter>, valid, then the attractor's keys
 // (or "violations"), cache_key and cache_hit.
-Json SystemDiagramPointToJson(const gearrattle::v1::DiagramPoint& point, const std::string& parameter);
+// With `params` (not null): "kind": "system_bifurcation" and "params" as well.
+Json SystemDiagramPointToJson(const gearrattle::v1::DiagramPoint& point, const std::string& parameter,
+                              const Json& params = Json());
 
 // A system's Lyapunov answer: the attractor's keys, cache_key, cache_hit and the system.
 // With `params` (not null): "kind": "system_lyapunov" and "params" as well.

@@ -20,8 +20,10 @@ BRANCH = ["continue", "--param", "frequency_hz", "--from", "2000", "--to", "9000
 CHAOTIC = ["lyapunov", "--frequency-hz", "1000", "--load-ratio", "0.3"]
 
 # The two-mesh idler train of docs/systems.md, a coupled system of two coordinates.
-IDLER_TRAIN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples",
-                           "systems", "idler_train.json")
+SYSTEMS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples",
+                       "systems")
+IDLER_TRAIN = os.path.join(SYSTEMS, "idler_train.json")
+NLVIB = os.path.join(SYSTEMS, "nlvib_two_dof.json")  # NLvib's two-DOF oscillator with a stop
 
 # One small run of every kind the CLI prints as JSON.
 EVERY_KIND = {
@@ -38,6 +40,9 @@ EVERY_KIND = {
                         "--from", "2400", "--to", "2200"],
     "system_lyapunov": ["lyapunov", "--system", IDLER_TRAIN, "--frequency-hz", "2400",
                         "--transient-periods", "200", "--periods", "2000"],
+    "system_orbit": ["orbit", "--system", NLVIB],
+    "system_bifurcation": ["bifurcation", "--system", IDLER_TRAIN, "--param", "frequency_hz",
+                           "--values", "2300,2400", "--strobe-points", "4"],
 }
 
 

@@ -41,7 +41,10 @@ KindRun RunLyapunov(const google::protobuf::Message& message, v1::GearRattle::St
 KindRun RunDiagram(const google::protobuf::Message& message, v1::GearRattle::Stub& stub,
                    const GlobalOptions& global) {
   const auto& request = static_cast<const v1::BifurcationRequest&>(message);
-  const std::string name = ParameterName(request.axis().parameter());
+  const bool system = request.has_system();
+  const std::string name = request.axis().system_parameter().empty()
+                               ? ParameterName(request.axis().parameter())
+                               : request.axis().system_parameter();
   grpc::ClientContext context;
   ApplyDeadline(global, kDefaultUnaryTimeoutS, &context);
   auto reader = stub.Bifurcation(&context, request);
@@ -49,7 +52,10 @@ KindRun RunDiagram(const google::protobuf::Message& message, v1::GearRattle::Stu
   // comes with a diagram).
   KindRun run{Json::array(), ContextOf(v1::ResolvedModel())};
   v1::DiagramPoint point;
-  while (reader->Read(&point)) run.printed.push_back(DiagramPointToJson(point, name, {}));
+  while (reader->Read(&point)) {
+    run.printed.push_back(system ? SystemDiagramPointToJson(point, name)
+                                 : DiagramPointToJson(point, name, {}));
+  }
   const grpc::Status status = reader->Finish();
   if (!status.ok()) throw RpcFailure("Bifurcation on " + global.server, status);
   return run;
@@ -71,6 +77,14 @@ ResultKind SystemLyapunovKind() {
   ResultKind kind = LyapunovKind();
   kind.name = kSystemLyapunovKind;
   kind.describes = &DescribesSystemAttractor;
+  kind.tolerances = &SystemAttractorTolerances;
+  return kind;
+}
+
+// A system's diagram: the same run, its rows compared as system attractors.
+ResultKind SystemBifurcationKind() {
+  ResultKind kind = BifurcationKind();
+  kind.name = kSystemBifurcationKind;
   kind.tolerances = &SystemAttractorTolerances;
   return kind;
 }

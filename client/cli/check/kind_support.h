@@ -52,5 +52,7 @@ ResultKind GearboxKind();
 ResultKind SystemSteadyKind();
 ResultKind SystemContinueKind();
 ResultKind SystemLyapunovKind();
+ResultKind SystemOrbitKind();
+ResultKind SystemBifurcationKind();
 
 }  // namespace gearrattle::cli::kinds

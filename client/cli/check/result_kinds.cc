@@ -13,7 +13,7 @@ std::vector<ResultKind> Table() {
   return {kinds::SteadyKind(),   kinds::SweepKind(),       kinds::OrbitKind(),
           kinds::ContinueKind(), kinds::LyapunovKind(),    kinds::BifurcationKind(),
           kinds::GearboxKind(),  kinds::SystemSteadyKind(), kinds::SystemContinueKind(),
-          kinds::SystemLyapunovKind()};
+          kinds::SystemLyapunovKind(), kinds::SystemOrbitKind(), kinds::SystemBifurcationKind()};
 }
 
 std::string KindNames() {

@@ -6,6 +6,7 @@
 #include "../dynamics_json.h"
 #include "../json_output.h"
 #include "../server_calls.h"
+#include "../system_json.h"
 #include "kind_support.h"
 
 namespace gearrattle::cli::kinds {
@@ -15,6 +16,11 @@ namespace {
 bool IsSweepLine(const Json& output) { return output.contains("inner_index"); }
 
 bool DescribesSteady(const std::string& key, const Json&) { return DescribesAnyRun(key); }
+
+// "system" is the printed copy of the request's system (its params hold the same).
+bool DescribesSystemSteady(const std::string& key, const Json&) {
+  return DescribesAnyRun(key) || key == "system";
+}
 
 bool DescribesSweepLine(const std::string& key, const Json& output) {
   static const std::set<std::string> keys = {
@@ -37,6 +43,10 @@ KindRun RunOrbit(const google::protobuf::Message& message, v1::GearRattle::Stub&
                  const GlobalOptions& global) {
   const auto& request = static_cast<const v1::PeriodicOrbitRequest&>(message);
   const v1::SteadyStateResponse response = CallPeriodicOrbit(stub, global, request);
+  if (request.has_system()) {
+    // A system's scales come from its own orbit (default_tolerances.h).
+    return {SystemSteadyResponseToJson(response, request.system()), ToleranceContext{}};
+  }
   return {OrbitResponseToJson(response, Json::object()), ContextOf(response.model())};
 }
 
@@ -57,6 +67,15 @@ ResultKind SweepKind() {
   kind.recognises = &IsSweepLine;
   kind.describes = &DescribesSweepLine;
   return kind;
+}
+
+ResultKind SystemOrbitKind() {
+  return {.name = kSystemOrbitKind,
+          .describes = &DescribesSystemSteady,
+          .read_request = &ReadRequestAs<v1::PeriodicOrbitRequest>,
+          .with_defaults = &WithDefaultsAs<v1::PeriodicOrbitRequest>,
+          .run = &RunOrbit,
+          .tolerances = &SystemSteadyTolerances};
 }
 
 ResultKind OrbitKind() {

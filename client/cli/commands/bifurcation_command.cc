@@ -99,7 +99,7 @@ int RunBifurcation(const BifurcationCommandOptions& options, const GlobalOptions
 
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   Json params;
-  if (options.json && !is_system) {
+  if (options.json) {
     params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
   }
   grpc::ClientContext context;
@@ -112,7 +112,7 @@ int RunBifurcation(const BifurcationCommandOptions& options, const GlobalOptions
     if (point.has_result() && point.result().outcome() != v1::RUN_OUTCOME_COMPLETED) ++failed;
     try {
       if (options.json && is_system) {
-        std::cout << SystemDiagramPointToJson(point, name).dump() << '\n';
+        std::cout << SystemDiagramPointToJson(point, name, params).dump() << '\n';
       } else if (options.json) {
         std::cout << DiagramPointToJson(point, name, params).dump() << '\n';
       } else {

@@ -67,7 +67,9 @@ int RunOrbit(const OrbitCommandOptions& options, const GlobalOptions& global) {
   const v1::SteadyStateResponse response = CallPeriodicOrbit(*stub, global, request);
   if (request.has_system()) {
     if (options.json) {
-      std::cout << SystemSteadyResponseToJson(response, request.system()).dump() << '\n';
+      const Json params =
+          PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
+      std::cout << SystemOrbitPrinted(response, request.system(), params).dump() << '\n';
     } else {
       PrintSystemSteadyTable(response, std::cout);
     }
