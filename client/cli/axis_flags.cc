@@ -45,14 +45,14 @@ bool IsSystemParameterPath(const std::string& name) {
   return name != "frequency_hz" && name != "excitation_scale";
 }
 
-void FillSystemAxis(const AxisFlags& axis, v1::SweepAxis* out) {
+void FillSystemAxis(const AxisFlags& axis, const std::string& flag_prefix, v1::SweepAxis* out) {
   if (!IsSystemParameterPath(axis.parameter)) {
-    FillAxis(axis, "", out);
+    FillAxis(axis, flag_prefix, out);
     return;
   }
   AxisFlags values = axis;
   values.parameter = "frequency_hz";  // the values' flags checked as for any axis
-  FillAxis(values, "", out);
+  FillAxis(values, flag_prefix, out);
   out->clear_parameter();
   out->set_system_parameter(axis.parameter);
 }

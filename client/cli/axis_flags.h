@@ -45,7 +45,8 @@ void FillAxis(const AxisFlags& axis, const std::string& flag_prefix, gearrattle:
 bool IsSystemParameterPath(const std::string& name);
 // A system's axis: the values as FillAxis checks them, the parameter as its enum or,
 // for a path, in system_parameter.
-void FillSystemAxis(const AxisFlags& axis, gearrattle::v1::SweepAxis* out);
+void FillSystemAxis(const AxisFlags& axis, const std::string& flag_prefix,
+                    gearrattle::v1::SweepAxis* out);
 
 // Registers --<prefix>param, --<prefix>values, --<prefix>from, --<prefix>to and
 // --<prefix>steps in `group`.

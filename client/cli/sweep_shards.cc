@@ -44,7 +44,7 @@ std::uint64_t AxisSize(const v1::SweepAxis& axis) {
 bool HasOuterAxis(const v1::SweepRequest& request) {
   const v1::SweepAxis& outer = request.outer();
   return outer.parameter() != v1::SWEEP_PARAMETER_UNSPECIFIED || !outer.values().empty() ||
-         outer.has_range();
+         outer.has_range() || !outer.system_parameter().empty();
 }
 
 std::uint64_t GridSize(const v1::SweepRequest& request) {

@@ -135,12 +135,19 @@ Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& pa
   return out;
 }
 
-Json SystemSweepPointToJson(const v1::SweepPoint& point, const std::string& parameter) {
+Json SystemSweepPointToJson(const v1::SweepPoint& point, const std::string& parameter,
+                            const std::string& outer_parameter) {
   Json out = Json::object();
   out["index"] = point.index();
   out["value"] = point.inner_value();
   out["parameter"] = parameter;
   out[parameter] = point.inner_value();
+  if (!outer_parameter.empty()) {
+    out["outer_index"] = point.outer_index();
+    out["outer_value"] = point.outer_value();
+    out["outer_parameter"] = outer_parameter;
+    out[outer_parameter] = point.outer_value();
+  }
   out["valid"] = !point.has_invalid();
   if (point.has_invalid()) {
     out["violations"] = ViolationsJson(point.invalid());

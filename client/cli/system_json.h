@@ -41,7 +41,11 @@ Json SystemBranchPointToJson(const gearrattle::v1::BranchPoint& point, const std
 // A system's sweep point (`sweep --system F --json`, one per line): index, value,
 // parameter, <parameter>, valid, then the orbit's keys (or "violations"), cache_key and
 // cache_hit.
-Json SystemSweepPointToJson(const gearrattle::v1::SweepPoint& point, const std::string& parameter);
+// A 2-D sweep's points (`outer_parameter` not empty) also have outer_index, outer_value,
+// outer_parameter and <outer_parameter>: value (index = outer_index * inner points +
+// the inner one).
+Json SystemSweepPointToJson(const gearrattle::v1::SweepPoint& point, const std::string& parameter,
+                            const std::string& outer_parameter = "");
 
 // A system's attractor: outcome, message, exponents (2N), exponent_uncertainty, verdict,
 // multiplicity, periods_averaged, final_state (2N), strobe_states (rows of 2N),

@@ -67,11 +67,14 @@ void CheckAxesDiffer(const SweepAxis& inner, const SweepAxis& outer, ViolationCo
          "an input other than the inner axis's (" + Quoted(inner.parameter) + "): " + why);
 }
 
-void CheckSelection(const SweepSpec& spec, std::uint64_t grid, std::uint64_t inner_count,
-                    ViolationCollector* v) {
+}  // namespace
+
+void CheckPointRanges(const std::vector<IndexRange>& points, std::uint64_t grid,
+                      std::uint64_t inner_count, ContinuationDirection continuation,
+                      ViolationCollector* v) {
   std::uint64_t previous_end = 0;
-  for (std::size_t i = 0; i < spec.points.size(); ++i) {
-    const IndexRange& r = spec.points[i];
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const IndexRange& r = points[i];
     const std::string field = "points[" + std::to_string(i) + "]";
     std::string value = std::to_string(r.begin);
     value.insert(0, 1, '[');
@@ -84,7 +87,7 @@ void CheckSelection(const SweepSpec& spec, std::uint64_t grid, std::uint64_t inn
       v->Add(field, value, "after the previous range, not overlapping it");
       return;
     }
-    if (spec.continuation != ContinuationDirection::kNone &&
+    if (continuation != ContinuationDirection::kNone &&
         (r.begin % inner_count != 0 || r.end % inner_count != 0)) {
       v->Add(field, value,
              "whole inner lines under continuation (begin and end multiples of " +
@@ -93,6 +96,13 @@ void CheckSelection(const SweepSpec& spec, std::uint64_t grid, std::uint64_t inn
     }
     previous_end = r.end;
   }
+}
+
+namespace {
+
+void CheckSelection(const SweepSpec& spec, std::uint64_t grid, std::uint64_t inner_count,
+                    ViolationCollector* v) {
+  CheckPointRanges(spec.points, grid, inner_count, spec.continuation, v);
 }
 
 

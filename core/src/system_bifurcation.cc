@@ -9,6 +9,11 @@
 namespace gearrattle::core {
 
 void SystemBifurcationSpec::CheckInto(ViolationCollector* v) const {
+  if (parameter.IsInitialState()) {
+    v->Add("axis.system_parameter", ToString(parameter),
+           "a parameter of the system (a diagram carries each value's state to the next; "
+           "an initial state is a sweep's)");
+  }
   CheckAxisValues(axis, "axis", v);
   attractor.CheckInto(v, system.size());
 }

@@ -16,6 +16,11 @@
 namespace gearrattle::core {
 
 void SystemContinuationSpec::CheckInto(ViolationCollector* v) const {
+  if (parameter.IsInitialState()) {
+    v->Add("continuation.system_parameter", ToString(parameter),
+           "a parameter of the system (an initial state is a sweep's: a branch is the same "
+           "orbit from every start)");
+  }
   // The system at either end is checked whole by ContinueSystem; here only the numbers.
   const bool frequency = parameter.kind == SystemParameter::Kind::kFrequencyHz;
   for (const auto& [field, value] : {std::pair{"continuation.start", start},

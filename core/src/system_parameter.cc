@@ -13,7 +13,8 @@ using Kind = SystemParameter::Kind;
 
 constexpr const char* kForms =
     "frequency_hz, excitation_scale, clearances[I].upper|lower|stiffness|damping (I an index "
-    "or a name) or mass|stiffness|damping[I][J]";
+    "or a name), mass|stiffness|damping[I][J] or initial_state.q|v[I] (I an index or a "
+    "coordinate's name)";
 
 // "[text]" at the front of `rest`: the text, and `rest` moved past it.
 std::optional<std::string_view> Bracketed(std::string_view* rest) {
@@ -60,6 +61,26 @@ std::optional<SystemParameter> Parse(std::string_view path, const SystemModel& s
     p.kind = kind;
     p.row = *row;
     p.column = *column;
+    return p;
+  }
+  for (const auto& [prefix, kind] : {std::pair{"initial_state.q[", Kind::kInitialQ},
+                                     std::pair{"initial_state.v[", Kind::kInitialV}}) {
+    if (!rest.starts_with(prefix)) continue;
+    rest.remove_prefix(std::string_view(prefix).size() - 1);
+    const std::optional<std::string_view> which = Bracketed(&rest);
+    if (!which || !rest.empty()) return std::nullopt;
+    std::optional<int> index = IndexIn(*which, n);
+    for (int i = 0; !index && i < n; ++i) {
+      if (system.coordinates[static_cast<std::size_t>(i)] == *which) index = i;
+    }
+    if (!index) {
+      *why = "a coordinate of the system: an index in [0, " + std::to_string(n - 1) +
+             "] or a coordinate's name";
+      return std::nullopt;
+    }
+    SystemParameter p;
+    p.kind = kind;
+    p.index = *index;
     return p;
   }
   if (!rest.starts_with("clearances[")) return std::nullopt;
@@ -119,6 +140,8 @@ std::string ToString(const SystemParameter& p) {
     case Kind::kMass: return "mass" + entry;
     case Kind::kStiffness: return "stiffness" + entry;
     case Kind::kDamping: return "damping" + entry;
+    case Kind::kInitialQ: return "initial_state.q[" + std::to_string(p.index) + "]";
+    case Kind::kInitialV: return "initial_state.v[" + std::to_string(p.index) + "]";
   }
   return "unknown";
 }
@@ -143,6 +166,7 @@ double& At(SystemModel::Matrix* m, int row, int column) {
 }  // namespace
 
 double ValueIn(const SystemModel& system, const SystemParameter& p) {
+  if (p.IsInitialState()) return NAN;
   SystemModel copy = system;
   if (SystemModel::Matrix* m = MatrixOf(&copy, p)) return At(m, p.row, p.column);
   const ClearanceSpec* c = p.kind == Kind::kFrequencyHz || p.kind == Kind::kExcitationScale
@@ -159,8 +183,17 @@ double ValueIn(const SystemModel& system, const SystemParameter& p) {
   }
 }
 
+void StartAt(const SystemParameter& p, double value, int coordinates, std::vector<double>* q,
+             std::vector<double>* v) {
+  if (!p.IsInitialState()) return;
+  std::vector<double>& entries = p.kind == Kind::kInitialQ ? *q : *v;
+  if (entries.empty()) entries.assign(static_cast<std::size_t>(coordinates), 0.0);
+  entries[static_cast<std::size_t>(p.index)] = value;
+}
+
 SystemModel SystemAt(const SystemModel& system, const SystemParameter& p, double value) {
   SystemModel out = system;
+  if (p.IsInitialState()) return out;
   if (SystemModel::Matrix* m = MatrixOf(&out, p)) {
     At(m, p.row, p.column) = value;
     At(m, p.column, p.row) = value;  // the mirror: the matrix stays symmetric

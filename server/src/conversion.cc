@@ -263,7 +263,7 @@ ChannelSelection ToChannelSelection(const google::protobuf::RepeatedField<int>& 
 bool HasOuterAxis(const v1::SweepRequest& request) {
   const v1::SweepAxis& outer = request.outer();
   return outer.parameter() != v1::SWEEP_PARAMETER_UNSPECIFIED || !outer.values().empty() ||
-         outer.has_range();
+         outer.has_range() || !outer.system_parameter().empty();
 }
 
 core::SweepSpec ToSweepSpec(const v1::SweepRequest& request, const ModelInputs& base) {

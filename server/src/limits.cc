@@ -127,11 +127,19 @@ void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
   }
 }
 
-void CheckSystemSweepLimits(const core::SweepAxis& axis, const core::SystemSteadyOptions& options,
-                            const ServiceLimits& limits) {
-  if (axis.size() > limits.max_sweep_points) {
-    Exceeded(axis.range ? "inner.range.steps" : "inner.values", "sweep points",
-             std::to_string(axis.size()),
+void CheckSystemSweepLimits(const core::SweepAxis& inner, const core::SweepAxis* outer,
+                            const core::SystemSteadyOptions& options, const ServiceLimits& limits) {
+  const std::uint64_t outer_size = outer != nullptr ? outer->size() : 1;
+  const std::uint64_t points = outer_size != 0 && inner.size() > UINT64_MAX / outer_size
+                                   ? UINT64_MAX
+                                   : inner.size() * outer_size;
+  if (points > limits.max_sweep_points) {
+    // The axis that asks for more points: the outer one when it alone is over the limit.
+    const bool on_outer = outer != nullptr && outer_size > limits.max_sweep_points;
+    const core::SweepAxis& axis = on_outer ? *outer : inner;
+    const std::string name = on_outer ? "outer" : "inner";
+    Exceeded(name + (axis.range ? ".range.steps" : ".values"), "sweep points",
+             std::to_string(points),
              std::to_string(limits.max_sweep_points) + " points per sweep (max_sweep_points)");
   }
   CheckSystemSteadyLimits(options, limits);

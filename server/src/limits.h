@@ -83,9 +83,9 @@ void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
                              const ServiceLimits& limits);
 void CheckSystemContinuationLimits(const core::SystemContinuationSpec& spec,
                                    const ServiceLimits& limits);
-// The axis counted without building it, and the steady options.
-void CheckSystemSweepLimits(const core::SweepAxis& axis, const core::SystemSteadyOptions& options,
-                            const ServiceLimits& limits);
+// The grid (inner x outer, if any) counted without building it, and the steady options.
+void CheckSystemSweepLimits(const core::SweepAxis& inner, const core::SweepAxis* outer,
+                            const core::SystemSteadyOptions& options, const ServiceLimits& limits);
 void CheckSystemLyapunovLimits(const core::SystemLyapunovOptions& options, int coordinates,
                                const ServiceLimits& limits);
 // Counts the grid without building it, so an oversized one costs nothing.

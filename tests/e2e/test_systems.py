@@ -265,6 +265,33 @@ def test_a_stops_position_is_swept_and_continued_by_its_path_in_both_clients(cli
     assert refused.returncode == 3 and "inner.system_parameter" in refused.stderr
 
 
+def test_a_basin_is_a_grid_over_two_starts_in_both_clients(client):
+    """NLvib at 0.754 rad/s has a period-1 and a period-2 orbit; starts on a 3 x 2 grid
+    reach both, in the grid's order, the same from the CLI, sharded, and Python."""
+    grid = ["--frequency-hz", 0.12, "--param", "initial_state.q[q1]", "--values", "-1,0,1",
+            "--outer-param", "initial_state.v[0]", "--outer-values", "-1,1", "--json"]
+    completed = cli("sweep", "--system", NLVIB, *grid)
+    assert completed.returncode == 0, completed.stderr
+    lines = [json.loads(line) for line in completed.stdout.splitlines()]
+    assert [(p["index"], p["outer_index"]) for p in lines] == [(i, i // 3) for i in range(6)]
+    assert [p["initial_state.q[q1]"] for p in lines] == [-1.0, 0.0, 1.0] * 2
+    assert [p["initial_state.v[0]"] for p in lines] == [-1.0] * 3 + [1.0] * 3
+    assert {p["multiplicity"] for p in lines} == {1, 2}
+    sharded = cli("sweep", "--system", NLVIB, *grid, "--shards", "2")
+    assert sharded.returncode == 0, sharded.stderr
+    assert [json.loads(line)["cache_key"] for line in sharded.stdout.splitlines()] == [
+        p["cache_key"] for p in lines]
+    from_python = sorted(client.sweep("initial_state.q[q1]", values=[-1, 0, 1],
+                                      outer_param="initial_state.v[0]", outer_values=[-1, 1],
+                                      frequency_hz=0.12, system=gearrattle.System.from_file(NLVIB)),
+                         key=lambda p: p["index"])
+    assert [p["strobe_state"] for p in from_python] == [p["strobe_state"] for p in lines]
+    assert from_python[4]["outer_value"] == 1.0
+    refused = cli("continue", "--system", NLVIB, "--param", "initial_state.q[0]", "--from", "0",
+                  "--to", "1")
+    assert refused.returncode == 3 and "continuation.system_parameter" in refused.stderr
+
+
 def test_bifurcation_draws_a_systems_diagram_in_both_clients(client):
     args = ("bifurcation", "--system", NLVIB, "--frequency-hz", IMPACTING_HZ, "--param",
             "clearances[stop].stiffness", "--values", "100,-1,50", "--transient-periods", 800,

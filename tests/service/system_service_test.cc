@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -490,11 +491,17 @@ TEST(SystemSweep, EachPointIsTheSteadyStateFromItsNeighbour) {
   ASSERT_TRUE(sweep.points[3].has_invalid());
   EXPECT_EQ(sweep.points[3].invalid().violations(0).field(), "system.forcing.frequency_hz");
 
+  // With an outer axis, each inner line is walked from the base start again.
   request.mutable_outer()->set_parameter(v1::SWEEP_PARAMETER_EXCITATION_SCALE);
   request.mutable_outer()->add_values(1.0);
-  const SweepStream refused = RunSweep(server, request);
-  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(BadRequestFields(refused.status), Contains("outer"));
+  request.mutable_outer()->add_values(1.0);
+  const SweepStream grid = RunSweep(server, request);
+  ASSERT_TRUE(grid.status.ok()) << grid.status.error_message();
+  ASSERT_EQ(grid.points.size(), 8u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(grid.points[i + 4].cache_key(), sweep.points[i].cache_key()) << i;
+    EXPECT_EQ(grid.points[i].cache_key(), sweep.points[i].cache_key()) << i;
+  }
 }
 
 }  // namespace
@@ -540,6 +547,75 @@ TEST(SystemSweep, VariesAParameterNamedByItsPath) {
   refused = RunSweep(server, request);
   EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(BadRequestFields(refused.status), Contains("inner.parameter"));
+}
+
+// A basin of attraction: a 2-D sweep over two coordinates' starts. The points come in
+// grid order (index = outer * inner points + inner), each the SteadyState of the system
+// from that start (the same key, so a cache hit); NLvib at W = 0.754 rad/s has two
+// attractors, so both kinds of orbit appear. A selection of points keeps their indices;
+// continuation over a start and an outer axis over the inner's parameter are refused.
+TEST(SystemSweep, ABasinIsASweepOverTwoStarts) {
+  TestServer server;
+  v1::SweepRequest request;
+  *request.mutable_system() = TwoDof();
+  request.mutable_system()->mutable_forcing()->set_frequency_hz(0.754 / (2.0 * M_PI));
+  request.mutable_inner()->set_system_parameter("initial_state.q[q1]");
+  for (const double q : {-1.0, 0.0, 1.0}) request.mutable_inner()->add_values(q);
+  request.mutable_outer()->set_system_parameter("initial_state.v[0]");
+  for (const double v : {-1.0, 1.0}) request.mutable_outer()->add_values(v);
+  const SweepStream sweep = RunSweep(server, request);
+  ASSERT_TRUE(sweep.status.ok()) << sweep.status.error_message();
+  ASSERT_EQ(sweep.points.size(), 6u);
+  std::set<int> multiplicities;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const v1::SweepPoint& p = sweep.points[i];
+    EXPECT_EQ(p.index(), i);
+    EXPECT_EQ(p.inner_index(), i % 3);
+    EXPECT_EQ(p.outer_index(), i / 3);
+    ASSERT_TRUE(p.has_system_result()) << i;
+    ASSERT_TRUE(p.system_result().converged()) << i;
+    multiplicities.insert(p.system_result().multiplicity());
+    v1::SystemSpec from = request.system();
+    from.mutable_initial_state()->add_q(p.inner_value());
+    from.mutable_initial_state()->add_q(0.0);
+    from.mutable_initial_state()->add_v(p.outer_value());
+    from.mutable_initial_state()->add_v(0.0);
+    const Answer steady = Steady(server, from);
+    ASSERT_TRUE(steady.status.ok());
+    EXPECT_TRUE(steady.response.cache_hit()) << i;
+    EXPECT_EQ(steady.response.cache_key(), p.cache_key());
+  }
+  EXPECT_EQ(multiplicities, (std::set<int>{1, 2}));  // both attractors reached
+
+  v1::SweepRequest shard = request;
+  v1::IndexRange* range = shard.add_points();
+  range->set_begin(2);
+  range->set_end(5);
+  const SweepStream part = RunSweep(server, shard);
+  ASSERT_TRUE(part.status.ok()) << part.status.error_message();
+  ASSERT_EQ(part.points.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(part.points[i].index(), i + 2);
+    EXPECT_EQ(part.points[i].cache_key(), sweep.points[i + 2].cache_key());
+  }
+
+  v1::SweepRequest continued = request;
+  continued.set_continuation(v1::CONTINUATION_FORWARD);
+  SweepStream refused = RunSweep(server, continued);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(refused.status), Contains("continuation"));
+  v1::SweepRequest twice = request;
+  twice.mutable_outer()->set_system_parameter("initial_state.q[0]");
+  refused = RunSweep(server, twice);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(refused.status), Contains("outer.system_parameter"));
+  v1::SweepRequest outside = request;
+  range = outside.add_points();
+  range->set_begin(4);
+  range->set_end(7);
+  refused = RunSweep(server, outside);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(refused.status), Contains("points[0]"));
 }
 
 // A branch in a path-named parameter; an end where the system is not valid is named.

@@ -291,8 +291,36 @@ TEST(SystemParameter, ParsesEveryPathAndNamesWhatIsWrong) {
   const SystemParameter c01 = ParseSystemParameter("damping[0][1]", s, "p");
   EXPECT_EQ(ValueIn(s, c01), 0.0);
   EXPECT_EQ(SystemAt(s, c01, 0.2).damping[1][0], 0.2);
+  // A coordinate's start, by index or name: it leaves the system as it is and sets the
+  // entry of the start (the other entries zero when the start was empty).
+  const SystemParameter v1 = ParseSystemParameter("initial_state.v[q2]", s, "p");
+  EXPECT_EQ(ToString(v1), "initial_state.v[1]");
+  EXPECT_EQ(ToString(ParseSystemParameter("initial_state.q[0]", s, "p")), "initial_state.q[0]");
+  EXPECT_TRUE(v1.IsInitialState());
+  EXPECT_TRUE(std::isnan(ValueIn(s, v1)));
+  EXPECT_EQ(SystemAt(s, v1, 3.0).clearances.size(), s.clearances.size());
+  std::vector<double> q, v = {0.5, 0.5};
+  StartAt(v1, 3.0, 2, &q, &v);
+  EXPECT_TRUE(q.empty());
+  EXPECT_EQ(v, (std::vector<double>{0.5, 3.0}));
+  StartAt(ParseSystemParameter("initial_state.q[1]", s, "p"), -2.0, 2, &q, &v);
+  EXPECT_EQ(q, (std::vector<double>{0.0, -2.0}));
+  StartAt(damping, 9.0, 2, &q, &v);  // not a start: nothing changes
+  EXPECT_EQ(q, (std::vector<double>{0.0, -2.0}));
+  // A branch or a diagram over a start is refused, naming its field.
+  SystemContinuationSpec branch;
+  branch.system = s;
+  branch.parameter = v1;
+  branch.start = 0.0;
+  branch.stop = 1.0;
+  ViolationCollector violations;
+  branch.CheckInto(&violations);
+  ASSERT_FALSE(violations.empty());
+  EXPECT_EQ(violations.violations().front().field, "continuation.system_parameter");
   for (const char* bad : {"clearances[2].upper", "clearances[stop].lower", "clearances[x].upper",
-                          "mass[2][0]", "mass[0]", "stiffness[0][1].x", "load_ratio", ""}) {
+                          "mass[2][0]", "mass[0]", "stiffness[0][1].x", "load_ratio", "",
+                          "initial_state.q[2]", "initial_state.x[0]", "initial_state.q[q3]",
+                          "initial_state.q[0].x"}) {
     try {
       ParseSystemParameter(bad, s, "inner.system_parameter");
       ADD_FAILURE() << "accepted " << bad;

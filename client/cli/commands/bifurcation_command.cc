@@ -88,7 +88,7 @@ int RunBifurcation(const BifurcationCommandOptions& options, const GlobalOptions
   }
   *request.mutable_options() = options.inputs.ToLyapunovOptions();
   if (is_system) {
-    FillSystemAxis(options.axis, request.mutable_axis());
+    FillSystemAxis(options.axis, "", request.mutable_axis());
   } else {
     FillAxis(options.axis, "", request.mutable_axis());
   }

@@ -91,8 +91,9 @@ class OrderedSweepPrinter {
       failed_points_.push_back(point.index());
     }
     if (json_ && request_.has_system()) {
-      const std::string& path = request_.inner().system_parameter();
-      std::cout << SystemSweepPointToJson(point, path.empty() ? ParameterName(request_.inner().parameter()) : path).dump()
+      std::cout << SystemSweepPointToJson(point, SystemAxisName(request_.inner()),
+                                          HasOuterAxis(request_) ? SystemAxisName(request_.outer()) : "")
+                       .dump()
                 << '\n';
     } else if (request_.has_system()) {
       PrintSystemRow(point);
@@ -127,18 +128,25 @@ class OrderedSweepPrinter {
     return text + ' ';
   }
 
+  // What a system's axis varies: its path, or the named parameter.
+  static std::string SystemAxisName(const v1::SweepAxis& axis) {
+    return axis.system_parameter().empty() ? ParameterName(axis.parameter()) : axis.system_parameter();
+  }
+
   // A system's point: outcome, k, stability and each coordinate's |Q_1|.
   void PrintSystemRow(const v1::SweepPoint& point) {
+    const bool two_d = HasOuterAxis(request_);
     if (next_index_ == 0) {
-      std::cout << Cell("index", 6) << Cell("value", 12) << Cell("outcome", 15) << Cell("k", 3)
-                << Cell("stable", 7);
+      std::cout << Cell("index", 6) << (two_d ? Cell("outer", 12) : "") << Cell("value", 12)
+                << Cell("outcome", 15) << Cell("k", 3) << Cell("stable", 7);
       for (const std::string& name : request_.system().coordinates()) {
         std::cout << Cell(name + " |Q_1|", 13);
       }
       std::cout << "cache\n";
     }
-    std::string row = Cell(std::to_string(point.index()), 6) +
-                      Cell(FormatForReading(point.inner_value()), 12);
+    std::string row = Cell(std::to_string(point.index()), 6);
+    if (two_d) row += Cell(FormatForReading(point.outer_value()), 12);
+    row += Cell(FormatForReading(point.inner_value()), 12);
     if (point.has_invalid()) {
       std::string why;
       for (const v1::FieldViolation& v : point.invalid().violations()) {
@@ -219,20 +227,21 @@ v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
   }
   v1::SweepRequest request;
   if (!options.system_file.empty()) {
-    if (options.shards > 1) throw UsageError("--shards: not with --system (one call per system sweep)");
     *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
   } else {
     *request.mutable_model() = ToModelSpec(options.inputs);
   }
   *request.mutable_options() = ToSteadyOptions(options.inputs);
   if (request.has_system()) {
-    FillSystemAxis(options.inner, request.mutable_inner());
+    FillSystemAxis(options.inner, "", request.mutable_inner());
   } else {
     FillAxis(options.inner, "", request.mutable_inner());
   }
   const bool outer_given =
       options.outer.values || options.outer.from || options.outer.to || options.outer.steps;
-  if (!options.outer.parameter.empty()) {
+  if (!options.outer.parameter.empty() && request.has_system()) {
+    FillSystemAxis(options.outer, "outer-", request.mutable_outer());
+  } else if (!options.outer.parameter.empty()) {
     FillAxis(options.outer, "outer-", request.mutable_outer());
   } else if (outer_given) {
     throw UsageError("--outer-values/--outer-from/--outer-to/--outer-steps need --outer-param");

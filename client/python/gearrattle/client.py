@@ -285,10 +285,11 @@ class Client(DynamicsCalls):
         range out). A point whose inputs the server rejects comes with "valid": False and
         its "violations"; a rejected request raises GearRattleError.
 
-        system: a gearrattle.System (or its dict) instead of the gear pair: one axis,
-        frequency_hz, excitation_scale or a path ("clearances[stop].stiffness",
-        "mass[0][1]", docs/systems.md), the points solved in order; each dict has the keys
-        of a `sweep --system F --json` line.
+        system: a gearrattle.System (or its dict) instead of the gear pair: one or two
+        axes, each frequency_hz, excitation_scale or a path ("clearances[stop].stiffness",
+        "mass[0][1]", or a coordinate's start "initial_state.q[0]" / "initial_state.v[q1]":
+        two starts make a basin of attraction; docs/systems.md), the points solved in
+        order; each dict has the keys of a `sweep --system F --json` line.
         """
         if continuation not in _CONTINUATION:
             raise ValueError(f"continuation = {continuation!r} is not one of: "
@@ -305,17 +306,22 @@ class Client(DynamicsCalls):
                    path=system is not None and is_system_parameter_path(param))
         if outer_param is not None:
             _fill_axis(request.outer, outer_param, outer_values, outer_from, outer_to,
-                       outer_steps, "outer_values")
+                       outer_steps, "outer_values",
+                       path=system is not None and is_system_parameter_path(outer_param))
         elif (outer_values, outer_from, outer_to, outer_steps) != (None,) * 4:
             raise TypeError("outer_values/outer_from/outer_to/outer_steps need outer_param")
         defaults = None if system is not None else self._server_defaults()
         name = request.inner.system_parameter or schema.sweep_parameter_name(request.inner.parameter)
+        outer_name = None
+        if _has_outer_axis(request):
+            outer_name = (request.outer.system_parameter or
+                          schema.sweep_parameter_name(request.outer.parameter))
 
         stream = raise_as_gearrattle_error(lambda: self._stub.Sweep(request, timeout=timeout_s))
         try:
             for point in stream:
                 if system is not None:
-                    yield system_sweep_point(point, name)
+                    yield system_sweep_point(point, name, outer_name)
                 else:
                     yield sweep_point(point, request, defaults, self._loose_gear_defaults)
         except grpc.RpcError as error:
@@ -401,7 +407,8 @@ def _fill_axis(axis, name, values, from_, to, steps, values_name, path=False):
 
 def _has_outer_axis(request):
     outer = request.outer
-    return outer.parameter != 0 or len(outer.values) > 0 or outer.HasField("range")
+    return (outer.parameter != 0 or len(outer.values) > 0 or outer.HasField("range") or
+            bool(outer.system_parameter))
 
 
 def add_answer(message, result):

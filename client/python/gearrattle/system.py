@@ -194,10 +194,15 @@ def system_branch_point(point, parameter):
     return result
 
 
-def system_sweep_point(point, parameter):
-    """A system's SweepPoint as the dict of its `sweep --system F --json` line."""
+def system_sweep_point(point, parameter, outer_parameter=None):
+    """A system's SweepPoint as the dict of its `sweep --system F --json` line (with the
+    outer axis's keys when `outer_parameter` is given)."""
     result = {"index": point.index, "value": point.inner_value, "parameter": parameter,
-              parameter: point.inner_value, "valid": not point.HasField("invalid")}
+              parameter: point.inner_value}
+    if outer_parameter is not None:
+        result.update({"outer_index": point.outer_index, "outer_value": point.outer_value,
+                       "outer_parameter": outer_parameter, outer_parameter: point.outer_value})
+    result["valid"] = not point.HasField("invalid")
     if point.HasField("invalid"):
         result["violations"] = [{"field": v.field, "description": v.description}
                                 for v in point.invalid.violations]

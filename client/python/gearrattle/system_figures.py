@@ -7,8 +7,10 @@ sequential steady states swept up and down in W, each started from the previous 
 strobe state (what a time simulation settles on: the period-2 orbits past the doubling).
 The fundamental amplitude |Q_1| of q2 against W, with NLvib's own harmonic balance and
 shooting (run once under Octave; nlvib_octave_*.csv in the output directory, see
-docs/systems.md) when they are there. Writes the CSVs and draws the PNG from them;
---plot-only redraws without a server.
+docs/systems.md) when they are there. Then the basins of attraction of NLvib's oscillator
+at W = 0.754 rad/s, where a period-1 and a period-2 orbit coexist: a 2-D sweep over the
+starts q1(0) and q1'(0), each point labelled by the orbit it settles on. Writes the CSVs
+and draws the PNGs from them; --plot-only redraws without a server.
 """
 
 import math
@@ -27,6 +29,9 @@ from gearrattle.system import System  # noqa: E402
 
 DPI = 90
 W_FROM, W_TO, W_STEPS = 0.5, 0.8, 121  # rad/s, NLvib's range
+# The basins: W where the period-1 and period-2 orbits coexist, a square of starts.
+BASIN_W = 0.754
+BASIN_RANGE, BASIN_STEPS = 1.5, 41
 
 
 def example(name):
@@ -155,9 +160,68 @@ def plot_idler_train(out):
     plt.close(fig)
 
 
+def basin(client, system, out):
+    """Each start (q1(0), q1'(0)) of a grid, q2 starting at rest, labelled by the orbit it
+    settles on: its multiplicity and its strobe cycle's smallest q1 (to 1e-9)."""
+    at = system.with_frequency(BASIN_W / (2 * math.pi))
+    points = list(client.sweep("initial_state.q[q1]", from_=-BASIN_RANGE, to=BASIN_RANGE,
+                               steps=BASIN_STEPS, outer_param="initial_state.v[q1]",
+                               outer_from=-BASIN_RANGE, outer_to=BASIN_RANGE,
+                               outer_steps=BASIN_STEPS, system=at, max_periods=20000))
+    rows = sorted(points, key=lambda p: p["index"])
+    attractors, labels = {}, []
+    for p in rows:
+        if not p["valid"] or not p["converged"]:
+            labels.append(-1)
+            continue
+        key = (p["multiplicity"], round(min(s[0] for s in p["strobe_cycle"]) / 1e-9))
+        if key not in attractors:
+            attractors[key] = (len(attractors), p)
+        labels.append(attractors[key][0])
+    write_columns(out / "nlvib_basin.csv",
+                  {"q1_0": [p["value"] for p in rows], "v1_0": [p["outer_value"] for p in rows],
+                   "attractor": labels})
+    marks = {"attractor": [], "multiplicity": [], "q1": [], "v1": []}
+    for index, p in attractors.values():
+        for state in p["strobe_cycle"]:
+            marks["attractor"].append(index)
+            marks["multiplicity"].append(p["multiplicity"])
+            marks["q1"].append(state[0])
+            marks["v1"].append(state[2])
+    write_columns(out / "nlvib_basin_marks.csv", marks)
+    return {"attractors": len(attractors), "points": len(rows),
+            "not_converged": labels.count(-1),
+            "share_by_attractor": {str(i): labels.count(i) / len(rows) for i in range(len(attractors))},
+            "multiplicities": [p["multiplicity"] for _, p in attractors.values()]}
+
+
+def plot_basin(out):
+    t = read_columns(out / "nlvib_basin.csv")
+    marks = read_columns(out / "nlvib_basin_marks.csv")
+    n = int(round(math.sqrt(len(t["attractor"]))))
+    grid = np.asarray(t["attractor"], dtype=float).reshape(n, n)  # rows: v1(0), columns: q1(0)
+    fig, ax = plt.subplots(figsize=(5.6, 5.0))
+    colours = matplotlib.colors.ListedColormap(["0.85", "tab:blue", "tab:orange", "tab:green"])
+    ax.imshow(grid + 1, origin="lower", cmap=colours, vmin=0, vmax=3, interpolation="nearest",
+              extent=(-BASIN_RANGE, BASIN_RANGE, -BASIN_RANGE, BASIN_RANGE), aspect="auto")
+    for index in sorted(set(int(a) for a in marks["attractor"])):
+        pick = marks["attractor"] == index
+        k = int(marks["multiplicity"][pick][0])
+        ax.plot(marks["q1"][pick], marks["v1"][pick], "*", color="k", mfc=colours(index + 1),
+                ms=12, label=f"period-{k} orbit's strobe points")
+    ax.set_xlabel("q1(0)")
+    ax.set_ylabel("q1'(0)")
+    ax.set_title(f"NLvib's oscillator at W = {BASIN_W} rad/s: basins of attraction")
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(out / "nlvib_basin.png", dpi=DPI)
+    plt.close(fig)
+
+
 def compute(client, out):
     system = System.from_file(example("nlvib_two_dof.json"))
-    summary = {"branch": branch(client, system, out), "idler_train": idler_train(client, out)}
+    summary = {"branch": branch(client, system, out), "idler_train": idler_train(client, out),
+               "basin": basin(client, system, out)}
     table = {}
     for direction in ("up", "down"):
         rows = sweep(client, system, direction)
@@ -206,6 +270,8 @@ def plot(out):
     plt.close(fig)
     if (out / "idler_train_branch.csv").exists():
         plot_idler_train(out)
+    if (out / "nlvib_basin.csv").exists():
+        plot_basin(out)
 
 
 def main(argv=None):

@@ -55,6 +55,12 @@ struct IndexRange {
   std::uint64_t end = 0;
 };
 
+// The rules of a selection of grid points, named "points[i]": ascending, not
+// overlapping, inside the grid, and whole inner lines under continuation.
+void CheckPointRanges(const std::vector<IndexRange>& points, std::uint64_t grid,
+                      std::uint64_t inner_count, ContinuationDirection continuation,
+                      ViolationCollector* violations);
+
 struct SweepSpec {
   GearPairSpec gear_pair;
   LoadingSpec loading;

@@ -37,6 +37,10 @@ struct SystemParameter {
     kMass,              // mass[row][column] and mass[column][row]
     kStiffness,
     kDamping,
+    // A coordinate's start (initial_state.q[index], .v[index]): a sweep's parameter only
+    // (a basin of attraction is a 2-D sweep over two of them); the system is unchanged.
+    kInitialQ,
+    kInitialV,
   };
   Kind kind = Kind::kFrequencyHz;
   int index = 0;             // the clearance
@@ -44,18 +48,21 @@ struct SystemParameter {
 
   static SystemParameter FrequencyHz() { return {}; }
   static SystemParameter ExcitationScale() { return {Kind::kExcitationScale}; }
+  bool IsInitialState() const { return kind == Kind::kInitialQ || kind == Kind::kInitialV; }
   bool operator==(const SystemParameter&) const = default;
 };
 
 // The parameter's path: "forcing.frequency_hz" (or "frequency_hz"), "excitation_scale",
 // "clearances[I].upper|lower|stiffness|damping" with I the clearance's index or name,
-// "mass|stiffness|damping[I][J]". Throws InvalidInputError naming `field` with the forms
+// "mass|stiffness|damping[I][J]", "initial_state.q[I]" or "initial_state.v[I]" (I an index
+// or a coordinate's name). Throws InvalidInputError naming `field` with the forms
 // accepted, an index or name that is not in the system, or a stop its clearance lacks.
 SystemParameter ParseSystemParameter(std::string_view path, const SystemModel& system,
                                      const std::string& field);
 // The canonical path ("clearances[0].upper", "stiffness[0][1]", "frequency_hz").
 std::string ToString(const SystemParameter& parameter);
-// The parameter's value in the system (1 for the excitation scale).
+// The parameter's value in the system (1 for the excitation scale, NaN for an initial
+// state, which is the options').
 double ValueIn(const SystemModel& system, const SystemParameter& parameter);
 
 struct SystemContinuationSpec {
@@ -87,8 +94,13 @@ struct SystemBranchPoint {
 
 using SystemBranchCallback = std::function<void(const SystemBranchPoint&)>;
 
-// The system at a parameter value (its validity is the caller's to check).
+// The system at a parameter value (its validity is the caller's to check); an initial
+// state leaves it as it is.
 SystemModel SystemAt(const SystemModel& system, const SystemParameter& parameter, double value);
+// The start at a parameter value: an initial state's entry set in `q` or `v` (made N
+// zeros first when empty); any other parameter leaves both as they are.
+void StartAt(const SystemParameter& parameter, double value, int coordinates,
+             std::vector<double>* q, std::vector<double>* v);
 
 // A periodic orbit of a system by shooting: Newton's method on P^k(z) - z = 0 from a
 // guess, with the exact monodromy (the continuation's corrector at a fixed parameter),
