@@ -131,6 +131,10 @@ Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& pa
                      : Json(EnumValueName(v1::BranchEvent_descriptor()->FindValueByNumber(point.event())));
   Json orbit = SystemSteadyResultToJson(point.system_orbit());  // alive through the loop
   for (auto& [key, value] : orbit.items()) out[key] = std::move(value);
+  if (point.doubled_branch_system_start_size() > 0) {
+    out["doubled_branch_start"] = ToJson(point.doubled_branch_system_start());
+    out["doubled_branch_value"] = point.doubled_branch_value();
+  }
   AddKindAndParams(kSystemContinueKind, params, &out);
   return out;
 }

@@ -151,6 +151,11 @@ void ToProto(const core::SystemBranchPoint& point, v1::BranchPoint* out) {
   out->set_value(point.value);
   out->set_event(ToProto(point.event));
   ToProto(point.orbit, out->mutable_system_orbit());
+  if (point.doubled_branch_start) {
+    out->mutable_doubled_branch_system_start()->Assign(point.doubled_branch_start->begin(),
+                                                       point.doubled_branch_start->end());
+    out->set_doubled_branch_value(point.doubled_branch_value);
+  }
 }
 
 core::SystemLyapunovOptions ToSystemLyapunovOptions(const v1::LyapunovOptions& options,

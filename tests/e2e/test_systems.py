@@ -126,6 +126,12 @@ def test_continue_streams_the_branch_with_its_events_in_both_clients(client):
     assert branch["summary"]["end"] == "left_interval"
     assert list(branch["value"]) == [p["value"] for p in lines]
     assert branch["points"][10]["coordinates"] == lines[10]["coordinates"]
+    # Each doubling comes with the start of its period-2 branch (2N entries), in both.
+    doublings = [i for i, p in enumerate(lines) if p["event"] == "period_doubling"]
+    for i in doublings:
+        assert len(lines[i]["doubled_branch_start"]) == 4
+        assert branch["points"][i]["doubled_branch_start"] == lines[i]["doubled_branch_start"]
+        assert branch["points"][i]["doubled_branch_value"] == lines[i]["doubled_branch_value"]
     # A gear pair's parameter is no path of a system: the server names the field.
     refused = cli("continue", "--system", NLVIB, "--param", "load_ratio", "--from", 1, "--to", 2)
     assert refused.returncode == 3 and "continuation.system_parameter" in refused.stderr

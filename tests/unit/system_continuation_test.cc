@@ -15,6 +15,7 @@
 
 #include "gearrattle/continuation.h"
 #include "gearrattle/system_continuation.h"
+#include "gearrattle/system_simulate.h"
 #include "gearrattle/system_steady_state.h"
 #include "system_test_models.h"
 #include "test_support.h"
@@ -103,6 +104,51 @@ TEST(SystemContinuation, TracesNlvibsBranchWithItsFoldsDoublingsAndGrazings) {
   EXPECT_NEAR(peak, 0.936310, 1e-3);
   std::printf("[ measured ] %zu points, upper fold %.7f rad/s, grazings %.7f %.7f, peak %.6f\n",
               branch.size(), upper_fold, grazings[0], grazings[1], peak);
+}
+
+// Keeps nothing: only a run's final state is wanted.
+class DiscardingSink final : public SystemTrajectorySink {
+ public:
+  void OnSamples(const SystemSampleBlock&) override {}
+  void OnClearanceEvent(const ClearanceEvent&) override {}
+};
+
+// At each period doubling a period-2 orbit is found next to it, and it is one: the system
+// simulated from its start (plain propagation, no Newton) returns there after two periods
+// (to 1e-9 of the stop distance: the shooting's 1e-10 in the scaled space, times the
+// map's contraction) and not after one (the doubled orbit's two points are ~1e-1 apart).
+TEST(SystemContinuation, EachPeriodDoublingComesWithAStartOfTheDoubledBranch) {
+  ContinuationSummary summary;
+  const std::vector<SystemBranchPoint> branch = TraceNlvib(&summary);
+  int doublings = 0;
+  for (const SystemBranchPoint& p : branch) {
+    if (p.event != BranchEvent::kPeriodDoubling) continue;
+    ++doublings;
+    ASSERT_TRUE(p.doubled_branch_start.has_value()) << "W " << p.value * kTwoPi;
+    const std::vector<double>& z = *p.doubled_branch_start;
+    ASSERT_EQ(z.size(), 4u);
+    // 1e-3 of the branch's range past the doubling (either side).
+    EXPECT_NEAR(std::abs(p.doubled_branch_value - p.value), 1e-3 * std::abs(0.5 - 0.8) / kTwoPi, 1e-15);
+    const SystemModel at = SystemAt(Nlvib(0.8), SystemParameter::FrequencyHz(), p.doubled_branch_value);
+    auto after = [&](int periods) {
+      SystemSimulationOptions options;
+      options.initial_q = {z[0], z[1]};
+      options.initial_v = {z[2], z[3]};
+      options.t_end_s = periods * at.Period();
+      options.sample_dt_s = options.t_end_s;
+      DiscardingSink sink;
+      const SystemSimulationSummary run = SimulateSystem(at, options, &sink);
+      EXPECT_EQ(run.outcome, RunOutcome::kCompleted);
+      std::vector<double> state = run.final_q;
+      state.insert(state.end(), run.final_v.begin(), run.final_v.end());
+      double distance = 0.0;
+      for (std::size_t i = 0; i < 4; ++i) distance = std::max(distance, std::abs(state[i] - z[i]));
+      return distance;
+    };
+    EXPECT_LT(after(2), 1e-9) << "W " << p.doubled_branch_value * kTwoPi;
+    EXPECT_GT(after(1), 1e-2) << "W " << p.doubled_branch_value * kTwoPi;
+  }
+  EXPECT_EQ(doublings, 2);
 }
 
 // Where the branch says stable, the stroboscopic map from its state stays on it (the

@@ -232,6 +232,10 @@ std::vector<ToleranceRule> BranchRules() {
 
 std::vector<ToleranceRule> SystemBranchRules() {
   std::vector<ToleranceRule> rules = BranchHeadRules();
+  rules.push_back({Match::kName, "doubled_branch_start", Unit::kStrobeState, 1e-7,
+                   "the period-2k orbit's amplitude grows like the square root of the distance "
+                   "to the doubling, so it moves ~16 times more than the doubling itself: 1e-7 "
+                   "of the strobe points' largest q (q'), 1e-5 with the event widening"});
   for (const ToleranceRule& rule : SystemSteadyRules()) rules.push_back(rule);
   return rules;
 }

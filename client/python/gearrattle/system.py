@@ -191,6 +191,9 @@ def system_branch_point(point, parameter):
     result = {"index": point.index, "value": point.value, "parameter": parameter,
               parameter: point.value, "event": None if event == "none" else event}
     result.update(system_orbit_dict(point.system_orbit))
+    if len(point.doubled_branch_system_start) > 0:
+        result["doubled_branch_start"] = list(point.doubled_branch_system_start)
+        result["doubled_branch_value"] = point.doubled_branch_value
     return result
 
 

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -90,6 +91,11 @@ struct SystemBranchPoint {
   // periods_to_converge holds the corrector's iterations.
   SystemSteadyResult orbit;
   BranchEvent event = BranchEvent::kNone;
+  // At a period doubling: the strobe state (2N, q then q') of a period-2k orbit found next
+  // to it, at the parameter value doubled_branch_value (unset when none was found): where
+  // a branch of the doubled orbits can be started.
+  std::optional<std::vector<double>> doubled_branch_start;
+  double doubled_branch_value = 0.0;
 };
 
 using SystemBranchCallback = std::function<void(const SystemBranchPoint&)>;
