@@ -41,6 +41,10 @@ std::string ParameterName(v1::SweepParameter parameter) {
   return EnumValueName(v1::SweepParameter_descriptor()->FindValueByNumber(parameter));
 }
 
+std::string SystemAxisName(const v1::SweepAxis& axis) {
+  return axis.system_parameter().empty() ? ParameterName(axis.parameter()) : axis.system_parameter();
+}
+
 bool IsSystemParameterPath(const std::string& name) {
   return name != "frequency_hz" && name != "excitation_scale";
 }

@@ -34,6 +34,8 @@ const InputField& InputOf(gearrattle::v1::SweepParameter parameter);
 
 // "frequency_hz" for SWEEP_PARAMETER_FREQUENCY_HZ.
 std::string ParameterName(gearrattle::v1::SweepParameter parameter);
+// What a system's axis varies, as its lines print it: its path, or the named parameter.
+std::string SystemAxisName(const gearrattle::v1::SweepAxis& axis);
 
 // The axis as the request carries it: the listed values, or the range for the server to
 // lay out (the grid is computed in one place, the server's plan). Throws UsageError.

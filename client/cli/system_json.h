@@ -25,6 +25,7 @@ inline constexpr const char* kSystemContinueKind = "system_continue";
 inline constexpr const char* kSystemLyapunovKind = "system_lyapunov";
 inline constexpr const char* kSystemOrbitKind = "system_orbit";
 inline constexpr const char* kSystemBifurcationKind = "system_bifurcation";
+inline constexpr const char* kSystemSweepKind = "system_sweep";
 Json SystemSteadyPrinted(const gearrattle::v1::SteadyStateResponse& response,
                          const gearrattle::v1::SteadyStateRequest& request);
 // `orbit --system F --json`: the response with "kind": "system_orbit" and `params`.

@@ -43,6 +43,10 @@ EVERY_KIND = {
     "system_orbit": ["orbit", "--system", NLVIB],
     "system_bifurcation": ["bifurcation", "--system", IDLER_TRAIN, "--param", "frequency_hz",
                            "--values", "2300,2400", "--strobe-points", "4"],
+    # A basin's grid (two starts) of NLvib's oscillator, where two attractors coexist.
+    "system_sweep": ["sweep", "--system", NLVIB, "--frequency-hz", "0.12", "--param",
+                     "initial_state.q[q1]", "--values=-1,0,1", "--outer-param",
+                     "initial_state.v[0]", "--outer-values=-1,1"],
 }
 
 

@@ -230,6 +230,19 @@ std::vector<ToleranceRule> BranchRules() {
   return rules;
 }
 
+// A point of a system's sweep: its inputs and validity, then the orbit's rules.
+std::vector<ToleranceRule> SystemSweepRules() {
+  std::vector<ToleranceRule> rules;
+  for (const char* name : {"value", "outer_value"}) {
+    rules.push_back({Match::kName, name, Unit::kExact, 0.0,
+                     "an input laid out by the server's plan, start + (stop - start) i / "
+                     "(steps - 1): not a result"});
+  }
+  rules.push_back({Match::kName, "valid", Unit::kExact, 0.0, kDiscrete});
+  for (const ToleranceRule& rule : SystemSteadyRules()) rules.push_back(rule);
+  return rules;
+}
+
 std::vector<ToleranceRule> SystemBranchRules() {
   std::vector<ToleranceRule> rules = BranchHeadRules();
   rules.push_back({Match::kName, "doubled_branch_start", Unit::kStrobeState, 1e-7,
@@ -354,6 +367,11 @@ const std::vector<ToleranceRule>& SystemSteadyTolerances() {
 
 const std::vector<ToleranceRule>& BranchPointTolerances() {
   static const std::vector<ToleranceRule> rules = BranchRules();
+  return rules;
+}
+
+const std::vector<ToleranceRule>& SystemSweepPointTolerances() {
+  static const std::vector<ToleranceRule> rules = SystemSweepRules();
   return rules;
 }
 

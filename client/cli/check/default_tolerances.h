@@ -21,6 +21,8 @@ const std::vector<ToleranceRule>& SteadyResultTolerances();
 // --system`).
 const std::vector<ToleranceRule>& SystemSteadyTolerances();
 const std::vector<ToleranceRule>& SystemBranchPointTolerances();
+// A point of a system's sweep (`sweep --system`): its inputs exactly, then the orbit's.
+const std::vector<ToleranceRule>& SystemSweepPointTolerances();
 const std::vector<ToleranceRule>& SystemAttractorTolerances();
 
 // A branch point of `continue`: the parameter value and the doubled branch's start,

@@ -54,5 +54,6 @@ ResultKind SystemContinueKind();
 ResultKind SystemLyapunovKind();
 ResultKind SystemOrbitKind();
 ResultKind SystemBifurcationKind();
+ResultKind SystemSweepKind();
 
 }  // namespace gearrattle::cli::kinds

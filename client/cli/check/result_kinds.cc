@@ -13,7 +13,8 @@ std::vector<ResultKind> Table() {
   return {kinds::SteadyKind(),   kinds::SweepKind(),       kinds::OrbitKind(),
           kinds::ContinueKind(), kinds::LyapunovKind(),    kinds::BifurcationKind(),
           kinds::GearboxKind(),  kinds::SystemSteadyKind(), kinds::SystemContinueKind(),
-          kinds::SystemLyapunovKind(), kinds::SystemOrbitKind(), kinds::SystemBifurcationKind()};
+          kinds::SystemLyapunovKind(), kinds::SystemOrbitKind(), kinds::SystemBifurcationKind(),
+          kinds::SystemSweepKind()};
 }
 
 std::string KindNames() {

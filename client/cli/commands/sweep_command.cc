@@ -91,10 +91,12 @@ class OrderedSweepPrinter {
       failed_points_.push_back(point.index());
     }
     if (json_ && request_.has_system()) {
-      std::cout << SystemSweepPointToJson(point, SystemAxisName(request_.inner()),
-                                          HasOuterAxis(request_) ? SystemAxisName(request_.outer()) : "")
-                       .dump()
-                << '\n';
+      Json line = SystemSweepPointToJson(point, SystemAxisName(request_.inner()),
+                                         HasOuterAxis(request_) ? SystemAxisName(request_.outer()) : "");
+      // The whole sweep is the reference (its points may start from their neighbours).
+      line["kind"] = kSystemSweepKind;
+      line["params"] = RequestParamsJson(request_);
+      std::cout << line.dump() << '\n';
     } else if (request_.has_system()) {
       PrintSystemRow(point);
     } else if (json_) {
@@ -126,11 +128,6 @@ class OrderedSweepPrinter {
   static std::string Cell(std::string text, std::size_t width) {
     if (text.size() < width) text.resize(width, ' ');
     return text + ' ';
-  }
-
-  // What a system's axis varies: its path, or the named parameter.
-  static std::string SystemAxisName(const v1::SweepAxis& axis) {
-    return axis.system_parameter().empty() ? ParameterName(axis.parameter()) : axis.system_parameter();
   }
 
   // A system's point: outcome, k, stability and each coordinate's |Q_1|.
