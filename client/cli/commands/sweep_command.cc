@@ -341,7 +341,8 @@ Command AddSweepCommand(CLI::App* app, const GlobalOptions* global) {
       ->check(CLI::Range(1, 1024));
   command->add_option("--system", options->system_file,
                       "a coupled system as JSON (docs/systems.md) instead of the gear pair: "
-                      "--param frequency_hz or excitation_scale, one axis, solved in order");
+                      "--param and --outer-param frequency_hz, excitation_scale or a path "
+                      "(clearances[I].upper, stiffness[I][J], initial_state.q[I], ...)");
   command->add_flag("--json", options->json,
                     "one JSON object per point and line (steady keys plus index and value)");
   return {command, [options, global] { return RunSweep(*options, *global); }};
