@@ -41,6 +41,7 @@ add_library(gearrattle_core
   src/system_exact_propagator.cc
   src/system_bifurcation.cc
   src/system_continuation.cc
+  src/system_doubling.cc
   src/system_lyapunov.cc
   src/system_orbit_observer.cc
   src/system_parameter.cc

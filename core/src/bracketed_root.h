@@ -116,7 +116,9 @@ double FindSignChangeWithSlope(FD&& fd, double lo, double hi, double f_lo, doubl
 inline double HermiteRootGuess(double lo, double hi, double f_lo, double d_lo, double f_hi,
                                double d_hi) {
   const double h = hi - lo;
-  if (!(h > 0.0) || !(f_lo * f_hi < 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  // Opposite signs by their signs, not their product (which underflows for tiny values).
+  const bool opposite = (f_lo > 0.0 && f_hi < 0.0) || (f_lo < 0.0 && f_hi > 0.0);
+  if (!(h > 0.0) || !opposite) return std::numeric_limits<double>::quiet_NaN();
   // p(t) = f_lo + b t + c t^2 + d t^3 on t in [0, 1].
   const double b = h * d_lo;
   const double c = 3.0 * (f_hi - f_lo) - 2.0 * h * d_lo - h * d_hi;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "system_orbit_observer.h"
+#include "system_doubling.h"
 #include "system_propagator.h"
 #include "system_strobe.h"
 
@@ -62,12 +63,6 @@ constexpr double kCorrectorTolerance = 1e-10;
 constexpr int kCorrectorIterations = 12;
 // Bisections that locate an event along a step (2^-30 of the step).
 constexpr int kLocateIterations = 30;
-// The period-2k orbit next to a doubling is sought at 1e-3 of the range past it, from the
-// orbit's state moved 1e-2 (in the scaled space) along the multiplier's eigenvector: the
-// gear pair's offsets (branch_events.cc), where the doubled orbit's amplitude, growing
-// like the square root of the distance, is about 3e-2 of the scale.
-constexpr double kDoubledParameterOffset = 1e-3;
-constexpr double kDoubledStateOffset = 1e-2;
 
 struct Linearization {
   Vector residual;   // F(y), D entries
@@ -304,44 +299,16 @@ class Tracer {
     on_point_(point);
   }
 
-  // A period-2k orbit next to the doubling at `node`, by shooting on either side of it
-  // from the orbit pushed along the eigenvector of the multiplier at -1 (the null vector
-  // of M + I in the scaled space). An orbit that Newton brings back to the period-k one
-  // (a fixed point of P^2k as well) is not the doubled one and is passed over.
+  // The start of the period-2k branch at the doubling at `node` (system_doubling.h).
   void FindDoubledBranch(const Node& node, SystemBranchPoint* point) {
-    const Matrix& m = node.corrected.linearization.monodromy;
-    const Eigen::Index d = m.rows();
+    const Eigen::Index d = node.corrected.linearization.monodromy.rows();
     const Vector unit = branch_->Scale(Vector::Ones(d), 0.0).head(d);  // the scale per entry
-    const Matrix scaled = unit.asDiagonal() * (m + Matrix::Identity(d, d)) * unit.cwiseInverse().asDiagonal();
-    const Eigen::JacobiSVD<Matrix> svd(scaled, Eigen::ComputeFullV);
-    const Vector direction = svd.matrixV().col(d - 1).cwiseQuotient(unit);  // unit length, scaled
-    const Vector z = branch_->StateOf(node.y);
-    const double lambda = branch_->ParameterOf(node.y);
-    const double range = std::abs(spec_.stop - spec_.start);
-    const int n = spec_.system.size();
-    for (const double side : {1.0, -1.0}) {
-      const double at = lambda + side * kDoubledParameterOffset * range;
-      if (SystemInvalidAt(spec_, at)) continue;
-      const SystemModel system = SystemAt(spec_.system, spec_.parameter, at);
-      for (const double sign : {1.0, -1.0}) {
-        const Vector guess = z + sign * kDoubledStateOffset * direction;
-        SystemShootingOptions options;
-        options.solver = spec_.steady.solver;
-        options.guess_q.assign(guess.data(), guess.data() + n);
-        options.guess_v.assign(guess.data() + n, guess.data() + d);
-        options.multiplicity = 2 * k_;
-        options.max_iterations = 40;
-        const SystemSteadyResult shot = FindSystemPeriodicOrbit(system, options, cancel_);
-        if (!shot.converged() || static_cast<int>(shot.strobe_states.size()) != 2 * k_) continue;
-        // Distinct from its image k periods on: not the period-k orbit again.
-        const Eigen::Map<const Vector> first(shot.strobe_states[static_cast<std::size_t>(k_ - 1)].data(), d);
-        const Eigen::Map<const Vector> last(shot.strobe_states.back().data(), d);
-        if (!((first - last).cwiseProduct(unit).lpNorm<Eigen::Infinity>() > 1e-6)) continue;
-        point->doubled_branch_start = shot.strobe_states.back();
-        point->doubled_branch_value = at;
-        return;
-      }
-    }
+    const std::optional<internal::DoubledStart> start = internal::FindDoubledSystemOrbit(
+        spec_, k_, node.corrected.linearization.monodromy, branch_->StateOf(node.y),
+        branch_->ParameterOf(node.y), unit, cancel_);
+    if (!start) return;
+    point->doubled_branch_start = start->state;
+    point->doubled_branch_value = start->value;
   }
   std::size_t reported() const { return reported_; }
 
@@ -436,7 +403,7 @@ BranchEnd EndOf(RunOutcome outcome) {
 
 void SystemShootingOptions::CheckInto(ViolationCollector* v, int coordinates) const {
   internal::CheckSystemStart(v, solver, guess_q, guess_v, coordinates);
-  v->RequireIntInRange("options.multiplicity", multiplicity, 1, 64);
+  v->RequireIntInRange("options.multiplicity", multiplicity, 1, internal::kMaxShootingMultiplicity);
   v->RequireIntInRange("options.max_iterations", max_iterations, 1, 1000);
   v->RequireInRange("options.tolerance", tolerance, 1e-15, 1e-2, true);
 }

@@ -13,6 +13,7 @@
 // the split.
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <memory>
@@ -49,9 +50,13 @@ bool CannotVanish(double left, double right, double h, double curvature) {
 // exceeds that. For a piece of rho radians of the fastest rate this margin is
 // rho^2 / 48 of the chord test's (h^2 max|f''| / 8 below the smaller end), which lets
 // the scan take pieces several times longer.
-bool StaysPositive(double f0, double d0, double f1, double d1, double h, double fourth) {
+//
+// `rounding`: the absolute rounding of the f values (a few ulps of the sums they are
+// computed from), added to the margin so that a value a rounding above zero proves nothing.
+bool StaysPositive(double f0, double d0, double f1, double d1, double h, double fourth,
+                   double rounding) {
   if (!(f0 > 0.0 && f1 > 0.0)) return false;
-  const double margin = h * h * h * h * fourth / 384.0;
+  const double margin = h * h * h * h * fourth / 384.0 + rounding;
   if (std::min(f0, f1) <= margin) return false;
   // p(t) = f0 + b t + c t^2 + d t^3 on t in [0, 1]; its interior minima where p' = 0.
   const double b = h * d0;
@@ -83,9 +88,17 @@ bool StaysPositive(double f0, double d0, double f1, double d1, double h, double 
 }
 
 // The same for a function of either sign: whether it keeps the sign of its ends.
-bool KeepsSign(double f0, double d0, double f1, double d1, double h, double fourth) {
-  return f0 < 0.0 ? StaysPositive(-f0, -d0, -f1, -d1, h, fourth)
-                  : StaysPositive(f0, d0, f1, d1, h, fourth);
+bool KeepsSign(double f0, double d0, double f1, double d1, double h, double fourth,
+               double rounding) {
+  return f0 < 0.0 ? StaysPositive(-f0, -d0, -f1, -d1, h, fourth, rounding)
+                  : StaysPositive(f0, d0, f1, d1, h, fourth, rounding);
+}
+
+// A bound on the rounding of values computed as sums of terms of these sizes: 64 ulps.
+double RoundingOf(std::initializer_list<double> sizes) {
+  double sum = 0.0;
+  for (const double size : sizes) sum += std::abs(size);
+  return 64.0 * std::numeric_limits<double>::epsilon() * sum;
 }
 
 // One function the arc must watch: phi = sign (g_e - stop) >= 0 while element e stays.
@@ -223,8 +236,13 @@ double SystemExactPropagator::LocateZero(const SystemArc& arc, const ArcFunction
   ++statistics_.root_searches;
   auto value = [&](const ArcPoint& p) { return sign * arc.Value(f, p, n) + offset; };
   double lo_value = value(left);
+  // A watched function is >= 0 at the start of its arc (the region says so): a rounding
+  // below zero there is zero, as CrossingIn takes it, or the search would look for the
+  // sign it already has and return the far end.
+  if (left.s == 0.0 && n == 0) lo_value = std::max(lo_value, 0.0);
   // Shifted off zero, so that the finder's "reached the sign of f(hi)" means crossed.
-  if (lo_value == 0.0) {
+  const bool at_root = lo_value == 0.0;
+  if (at_root) {
     lo_value = value(right) < 0.0 ? std::numeric_limits<double>::min()
                                   : -std::numeric_limits<double>::min();
   }
@@ -242,7 +260,8 @@ double SystemExactPropagator::LocateZero(const SystemArc& arc, const ArcFunction
   // closes onto the side of it that holds the sign change.
   double lo = left.s, hi = right.s;
   const double guess = HermiteRootGuess(lo, hi, lo_value, lo_slope, hi_value, hi_slope);
-  if (hi - lo > tolerance && guess == guess) {
+  // (Not from a left end on the root itself: the cubic's root would be that end.)
+  if (hi - lo > tolerance && guess == guess && !at_root) {
     const auto [guess_value, guess_slope] = value_and_slope(guess);
     if (guess_value == 0.0) return guess;
     const bool crossed = lo_value > 0.0 ? guess_value <= 0.0 : guess_value >= 0.0;
@@ -272,12 +291,14 @@ std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, co
   const double rate_left = Phi(arc, w, left, 1), rate_right = Phi(arc, w, right, 1);
   if (phi_left > 0.0 && phi_right > 0.0 &&
       StaysPositive(phi_left, rate_left, phi_right, rate_right, h,
-                    arc.DerivativeBound(w.functional, left, 4, h))) {
+                    arc.DerivativeBound(w.functional, left, 4, h),
+                    RoundingOf({w.stop, w.functional.value0, phi_left, phi_right}))) {
     return std::nullopt;
   }
   const double curvature_left = Phi(arc, w, left, 2), curvature_right = Phi(arc, w, right, 2);
   if (KeepsSign(rate_left, curvature_left, rate_right, curvature_right, h,
-                arc.DerivativeBound(w.functional, left, 5, h))) {
+                arc.DerivativeBound(w.functional, left, 5, h),
+                RoundingOf({w.functional.rate0, rate_left, rate_right}))) {
     // Monotone: a crossing is a sign change.
     if (!(phi_left >= 0.0 && phi_right < 0.0)) return std::nullopt;
     return LocateZero(arc, w.functional, -w.sign * w.stop, w.sign, 0, left, right, arc.tau0());
@@ -311,7 +332,7 @@ void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int coordinate
   const double rate_left = arc.Value(f, left, 1), rate_right = arc.Value(f, right, 1);
   const double curvature_left = arc.Value(f, left, 2), curvature_right = arc.Value(f, right, 2);
   if (KeepsSign(rate_left, curvature_left, rate_right, curvature_right, h,
-                arc.DerivativeBound(f, left, 5, h))) {
+                arc.DerivativeBound(f, left, 5, h), RoundingOf({f.rate0, rate_left, rate_right}))) {
     return;
   }
   const bool simple = CannotVanish(curvature_left, curvature_right, h,

@@ -17,11 +17,51 @@ void ScaledMatrix::PreMultiply(const Eigen::MatrixXd& left) {
   log_scale += std::log(size);
 }
 
+namespace {
+
+// D A D^-1 with D diagonal, its entries powers of two (so that the similarity is exact),
+// chosen so that each row and its column have about the same norm (the balancing of
+// Parlett and Reinsch, as LAPACK's gebal does it). A monodromy in (q, q') couples lengths
+// with rates: dq'/dq and dq/dq' differ by the square of the fastest rate (1e9 for the
+// idler train), and an eigensolver on the raw matrix loses that many digits in the
+// multipliers (measured: 3e-8 between runs whose switch times differed by 30 ulps).
+Eigen::MatrixXd Balanced(Eigen::MatrixXd a) {
+  const Eigen::Index n = a.rows();
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double row = a.row(i).cwiseAbs().sum() - std::abs(a(i, i));
+      const double column = a.col(i).cwiseAbs().sum() - std::abs(a(i, i));
+      if (!(row > 0.0) || !(column > 0.0) || !std::isfinite(row + column)) continue;
+      // The power of two f that brings column * f and row / f within a factor 2.
+      double f = 1.0, c = column;
+      while (c < row / 2.0) {
+        f *= 2.0;
+        c *= 4.0;
+      }
+      while (c >= row * 2.0) {
+        f /= 2.0;
+        c /= 4.0;
+      }
+      if ((c + row) / f < 0.95 * (column + row)) {
+        a.row(i) /= f;
+        a.col(i) *= f;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return a;
+}
+
+}  // namespace
+
 SystemFloquet AnalyzeSystemMonodromy(const ScaledMatrix& monodromy, bool grazing) {
   SystemFloquet floquet;
   floquet.computed = true;
   floquet.grazing = grazing;
-  const Eigen::EigenSolver<Eigen::MatrixXd> eigen(monodromy.m, /*computeEigenvectors=*/false);
+  const Eigen::EigenSolver<Eigen::MatrixXd> eigen(Balanced(monodromy.m),
+                                                  /*computeEigenvectors=*/false);
   const Eigen::VectorXcd& values = eigen.eigenvalues();
   const double scale = std::exp(monodromy.log_scale);
   for (int i = 0; i < values.size(); ++i) {

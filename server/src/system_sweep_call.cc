@@ -9,6 +9,7 @@
 // selects ranges of the grid (shards). A value where the system is invalid (a frequency
 // <= 0, a lower stop above the upper, a matrix entry that leaves the mass indefinite) is
 // streamed with its violations; a malformed request is rejected whole.
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <utility>
@@ -53,7 +54,7 @@ class SystemSweepCall final : public PooledStreamCall<v1::SweepPoint> {
                                         request.outer().system_parameter(), system_, "outer", &v);
       outer_axis = SystemAxisValues(request.outer());
       core::CheckAxisValues(*outer_axis, "outer", &v);
-      if (v.empty() && outer_ == inner_) {
+      if (v.empty() && outer_->SetsSameAs(inner_)) {
         v.Add("outer.system_parameter", core::ToString(*outer_),
               "a parameter other than the inner axis's (both axes vary it)");
       }

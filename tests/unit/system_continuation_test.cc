@@ -353,6 +353,11 @@ TEST(SystemParameter, ParsesEveryPathAndNamesWhatIsWrong) {
   EXPECT_EQ(q, (std::vector<double>{0.0, -2.0}));
   StartAt(damping, 9.0, 2, &q, &v);  // not a start: nothing changes
   EXPECT_EQ(q, (std::vector<double>{0.0, -2.0}));
+  // A matrix entry and its mirror set the same number.
+  EXPECT_TRUE(ParseSystemParameter("stiffness[0][1]", s, "p")
+                  .SetsSameAs(ParseSystemParameter("stiffness[1][0]", s, "p")));
+  EXPECT_FALSE(ParseSystemParameter("stiffness[0][1]", s, "p")
+                   .SetsSameAs(ParseSystemParameter("damping[1][0]", s, "p")));
   // A branch or a diagram over a start is refused, naming its field.
   SystemContinuationSpec branch;
   branch.system = s;

@@ -51,6 +51,13 @@ struct SystemParameter {
   static SystemParameter ExcitationScale() { return {Kind::kExcitationScale}; }
   bool IsInitialState() const { return kind == Kind::kInitialQ || kind == Kind::kInitialV; }
   bool operator==(const SystemParameter&) const = default;
+  // Whether two parameters set the same number: equal, or a matrix entry and its mirror
+  // (SystemAt sets both).
+  bool SetsSameAs(const SystemParameter& other) const {
+    const bool matrix = kind == Kind::kMass || kind == Kind::kStiffness || kind == Kind::kDamping;
+    return *this == other ||
+           (matrix && kind == other.kind && row == other.column && column == other.row);
+  }
 };
 
 // The parameter's path: "forcing.frequency_hz" (or "frequency_hz"), "excitation_scale",
