@@ -140,8 +140,9 @@ Json SystemBranchPointToJson(const v1::BranchPoint& point, const std::string& pa
 }
 
 Json SystemSweepPointToJson(const v1::SweepPoint& point, const std::string& parameter,
-                            const std::string& outer_parameter) {
+                            const std::string& outer_parameter, const Json& params) {
   Json out = Json::object();
+  AddKindAndParams(kSystemSweepKind, params, &out);
   out["index"] = point.index();
   out["value"] = point.inner_value();
   out["parameter"] = parameter;

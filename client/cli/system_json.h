@@ -45,8 +45,10 @@ Json SystemBranchPointToJson(const gearrattle::v1::BranchPoint& point, const std
 // A 2-D sweep's points (`outer_parameter` not empty) also have outer_index, outer_value,
 // outer_parameter and <outer_parameter>: value (index = outer_index * inner points +
 // the inner one).
+// With `params` (not null): "kind": "system_sweep" and "params" (the whole sweep's
+// request: a point may start from its neighbour, so the sweep is what `check` re-runs).
 Json SystemSweepPointToJson(const gearrattle::v1::SweepPoint& point, const std::string& parameter,
-                            const std::string& outer_parameter = "");
+                            const std::string& outer_parameter = "", const Json& params = Json());
 
 // A system's attractor: outcome, message, exponents (2N), exponent_uncertainty, verdict,
 // multiplicity, periods_averaged, final_state (2N), strobe_states (rows of 2N),

@@ -17,11 +17,6 @@ namespace {
 
 bool DescribesAttractor(const std::string& key, const Json&) { return DescribesAnyRun(key); }
 
-// "system" is the printed copy of the request's system (its params hold the same).
-bool DescribesSystemAttractor(const std::string& key, const Json&) {
-  return DescribesAnyRun(key) || key == "system";
-}
-
 bool DescribesDiagramRow(const std::string& key, const Json& output) {
   return DescribesAnyRun(key) || key == "index" || key == "parameter" ||
          IsParameterCopy(key, output, "parameter");
@@ -74,19 +69,12 @@ ResultKind LyapunovKind() {
 
 // A system's attractor: the same run, its states compared in their own scales.
 ResultKind SystemLyapunovKind() {
-  ResultKind kind = LyapunovKind();
-  kind.name = kSystemLyapunovKind;
-  kind.describes = &DescribesSystemAttractor;
-  kind.tolerances = &SystemAttractorTolerances;
-  return kind;
+  return SystemVariantOf(LyapunovKind(), kSystemLyapunovKind, &SystemAttractorTolerances);
 }
 
 // A system's diagram: the same run, its rows compared as system attractors.
 ResultKind SystemBifurcationKind() {
-  ResultKind kind = BifurcationKind();
-  kind.name = kSystemBifurcationKind;
-  kind.tolerances = &SystemAttractorTolerances;
-  return kind;
+  return SystemVariantOf(BifurcationKind(), kSystemBifurcationKind, &SystemAttractorTolerances);
 }
 
 ResultKind BifurcationKind() {

@@ -68,10 +68,7 @@ ResultKind ContinueKind() { return BranchKind(); }
 
 // A system's branch: the same run and events, its points compared as system orbits.
 ResultKind SystemContinueKind() {
-  ResultKind kind = BranchKind();
-  kind.name = kSystemContinueKind;
-  kind.tolerances = &SystemBranchPointTolerances;
-  return kind;
+  return SystemVariantOf(BranchKind(), kSystemContinueKind, &SystemBranchPointTolerances);
 }
 
 }  // namespace gearrattle::cli::kinds

@@ -12,6 +12,24 @@ bool DescribesAnyRun(const std::string& key) {
   return keys.count(key) > 0;
 }
 
+namespace {
+
+// DescribesAnyRun's keys and "system": a system result's printed copy of the request's
+// system (its params hold the same).
+bool DescribesSystemRun(const std::string& key, const Json&) {
+  return DescribesAnyRun(key) || key == "system";
+}
+
+}  // namespace
+
+ResultKind SystemVariantOf(ResultKind base, const char* name,
+                           const std::vector<ToleranceRule>& (*tolerances)()) {
+  base.name = name;
+  base.tolerances = tolerances;
+  if (!base.has_rows()) base.describes = &DescribesSystemRun;
+  return base;
+}
+
 bool HasKind(const Json& output, const char* kind) {
   const auto found = output.find("kind");
   return found != output.end() && found->is_string() && *found == kind;

@@ -17,6 +17,12 @@ namespace gearrattle::cli::kinds {
 // tolerances: what any printed object may carry besides its result.
 bool DescribesAnyRun(const std::string& key);
 
+// The kind of a coupled system's result beside the gear pair's `base`, whose run takes
+// either request: named `name`, compared by `tolerances`, and (for a one-object kind,
+// which prints a copy of the system) described by DescribesSystemRun.
+ResultKind SystemVariantOf(ResultKind base, const char* name,
+                           const std::vector<ToleranceRule>& (*tolerances)());
+
 // Whether a printed object says it is `kind`'s.
 bool HasKind(const Json& output, const char* kind);
 

@@ -1,5 +1,6 @@
 // The steady orbits: `steady --json`, each line of `sweep --json` (re-run alone, by
-// SteadyState, from the point's own params) and `orbit --json` (PeriodicOrbit). Steady
+// SteadyState, from the point's own params) and `orbit --json` (PeriodicOrbit), and a
+// coupled system's steady state and orbit (`--system`). Steady
 // states and sweep lines predate the "kind" key, so they are also recognised by shape.
 #include <set>
 
@@ -17,11 +18,6 @@ bool IsSweepLine(const Json& output) { return output.contains("inner_index"); }
 
 bool DescribesSteady(const std::string& key, const Json&) { return DescribesAnyRun(key); }
 
-// "system" is the printed copy of the request's system (its params hold the same).
-bool DescribesSystemSteady(const std::string& key, const Json&) {
-  return DescribesAnyRun(key) || key == "system";
-}
-
 bool DescribesSweepLine(const std::string& key, const Json& output) {
   static const std::set<std::string> keys = {
       "index",     "inner_index",     "outer_index", "value", "outer_value",
@@ -34,6 +30,12 @@ bool DescribesSweepLine(const std::string& key, const Json& output) {
 KindRun RunSteady(const google::protobuf::Message& message, v1::GearRattle::Stub& stub,
                   const GlobalOptions& global) {
   const auto& request = static_cast<const v1::SteadyStateRequest&>(message);
+  if (request.has_system()) {
+    const v1::SteadyStateResponse response =
+        CallSystemSteadyState(stub, global, request.system(), request.options());
+    // A system's scales come from its own orbit (default_tolerances.h).
+    return {SystemSteadyPrinted(response, request), ToleranceContext{}};
+  }
   const v1::SteadyStateResponse response =
       CallSteadyState(stub, global, request.model(), request.options());
   return {SteadyResponseToJson(response, Json::object()), ContextOf(response.model())};
@@ -69,15 +71,6 @@ ResultKind SweepKind() {
   return kind;
 }
 
-ResultKind SystemOrbitKind() {
-  return {.name = kSystemOrbitKind,
-          .describes = &DescribesSystemSteady,
-          .read_request = &ReadRequestAs<v1::PeriodicOrbitRequest>,
-          .with_defaults = &WithDefaultsAs<v1::PeriodicOrbitRequest>,
-          .run = &RunOrbit,
-          .tolerances = &SystemSteadyTolerances};
-}
-
 ResultKind OrbitKind() {
   return {.name = kOrbitKind,
           .describes = &DescribesSteady,
@@ -85,6 +78,16 @@ ResultKind OrbitKind() {
           .with_defaults = &WithDefaultsAs<v1::PeriodicOrbitRequest>,
           .run = &RunOrbit,
           .tolerances = &SteadyResultTolerances};
+}
+
+// A system's steady state and orbit: the same runs (they take either request), compared
+// by the system's rules.
+ResultKind SystemSteadyKind() {
+  return SystemVariantOf(SteadyKind(), kSystemSteadyKind, &SystemSteadyTolerances);
+}
+
+ResultKind SystemOrbitKind() {
+  return SystemVariantOf(OrbitKind(), kSystemOrbitKind, &SystemSteadyTolerances);
 }
 
 }  // namespace gearrattle::cli::kinds

@@ -60,7 +60,8 @@ class OrderedSweepPrinter {
  public:
   OrderedSweepPrinter(const v1::SweepRequest& request, bool json,
                       std::optional<v1::DescribeResponse> defaults)
-      : request_(request), json_(json), defaults_(std::move(defaults)) {}
+      : request_(request), json_(json), defaults_(std::move(defaults)),
+        system_params_(request.has_system() ? RequestParamsJson(request) : Json()) {}
 
   // Buffers `point`, then prints every point whose turn has come.
   void Add(const v1::SweepPoint& point) {
@@ -91,12 +92,12 @@ class OrderedSweepPrinter {
       failed_points_.push_back(point.index());
     }
     if (json_ && request_.has_system()) {
-      Json line = SystemSweepPointToJson(point, SystemAxisName(request_.inner()),
-                                         HasOuterAxis(request_) ? SystemAxisName(request_.outer()) : "");
-      // The whole sweep is the reference (its points may start from their neighbours).
-      line["kind"] = kSystemSweepKind;
-      line["params"] = RequestParamsJson(request_);
-      std::cout << line.dump() << '\n';
+      std::cout << SystemSweepPointToJson(
+                       point, SystemAxisName(request_.inner()),
+                       HasOuterAxis(request_) ? SystemAxisName(request_.outer()) : "",
+                       system_params_)
+                       .dump()
+                << '\n';
     } else if (request_.has_system()) {
       PrintSystemRow(point);
     } else if (json_) {
@@ -200,6 +201,7 @@ class OrderedSweepPrinter {
   const v1::SweepRequest& request_;
   const bool json_;
   const std::optional<v1::DescribeResponse> defaults_;
+  const Json system_params_;  // a system sweep's request, which each line carries
   std::map<std::uint64_t, v1::SweepPoint> pending_;
   std::uint64_t next_index_ = 0;
   std::vector<std::uint64_t> invalid_points_;
