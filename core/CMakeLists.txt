@@ -3,8 +3,7 @@
 add_library(gearrattle_core
   src/cvode_integrator.cc
   src/cvode_propagator.cc
-  src/branch_events.cc
-  src/branch_system.cc
+  src/gear_pair_branch.cc
   src/contact_motion.cc
   src/continuation.cc
   src/exact_propagator.cc
@@ -40,6 +39,7 @@ add_library(gearrattle_core
   src/system_dynamics.cc
   src/system_exact_propagator.cc
   src/system_bifurcation.cc
+  src/system_branch.cc
   src/system_continuation.cc
   src/system_doubling.cc
   src/system_lyapunov.cc

@@ -101,6 +101,15 @@ double RoundingOf(std::initializer_list<double> sizes) {
   return 64.0 * std::numeric_limits<double>::epsilon() * sum;
 }
 
+// Whether f, of slope `slope` at a piece's left end and |f''| <= bound2 on it, stays
+// within `rounding` of its left value across the piece of length h: then no subdivision
+// can tell more of its sign than the arithmetic does, and the piece is as resolved as it
+// can be. Without this test a touch within rounding of a stop (or a coordinate at rest)
+// is halved on both sides down to the depth limit: 2^30 evaluations, a hang.
+bool BelowResolution(double slope, double h, double bound2, double rounding) {
+  return h * (std::abs(slope) + 0.5 * h * bound2) <= rounding;
+}
+
 // One function the arc must watch: phi = sign (g_e - stop) >= 0 while element e stays.
 struct Watched {
   int element = 0;
@@ -315,7 +324,9 @@ std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, co
       return CrossingIn(arc, w, middle, right, depth + 1);
     }
   }
-  if (depth >= kMaxSubdivisions) {
+  if (depth >= kMaxSubdivisions ||
+      BelowResolution(rate_left, h, arc.DerivativeBound(w.functional, left, 2, h),
+                      RoundingOf({w.stop, w.functional.value0, phi_left, phi_right}))) {
     if (!(phi_right < 0.0)) return std::nullopt;
     return LocateZero(arc, w.functional, -w.sign * w.stop, w.sign, 0, left, right, arc.tau0());
   }
@@ -337,7 +348,9 @@ void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int coordinate
   }
   const bool simple = CannotVanish(curvature_left, curvature_right, h,
                                    arc.DerivativeBound(f, left, 4, h));
-  if (simple || depth >= kMaxSubdivisions) {
+  if (simple || depth >= kMaxSubdivisions ||
+      BelowResolution(curvature_left, h, arc.DerivativeBound(f, left, 3, h),
+                      RoundingOf({f.rate0, rate_left, rate_right}))) {
     if (!(rate_left * rate_right < 0.0)) return;
     const double s = LocateZero(arc, f, 0.0, 1.0, 1, left, right, arc.tau0());
     const ArcPoint& p = PointAt(arc, s, &sample_point_);

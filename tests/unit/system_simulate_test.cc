@@ -228,6 +228,36 @@ TEST(SystemSimulate, AGrazeOfAMillionthOfTheAmplitudeIsFoundWhereverItFalls) {
   }
 }
 
+// A motion that touches NLvib's stop to within rounding (a Newton iterate that continuation
+// met next to its grazing at W = 0.5819 rad/s; q1 peaks at 1 - 4e-15): where phi and its
+// slope both vanish to rounding, the scan used to halve a piece on both sides down to its
+// depth limit (more than 10^7 evaluations for this one period: a hang, which ctest's
+// timeout fails). The period takes 88 evaluations now; 2,000 leaves room for a finer scan
+// and is far below what that failure costs. The end agrees with CVODE at rtol 1e-11 to
+// 1e-7 (CVODE's own error over a period at that tolerance is ~1e-9).
+TEST(SystemSimulate, ATouchWithinRoundingOfAStopCostsAFewEvaluations) {
+  SystemModel s = Nlvib(0.8);
+  s.forcing.frequency_hz = 0.092612203936490681;
+  SystemSimulationOptions options;
+  options.t_end_s = 1.0 / s.forcing.frequency_hz;
+  options.initial_q = {0.98798329309536026, 0.65446030442925196};
+  options.initial_v = {0.089938820396229982, 0.056096890698853714};
+  CollectingSystemSink sink;
+  const SystemSimulationSummary exact = SimulateSystem(s, options, &sink);
+  ASSERT_EQ(exact.outcome, RunOutcome::kCompleted) << exact.message;
+  EXPECT_LT(exact.statistics.evaluations, 2000);
+  options.solver.kind = SolverKind::kCvode;
+  options.solver.cvode.relative_tolerance = 1e-11;
+  options.solver.cvode.absolute_tolerance_m = 1e-13;
+  CollectingSystemSink cvode_sink;
+  const SystemSimulationSummary cvode = SimulateSystem(s, options, &cvode_sink);
+  ASSERT_EQ(cvode.outcome, RunOutcome::kCompleted) << cvode.message;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(exact.final_q[i], cvode.final_q[i], 1e-7);
+    EXPECT_NEAR(exact.final_v[i], cvode.final_v[i], 1e-7);
+  }
+}
+
 TEST(SystemSimulate, BadOptionsNameTheirFields) {
   const SystemModel system = Nlvib(0.65);
   CollectingSystemSink sink;

@@ -1,15 +1,19 @@
 // Numerical continuation of a branch of period-k orbits of a coupled system in one
-// parameter, by pseudo-arclength, as the gear pair's (gearrattle/continuation.h): the
-// fixed points of P^k(z; lambda) - z = 0 in (z, lambda), z the 2N strobe state, predicted
-// along the tangent and corrected by Newton's method with the exact state Jacobian (the
-// monodromy minus I) and the parameter derivative by central differences. Stable and
-// unstable orbits alike; the events between two points are located by bisection along
-// the step and reported on a point of their own:
+// parameter, by pseudo-arclength, with the gear pair's tracer (core/src/branch_tracer.h:
+// one algorithm for both engines): the fixed points of P^k(z; lambda) - z = 0 in
+// (z, lambda), z the 2N strobe state, predicted along the tangent and corrected by
+// Newton's method with the exact state Jacobian (the monodromy minus I) and the parameter
+// derivative by central differences. Stable and unstable orbits alike; the events between
+// two points are located along the step (regula falsi on the smooth tests, bisection on
+// the arc sequence) and reported on a point of their own:
 //   fold             the tangent's parameter component changes sign (a multiplier at +1)
 //   period doubling  det(M + I) = prod (1 + mu_i) changes sign (a real mu through -1)
-//   Neimark-Sacker   the number of complex multipliers outside the unit circle changes
+//   Neimark-Sacker   prod_{i<j} (mu_i mu_j - 1) changes sign and the located point has a
+//                    complex pair on the unit circle
 //   grazing          an element's contact entries per orbit change (a contact gained or
 //                    lost: a non-smooth point, where the branch goes on)
+// A period-2k branch that folds onto a period-k orbit is reported as that orbit's period
+// doubling and traced on as period k; the last point lies on the interval's end.
 #pragma once
 
 #include <functional>
