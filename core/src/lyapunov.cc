@@ -6,6 +6,7 @@
 
 #include "attractor_verdict.h"
 #include "gearrattle/steady_state.h"
+#include "lyapunov_walk.h"
 #include "period_detection.h"
 #include "propagator.h"
 #include "tangent.h"
@@ -53,26 +54,67 @@ class PeriodTangent : public internal::TangentAccumulator {
 struct StretchSums {
   double first = 0.0;
   double determinant = 0.0;
+  StretchSums operator-(const StretchSums& other) const {
+    return {first - other.first, determinant - other.determinant};
+  }
 };
-
-// Applies one period's Jacobian J = e^L m to the unit vector q and re-normalises it (QR
-// of a 2x2 frame: q's stretching is r11, and r22 = |det J| / r11 follows from the
-// determinant, which the arcs give to full relative precision even when J is far from
-// orthogonal).
-void Stretch(const internal::ScaledMatrix2& jacobian, double q[2], StretchSums* sums) {
-  const internal::Matrix2& m = jacobian.m;
-  const double b0 = m.a11 * q[0] + m.a12 * q[1];
-  const double b1 = m.a21 * q[0] + m.a22 * q[1];
-  const double r11 = std::hypot(b0, b1);
-  q[0] = b0 / r11;
-  q[1] = b1 / r11;
-  sums->first += std::log(r11) + jacobian.log_scale;
-  sums->determinant += jacobian.LogDeterminant();
-}
 
 std::array<double, 2> Exponents(const StretchSums& sums, double time) {
   return {sums.first / time, (sums.determinant - sums.first) / time};
 }
+
+// The gear pair's walker for WalkLyapunov (lyapunov_walk.h). Its frame is one unit vector
+// q: applying a period's Jacobian J = e^L m to it and re-normalising is the QR of a 2x2
+// frame, q's stretching is r11, and r22 = |det J| / r11 follows from the determinant,
+// which the arcs give to full relative precision even when J is far from orthogonal.
+class GearPairWalker {
+ public:
+  using Sums = StretchSums;
+
+  GearPairWalker(const Model& model, internal::Propagator* propagator, const State& start,
+                 int max_multiplicity, LyapunovResult* result)
+      : propagator_(propagator), period_(model.Period()),
+        phase_state_{start, internal::InitialRegion(model, start, model.phase_rad)},
+        history_size_(2 * static_cast<std::size_t>(max_multiplicity)), result_(result) {}
+
+  RunOutcome Advance(std::int64_t n, bool tangent, const CancellationToken* cancel) {
+    if (tangent) tangent_ = PeriodTangent{};
+    return propagator_->Advance(n, 0.0, period_, &phase_state_, tangent ? &tangent_ : nullptr,
+                                cancel);
+  }
+  void Stretch(StretchSums* sums) {
+    const internal::ScaledMatrix2& jacobian = tangent_.monodromy();
+    const internal::Matrix2& m = jacobian.m;
+    const double b0 = m.a11 * q_[0] + m.a12 * q_[1];
+    const double b1 = m.a21 * q_[0] + m.a22 * q_[1];
+    const double r11 = std::hypot(b0, b1);
+    q_[0] = b0 / r11;
+    q_[1] = b1 / r11;
+    sums->first += std::log(r11) + jacobian.log_scale;
+    sums->determinant += jacobian.LogDeterminant();
+    contact_time_ += tangent_.contact_time();
+  }
+  void Remember(bool strobe) {
+    history_.push_back(phase_state_.state);
+    if (history_.size() > history_size_) history_.pop_front();
+    if (strobe) result_->strobe_points.push_back(phase_state_.state);
+  }
+
+  const State& state() const { return phase_state_.state; }
+  const std::deque<State>& history() const { return history_; }
+  double contact_time() const { return contact_time_; }
+
+ private:
+  internal::Propagator* propagator_;
+  const double period_;
+  internal::PhaseState phase_state_;
+  const std::size_t history_size_;
+  LyapunovResult* result_;
+  PeriodTangent tangent_;
+  double q_[2] = {1.0, 0.0};
+  double contact_time_ = 0.0;
+  std::deque<State> history_;
+};
 
 }  // namespace
 
@@ -84,60 +126,35 @@ LyapunovResult ComputeLyapunov(const Model& model, const LyapunovOptions& option
   LyapunovResult result;
   auto propagator = internal::MakePropagator(model, options.solver);
   const double period = model.Period();
-  internal::PhaseState phase_state{
-      options.initial_state, internal::InitialRegion(model, options.initial_state, model.phase_rad)};
+  GearPairWalker walker(model, propagator.get(), options.initial_state, options.max_multiplicity,
+                        &result);
   auto finish = [&](RunOutcome outcome) {
     result.outcome = outcome;
     if (outcome == RunOutcome::kCancelled) result.message = "cancelled by the caller";
     if (outcome == RunOutcome::kSolverFailure) result.message = propagator->failure_message();
-    result.final_state = phase_state.state;
+    result.final_state = walker.state();
     result.statistics = propagator->statistics();
     result.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return result;
   };
 
-  std::int64_t n = 0;
-  for (; n < options.transient_periods; ++n) {
-    const RunOutcome outcome = propagator->Advance(n, 0.0, period, &phase_state, nullptr, cancel);
-    if (outcome != RunOutcome::kCompleted) return finish(outcome);
-  }
+  StretchSums sums, first_half;
+  const RunOutcome outcome = internal::WalkLyapunov(
+      &walker, {options.transient_periods, options.periods, options.strobe_points}, &sums,
+      &first_half, cancel);
+  if (outcome != RunOutcome::kCompleted) return finish(outcome);
 
+  result.periods_averaged = options.periods;
+  internal::SpreadExponents(sums, first_half, options.periods, period, Exponents,
+                            &result.exponents, &result.uncertainty);
+  result.contact_fraction = walker.contact_time() / (options.periods * period);
   SteadyStateOptions tolerance_of;  // the repetition test of a converged steady state
   tolerance_of.solver = options.solver;
   const double x_tolerance = tolerance_of.EffectiveTolerance();
-  const std::size_t history_size = 2 * static_cast<std::size_t>(options.max_multiplicity);
-  std::deque<State> history;
-
-  double q[2] = {1.0, 0.0};
-  StretchSums sums, first_half;
-  double contact_time = 0.0;
-  const int half = options.periods / 2;
-  PeriodTangent tangent;
-  for (int i = 0; i < options.periods; ++i, ++n) {
-    tangent = PeriodTangent{};
-    const RunOutcome outcome = propagator->Advance(n, 0.0, period, &phase_state, &tangent, cancel);
-    if (outcome != RunOutcome::kCompleted) return finish(outcome);
-    Stretch(tangent.monodromy(), q, &sums);
-    contact_time += tangent.contact_time();
-    if (i + 1 == half) first_half = sums;
-    history.push_back(phase_state.state);
-    if (history.size() > history_size) history.pop_front();
-    if (options.periods - i <= options.strobe_points) result.strobe_points.push_back(phase_state.state);
-  }
-
-  result.periods_averaged = options.periods;
-  const double time = options.periods * period;
-  result.exponents = Exponents(sums, time);
-  const std::array<double, 2> early = Exponents(first_half, half * period);
-  const StretchSums late_sums{sums.first - first_half.first,
-                              sums.determinant - first_half.determinant};
-  const std::array<double, 2> late = Exponents(late_sums, (options.periods - half) * period);
-  for (int j = 0; j < 2; ++j) result.uncertainty[j] = 0.5 * std::abs(early[j] - late[j]);
-  result.contact_fraction = contact_time / time;
   result.multiplicity = internal::DetectMultiplicity(
-      history, options.max_multiplicity, x_tolerance, x_tolerance * model.NaturalFrequency(),
-      model.NaturalFrequency());
+      walker.history(), options.max_multiplicity, x_tolerance,
+      x_tolerance * model.NaturalFrequency(), model.NaturalFrequency());
   result.verdict = internal::JudgeAttractor(result.multiplicity, result.exponents[0],
                                             result.uncertainty[0], result.periods_averaged, period);
   return finish(RunOutcome::kCompleted);

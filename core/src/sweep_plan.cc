@@ -263,21 +263,17 @@ SweepPointInputs SweepPlan::Point(std::size_t outer_index, std::size_t inner_ind
 
 std::optional<SweepWorkItem> SweepPlan::Walk(const SweepWorkItem& item, const PointSolver& solve,
                                              const Proceed& proceed) const {
-  const bool backward = spec_.continuation == ContinuationDirection::kBackward;
-  const State line_start = LineStart(item.outer_index);
-  State start = item.start;
-  const std::size_t count = item.inner_end - item.inner_begin;
-  for (std::size_t step = 0; step < count; ++step) {
-    const std::size_t i = backward ? item.inner_end - 1 - step : item.inner_begin + step;
-    if (!proceed()) {
-      // The rest from point i on: [i, end) forward, [begin, i] backward.
-      return backward ? SweepWorkItem{item.outer_index, item.inner_begin, i + 1, start}
-                      : SweepWorkItem{item.outer_index, i, item.inner_end, start};
-    }
-    const std::optional<State> next = solve(Point(item.outer_index, i, start));
-    if (spec_.continuation != ContinuationDirection::kNone) start = next.value_or(line_start);
-  }
-  return std::nullopt;
+  const auto rest = WalkLine(
+      item.inner_begin, item.inner_end, spec_.continuation, item.start,
+      LineStart(item.outer_index),
+      [&](std::size_t i, const State& start) { return solve(Point(item.outer_index, i, start)); },
+      proceed);
+  if (!rest) return std::nullopt;
+  // The rest from point i on: [i, end) forward, [begin, i] backward.
+  const auto& [i, start] = *rest;
+  return spec_.continuation == ContinuationDirection::kBackward
+             ? SweepWorkItem{item.outer_index, item.inner_begin, i + 1, start}
+             : SweepWorkItem{item.outer_index, i, item.inner_end, start};
 }
 
 }  // namespace gearrattle::core

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "diagram_value.h"
+#include "gearrattle/sweep_plan.h"
 
 namespace gearrattle::core {
 
@@ -34,25 +35,31 @@ void WalkSystemBifurcationDiagram(const SystemBifurcationSpec& spec, const Syste
   const std::vector<double> values = AxisValues(spec.axis);
   std::size_t index = 0;
   // A pass starts from the state the previous one ended with; a value that gives no
-  // state sends the next back to the pass's start.
+  // state sends the next back to the pass's start (WalkLine, as a sweep's line).
   auto pass = [&](DiagramDirection direction) {
     const std::vector<double> start = carried;
-    std::vector<double> state = start;
-    const std::size_t count = values.size();
-    for (std::size_t i = 0; i < count && proceed(); ++i) {
-      SystemDiagramValue value;
-      value.index = index++;
-      value.value_index = direction == DiagramDirection::kUp ? i : count - 1 - i;
-      value.direction = direction;
-      value.value = values[value.value_index];
-      value.system = SystemAt(spec.system, spec.parameter, value.value);
-      value.attractor = spec.attractor;
-      value.attractor.initial_q.assign(state.begin(), state.begin() + static_cast<std::ptrdiff_t>(n));
-      value.attractor.initial_v.assign(state.begin() + static_cast<std::ptrdiff_t>(n), state.end());
-      const std::optional<std::vector<double>> next = solve(value);
-      state = next ? *next : start;
-      if (next) carried = *next;
-    }
+    WalkLine(
+        0, values.size(),
+        direction == DiagramDirection::kUp ? ContinuationDirection::kForward
+                                           : ContinuationDirection::kBackward,
+        start, start,
+        [&](std::size_t i, const std::vector<double>& state) {
+          SystemDiagramValue value;
+          value.index = index++;
+          value.value_index = i;
+          value.direction = direction;
+          value.value = values[i];
+          value.system = SystemAt(spec.system, spec.parameter, value.value);
+          value.attractor = spec.attractor;
+          value.attractor.initial_q.assign(state.begin(),
+                                           state.begin() + static_cast<std::ptrdiff_t>(n));
+          value.attractor.initial_v.assign(state.begin() + static_cast<std::ptrdiff_t>(n),
+                                           state.end());
+          std::optional<std::vector<double>> next = solve(value);
+          if (next) carried = *next;
+          return next;
+        },
+        proceed);
   };
   if (spec.direction != DiagramDirection::kDown) pass(DiagramDirection::kUp);
   if (spec.direction != DiagramDirection::kUp && proceed()) pass(DiagramDirection::kDown);

@@ -103,11 +103,14 @@ class SystemSweepCall final : public PooledStreamCall<v1::SweepPoint> {
           core::StartAt(*outer_, outer_values_[outer], system_.size(), &start.initial_q,
                         &start.initial_v);
         }
-        for (std::size_t step = first; step < last; ++step) {
-          const std::size_t i =
-              continuation_ == core::ContinuationDirection::kBackward ? last - 1 - (step - first) : step;
-          if (!SolvePoint(outer, i, total, ++completed, &start)) return Cancelled();
-        }
+        bool cancelled = false;
+        core::WalkLine(
+            first, last, continuation_, start, start,
+            [&](std::size_t i, const core::SystemSteadyOptions& from) {
+              return SolvePoint(outer, i, total, ++completed, from, &cancelled);
+            },
+            [&] { return !cancelled; });
+        if (cancelled) return Cancelled();
         line_begin = line_end;
       }
     }
@@ -115,11 +118,13 @@ class SystemSweepCall final : public PooledStreamCall<v1::SweepPoint> {
     return grpc::Status::OK;
   }
 
-  // Point (outer, inner) from `start` (the line's, with the outer axis applied; updated
-  // with the point's strobe state under continuation); false when the stream was
-  // cancelled.
-  bool SolvePoint(std::size_t outer, std::size_t inner, std::uint64_t total,
-                  std::uint64_t completed, core::SystemSteadyOptions* start) {
+  // Point (outer, inner) from `start` (the line's, with the outer axis applied, or the
+  // previous point's under continuation). The next point's start when it converged under
+  // continuation; `cancelled` when the stream was.
+  std::optional<core::SystemSteadyOptions> SolvePoint(std::size_t outer, std::size_t inner,
+                                                      std::uint64_t total, std::uint64_t completed,
+                                                      const core::SystemSteadyOptions& start,
+                                                      bool* cancelled) {
     const bool two_dimensional = outer_.has_value();
     v1::SweepPoint point;
     point.set_index(outer * inner_values_.size() + inner);
@@ -132,7 +137,7 @@ class SystemSweepCall final : public PooledStreamCall<v1::SweepPoint> {
     point.set_total(total);
     point.set_completed(completed);
     core::SystemModel system = core::SystemAt(system_, inner_, inner_values_[inner]);
-    core::SystemSteadyOptions options = *start;
+    core::SystemSteadyOptions options = start;
     const int n = system.size();
     core::StartAt(inner_, inner_values_[inner], n, &options.initial_q, &options.initial_v);
     if (two_dimensional) system = core::SystemAt(system, *outer_, outer_values_[outer]);
@@ -143,22 +148,29 @@ class SystemSweepCall final : public PooledStreamCall<v1::SweepPoint> {
       v.ThrowIfAny();
     } catch (const core::InvalidInputError& error) {
       ToProto(error.violations(), point.mutable_invalid());
-      return Write(std::move(point));
+      *cancelled = !Write(std::move(point));
+      return std::nullopt;
     }
     const std::string key = SystemSteadyStateCacheKey(system, options, service()->cache_salt);
     SystemSteadyLookup lookup = SolveSystemSteadyStateCached(
         &service()->cache, key, system, options, &cancel_token(), service()->metrics);
-    if (lookup.result.outcome() == v1::STEADY_OUTCOME_CANCELLED) return false;
+    if (lookup.result.outcome() == v1::STEADY_OUTCOME_CANCELLED) {
+      *cancelled = true;
+      return std::nullopt;
+    }
+    std::optional<core::SystemSteadyOptions> next;
     if (continuation_ != core::ContinuationDirection::kNone && lookup.result.converged()) {
       const auto& z = lookup.result.strobe_state();
       const auto half = static_cast<std::ptrdiff_t>(n);
-      start->initial_q.assign(z.begin(), z.begin() + half);
-      start->initial_v.assign(z.begin() + half, z.end());
+      next = start;
+      next->initial_q.assign(z.begin(), z.begin() + half);
+      next->initial_v.assign(z.begin() + half, z.end());
     }
     point.set_cache_key(key);
     point.set_cache_hit(lookup.cache_hit);
     *point.mutable_system_result() = std::move(lookup.result);
-    return Write(std::move(point));
+    *cancelled = !Write(std::move(point));
+    return next;
   }
 
   static grpc::Status Cancelled() {

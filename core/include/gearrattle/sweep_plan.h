@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gearrattle/input_error.h"
@@ -48,6 +49,29 @@ void CheckAxisValues(const SweepAxis& axis, const std::string& path, ViolationCo
 std::vector<double> AxisValues(const SweepAxis& axis);
 
 enum class ContinuationDirection { kNone, kForward, kBackward };
+
+// One line of a sweep, or one pass of a bifurcation diagram, walked in continuation order
+// (the same walk for the gear pair and for systems): points begin .. end - 1 (backward:
+// from end - 1 down), each solved from `start` by solve(i, start) -> std::optional<State>.
+// Under continuation the next point starts from the state a point returns, or from
+// `line_start` after one that returns none; without it every point starts from `start`.
+// When proceed() stops the walk before point i, returns i and the state it would start
+// from; nullopt when the line was walked to its end.
+template <class State, class Solve, class Proceed>
+std::optional<std::pair<std::size_t, State>> WalkLine(std::size_t begin, std::size_t end,
+                                                      ContinuationDirection direction,
+                                                      State start, const State& line_start,
+                                                      const Solve& solve, const Proceed& proceed) {
+  const bool backward = direction == ContinuationDirection::kBackward;
+  const std::size_t count = end - begin;
+  for (std::size_t step = 0; step < count; ++step) {
+    const std::size_t i = backward ? end - 1 - step : begin + step;
+    if (!proceed()) return std::pair<std::size_t, State>{i, std::move(start)};
+    std::optional<State> next = solve(i, static_cast<const State&>(start));
+    if (direction != ContinuationDirection::kNone) start = next ? std::move(*next) : line_start;
+  }
+  return std::nullopt;
+}
 
 // Points [begin, end) of the grid, in index order.
 struct IndexRange {
