@@ -17,7 +17,6 @@ add_library(gearrattle_core
   src/orbit_observer.cc
   src/orbit_pass.cc
   src/periodic_orbit.cc
-  src/shooting.cc
   src/stroboscopic_map.cc
   src/propagator.cc
   src/sample_grid.cc
@@ -44,6 +43,7 @@ add_library(gearrattle_core
   src/system_doubling.cc
   src/system_lyapunov.cc
   src/system_orbit_observer.cc
+  src/system_period_map.cc
   src/system_parameter.cc
   src/system_simulate.cc
   src/system_steady_state.cc

@@ -161,7 +161,7 @@ std::optional<GearPairBranch::DoubledStart> GearPairBranch::FindDoubledBranch(
     for (const double sign : {1.0, -1.0}) {
       const State guess{z.x_m + sign * kDoubledStateOffset * direction.x_m,
                         z.v_m_s + sign * kDoubledStateOffset * direction.v_m_s};
-      const ShootingResult shot = Shoot(&map, guess, 2 * k_, 40, 1e-12, cancel);
+      const ShootingResult<StroboscopicMap> shot = Shoot(&map, guess, 2 * k_, 40, 1e-12, cancel);
       if (!shot.converged || shot.multiplicity != 2 * k_) continue;
       return DoubledStart{shot.state, lambda};
     }

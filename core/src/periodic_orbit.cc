@@ -29,7 +29,7 @@ SteadyStateResult FindPeriodicOrbit(const Model& model, const ShootingOptions& o
   const auto started = std::chrono::steady_clock::now();
   SteadyStateResult result;
   internal::StroboscopicMap map(model, options.solver);
-  const internal::ShootingResult shot = internal::Shoot(
+  const internal::ShootingResult<internal::StroboscopicMap> shot = internal::Shoot(
       &map, options.guess, options.multiplicity, options.max_iterations, options.tolerance, cancel);
   result.statistics = map.propagator()->statistics();
   result.message = shot.message;

@@ -5,7 +5,21 @@
 namespace gearrattle::core::internal {
 
 StroboscopicMap::StroboscopicMap(const Model& model, const SolverOptions& solver)
-    : model_(model), propagator_(MakePropagator(model, solver)) {}
+    : model_(model), b_(model.half_backlash_m), wn_(model.NaturalFrequency()),
+      propagator_(MakePropagator(model, solver)) {}
+
+std::optional<State> StroboscopicMap::NewtonStep(const ScaledMatrix2& jacobian,
+                                                 const State& residual) const {
+  const double scale = std::exp(jacobian.log_scale);
+  const double a = jacobian.m.a11 * scale - 1.0, b = jacobian.m.a12 * scale;
+  const double c = jacobian.m.a21 * scale, d = jacobian.m.a22 * scale - 1.0;
+  const double det = a * d - b * c;
+  if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return std::nullopt;
+  const State step{-(d * residual.x_m - b * residual.v_m_s) / det,
+                   -(-c * residual.x_m + a * residual.v_m_s) / det};
+  if (!std::isfinite(step.x_m) || !std::isfinite(step.v_m_s)) return std::nullopt;
+  return step;
+}
 
 RunOutcome StroboscopicMap::Apply(const State& z, int k, bool with_jacobian, Image* image,
                                   const CancellationToken* cancel) {

@@ -6,8 +6,7 @@
 #include <limits>
 #include <utility>
 
-#include "system_orbit_observer.h"
-#include "system_propagator.h"
+#include "system_period_map.h"
 
 namespace gearrattle::core::internal {
 namespace {
@@ -63,25 +62,15 @@ RunOutcome SystemBranch::Map(double lambda, const Vector& z, Vector* image, Matr
       return RunOutcome::kSolverFailure;
     }
   }
-  auto propagator =
-      MakeSystemPropagator(SystemAt(spec_.system, spec_.parameter, lambda), spec_.steady.solver);
-  const SystemDynamics& dynamics = propagator->dynamics();
-  SystemPhaseState phase;
-  phase.q = z.head(n_);
-  phase.v = z.tail(n_);
-  phase.region = dynamics.RegionOf(phase.q, phase.v);
-  SystemTangentObserver tangent(d_);
-  for (int p = 0; p < k_; ++p) {
-    const RunOutcome outcome = propagator->Advance(
-        p, 0.0, dynamics.period(), &phase, monodromy != nullptr ? &tangent : nullptr, cancel);
-    if (outcome != RunOutcome::kCompleted) {
-      failure_ = propagator->failure_message();
-      return outcome;
-    }
+  SystemPeriodMap map(SystemAt(spec_.system, spec_.parameter, lambda), spec_.steady.solver);
+  SystemPeriodMap::Image out;
+  const RunOutcome outcome = map.Apply(z, k_, monodromy != nullptr, &out, cancel);
+  if (outcome != RunOutcome::kCompleted) {
+    failure_ = map.failure();
+    return outcome;
   }
-  image->resize(d_);
-  *image << phase.q, phase.v;
-  if (monodromy != nullptr) *monodromy = tangent.map().m * std::exp(tangent.map().log_scale);
+  *image = std::move(out.state);
+  if (monodromy != nullptr) *monodromy = std::move(out.jacobian);
   return RunOutcome::kCompleted;
 }
 
@@ -123,20 +112,9 @@ SystemBranch::Vector SystemBranch::Tangent(const Matrix& jacobian, const Vector&
 
 RunOutcome SystemBranch::DescribeOrbit(const Vector& y, SystemSteadyResult* orbit,
                                        Signature* signature, const CancellationToken* cancel) {
-  *orbit = SystemSteadyResult{};
-  const SystemModel at = SystemAt(spec_.system, spec_.parameter, ParameterOf(y));
-  auto propagator = MakeSystemPropagator(at, spec_.steady.solver);
-  SystemPhaseState phase;
-  const Vector z = StateOf(y);
-  phase.q = z.head(n_);
-  phase.v = z.tail(n_);
-  phase.region = propagator->dynamics().RegionOf(phase.q, phase.v);
-  const RunOutcome outcome = DescribeSystemOrbit(propagator.get(), length_, k_, &phase, true,
-                                                 cancel, orbit, &orbit->strobe_states);
+  SystemPeriodMap map(SystemAt(spec_.system, spec_.parameter, ParameterOf(y)), spec_.steady.solver);
+  const RunOutcome outcome = DescribeSystemPeriodicOrbit(&map, StateOf(y), k_, length_, cancel, orbit);
   if (outcome != RunOutcome::kCompleted) return outcome;
-  orbit->outcome = SteadyOutcome::kConverged;
-  orbit->multiplicity = k_;
-  orbit->duration_s = k_ * at.Period();
   signature->clear();
   for (const ClearanceMetrics& c : orbit->clearances) {
     signature->push_back(c.entries_upper);

@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "branch_tracer.h"
+#include "shooting.h"
 #include "system_branch.h"
+#include "system_period_map.h"
 #include "system_propagator.h"
 #include "system_strobe.h"
 
@@ -54,56 +56,34 @@ SystemSteadyResult FindSystemPeriodicOrbit(const SystemModel& system,
                                            const CancellationToken* cancel) {
   internal::ValidateSystemRun(system, options);
   const auto started = std::chrono::steady_clock::now();
-  // The continuation's machinery at a fixed frequency: the parameter axis only scales.
-  SystemContinuationSpec spec;
-  spec.system = system;
-  spec.steady.solver = options.solver;
-  spec.start = system.forcing.frequency_hz;
-  spec.stop = 2.0 * spec.start;
-  auto propagator = internal::MakeSystemPropagator(system, options.solver);
-  const SystemBranchCallback none = [](const SystemBranchPoint&) {};
-  internal::SystemBranch branch(spec, options.multiplicity, SystemLengthScale(system),
-                                internal::FastestNaturalRate(propagator->dynamics()), none);
+  internal::SystemPeriodMap map(system, options.solver);
   const int n = system.size();
-  const Eigen::Index d = 2 * static_cast<Eigen::Index>(n);
-  Eigen::VectorXd z(d);
-  z << internal::SystemEntries(options.guess_q, n), internal::SystemEntries(options.guess_v, n);
-  Eigen::VectorXd along = Eigen::VectorXd::Zero(d + 1);
-  along(d) = 1.0;  // holds the frequency
-  internal::CorrectorSettings settings = branch.corrector();
-  settings.max_iterations = options.max_iterations;
-  settings.residual_tolerance = options.tolerance;
-  RunOutcome outcome = RunOutcome::kCompleted;
-  const auto c = internal::CorrectOnBranch(&branch, branch.Scale(z, spec.start), along, settings,
-                                           cancel, &outcome);
+  Eigen::VectorXd guess(2 * n);
+  guess << internal::SystemEntries(options.guess_q, n), internal::SystemEntries(options.guess_v, n);
+  const internal::ShootingResult<internal::SystemPeriodMap> shot = internal::Shoot(
+      &map, guess, options.multiplicity, options.max_iterations, options.tolerance, cancel,
+      internal::NewtonSteps::kWhole);
   SystemSteadyResult result;
-  auto finish = [&]() {
-    result.wall_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return result;
-  };
-  if (!c) {
-    result.outcome = outcome == RunOutcome::kCancelled      ? SteadyOutcome::kCancelled
-                     : outcome == RunOutcome::kSolverFailure ? SteadyOutcome::kSolverFailure
-                                                             : SteadyOutcome::kNotConverged;
-    result.message = outcome == RunOutcome::kCompleted
-                         ? "Newton did not converge within " +
-                               std::to_string(options.max_iterations) +
-                               " iterations from this guess"
-                         : branch.failure();
-    return finish();
+  if (shot.outcome != RunOutcome::kCompleted || !shot.converged) {
+    result.outcome = shot.outcome == RunOutcome::kCancelled      ? SteadyOutcome::kCancelled
+                     : shot.outcome == RunOutcome::kSolverFailure ? SteadyOutcome::kSolverFailure
+                                                                  : SteadyOutcome::kNotConverged;
+    result.message = shot.message;
+  } else {
+    const RunOutcome described = internal::DescribeSystemPeriodicOrbit(
+        &map, shot.state, shot.multiplicity, map.length_scale(), cancel, &result);
+    if (described != RunOutcome::kCompleted) {
+      result = SystemSteadyResult{};
+      result.outcome = described == RunOutcome::kCancelled ? SteadyOutcome::kCancelled
+                                                           : SteadyOutcome::kSolverFailure;
+      result.message = map.failure();
+    }
+    result.periods_to_converge = shot.iterations;
   }
-  internal::SystemBranch::Signature signature;
-  outcome = branch.DescribeOrbit(c->y, &result, &signature, cancel);
-  if (outcome != RunOutcome::kCompleted) {
-    result = SystemSteadyResult{};
-    result.outcome = outcome == RunOutcome::kCancelled ? SteadyOutcome::kCancelled
-                                                       : SteadyOutcome::kSolverFailure;
-    result.message = branch.failure();
-    return finish();
-  }
-  result.periods_to_converge = c->iterations;
-  return finish();
+  result.statistics = map.propagator()->statistics();
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
 }
 
 void ValidateSystemContinuation(const SystemContinuationSpec& spec) {

@@ -20,20 +20,6 @@ constexpr double kDoubledStateOffset = 1e-2;
 // How far from the period-k orbit (scaled) the doubled one may be: 30 times the push.
 constexpr double kDoubledReach = 30.0 * kDoubledStateOffset;
 
-// Whether the states of consecutive periods (2k of them) repeat with no proper divisor j
-// of 2k: state 2k-1 differs from state 2k-1-j by more than 1e-6 of the scale.
-bool LeastPeriodIs(const std::vector<std::vector<double>>& states, const Vector& unit) {
-  const int period = static_cast<int>(states.size());
-  const Eigen::Index d = unit.size();
-  const Eigen::Map<const Vector> last(states.back().data(), d);
-  for (int j = 1; j < period; ++j) {
-    if (period % j != 0) continue;
-    const Eigen::Map<const Vector> earlier(states[static_cast<std::size_t>(period - 1 - j)].data(), d);
-    if (!((last - earlier).cwiseProduct(unit).lpNorm<Eigen::Infinity>() > 1e-6)) return false;
-  }
-  return true;
-}
-
 bool ValidAt(const SystemContinuationSpec& spec, double value) {
   try {
     ValidateSystem(SystemAt(spec.system, spec.parameter, value));
@@ -70,10 +56,11 @@ std::optional<DoubledStart> FindDoubledSystemOrbit(const SystemContinuationSpec&
       options.multiplicity = 2 * k;
       options.max_iterations = 40;
       const SystemSteadyResult shot = FindSystemPeriodicOrbit(system, options, cancel);
-      if (!shot.converged() || static_cast<int>(shot.strobe_states.size()) != 2 * k) continue;
+      // Of least period 2k: shooting reports the least divisor at which the orbit repeats,
+      // so the period-k orbit that Newton may bring it back to is passed over.
+      if (!shot.converged() || shot.multiplicity != 2 * k) continue;
       const Eigen::Map<const Vector> last(shot.strobe_states.back().data(), d);
       if (!((last - z).cwiseProduct(unit).lpNorm<Eigen::Infinity>() < kDoubledReach)) continue;
-      if (!LeastPeriodIs(shot.strobe_states, unit)) continue;
       return DoubledStart{shot.strobe_states.back(), at};
     }
   }

@@ -135,8 +135,11 @@ struct SystemShootingOptions {
   void CheckInto(ViolationCollector* violations, int coordinates) const;
 };
 
-// The orbit as a steady-state result: kConverged with periods_to_converge the Newton
-// iterations, multiplicity k, its k strobe states ending with the one found, the metrics
+// Shooting for a period-k orbit from the guess: Newton's method on P^k(z) - z with whole
+// steps (core/src/shooting.h, the gear pair's shooting with its other step rule). The
+// orbit as a steady-state result: kConverged with periods_to_converge the Newton
+// iterations, multiplicity the least period j dividing k at which the orbit repeats (to
+// 1e3 times the tolerance), its j strobe states ending with the one found, the metrics
 // and the multipliers; kNotConverged when Newton did not converge (message says so).
 SystemSteadyResult FindSystemPeriodicOrbit(const SystemModel& system,
                                            const SystemShootingOptions& options,
