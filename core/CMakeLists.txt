@@ -40,7 +40,6 @@ add_library(gearrattle_core
   src/system_bifurcation.cc
   src/system_branch.cc
   src/system_continuation.cc
-  src/system_doubling.cc
   src/system_lyapunov.cc
   src/system_orbit_observer.cc
   src/system_period_map.cc

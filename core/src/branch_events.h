@@ -91,6 +91,14 @@ class EventLocator {
   // orbit within ~1e-12 of the length scale of grazing (the margin is linear in the
   // parameter), well inside the grazing tolerance.
   static constexpr int kGrazingBisections = 32;
+  // Branch switching at a doubling: the distance along the doubled branch's tangent (in
+  // the scaled space, 1e-2 of the length scale: its two strobe points then lie ~2e-2
+  // apart, far above MergesIntoHalfPeriod's 1e-3), how far the corrected point may lie
+  // from the doubling (the branch is a parabola in the parameter: h^2 is small beside h),
+  // and the longest period looked for (the services' bound on a period's multiplicity).
+  static constexpr double kSwitchDistance = 1e-2;
+  static constexpr double kSwitchReach = 3e-2;
+  static constexpr int kMaxDoubledMultiplicity = 64;
 
   struct Trial {
     Vector y;
@@ -162,9 +170,43 @@ class EventLocator {
     *outcome = problem_->DescribeOrbit(best->y, &located.orbit, &unused, cancel_);
     if (*outcome != RunOutcome::kCompleted) return std::nullopt;
     if (event == BranchEvent::kPeriodDoubling) {
-      located.doubled = problem_->FindDoubledBranch(best->y, best->linearization.monodromy, cancel_);
+      located.doubled = SwitchToDoubledBranch(best->y, best->linearization.monodromy, outcome);
+      if (*outcome == RunOutcome::kCancelled) return std::nullopt;
+      *outcome = RunOutcome::kCompleted;
     }
     return located;
+  }
+
+  // The start of the period-2k branch at the doubling at y (branch switching): the null
+  // vector e of M + I (scaled) is the doubled branch's tangent there, so the corrector of
+  // the period-2k problem from y + h e on the hyperplane through it normal to e lands on
+  // that branch at distance h from the doubling, whichever side of it the branch lies
+  // (the period-k branch crosses that hyperplane only far away). Accepted when its orbit
+  // is of least period 2k; tried with h and -h (the branch's two halves are one orbit,
+  // shifted by k periods).
+  std::optional<typename Problem::DoubledStart> SwitchToDoubledBranch(
+      const Vector& y, const typename Problem::Linearization::Monodromy& monodromy,
+      RunOutcome* outcome) {
+    const int k = problem_->multiplicity();
+    if (2 * k > kMaxDoubledMultiplicity) return std::nullopt;
+    const std::optional<Vector> direction = problem_->DoublingDirection(monodromy);
+    if (!direction) return std::nullopt;
+    Problem doubled = *problem_;
+    doubled.SetMultiplicity(2 * k);
+    for (const double h : {kSwitchDistance, -kSwitchDistance}) {
+      const Vector prediction = y + h * *direction;
+      const auto corrected =
+          CorrectOnBranch(&doubled, prediction, *direction, doubled.corrector(), cancel_, outcome);
+      if (*outcome == RunOutcome::kCancelled) return std::nullopt;
+      if (!corrected || (corrected->y - y).norm() > kSwitchReach) continue;
+      typename Problem::Orbit orbit;
+      typename Problem::Signature signature;
+      *outcome = doubled.DescribeOrbit(corrected->y, &orbit, &signature, cancel_);
+      if (*outcome == RunOutcome::kCancelled) return std::nullopt;
+      if (*outcome != RunOutcome::kCompleted || doubled.MergesIntoHalfPeriod(orbit)) continue;
+      return doubled.DoubledStartAt(corrected->y);
+    }
+    return std::nullopt;
   }
 
   std::optional<Event> LocateGrazing(const Vector& y0, const Vector& t0,

@@ -7,7 +7,8 @@
 //
 // A problem is an engine's map and what it knows of its orbits. It provides:
 //   Vector                     y, 2N + 1 entries (Eigen, fixed or dynamic size)
-//   Linearization              .residual (2N), .jacobian (2N x 2N+1), .monodromy
+//   Linearization              .residual (2N), .jacobian (2N x 2N+1), .monodromy (of
+//                              type Linearization::Monodromy)
 //   Orbit, Signature, DoubledStart   the engine's orbit, its arc sequence (==), the
 //                              start of a doubled branch
 //   Linearize(y, &l, cancel)   F and J at y (a RunOutcome; failure() says why)
@@ -16,9 +17,12 @@
 //   DescribeOrbit(y, &orbit, &signature, cancel)   the orbit at y, k periods
 //   FoldTest(tangent), PeriodDoublingTest(monodromy), NeimarkSackerTest(monodromy)
 //   Confirms(event, monodromy)  whether a located test's zero is its event
-//   FindDoubledBranch(y, monodromy, cancel)   the period-2k orbit next to a doubling
+//   DoublingDirection(monodromy)   the unit null vector of M + I in y's space (its
+//                              parameter entry 0): the doubled branch's tangent
+//   DoubledStartAt(y)          the doubled branch's start at a point of it
 //   MergesIntoHalfPeriod(orbit)  whether a period-k orbit is a period-k/2 one
-//   multiplicity(), SetMultiplicity(k), failure(), corrector()
+//   multiplicity(), SetMultiplicity(k), failure(), corrector(); a copy of a problem is
+//                              the same problem (the doubled branch is a copy at 2k)
 //   Report(index, y, orbit, event, iterations, doubled)   hands a point to the caller
 #pragma once
 

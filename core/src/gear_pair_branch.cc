@@ -7,7 +7,6 @@
 #include "gearrattle/input_error.h"
 #include "gearrattle/model.h"
 #include "orbit_pass.h"
-#include "shooting.h"
 
 namespace gearrattle::core::internal {
 namespace {
@@ -15,12 +14,6 @@ namespace {
 // Central differences of P in lambda with h = this times max(|lambda|, L): the
 // truncation error h^2 P''' / 6 and the rounding eps |P| / h are both near 1e-11.
 constexpr double kRelativeParameterStep = 1e-6;
-// The period-2k branch is looked for this far (in the scaled parameter) beyond the
-// doubling, from the k orbit displaced this far (in b) along the multiplier's
-// eigenvector: close enough to be in the new orbit's basin of Newton, far enough from the
-// bifurcation for M^2 - I not to be singular.
-constexpr double kDoubledParameterOffset = 1e-3;
-constexpr double kDoubledStateOffset = 1e-2;
 // See MergesIntoHalfPeriod.
 constexpr double kMergeSeparation = 1e-3;
 
@@ -138,35 +131,18 @@ RunOutcome GearPairBranch::DescribeOrbit(const Vector3& y, SteadyStateResult* or
   return RunOutcome::kCompleted;
 }
 
-std::optional<GearPairBranch::DoubledStart> GearPairBranch::FindDoubledBranch(
-    const Vector3& y, const ScaledMatrix2& monodromy, const CancellationToken* cancel) {
+std::optional<Vector3> GearPairBranch::DoublingDirection(const ScaledMatrix2& monodromy) const {
   // An eigenvector of M for mu = -1: a row of M + I is orthogonal to it.
   const double scale = std::exp(monodromy.log_scale);
   const Matrix2& m = monodromy.m;
   const double r11 = m.a11 * scale + 1.0, r12 = m.a12 * scale;
   const double r21 = m.a21 * scale, r22 = m.a22 * scale + 1.0;
-  State direction = std::hypot(r11, r12) >= std::hypot(r21, r22) ? State{-r12, r11}
-                                                                 : State{r22, -r21};
-  const State z = StateOf(y);
-  // Unit length in the scaled space (x / b, v / (b w_n)), then kDoubledStateOffset of it.
-  const double size = std::hypot(direction.x_m / b_, direction.v_m_s / bw_);
-  if (!(size > 0.0)) return std::nullopt;
-  direction = {direction.x_m / size, direction.v_m_s / size};
-  for (const double side : {1.0, -1.0}) {
-    const Vector3 at = y + Vector3(0.0, 0.0, side * kDoubledParameterOffset);
-    const double lambda = ParameterOf(at);
-    const std::optional<Model> model = ModelAt(lambda);
-    if (!model) continue;
-    StroboscopicMap map(*model, spec_.steady.solver);
-    for (const double sign : {1.0, -1.0}) {
-      const State guess{z.x_m + sign * kDoubledStateOffset * direction.x_m,
-                        z.v_m_s + sign * kDoubledStateOffset * direction.v_m_s};
-      const ShootingResult<StroboscopicMap> shot = Shoot(&map, guess, 2 * k_, 40, 1e-12, cancel);
-      if (!shot.converged || shot.multiplicity != 2 * k_) continue;
-      return DoubledStart{shot.state, lambda};
-    }
-  }
-  return std::nullopt;
+  const State direction = std::hypot(r11, r12) >= std::hypot(r21, r22) ? State{-r12, r11}
+                                                                       : State{r22, -r21};
+  Vector3 scaled(direction.x_m / b_, direction.v_m_s / bw_, 0.0);
+  const double size = scaled.norm();
+  if (!(size > 0.0) || !std::isfinite(size)) return std::nullopt;
+  return Vector3(scaled / size);
 }
 
 bool GearPairBranch::MergesIntoHalfPeriod(const SteadyStateResult& orbit) const {

@@ -32,6 +32,7 @@ class GearPairBranch {
  public:
   using Vector = Vector3;
   struct Linearization {
+    using Monodromy = ScaledMatrix2;
     Eigen::Vector2d residual;
     Eigen::Matrix<double, 2, 3> jacobian;
     ScaledMatrix2 monodromy;  // unscaled M at the point
@@ -77,9 +78,10 @@ class GearPairBranch {
   // Every located zero is its event: det M - 1 is tested only while the multipliers are a
   // complex pair, whose modulus it is.
   bool Confirms(BranchEvent, const ScaledMatrix2&) const { return true; }
-  // The period-2k orbit next to the doubling at y, by shooting on either side of it.
-  std::optional<DoubledStart> FindDoubledBranch(const Vector3& y, const ScaledMatrix2& monodromy,
-                                                const CancellationToken* cancel);
+  // The unit null vector of M + I in the scaled space, from a row of M + I (orthogonal
+  // to it); nothing when M + I vanishes.
+  std::optional<Vector3> DoublingDirection(const ScaledMatrix2& monodromy) const;
+  DoubledStart DoubledStartAt(const Vector3& y) const { return {StateOf(y), ParameterOf(y)}; }
   // Whether a period-k orbit (k even) is a period-k/2 one: its strobe points k/2 periods
   // apart within 1e-3 (scaled by b and b w_n). Away from the bifurcation the points of a
   // 2-cycle lie far apart (1e-2 and more at the defaults), at the located point they

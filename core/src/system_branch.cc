@@ -162,10 +162,19 @@ bool SystemBranch::Confirms(BranchEvent event, const Matrix& monodromy) const {
   return false;
 }
 
-std::optional<DoubledStart> SystemBranch::FindDoubledBranch(const Vector& y,
-                                                            const Matrix& monodromy,
-                                                            const CancellationToken* cancel) {
-  return FindDoubledSystemOrbit(spec_, k_, monodromy, StateOf(y), ParameterOf(y), scale_, cancel);
+std::optional<SystemBranch::Vector> SystemBranch::DoublingDirection(const Matrix& monodromy) const {
+  const Matrix scaled = scale_.asDiagonal() * (monodromy + Matrix::Identity(d_, d_)) *
+                        scale_.cwiseInverse().asDiagonal();
+  const Eigen::JacobiSVD<Matrix> svd(scaled, Eigen::ComputeFullV);
+  Vector direction = Vector::Zero(d_ + 1);
+  direction.head(d_) = svd.matrixV().col(d_ - 1);
+  if (!direction.allFinite()) return std::nullopt;
+  return direction;
+}
+
+SystemBranch::DoubledStart SystemBranch::DoubledStartAt(const Vector& y) const {
+  const Vector z = StateOf(y);
+  return {std::vector<double>(z.data(), z.data() + z.size()), ParameterOf(y)};
 }
 
 bool SystemBranch::MergesIntoHalfPeriod(const SystemSteadyResult& orbit) const {

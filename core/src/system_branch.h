@@ -14,7 +14,6 @@
 
 #include "branch_corrector.h"
 #include "gearrattle/system_continuation.h"
-#include "system_doubling.h"
 
 namespace gearrattle::core::internal {
 
@@ -26,13 +25,17 @@ class SystemBranch {
   using Vector = Eigen::VectorXd;
   using Matrix = Eigen::MatrixXd;
   struct Linearization {
+    using Monodromy = Matrix;
     Vector residual;   // F(y), D entries
     Matrix jacobian;   // D x (D + 1)
     Matrix monodromy;  // unscaled, D x D
   };
   using Orbit = SystemSteadyResult;
   using Signature = std::vector<int>;  // per element: its entries at the upper, lower stop
-  using DoubledStart = internal::DoubledStart;
+  struct DoubledStart {
+    std::vector<double> state;  // 2N: q then q', the strobe state of a period-2k orbit
+    double value = 0.0;         // the parameter value it was found at
+  };
 
   // `length` and `rate` the scales of q and of q' / q; `on_point` receives Report's points.
   SystemBranch(const SystemContinuationSpec& spec, int k, double length, double rate,
@@ -64,8 +67,9 @@ class SystemBranch {
   // ~1e-6 of a step, the modulus is within ~1e-5 of 1; a neutral saddle's pairs are far
   // from it); the other events always are.
   bool Confirms(BranchEvent event, const Matrix& monodromy) const;
-  std::optional<DoubledStart> FindDoubledBranch(const Vector& y, const Matrix& monodromy,
-                                                const CancellationToken* cancel);
+  // The unit null vector of M + I in the scaled space (the last right singular vector).
+  std::optional<Vector> DoublingDirection(const Matrix& monodromy) const;
+  DoubledStart DoubledStartAt(const Vector& y) const;
   // Whether a period-k orbit (k even) is a period-k/2 one: its strobe states k/2 periods
   // apart within 1e-3 in the scaled space, as for the gear pair.
   bool MergesIntoHalfPeriod(const SystemSteadyResult& orbit) const;

@@ -46,7 +46,7 @@ void SystemContinuationSpec::CheckInto(ViolationCollector* v) const {
 
 void SystemShootingOptions::CheckInto(ViolationCollector* v, int coordinates) const {
   internal::CheckSystemStart(v, solver, guess_q, guess_v, coordinates);
-  v->RequireIntInRange("options.multiplicity", multiplicity, 1, internal::kMaxShootingMultiplicity);
+  v->RequireIntInRange("options.multiplicity", multiplicity, 1, 64);
   v->RequireIntInRange("options.max_iterations", max_iterations, 1, 1000);
   v->RequireInRange("options.tolerance", tolerance, 1e-15, 1e-2, true);
 }

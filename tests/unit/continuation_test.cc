@@ -8,6 +8,7 @@
 
 #include "gearrattle/continuation.h"
 #include "gearrattle/sweep.h"
+#include "stroboscopic_map.h"
 #include "test_support.h"
 
 namespace gearrattle::core {
@@ -182,6 +183,33 @@ TEST(Continuation, LocatesThePeriodDoublingWhereTheSubharmonicIsBorn) {
   EXPECT_NEAR(merge->value, doubling->value, 1e-6 * doubling->value);
   EXPECT_EQ(up.back().orbit.multiplicity, 1);
   EXPECT_EQ(summary.multiplicity, 1);
+}
+
+// The doubling at ~3068 Hz carries the start of the period-2 branch (branch switching
+// along the null vector of M + I): below the doubling, where the stable subharmonic of
+// 3000 Hz lives, and a period-2 orbit there: the exact map returns to it after two
+// periods to 1e-9 b and b w_n (the corrector's 1e-11 of b, times the map's contraction,
+// with room) and not after one (the switch puts its two points ~1e-2 b apart).
+TEST(Continuation, ThePeriodDoublingCarriesAStartOfThePeriodTwoBranch) {
+  ContinuationSummary summary;
+  const std::vector<BranchPoint> down =
+      Trace(DampingLaw::kNonlinear, 0.5, 3100.0, 3000.0, 100, &summary);
+  const BranchPoint* doubling = nullptr;
+  for (const BranchPoint& p : down) {
+    if (p.event == BranchEvent::kPeriodDoubling) doubling = &p;
+  }
+  ASSERT_NE(doubling, nullptr);
+  ASSERT_TRUE(doubling->doubled_branch_start.has_value());
+  EXPECT_LT(doubling->doubled_branch_value, doubling->value);
+  EXPECT_GT(doubling->doubled_branch_value, doubling->value - 1.0);  // within 1 Hz of it
+  const Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear, doubling->doubled_branch_value);
+  internal::StroboscopicMap map(model, SolverOptions{});
+  const State z = *doubling->doubled_branch_start;
+  internal::StroboscopicMap::Image once, twice;
+  ASSERT_EQ(map.Apply(z, 1, false, &once, nullptr), RunOutcome::kCompleted);
+  ASSERT_EQ(map.Apply(z, 2, false, &twice, nullptr), RunOutcome::kCompleted);
+  EXPECT_LT(map.Norm(map.Difference(twice.state, z)), 1e-9);
+  EXPECT_GT(map.Norm(map.Difference(once.state, z)), 1e-3);
 }
 
 TEST(Continuation, GrazingEventsMarkAChangeInTheSequenceOfContacts) {

@@ -113,10 +113,11 @@ class DiscardingSink final : public SystemTrajectorySink {
   void OnClearanceEvent(const ClearanceEvent&) override {}
 };
 
-// At each period doubling a period-2 orbit is found next to it, and it is one: the system
-// simulated from its start (plain propagation, no Newton) returns there after two periods
-// (to 1e-9 of the stop distance: the shooting's 1e-10 in the scaled space, times the
-// map's contraction) and not after one (the doubled orbit's two points are ~1e-1 apart).
+// At each period doubling a period-2 orbit is found next to it by branch switching, and it
+// is one: the system simulated from its start (plain propagation, no Newton) returns there
+// after two periods (to 1e-9 of the stop distance: the corrector's 1e-10 in the scaled
+// space, times the map's contraction) and not after one (the switch puts the doubled
+// orbit's two points ~2e-2 of the scale apart).
 TEST(SystemContinuation, EachPeriodDoublingComesWithAStartOfTheDoubledBranch) {
   ContinuationSummary summary;
   const std::vector<SystemBranchPoint> branch = TraceNlvib(&summary);
@@ -127,8 +128,11 @@ TEST(SystemContinuation, EachPeriodDoublingComesWithAStartOfTheDoubledBranch) {
     ASSERT_TRUE(p.doubled_branch_start.has_value()) << "W " << p.value * kTwoPi;
     const std::vector<double>& z = *p.doubled_branch_start;
     ASSERT_EQ(z.size(), 4u);
-    // 1e-3 of the branch's range past the doubling (either side).
-    EXPECT_NEAR(std::abs(p.doubled_branch_value - p.value), 1e-3 * std::abs(0.5 - 0.8) / kTwoPi, 1e-15);
+    // Next to the doubling: the doubled branch is a parabola in the parameter, 1e-2 along
+    // its tangent is a small fraction of the branch's range (3e-2 of it, the switch's
+    // reach, bounds it).
+    EXPECT_LT(std::abs(p.doubled_branch_value - p.value), 3e-2 * std::abs(0.5 - 0.8) / kTwoPi);
+    EXPECT_NE(p.doubled_branch_value, p.value);
     const SystemModel at = SystemAt(Nlvib(0.8), SystemParameter::FrequencyHz(), p.doubled_branch_value);
     auto after = [&](int periods) {
       SystemSimulationOptions options;

@@ -209,16 +209,17 @@ std::vector<ToleranceRule> BranchHeadRules() {
   return {
       {Match::kName, "value", Unit::kParameterSpan, 1e-9,
        "an ordinary point is corrected until the scaled Newton step is below 1e-10 of the "
-       "range (core/src/branch_system.cc): 10 times that"},
+       "range (core/src/gear_pair_branch.h): 10 times that"},
       {Match::kName, "event", Unit::kExact, 0.0,
        "where the branch folds, doubles or grazes is its structure: an event at another "
        "point is a mismatch at both points"},
       {Match::kName, "doubled_branch_value", Unit::kParameterSpan, 1e-9,
-       "the doubling's value plus a fixed offset of 1e-3 of the range"},
+       "where branch switching meets the period-2k branch, 1e-2 (scaled) along its tangent "
+       "from the doubling: it moves with the doubling's located value, as `value`"},
       {Match::kName, "doubled_branch_start_x_m", Unit::kHalfBacklash, 1e-7,
-       "the period-2k orbit's amplitude grows like the square root of the distance to the "
-       "doubling, so it moves ~16 times more than the doubling itself: 1e-5 b with the "
-       "event widening"},
+       "the period-2k point 1e-2 b along the doubled branch's tangent from the doubling "
+       "(core/src/branch_events.h): it moves about as much as the located doubling, 1e-5 b "
+       "with the event widening"},
       {Match::kName, "doubled_branch_start_v_m_s", Unit::kBacklashNaturalFrequency, 1e-7,
        "as doubled_branch_start_x_m, over the time scale 1/w_n"},
   };
@@ -246,9 +247,9 @@ std::vector<ToleranceRule> SystemSweepRules() {
 std::vector<ToleranceRule> SystemBranchRules() {
   std::vector<ToleranceRule> rules = BranchHeadRules();
   rules.push_back({Match::kName, "doubled_branch_start", Unit::kStrobeState, 1e-7,
-                   "the period-2k orbit's amplitude grows like the square root of the distance "
-                   "to the doubling, so it moves ~16 times more than the doubling itself: 1e-7 "
-                   "of the strobe points' largest q (q'), 1e-5 with the event widening"});
+                   "the period-2k point 1e-2 (scaled) along the doubled branch's tangent from "
+                   "the doubling: it moves about as much as the located doubling, 1e-7 of the "
+                   "strobe points' largest q (q'), 1e-5 with the event widening"});
   for (const ToleranceRule& rule : SystemSteadyRules()) rules.push_back(rule);
   return rules;
 }
