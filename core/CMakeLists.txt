@@ -48,6 +48,7 @@ add_library(gearrattle_core
   src/system_steady_state.cc
   src/strobe_accelerator.cc
   src/system_strobe.cc
+  src/system_sweep_plan.cc
   src/system_validation.cc
   src/tangent.cc
   src/trajectory.cc

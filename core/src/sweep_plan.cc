@@ -188,22 +188,9 @@ SweepPlan::SweepPlan(SweepSpec spec) : spec_(std::move(spec)) {
   RejectNonFiniteInputs();
   std::vector<IndexRange> selected = spec_.points;
   if (selected.empty()) selected.push_back({0, grid});
-  const std::uint64_t inner_count = inner_values_.size();
-  for (const IndexRange& r : selected) {
-    selected_size_ += r.end - r.begin;
-    if (spec_.continuation == ContinuationDirection::kNone) {
-      for (std::uint64_t index = r.begin; index < r.end; ++index) {
-        const auto outer = static_cast<std::size_t>(index / inner_count);
-        const auto inner = static_cast<std::size_t>(index % inner_count);
-        work_.push_back({outer, inner, inner + 1, LineStart(outer)});
-      }
-    } else {
-      for (std::uint64_t line = r.begin / inner_count; line < r.end / inner_count; ++line) {
-        const auto outer = static_cast<std::size_t>(line);
-        work_.push_back({outer, 0, inner_values_.size(), LineStart(outer)});
-      }
-    }
-  }
+  for (const IndexRange& r : selected) selected_size_ += r.end - r.begin;
+  work_ = LayOutSweepWork<State>(selected, inner_values_.size(), spec_.continuation,
+                                 [this](std::size_t outer) { return LineStart(outer); });
 }
 
 // An input that is not a finite number at the first point is one at every point: the axes'
@@ -263,17 +250,12 @@ SweepPointInputs SweepPlan::Point(std::size_t outer_index, std::size_t inner_ind
 
 std::optional<SweepWorkItem> SweepPlan::Walk(const SweepWorkItem& item, const PointSolver& solve,
                                              const Proceed& proceed) const {
-  const auto rest = WalkLine(
-      item.inner_begin, item.inner_end, spec_.continuation, item.start,
-      LineStart(item.outer_index),
-      [&](std::size_t i, const State& start) { return solve(Point(item.outer_index, i, start)); },
+  return WalkSweepItem(
+      item, spec_.continuation, LineStart(item.outer_index),
+      [&](std::size_t outer, std::size_t inner, const State& start) {
+        return solve(Point(outer, inner, start));
+      },
       proceed);
-  if (!rest) return std::nullopt;
-  // The rest from point i on: [i, end) forward, [begin, i] backward.
-  const auto& [i, start] = *rest;
-  return spec_.continuation == ContinuationDirection::kBackward
-             ? SweepWorkItem{item.outer_index, item.inner_begin, i + 1, start}
-             : SweepWorkItem{item.outer_index, i, item.inner_end, start};
 }
 
 }  // namespace gearrattle::core

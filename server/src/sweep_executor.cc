@@ -11,11 +11,13 @@ constexpr auto kWaitPoll = std::chrono::milliseconds(10);
 
 }  // namespace
 
-SweepExecutor::SweepExecutor(const core::SweepPlan* plan, WorkerPool* pool, int max_helpers,
-                             std::size_t room, Call* call)
+template <class Plan>
+BasicSweepExecutor<Plan>::BasicSweepExecutor(const Plan* plan, WorkerPool* pool, int max_helpers,
+                                             std::size_t room, Call* call)
     : plan_(plan), pool_(pool), max_helpers_(max_helpers), room_(room), call_(call) {}
 
-bool SweepExecutor::Start() {
+template <class Plan>
+bool BasicSweepExecutor<Plan>::Start() {
   active_helpers_ = 1;
   return pool_->TrySubmit([this] { RunHelper(/*borrowed=*/false); });
 }
@@ -24,14 +26,15 @@ bool SweepExecutor::Start() {
 // leaves when other calls wait for a worker or the stream has no room. The owner stays
 // while borrowed helpers run (they may hand work back) and is then the last one out,
 // unless the call failed or was cancelled. The last one out finishes the call.
-void SweepExecutor::RunHelper(bool borrowed) {
+template <class Plan>
+void BasicSweepExecutor<Plan>::RunHelper(bool borrowed) {
   for (;;) {
     if (stopping()) break;
     if (borrowed && (pool_->HasWaitingTasks() || !HasRoom())) break;
     // Read before looking for work: only borrowed helpers hand work back, and they do
     // it before they leave, so once the owner is alone nothing more can come back.
     const bool alone = !borrowed && active_helpers_.load() == 1;
-    std::optional<core::SweepWorkItem> item = TakeItem();
+    std::optional<WorkItem> item = TakeItem();
     if (!item) {
       if (borrowed || alone) break;
       // Until work comes back or the borrowed helpers are gone. A helper notifies
@@ -65,16 +68,17 @@ void SweepExecutor::RunHelper(bool borrowed) {
 // Walks `item`. False when the helper is to leave: the call is cancelled or failed, the
 // stream is broken, a point was not written, or a borrowed helper handed the rest of
 // the item back (no room in the stream, or another call waits for a worker).
-bool SweepExecutor::RunItem(const core::SweepWorkItem& item, bool borrowed) {
+template <class Plan>
+bool BasicSweepExecutor<Plan>::RunItem(const WorkItem& item, bool borrowed) {
   bool halted = false;  // a point was not written: leave after it
-  const core::SweepPlan::Proceed proceed = [&] {
+  const typename Plan::Proceed proceed = [&] {
     if (halted || stopping()) return false;
     if (borrowed) return !pool_->HasWaitingTasks() && TryReserveRoom();
     return ReserveRoomOrWait();
   };
-  const core::SweepPlan::PointSolver solve =
-      [&](const core::SweepPointInputs& point) -> std::optional<core::State> {
-    Call::Outcome outcome;
+  const typename Plan::PointSolver solve =
+      [&](const typename Plan::PointInputs& point) -> std::optional<typename Plan::Start> {
+    typename Call::Outcome outcome;
     try {
       outcome = call_->SolveAndWrite(point);
     } catch (...) {
@@ -87,18 +91,19 @@ bool SweepExecutor::RunItem(const core::SweepWorkItem& item, bool borrowed) {
     }
     return outcome.next_start;
   };
-  const std::optional<core::SweepWorkItem> rest = plan_->Walk(item, solve, proceed);
+  const std::optional<WorkItem> rest = plan_->Walk(item, solve, proceed);
   if (!rest.has_value()) return true;
   if (borrowed && !halted && !stopping()) HandBack(*rest);
   return false;
 }
 
 // Work handed back comes first: it is the rest of a line someone started.
-std::optional<core::SweepWorkItem> SweepExecutor::TakeItem() {
+template <class Plan>
+std::optional<typename BasicSweepExecutor<Plan>::WorkItem> BasicSweepExecutor<Plan>::TakeItem() {
   {
     std::lock_guard lock(items_mutex_);
     if (!handed_back_.empty()) {
-      const core::SweepWorkItem item = handed_back_.back();
+      const WorkItem item = handed_back_.back();
       handed_back_.pop_back();
       return item;
     }
@@ -108,19 +113,22 @@ std::optional<core::SweepWorkItem> SweepExecutor::TakeItem() {
   return plan_->work()[index];
 }
 
-void SweepExecutor::HandBack(const core::SweepWorkItem& item) {
+template <class Plan>
+void BasicSweepExecutor<Plan>::HandBack(const WorkItem& item) {
   std::lock_guard lock(items_mutex_);
   handed_back_.push_back(item);
 }
 
-bool SweepExecutor::HasHandedBack() {
+template <class Plan>
+bool BasicSweepExecutor<Plan>::HasHandedBack() {
   std::lock_guard lock(items_mutex_);
   return !handed_back_.empty();
 }
 
 // Borrows one more idle worker while there is work nobody has taken and room in the
 // stream for it to write to.
-void SweepExecutor::Recruit() {
+template <class Plan>
+void BasicSweepExecutor<Plan>::Recruit() {
   if (next_item_.load() >= plan_->work().size() || !HasRoom()) return;
   if (active_helpers_.fetch_add(1) >= max_helpers_ ||
       !pool_->TrySubmitIfIdle([this] { RunHelper(/*borrowed=*/true); })) {
@@ -129,7 +137,8 @@ void SweepExecutor::Recruit() {
   }
 }
 
-bool SweepExecutor::TryReserveRoom() {
+template <class Plan>
+bool BasicSweepExecutor<Plan>::TryReserveRoom() {
   std::size_t used = room_used_.load();
   while (used < room_) {
     if (room_used_.compare_exchange_weak(used, used + 1)) return true;
@@ -138,7 +147,8 @@ bool SweepExecutor::TryReserveRoom() {
 }
 
 // The owner's wait for the client: false once the call is cancelled or failed.
-bool SweepExecutor::ReserveRoomOrWait() {
+template <class Plan>
+bool BasicSweepExecutor<Plan>::ReserveRoomOrWait() {
   for (;;) {
     if (stopping()) return false;
     if (TryReserveRoom()) return true;
@@ -146,24 +156,30 @@ bool SweepExecutor::ReserveRoomOrWait() {
   }
 }
 
-void SweepExecutor::ReleaseRoom() {
+template <class Plan>
+void BasicSweepExecutor<Plan>::ReleaseRoom() {
   room_used_.fetch_sub(1);
   NotifyOwner();
 }
 
 // The owner sleeps until `ready` holds (checked again on each notification) or for
 // kWaitPoll at most, after which the caller looks at the cancellation token.
+template <class Plan>
 template <typename Ready>
-void SweepExecutor::WaitForOwnerEvent(Ready ready) {
+void BasicSweepExecutor<Plan>::WaitForOwnerEvent(Ready ready) {
   std::unique_lock lock(owner_mutex_);
   owner_wake_.wait_for(lock, kWaitPoll, ready);
 }
 
-void SweepExecutor::NotifyOwner() {
+template <class Plan>
+void BasicSweepExecutor<Plan>::NotifyOwner() {
   // Taking the mutex orders this after an owner that has checked its condition but not
   // yet started to wait, so the notification cannot fall between the two.
   { std::lock_guard lock(owner_mutex_); }
   owner_wake_.notify_all();
 }
+
+template class BasicSweepExecutor<core::SweepPlan>;
+template class BasicSweepExecutor<core::SystemSweepPlan>;
 
 }  // namespace gearrattle::server

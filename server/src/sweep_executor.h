@@ -1,5 +1,6 @@
-// Runs the work of a sweep plan (core::SweepPlan) on the service's worker pool, for a
-// call that streams every point: the executor decides who computes what and when, the
+// Runs the work of a sweep plan (core::SweepPlan for a gear pair, core::SystemSweepPlan
+// for a system: the same layout and walk) on the service's worker pool, for a call that
+// streams every point: the executor decides who computes what and when, the
 // call solves and writes each point.
 //
 // Parallelism: the call takes one pool slot like any other (the owner) and then borrows
@@ -28,12 +29,18 @@
 #include <vector>
 
 #include "gearrattle/sweep_plan.h"
+#include "gearrattle/system_sweep_plan.h"
 #include "src/worker_pool.h"
 
 namespace gearrattle::server {
 
-class SweepExecutor {
+// Plan: its Start (what continuation carries), WorkItem, PointInputs, Proceed, work()
+// and Walk(item, solve, proceed), as core::SweepPlan's.
+template <class Plan>
+class BasicSweepExecutor {
  public:
+  using WorkItem = typename Plan::WorkItem;
+
   // What the executor needs from its call.
   class Call {
    public:
@@ -44,17 +51,17 @@ class SweepExecutor {
     // helper. Exceptions fail the sweep.
     struct Outcome {
       bool written = false;
-      std::optional<core::State> next_start;  // for continuation
+      std::optional<typename Plan::Start> next_start;  // for continuation
     };
-    virtual Outcome SolveAndWrite(const core::SweepPointInputs& point) = 0;
+    virtual Outcome SolveAndWrite(const typename Plan::PointInputs& point) = 0;
     // Called once, by the last helper to leave, with the first exception a point threw
     // (null if none). The executor is not touched afterwards.
     virtual void Finished(std::exception_ptr error) = 0;
   };
 
   // `room` is how many points may be computed or queued ahead of the client.
-  SweepExecutor(const core::SweepPlan* plan, WorkerPool* pool, int max_helpers,
-                std::size_t room, Call* call);
+  BasicSweepExecutor(const Plan* plan, WorkerPool* pool, int max_helpers, std::size_t room,
+                     Call* call);
 
   // Starts the owner on the pool; false (nothing started) when the pool is full.
   bool Start();
@@ -63,9 +70,9 @@ class SweepExecutor {
 
  private:
   void RunHelper(bool borrowed);
-  bool RunItem(const core::SweepWorkItem& item, bool borrowed);
-  std::optional<core::SweepWorkItem> TakeItem();
-  void HandBack(const core::SweepWorkItem& item);
+  bool RunItem(const WorkItem& item, bool borrowed);
+  std::optional<WorkItem> TakeItem();
+  void HandBack(const WorkItem& item);
   bool HasHandedBack();
   void Recruit();
   bool HasRoom() const { return room_used_.load() < room_; }
@@ -77,7 +84,7 @@ class SweepExecutor {
   // A broken stream cancels the call (StreamWriter), so it shows here too.
   bool stopping() const { return call_->cancelled() || failed_.load(); }
 
-  const core::SweepPlan* const plan_;
+  const Plan* const plan_;
   WorkerPool* const pool_;
   const int max_helpers_;
   const std::size_t room_;
@@ -85,7 +92,7 @@ class SweepExecutor {
 
   std::atomic<std::size_t> next_item_{0};
   std::mutex items_mutex_;
-  std::vector<core::SweepWorkItem> handed_back_;  // guarded by items_mutex_
+  std::vector<WorkItem> handed_back_;  // guarded by items_mutex_
   std::atomic<int> active_helpers_{0};
   std::atomic<std::size_t> room_used_{0};  // points computing or queued for the client
   std::mutex owner_mutex_;                 // for owner_wake_ only
@@ -94,5 +101,8 @@ class SweepExecutor {
   std::mutex error_mutex_;
   std::exception_ptr first_error_;  // guarded by error_mutex_ until the last helper
 };
+
+using SweepExecutor = BasicSweepExecutor<core::SweepPlan>;
+using SystemSweepExecutor = BasicSweepExecutor<core::SystemSweepPlan>;
 
 }  // namespace gearrattle::server

@@ -149,9 +149,9 @@ def test_sweep_gives_each_point_in_both_clients():
     assert lines[1]["cache_key"] == steady["cache_key"]
     assert lines[1]["strobe_state"] == steady["strobe_state"]
     with gearrattle.Client(ADDRESS) as client:
-        points = list(client.sweep("excitation_scale", values=[0.5, 1, 1.5],
-                                   system=gearrattle.System.from_file(NLVIB),
-                                   frequency_hz=IMPACTING_HZ))
+        points = sorted(client.sweep("excitation_scale", values=[0.5, 1, 1.5],
+                                     system=gearrattle.System.from_file(NLVIB),
+                                     frequency_hz=IMPACTING_HZ), key=lambda p: p["index"])
     assert [p["strobe_state"] for p in points] == [p["strobe_state"] for p in lines]
 
 
@@ -258,9 +258,10 @@ def test_a_stops_position_is_swept_and_continued_by_its_path_in_both_clients(cli
     assert completed.returncode == 0, completed.stderr
     points = [json.loads(line) for line in completed.stdout.splitlines()]
     assert [p["clearances[stop].upper"] for p in points] == [0.9, 1.1]
-    from_python = list(client.sweep("clearances[stop].upper", values=[0.9, 1.1],
-                                    frequency_hz=IMPACTING_HZ,
-                                    system=gearrattle.System.from_file(NLVIB)))
+    from_python = sorted(client.sweep("clearances[stop].upper", values=[0.9, 1.1],
+                                      frequency_hz=IMPACTING_HZ,
+                                      system=gearrattle.System.from_file(NLVIB)),
+                         key=lambda p: p["index"])
     assert [p["strobe_state"] for p in from_python] == [p["strobe_state"] for p in points]
     assert all(p["cache_hit"] for p in from_python)  # the same systems, the same keys
     branch = list(client.continuation_points("stiffness[0][1]", -1.0, -0.9, frequency_hz=IMPACTING_HZ,

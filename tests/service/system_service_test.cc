@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -456,6 +457,9 @@ SweepStream RunSweep(TestServer& server, const v1::SweepRequest& request) {
   v1::SweepPoint point;
   while (reader->Read(&point)) out.points.push_back(point);
   out.status = reader->Finish();
+  // Points come as the service's workers finish them; `index` says which.
+  std::sort(out.points.begin(), out.points.end(),
+            [](const v1::SweepPoint& a, const v1::SweepPoint& b) { return a.index() < b.index(); });
   return out;
 }
 
@@ -549,8 +553,8 @@ TEST(SystemSweep, VariesAParameterNamedByItsPath) {
   EXPECT_THAT(BadRequestFields(refused.status), Contains("inner.parameter"));
 }
 
-// A basin of attraction: a 2-D sweep over two coordinates' starts. The points come in
-// grid order (index = outer * inner points + inner), each the SteadyState of the system
+// A basin of attraction: a 2-D sweep over two coordinates' starts. The points, put in
+// grid order (index = outer * inner points + inner), are each the SteadyState of the system
 // from that start (the same key, so a cache hit); NLvib at W = 0.754 rad/s has two
 // attractors, so both kinds of orbit appear. A selection of points keeps their indices;
 // continuation over a start and an outer axis over the inner's parameter are refused.

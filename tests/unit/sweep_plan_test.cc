@@ -10,6 +10,8 @@
 #include "gearrattle/input_error.h"
 #include "gearrattle/sweep.h"
 #include "gearrattle/sweep_plan.h"
+#include "gearrattle/system_sweep_plan.h"
+#include "system_test_models.h"
 
 namespace gearrattle::core {
 namespace {
@@ -203,6 +205,81 @@ TEST(SweepPlan, AnInputNonFiniteAtEveryPointRejectsTheRequestWhole) {
   spec = LoadRatioSweep(3);
   spec.loading.frequency_hz = 0.0;
   EXPECT_TRUE(RejectedFields(spec).empty());
+}
+
+}  // namespace
+}  // namespace gearrattle::core
+
+namespace gearrattle::core {
+namespace {
+
+SystemSweepSpec FrequencyByStartSweep(ContinuationDirection continuation) {
+  SystemSweepSpec spec;
+  spec.system = Nlvib(0.7);
+  spec.inner = SystemParameter::FrequencyHz();
+  spec.inner_values = {0.10, 0.11, 0.12, 0.13};
+  spec.outer = ParseSystemParameter("initial_state.q[q1]", spec.system, "outer");
+  spec.outer_values = {-0.5, 0.0, 0.5};
+  spec.continuation = continuation;
+  return spec;
+}
+
+// A system's plan lays out its work as the gear pair's does (LayOutSweepWork): a point
+// per item without continuation, a line per item under it, a selection's indices kept.
+TEST(SystemSweepPlan, LaysOutItsWorkAsTheGearPairsPlan) {
+  SystemSweepSpec spec = FrequencyByStartSweep(ContinuationDirection::kNone);
+  spec.points = {{1, 3}, {9, 12}};
+  const SystemSweepPlan points(spec);
+  ASSERT_EQ(points.work().size(), 5u);
+  EXPECT_EQ(points.selected_size(), 5u);
+  EXPECT_EQ(points.work()[2].outer_index, 2u);  // index 9 = outer 2, inner 1
+  EXPECT_EQ(points.work()[2].inner_begin, 1u);
+  EXPECT_EQ(points.work()[2].inner_end, 2u);
+  EXPECT_EQ(points.work()[2].start.q, (std::vector<double>{0.5, 0.0}));  // the outer start
+  spec = FrequencyByStartSweep(ContinuationDirection::kForward);
+  spec.points = {{4, 12}};
+  const SystemSweepPlan lines(spec);
+  ASSERT_EQ(lines.work().size(), 2u);
+  EXPECT_EQ(lines.work()[0].outer_index, 1u);
+  EXPECT_EQ(lines.work()[0].inner_end, 4u);
+  // Part of a line under continuation is refused, naming the range.
+  spec.points = {{4, 6}};
+  try {
+    const SystemSweepPlan refused(spec);
+    ADD_FAILURE() << "a part of a line was accepted";
+  } catch (const InvalidInputError& error) {
+    EXPECT_EQ(error.violations().front().field, "points[0]");
+  }
+}
+
+// As the gear pair's: a line stopped part-way and resumed from the rest the walk returns
+// gives every point the start it would have had, each from its neighbour's result (here
+// a stand-in: the point's frequency as q1), the line's first from the outer axis's start.
+TEST(SystemSweepPlan, AWalkStoppedAndResumedGivesTheUninterruptedStarts) {
+  for (const ContinuationDirection direction :
+       {ContinuationDirection::kForward, ContinuationDirection::kBackward}) {
+    const SystemSweepPlan plan(FrequencyByStartSweep(direction));
+    const SystemSweepPlan::WorkItem& line = plan.work()[2];
+    std::vector<std::pair<std::size_t, std::vector<double>>> straight, resumed;
+    auto solver = [](std::vector<std::pair<std::size_t, std::vector<double>>>* log) {
+      return [log](const SystemSweepPointInputs& p) -> std::optional<SystemStart> {
+        log->emplace_back(p.inner_index, p.steady.initial_q);
+        EXPECT_EQ(p.system.forcing.frequency_hz, p.inner_value);
+        return SystemStart{{p.inner_value, 0.0}, {0.0, 0.0}};
+      };
+    };
+    EXPECT_FALSE(plan.Walk(line, solver(&straight), [] { return true; }).has_value());
+    int allowed = 2;
+    const auto rest = plan.Walk(line, solver(&resumed), [&] { return allowed-- > 0; });
+    ASSERT_TRUE(rest.has_value());
+    EXPECT_FALSE(plan.Walk(*rest, solver(&resumed), [] { return true; }).has_value());
+    ASSERT_EQ(straight.size(), 4u);
+    EXPECT_EQ(resumed, straight);
+    EXPECT_EQ(straight.front().second, (std::vector<double>{0.5, 0.0}));
+    const std::size_t second = direction == ContinuationDirection::kForward ? 1 : 2;
+    EXPECT_EQ(straight[1].first, second);
+    EXPECT_EQ(straight[1].second[0], plan.spec().inner_values[straight[0].first]);
+  }
 }
 
 }  // namespace

@@ -288,8 +288,8 @@ class Client(DynamicsCalls):
         system: a gearrattle.System (or its dict) instead of the gear pair: one or two
         axes, each frequency_hz, excitation_scale or a path ("clearances[stop].stiffness",
         "mass[0][1]", or a coordinate's start "initial_state.q[0]" / "initial_state.v[q1]":
-        two starts make a basin of attraction; docs/systems.md), the points solved in
-        order; each dict has the keys of a `sweep --system F --json` line.
+        two starts make a basin of attraction; docs/systems.md), the points in any order
+        as for the gear pair; each dict has the keys of a `sweep --system F --json` line.
         """
         if continuation not in _CONTINUATION:
             raise ValueError(f"continuation = {continuation!r} is not one of: "

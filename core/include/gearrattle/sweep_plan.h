@@ -107,13 +107,17 @@ struct SweepSpec {
 // without building any axis: a service checks it against its limit first.
 std::uint64_t CountGridPoints(const SweepSpec& spec);
 
-// The inputs of one point.
-struct SweepPointInputs {
+// Where a point lies in its grid, for every engine's plan.
+struct SweepPointPlace {
   std::uint64_t index = 0;  // outer_index * inner_count + inner_index
   std::size_t inner_index = 0;
   std::size_t outer_index = 0;
   double inner_value = 0.0;
   double outer_value = 0.0;  // 0 for a 1-D sweep
+};
+
+// The inputs of one point.
+struct SweepPointInputs : SweepPointPlace {
   GearPairSpec gear_pair;
   LoadingSpec loading;
   DampingLaw damping_law = DampingLaw::kNonlinear;
@@ -121,16 +125,71 @@ struct SweepPointInputs {
 };
 
 // Consecutive points of one inner line, walked in continuation order (a single point
-// without continuation). `start` is the state the first point walked starts from.
-struct SweepWorkItem {
+// without continuation). `start` is the state the first point walked starts from (a
+// gear pair's State, a system's 2N strobe state).
+template <class Start>
+struct BasicSweepWorkItem {
   std::size_t outer_index = 0;
   std::size_t inner_begin = 0;
   std::size_t inner_end = 0;  // exclusive
-  State start;
+  Start start;
 };
+using SweepWorkItem = BasicSweepWorkItem<State>;
+
+// The work of a selection of grid points, for every engine's plan: one item per point
+// without continuation, one per inner line under it (the selection holds whole lines
+// then), each starting from line_start(outer_index).
+template <class Start, class LineStart>
+std::vector<BasicSweepWorkItem<Start>> LayOutSweepWork(const std::vector<IndexRange>& selected,
+                                                       std::size_t inner_count,
+                                                       ContinuationDirection continuation,
+                                                       const LineStart& line_start) {
+  std::vector<BasicSweepWorkItem<Start>> work;
+  for (const IndexRange& r : selected) {
+    if (continuation == ContinuationDirection::kNone) {
+      for (std::uint64_t index = r.begin; index < r.end; ++index) {
+        const auto outer = static_cast<std::size_t>(index / inner_count);
+        const auto inner = static_cast<std::size_t>(index % inner_count);
+        work.push_back({outer, inner, inner + 1, line_start(outer)});
+      }
+    } else {
+      for (std::uint64_t line = r.begin / inner_count; line < r.end / inner_count; ++line) {
+        const auto outer = static_cast<std::size_t>(line);
+        work.push_back({outer, 0, inner_count, line_start(outer)});
+      }
+    }
+  }
+  return work;
+}
+
+// Walks `item` in continuation order (WalkLine), point i solved by solve_at(outer, i,
+// start). When `proceed` stops it, returns the rest of the item (from the point not
+// walked on, with the state it would have started from); nullopt at its end.
+template <class Start, class SolveAt, class Proceed>
+std::optional<BasicSweepWorkItem<Start>> WalkSweepItem(const BasicSweepWorkItem<Start>& item,
+                                                       ContinuationDirection continuation,
+                                                       const Start& line_start,
+                                                       const SolveAt& solve_at,
+                                                       const Proceed& proceed) {
+  const auto rest = WalkLine(
+      item.inner_begin, item.inner_end, continuation, item.start, line_start,
+      [&](std::size_t i, const Start& start) { return solve_at(item.outer_index, i, start); },
+      proceed);
+  if (!rest) return std::nullopt;
+  // The rest from point i on: [i, end) forward, [begin, i] backward.
+  const auto& [i, start] = *rest;
+  return continuation == ContinuationDirection::kBackward
+             ? BasicSweepWorkItem<Start>{item.outer_index, item.inner_begin, i + 1, start}
+             : BasicSweepWorkItem<Start>{item.outer_index, i, item.inner_end, start};
+}
 
 class SweepPlan {
  public:
+  // What a sweep executor needs to know of a plan (server/src/sweep_executor.h).
+  using Start = State;
+  using WorkItem = SweepWorkItem;
+  using PointInputs = SweepPointInputs;
+
   // Checks the whole spec and throws InvalidInputError naming every problem with the
   // request's paths: "inner.values[3]", "inner.range.steps", "outer.parameter" (an outer
   // axis over the same input as the inner one, both forms of the amplitude, a force
