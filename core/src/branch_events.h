@@ -178,12 +178,12 @@ class EventLocator {
   }
 
   // The start of the period-2k branch at the doubling at y (branch switching): the null
-  // vector e of M + I (scaled) is the doubled branch's tangent there, so the corrector of
-  // the period-2k problem from y + h e on the hyperplane through it normal to e lands on
-  // that branch at distance h from the doubling, whichever side of it the branch lies
-  // (the period-k branch crosses that hyperplane only far away). Accepted when its orbit
-  // is of least period 2k; tried with h and -h (the branch's two halves are one orbit,
-  // shifted by k periods).
+  // vector e of M + I (scaled) is the doubled branch's tangent there, so Newton for the
+  // period-2k problem from y + h e, on the hyperplane through it normal to e, starts
+  // O(h^2) from that branch, on whichever side of the doubling it lies. The period-k
+  // branch, a fixed-point set of P^2k as well, crosses the hyperplane too; a landing there
+  // is told by its least period and passed over. Tried with h and -h (the branch's two
+  // halves are one orbit, shifted by k periods).
   std::optional<typename Problem::DoubledStart> SwitchToDoubledBranch(
       const Vector& y, const typename Problem::Linearization::Monodromy& monodromy,
       RunOutcome* outcome) {

@@ -140,11 +140,13 @@ std::optional<double> SystemBranch::NeimarkSackerTest(const Matrix& monodromy) c
   int exponent = 0;
   for (Eigen::Index i = 0; i < mu.size(); ++i) {
     for (Eigen::Index j = i + 1; j < mu.size(); ++j) {
-      product *= mu(i) * mu(j) - 1.0;
+      // Each factor scaled to [0.5, 1) before it multiplies: |mu| up to the doubles' range.
+      std::complex<double> factor = mu(i) * mu(j) - 1.0;
       int e = 0;
-      std::frexp(std::abs(product), &e);
-      product = std::ldexp(1.0, -e) * product;
+      std::frexp(std::abs(factor), &e);
+      factor *= std::ldexp(1.0, -e);
       exponent += e;
+      product *= factor;
     }
   }
   return std::ldexp(product.real(), std::clamp(exponent, -1000, 1000));

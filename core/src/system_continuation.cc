@@ -76,7 +76,8 @@ SystemSteadyResult FindSystemPeriodicOrbit(const SystemModel& system,
       result = SystemSteadyResult{};
       result.outcome = described == RunOutcome::kCancelled ? SteadyOutcome::kCancelled
                                                            : SteadyOutcome::kSolverFailure;
-      result.message = map.failure();
+      result.message = described == RunOutcome::kCancelled ? "cancelled by the caller"
+                                                           : map.propagator()->failure_message();
     }
     result.periods_to_converge = shot.iterations;
   }

@@ -170,6 +170,7 @@ void AppendSystemRun(std::string_view tag, std::string_view salt, const core::Sy
                      const std::vector<double>& q, const std::vector<double>& v,
                      const core::SolverOptions& solver, CanonicalEncoder* out) {
   AppendHeader(tag, salt, out);
+  out->AppendString(core::kSystemEngineVersion);
   AppendSystem(system, out);
   AppendVector("system.initial_state.q", q, system.size(), out);
   AppendVector("system.initial_state.v", v, system.size(), out);

@@ -68,7 +68,7 @@ std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptio
                              std::string_view salt);
 
 // Key of a coupled system's steady state, under the tag "gearrattle-system-steady-key":
-// the header; N and the coordinate names; the mass, stiffness and damping matrices row
+// the header; core::kSystemEngineVersion (in every system key); N and the coordinate names; the mass, stiffness and damping matrices row
 // by row (an empty stiffness or damping as N x N zeros, so that omitting a zero matrix
 // and spelling it out share a key); the clearances (count, then each one's name,
 // direction, whether each stop is given and its value, stiffness, damping); the forcing

@@ -106,7 +106,7 @@ class SystemSweep {
     SystemSteadyLookup lookup = SolveSystemSteadyStateCached(
         &service_->cache, key, inputs.system, inputs.steady, cancel, service_->metrics);
     if (lookup.result.outcome() == v1::STEADY_OUTCOME_CANCELLED) return false;
-    if (lookup.result.converged()) {
+    if (lookup.result.converged() && lookup.result.strobe_state_size() == 2 * n) {
       const auto& z = lookup.result.strobe_state();
       const auto half = static_cast<std::ptrdiff_t>(n);
       *next_start = core::SystemStart{std::vector<double>(z.begin(), z.begin() + half),
