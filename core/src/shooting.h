@@ -78,36 +78,32 @@ ShootingResult<Map> Shoot(Map* map, const typename Map::State& guess, int k, int
       out.message = "shooting: M - I is singular (a multiplier at 1: a fold?)";
       break;
     }
-    if (steps == NewtonSteps::kWhole) {
-      z = map->Moved(z, 1.0, *step);
-      outcome = map->Apply(z, k, /*with_jacobian=*/true, &image, cancel);
-      if (outcome != RunOutcome::kCompleted) return fail(outcome);
-      residual = map->Difference(image.state, z);
-      size = map->Norm(residual);
-      if (!std::isfinite(size)) {
-        out.message = "shooting: Newton's iteration left the finite numbers";
-        break;
-      }
-      continue;
-    }
+    // Whole steps: the first trial is taken whatever its residual (a non-finite one
+    // stops the iteration below).
+    const bool whole = steps == NewtonSteps::kWhole;
     double lambda = 1.0;
-    bool reduced = false;
-    for (int halving = 0; halving <= kMaxShootingBacktracks && !reduced;
+    bool taken = false;
+    for (int halving = 0; halving <= (whole ? 0 : kMaxShootingBacktracks) && !taken;
          ++halving, lambda *= 0.5) {
       const State trial = map->Moved(z, lambda, *step);
       Image trial_image;
       outcome = map->Apply(trial, k, /*with_jacobian=*/true, &trial_image, cancel);
       if (outcome != RunOutcome::kCompleted) return fail(outcome);
       const State trial_residual = map->Difference(trial_image.state, trial);
-      if (map->Norm(trial_residual) < size) {
+      const double trial_size = map->Norm(trial_residual);
+      if (trial_size < size || (whole && std::isfinite(trial_size))) {
         z = trial;
         image = trial_image;
         residual = trial_residual;
-        size = map->Norm(trial_residual);
-        reduced = true;
+        size = trial_size;
+        taken = true;
       }
     }
-    if (!reduced) {
+    if (!taken && whole) {
+      out.message = "shooting: Newton's iteration left the finite numbers";
+      break;
+    }
+    if (!taken) {
       out.message = "shooting: no Newton step reduces the residual (" + std::to_string(size) +
                     " " + Map::kUnit + "): a non-smooth point, or too far from an orbit";
       break;

@@ -106,8 +106,12 @@ double RoundingOf(std::initializer_list<double> sizes) {
 // can tell more of its sign than the arithmetic does, and the piece is as resolved as it
 // can be. Without this test a touch within rounding of a stop (or a coordinate at rest)
 // is halved on both sides down to the depth limit: 2^30 evaluations, a hang.
-bool BelowResolution(double slope, double h, double bound2, double rounding) {
-  return h * (std::abs(slope) + 0.5 * h * bound2) <= rounding;
+// The bound is asked for only when the slope alone leaves the piece within rounding,
+// which almost no piece is: the scan's pieces pay one comparison for the test.
+template <class Bound2>
+bool BelowResolution(double slope, double h, const Bound2& bound2, double rounding) {
+  if (h * std::abs(slope) > rounding) return false;
+  return h * (std::abs(slope) + 0.5 * h * bound2()) <= rounding;
 }
 
 // One function the arc must watch: phi = sign (g_e - stop) >= 0 while element e stays.
@@ -325,7 +329,7 @@ std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, co
     }
   }
   if (depth >= kMaxSubdivisions ||
-      BelowResolution(rate_left, h, arc.DerivativeBound(w.functional, left, 2, h),
+      BelowResolution(rate_left, h, [&] { return arc.DerivativeBound(w.functional, left, 2, h); },
                       RoundingOf({w.stop, w.functional.value0, phi_left, phi_right}))) {
     if (!(phi_right < 0.0)) return std::nullopt;
     return LocateZero(arc, w.functional, -w.sign * w.stop, w.sign, 0, left, right, arc.tau0());
@@ -349,7 +353,7 @@ void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int coordinate
   const bool simple = CannotVanish(curvature_left, curvature_right, h,
                                    arc.DerivativeBound(f, left, 4, h));
   if (simple || depth >= kMaxSubdivisions ||
-      BelowResolution(curvature_left, h, arc.DerivativeBound(f, left, 3, h),
+      BelowResolution(curvature_left, h, [&] { return arc.DerivativeBound(f, left, 3, h); },
                       RoundingOf({f.rate0, rate_left, rate_right}))) {
     if (!(rate_left * rate_right < 0.0)) return;
     const double s = LocateZero(arc, f, 0.0, 1.0, 1, left, right, arc.tau0());

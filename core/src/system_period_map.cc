@@ -27,10 +27,11 @@ RunOutcome SystemPeriodMap::Apply(const State& z, int k, bool with_jacobian, Ima
   phase.q = z.head(n);
   phase.v = z.tail(n);
   phase.region = dynamics.RegionOf(phase.q, phase.v);
-  SystemTangentObserver tangent(static_cast<int>(z.size()));
+  std::optional<SystemTangentObserver> tangent;
+  if (with_jacobian) tangent.emplace(static_cast<int>(z.size()));
   for (int p = 0; p < k; ++p) {
     const RunOutcome outcome = propagator_->Advance(p, 0.0, dynamics.period(), &phase,
-                                                    with_jacobian ? &tangent : nullptr, cancel);
+                                                    tangent ? &*tangent : nullptr, cancel);
     if (outcome != RunOutcome::kCompleted) {
       failure_ = outcome == RunOutcome::kCancelled ? "cancelled by the caller"
                                                    : propagator_->failure_message();
@@ -39,11 +40,7 @@ RunOutcome SystemPeriodMap::Apply(const State& z, int k, bool with_jacobian, Ima
   }
   image->state.resize(z.size());
   image->state << phase.q, phase.v;
-  if (with_jacobian) {
-    image->jacobian = tangent.map().m * std::exp(tangent.map().log_scale);
-  } else {
-    image->jacobian = Eigen::MatrixXd::Identity(z.size(), z.size());
-  }
+  if (tangent) image->jacobian = tangent->map().m * std::exp(tangent->map().log_scale);
   return RunOutcome::kCompleted;
 }
 

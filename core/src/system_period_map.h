@@ -23,7 +23,7 @@ class SystemPeriodMap {
   static constexpr const char* kUnit = "(scaled)";
   struct Image {
     Eigen::VectorXd state;
-    Eigen::MatrixXd jacobian;  // unscaled; identity unless asked for
+    Eigen::MatrixXd jacobian;  // unscaled; left as it was unless asked for
   };
 
   SystemPeriodMap(const SystemModel& system, const SolverOptions& solver);

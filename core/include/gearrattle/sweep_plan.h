@@ -67,7 +67,7 @@ std::optional<std::pair<std::size_t, State>> WalkLine(std::size_t begin, std::si
   for (std::size_t step = 0; step < count; ++step) {
     const std::size_t i = backward ? end - 1 - step : begin + step;
     if (!proceed()) return std::pair<std::size_t, State>{i, std::move(start)};
-    std::optional<State> next = solve(i, static_cast<const State&>(start));
+    std::optional<State> next = solve(i, start);
     if (direction != ContinuationDirection::kNone) start = next ? std::move(*next) : line_start;
   }
   return std::nullopt;
