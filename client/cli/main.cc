@@ -89,6 +89,7 @@ int Main(int argc, char** argv) {
       AddOrbitCommand(&app, &global),    AddContinueCommand(&app, &global),
       AddLyapunovCommand(&app, &global), AddBifurcationCommand(&app, &global),
       AddGearboxCommand(&app, &global), AddSpectrumCommand(&app, &global),
+      AddDrivelineCommand(&app, &global),
   };
 
   int code = RunCommandLine(app, commands, argc, argv);

@@ -152,4 +152,8 @@ void SetFieldFromJson(const Json& value, const gp::FieldDescriptor* field, gp::M
   }
 }
 
+void MessageFromJson(const Json& object, gp::Message* message, const std::string& where) {
+  FillMessage(object, message, where);
+}
+
 }  // namespace gearrattle::cli

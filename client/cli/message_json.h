@@ -29,4 +29,8 @@ Json MessageToJson(const google::protobuf::Message& message);
 void SetFieldFromJson(const Json& value, const google::protobuf::FieldDescriptor* field,
                       google::protobuf::Message* message, const std::string& where);
 
+// Sets every field of `message` that `object` holds (a file's whole message).
+void MessageFromJson(const Json& object, google::protobuf::Message* message,
+                     const std::string& where);
+
 }  // namespace gearrattle::cli

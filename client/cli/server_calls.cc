@@ -46,6 +46,12 @@ v1::SteadyStateResponse CallSystemSteadyState(v1::GearRattle::Stub& stub,
   return CallUnary(&v1::GearRattle::Stub::SteadyState, stub, global, request, "SteadyState");
 }
 
+v1::SteadyStateResponse CallSteadyStateRequest(v1::GearRattle::Stub& stub,
+                                               const GlobalOptions& global,
+                                               const v1::SteadyStateRequest& request) {
+  return CallUnary(&v1::GearRattle::Stub::SteadyState, stub, global, request, "SteadyState");
+}
+
 v1::DescribeResponse CallDescribe(v1::GearRattle::Stub& stub, const GlobalOptions& global) {
   return CallUnary(&v1::GearRattle::Stub::Describe, stub, global, v1::DescribeRequest(),
                    "Describe");

@@ -15,6 +15,10 @@ gearrattle::v1::SteadyStateResponse CallSteadyState(gearrattle::v1::GearRattle::
                                                     const GlobalOptions& global,
                                                     const gearrattle::v1::ModelSpec& model,
                                                     const gearrattle::v1::SteadyOptions& options);
+// A SteadyState request as built (a driveline's: `driveline` and `options`).
+gearrattle::v1::SteadyStateResponse CallSteadyStateRequest(
+    gearrattle::v1::GearRattle::Stub& stub, const GlobalOptions& global,
+    const gearrattle::v1::SteadyStateRequest& request);
 // A coupled system's steady state (the request's `system`).
 gearrattle::v1::SteadyStateResponse CallSystemSteadyState(
     gearrattle::v1::GearRattle::Stub& stub, const GlobalOptions& global,

@@ -89,6 +89,7 @@ SystemOrbitObserver::SystemOrbitObserver(const SystemDynamics& dynamics, double 
     : dynamics_(dynamics), duration_(duration), n_(dynamics.size()),
       elements_(static_cast<int>(dynamics.elements().size())),
       square_integral_(Eigen::VectorXd::Zero(n_)),
+      velocity_square_integral_(Eigen::VectorXd::Zero(n_)),
       fourier_integral_(Eigen::MatrixXcd::Zero(n_, 9)),
       element_dissipated_(elements_, 0.0), time_upper_(elements_, 0.0),
       time_lower_(elements_, 0.0), impact_v2_(elements_, 0.0), impact_vmax_(elements_, 0.0),
@@ -145,6 +146,7 @@ void SystemOrbitObserver::OnTurningPoint(double /*t*/, int index, double value,
 void SystemOrbitObserver::OnQuadratureNode(RegionKey region, double tau, double weight,
                                            const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   square_integral_ += weight * q.cwiseAbs2();
+  velocity_square_integral_ += weight * v.cwiseAbs2();
   const double w = dynamics_.omega();
   for (int k = 0; k < 9; ++k) {
     fourier_integral_.col(k) += (weight * std::polar(1.0, -k * w * tau)) * q.cast<Complexd>();
@@ -172,8 +174,14 @@ void SystemOrbitObserver::Finish(SystemSteadyResult* result) const {
       c.min = min_(i);
     }
     c.rms = std::sqrt(square_integral_(i) / duration_);
+    c.velocity_rms = std::sqrt(velocity_square_integral_(i) / duration_);
+    const double share = 1.0 / duration_;
     c.fourier_amplitudes[0] = std::abs(fourier_integral_(i, 0)) / duration_;
-    for (int k = 1; k < 9; ++k) c.fourier_amplitudes[k] = 2.0 * std::abs(fourier_integral_(i, k)) / duration_;
+    c.fourier_coefficients[0] = share * fourier_integral_(i, 0);
+    for (int k = 1; k < 9; ++k) {
+      c.fourier_amplitudes[k] = 2.0 * std::abs(fourier_integral_(i, k)) / duration_;
+      c.fourier_coefficients[k] = (2.0 * share) * fourier_integral_(i, k);
+    }
     result->coordinates.push_back(c);
   }
   result->clearances.clear();

@@ -67,7 +67,7 @@ class SystemOrbitObserver final : public SystemObserver {
   const int n_, elements_;
   bool have_extremes_ = false;
   Eigen::VectorXd max_, min_;
-  Eigen::VectorXd square_integral_;
+  Eigen::VectorXd square_integral_, velocity_square_integral_;
   Eigen::MatrixXcd fourier_integral_;  // N x 9: int q e^(-i k w tau)
   double input_work_ = 0.0, dissipated_ = 0.0;
   std::vector<double> element_dissipated_, time_upper_, time_lower_, impact_v2_, impact_vmax_;

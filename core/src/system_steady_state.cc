@@ -26,6 +26,7 @@ void SystemSteadyOptions::CheckInto(ViolationCollector* v, int coordinates) cons
   internal::CheckSystemStart(v, solver, initial_q, initial_v, coordinates);
   v->RequireIntInRange("options.max_periods", max_periods, 2, 10000000);
   v->RequireIntInRange("options.max_multiplicity", max_multiplicity, 1, 64);
+  v->RequireIntInRange("options.average_periods", average_periods, 0, 1000000);
   if (tolerance != 0.0) v->RequireInRange("options.x_tolerance_m", tolerance, 1e-300, 1e300, true);
 }
 
@@ -119,8 +120,10 @@ SystemSteadyResult SolveSystemSteadyState(const SystemModel& system,
   // caller asked for the multipliers: Newton lands on unstable orbits as readily, and the
   // plain iteration (the definition of this result) only reaches attracting ones.
   const bool check_stability = result.converged() && result.newton_steps > 0;
+  const bool average = !result.converged() && options.average_periods > 0;
+  if (average) result.averaged_periods = options.average_periods;
   const RunOutcome described = internal::DescribeSystemOrbit(
-      propagator.get(), length, k, &phase,
+      propagator.get(), length, average ? options.average_periods : k, &phase,
       (options.compute_floquet || check_stability) && result.converged(), cancel, &result);
   if (described != RunOutcome::kCompleted) {
     result.outcome = FromRun(described);

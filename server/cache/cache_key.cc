@@ -274,6 +274,7 @@ std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
   encoder.AppendInt64(options.max_multiplicity);
   encoder.AppendDouble("options.x_tolerance_m", options.tolerance);
   encoder.AppendUint64(options.compute_floquet ? 1 : 0);
+  encoder.AppendInt64(options.average_periods);
   return Sha256Hex(encoder.bytes());
 }
 

@@ -22,7 +22,11 @@ grpc::ServerUnaryReactor* StartSystemSteadyStateCall(ServiceContext* service,
                                                      const v1::SteadyStateRequest& request,
                                                      v1::SteadyStateResponse* response);
 
-// The Sweep of a request whose `of` is a system (system_sweep_call.cc).
+// The SteadyState of a request whose `of` is a driveline (system_steady_state_call.cc).
+grpc::ServerUnaryReactor* StartDrivelineSteadyStateCall(ServiceContext* service,
+                                                        const v1::SteadyStateRequest& request,
+                                                        v1::SteadyStateResponse* response);
+
 // The PeriodicOrbit of a request whose `of` is a system (system_steady_state_call.cc).
 grpc::ServerUnaryReactor* StartSystemPeriodicOrbitCall(ServiceContext* service,
                                                        const v1::PeriodicOrbitRequest& request,

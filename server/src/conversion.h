@@ -14,6 +14,7 @@
 
 #include "gearrattle/bifurcation.h"
 #include "gearrattle/continuation.h"
+#include "gearrattle/driveline.h"
 #include "gearrattle/input_error.h"
 #include "gearrattle/lyapunov.h"
 #include "gearrattle/model.h"
@@ -117,6 +118,20 @@ core::SystemBifurcationSpec ToSystemBifurcationSpec(const v1::BifurcationRequest
 // As ToSimulationOptions, for the request's system (its initial state and solver).
 core::SystemSimulationOptions ToSystemSimulationOptions(const v1::SimulateRequest& request,
                                                         std::size_t default_chunk_samples);
+
+// Drivelines (conversion_driveline.cc): the spec as given (core::ResolveDriveline checks
+// it), the steady options of its resolved system (its solver; metrics averaged over
+// kDrivelineAveragePeriods periods where the motion does not repeat, unless the options
+// say otherwise; the strobe tolerance on its coordinate scale), the resolved system as a SystemSpec, a system result read back from
+// its proto (what core::DescribeDriveline reads), and the driveline's results.
+inline constexpr int kDrivelineAveragePeriods = 300;
+core::DrivelineModel FromProto(const v1::DrivelineSpec& spec);
+core::SystemSteadyOptions ToDrivelineSteadyOptions(const v1::SteadyOptions& options,
+                                                   const v1::DrivelineSpec& spec,
+                                                   const core::ResolvedDriveline& resolved);
+void ToProto(const core::SystemModel& system, v1::SystemSpec* out);
+core::SystemSteadyResult SystemResultFromProto(const v1::SystemSteadyResult& result);
+void ToProto(const core::DrivelineResult& result, v1::DrivelineResult* out);
 
 // The dynamics requests (conversion_dynamics.cc). Unset optional fields take core's
 // defaults; the solver and initial state (the guess, the start) come from the model.

@@ -1,6 +1,7 @@
 // Coupled systems: SystemSpec <-> core::SystemModel and the system's steady result.
 // Nothing is checked here beyond enum values: core::ValidateSystem and
 // SystemSteadyOptions::CheckInto name every bad field by its proto path.
+#include <complex>
 #include <utility>
 
 #include "src/conversion.h"
@@ -66,6 +67,7 @@ core::SystemSteadyOptions ToSystemSteadyOptions(const v1::SteadyOptions& options
   if (options.has_max_periods()) out.max_periods = options.max_periods();
   if (options.has_max_multiplicity()) out.max_multiplicity = options.max_multiplicity();
   if (options.has_x_tolerance_m()) out.tolerance = options.x_tolerance_m();
+  if (options.has_average_periods()) out.average_periods = options.average_periods();
   return out;
 }
 
@@ -202,6 +204,11 @@ void ToProto(const core::SystemSteadyResult& r, v1::SystemSteadyResult* out) {
     m->set_rms(c.rms);
     m->mutable_fourier_amplitudes()->Add(c.fourier_amplitudes.begin(),
                                          c.fourier_amplitudes.end());
+    for (const std::complex<double>& q : c.fourier_coefficients) {
+      m->add_fourier_real(q.real());
+      m->add_fourier_imag(q.imag());
+    }
+    m->set_velocity_rms(c.velocity_rms);
   }
   for (const core::ClearanceMetrics& c : r.clearances) {
     v1::SystemClearanceResult* m = out->add_clearances();
@@ -228,6 +235,7 @@ void ToProto(const core::SystemSteadyResult& r, v1::SystemSteadyResult* out) {
   out->set_grazing(r.floquet.grazing);
   ToProto(r.statistics, out->mutable_statistics());
   out->set_wall_time_s(r.wall_time_s);
+  out->set_averaged_periods(r.averaged_periods);
 }
 
 void AppendSystemSamples(const core::SystemSampleBlock& block, std::size_t begin,

@@ -129,6 +129,7 @@ grpc::ServerUnaryReactor* StartSteadyStateCall(ServiceContext* service,
                                                const v1::SteadyStateRequest& request,
                                                v1::SteadyStateResponse* response) {
   if (request.has_system()) return StartSystemSteadyStateCall(service, request, response);
+  if (request.has_driveline()) return StartDrivelineSteadyStateCall(service, request, response);
   return new SteadyStateCall(service, request, response);
 }
 

@@ -42,7 +42,8 @@ SystemSteadyLookup SolveSystemThroughCache(SingleFlightCache* cache, const std::
   CachedComputation computation;
   computation.compute = [&]() -> SingleFlightCache::Computed {
     const core::SystemSteadyResult result = solve(cancel);
-    return {Encode(result), result.converged()};
+    // Averaged metrics are as deterministic as an orbit's: stored too.
+    return {Encode(result), result.converged() || result.averaged_periods > 0};
   };
   computation.open = [&](const std::string& bytes) {
     lookup.result.Clear();

@@ -1,11 +1,14 @@
-// SteadyState and PeriodicOrbit for a coupled system (the request's `system`): validated
-// on the gRPC thread, computed on the pool through the cache, answered in
-// `system_result`.
+// SteadyState and PeriodicOrbit for a coupled system (the request's `system`), and
+// SteadyState for a driveline (`driveline`, resolved into its system): validated on the
+// gRPC thread, computed on the pool through the cache, answered in `system_result` (and
+// a driveline's in `driveline_result`, read off the system's result on every answer,
+// cached or not: it costs microseconds and keeps one cached value per system).
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "cache/cache_key.h"
+#include "gearrattle/driveline.h"
 #include "gearrattle/system.h"
 #include "gearrattle/system_continuation.h"
 #include "src/calls.h"
@@ -36,6 +39,7 @@ class SystemOrbitCall : public PooledUnaryCall {
 
   grpc::Status Answer(SystemSteadyLookup lookup) {
     *response_->mutable_system_result() = std::move(lookup.result);
+    Complete(response_);
     response_->set_cache_key(key_);
     response_->set_cache_hit(lookup.cache_hit);
     log().set_cache(lookup.cache_hit ? "hit" : lookup.shared ? "shared" : "miss");
@@ -46,6 +50,9 @@ class SystemOrbitCall : public PooledUnaryCall {
     }
     return grpc::Status::OK;
   }
+
+  // What a call adds to the answer once the system's result is in it.
+  virtual void Complete(v1::SteadyStateResponse* /*response*/) {}
 
   std::optional<grpc::Status> AnswerWithoutPool() override {
     std::optional<SystemSteadyLookup> lookup =
@@ -59,20 +66,19 @@ class SystemOrbitCall : public PooledUnaryCall {
   std::string key_;
 };
 
-class SystemSteadyStateCall final : public SystemOrbitCall {
- public:
-  SystemSteadyStateCall(ServiceContext* service, const v1::SteadyStateRequest& request,
-                        v1::SteadyStateResponse* response)
-      : SystemOrbitCall(service, "SteadyState", response) {
-    Start([&] {
-      SetSystem(request.system());
-      options_ = ToSystemSteadyOptions(request.options(), request.system());
-      core::ViolationCollector violations;
-      options_.CheckInto(&violations, system_.size());
-      violations.ThrowIfAny();
-      CheckSystemSteadyLimits(options_, this->service()->limits);
-      SetKey(SystemSteadyStateCacheKey(system_, options_, this->service()->cache_salt));
-    });
+// A steady state of a system (given, or a driveline's): its options checked under the
+// server's limits, the key, the computation through the cache.
+class SteadyCall : public SystemOrbitCall {
+ protected:
+  using SystemOrbitCall::SystemOrbitCall;
+
+  void SetSteadyOptions(core::SystemSteadyOptions options) {
+    options_ = std::move(options);
+    core::ViolationCollector violations;
+    options_.CheckInto(&violations, system_.size());
+    violations.ThrowIfAny();
+    CheckSystemSteadyLimits(options_, service()->limits);
+    SetKey(SystemSteadyStateCacheKey(system_, options_, service()->cache_salt));
   }
 
  private:
@@ -82,6 +88,45 @@ class SystemSteadyStateCall final : public SystemOrbitCall {
   }
 
   core::SystemSteadyOptions options_;
+};
+
+class SystemSteadyStateCall final : public SteadyCall {
+ public:
+  SystemSteadyStateCall(ServiceContext* service, const v1::SteadyStateRequest& request,
+                        v1::SteadyStateResponse* response)
+      : SteadyCall(service, "SteadyState", response) {
+    Start([&] {
+      SetSystem(request.system());
+      SetSteadyOptions(ToSystemSteadyOptions(request.options(), request.system()));
+    });
+  }
+};
+
+class DrivelineSteadyStateCall final : public SteadyCall {
+ public:
+  DrivelineSteadyStateCall(ServiceContext* service, const v1::SteadyStateRequest& request,
+                           v1::SteadyStateResponse* response)
+      : SteadyCall(service, "SteadyState", response) {
+    Start([&] {
+      driveline_ = FromProto(request.driveline());
+      resolved_ = core::ResolveDriveline(driveline_);
+      system_ = resolved_.system;
+      core::ValidateSystem(system_, this->service()->limits.system);
+      SetSteadyOptions(ToDrivelineSteadyOptions(request.options(), request.driveline(), resolved_));
+    });
+  }
+
+ private:
+  void Complete(v1::SteadyStateResponse* response) override {
+    ToProto(system_, response->mutable_resolved_system());
+    const v1::SystemSteadyResult& result = response->system_result();
+    if (!result.converged() && result.averaged_periods() == 0) return;
+    ToProto(core::DescribeDriveline(driveline_, resolved_, SystemResultFromProto(result)),
+            response->mutable_driveline_result());
+  }
+
+  core::DrivelineModel driveline_;
+  core::ResolvedDriveline resolved_;
 };
 
 class SystemPeriodicOrbitCall final : public SystemOrbitCall {
@@ -118,6 +163,12 @@ grpc::ServerUnaryReactor* StartSystemSteadyStateCall(ServiceContext* service,
                                                      const v1::SteadyStateRequest& request,
                                                      v1::SteadyStateResponse* response) {
   return new SystemSteadyStateCall(service, request, response);
+}
+
+grpc::ServerUnaryReactor* StartDrivelineSteadyStateCall(ServiceContext* service,
+                                                        const v1::SteadyStateRequest& request,
+                                                        v1::SteadyStateResponse* response) {
+  return new DrivelineSteadyStateCall(service, request, response);
 }
 
 grpc::ServerUnaryReactor* StartSystemPeriodicOrbitCall(ServiceContext* service,

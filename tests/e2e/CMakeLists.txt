@@ -69,6 +69,8 @@ if(TARGET python_stubs)
   add_e2e_test_with_server(e2e_python_client test_python_client.py 300)
   # Coupled systems: `steady --system` and the Python System type (docs/systems.md).
   add_e2e_test_with_server(e2e_systems test_systems.py 300)
+  # Drivelines in physical terms: `driveline --file` and the Python Driveline type.
+  add_e2e_test_with_server(e2e_drivelines test_drivelines.py 300)
   # The dynamics commands and Python methods (continue, lyapunov, bifurcation, orbit).
   add_test(NAME e2e_dynamics
     COMMAND ${GEARRATTLE_TEST_PYTHON} -m pytest ${pytest_flags}

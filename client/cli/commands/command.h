@@ -28,5 +28,6 @@ Command AddLyapunovCommand(CLI::App* app, const GlobalOptions* global);
 Command AddBifurcationCommand(CLI::App* app, const GlobalOptions* global);
 Command AddGearboxCommand(CLI::App* app, const GlobalOptions* global);
 Command AddSpectrumCommand(CLI::App* app, const GlobalOptions* global);
+Command AddDrivelineCommand(CLI::App* app, const GlobalOptions* global);
 
 }  // namespace gearrattle::cli

@@ -19,11 +19,12 @@ import pkgutil
 __path__ = pkgutil.extend_path(__path__, __name__)
 
 from gearrattle.client import DEFAULT_ADDRESS, Client  # noqa: E402
+from gearrattle.driveline import Driveline  # noqa: E402
 from gearrattle.errors import GearRattleError  # noqa: E402
 from gearrattle.model import model_spec  # noqa: E402
 from gearrattle.results import SAMPLE_COLUMNS, collect_sweep  # noqa: E402
 from gearrattle.system import System  # noqa: E402
 
 __version__ = "0.1.0"
-__all__ = ["Client", "GearRattleError", "DEFAULT_ADDRESS", "SAMPLE_COLUMNS", "System",
+__all__ = ["Client", "Driveline", "GearRattleError", "DEFAULT_ADDRESS", "SAMPLE_COLUMNS", "System",
            "collect_sweep", "model_spec"]

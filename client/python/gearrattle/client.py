@@ -17,6 +17,7 @@ import grpc
 from gearrattle import model as model_inputs
 from gearrattle import results, schema
 from gearrattle.channel import open_channel, read_token
+from gearrattle.driveline import Driveline, driveline_result
 from gearrattle.dynamics import DynamicsCalls
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
@@ -157,6 +158,22 @@ class Client(DynamicsCalls):
         response = raise_as_gearrattle_error(
             lambda: self._stub.SteadyState(request, timeout=self.timeout_s))
         return steady_system_result(response, system)
+
+    def driveline(self, driveline, **inputs):
+        """A driveline's steady state (docs/drivelines.md): a dict with the keys of
+        `gearrattle driveline --json` ("driveline": the contacts, bodies and powers;
+        "system_result"; "resolved_system"). driveline: a gearrattle.Driveline, its dict or
+        a file's path. Steady options (max_periods, average_periods, ...) are keyword
+        arguments as with steady()."""
+        if isinstance(driveline, str):
+            driveline = Driveline.from_file(driveline)
+        elif isinstance(driveline, dict):
+            driveline = Driveline.from_dict(driveline)
+        request = pb.SteadyStateRequest(driveline=driveline.to_spec(),
+                                        options=model_inputs.steady_options(**inputs))
+        response = raise_as_gearrattle_error(
+            lambda: self._stub.SteadyState(request, timeout=self.timeout_s))
+        return driveline_result(response)
 
     # -- Simulate --------------------------------------------------------------------
 

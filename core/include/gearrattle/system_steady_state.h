@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <complex>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ struct SystemSteadyOptions {
   // (strobe_accelerator.h): the same orbit in a third of the periods. false: plain
   // iteration only.
   bool newton_acceleration = true;
+  // When no period-k repetition is found: 0, the metrics are those of the last period
+  // walked; > 0, they are averaged over this many more periods (motion that does not
+  // repeat: chaos, quasi-periodic rattle), and the result says so (averaged_periods).
+  int average_periods = 0;
   // Records every violation ("options.*", "initial_state.q[i]", ...), given N.
   void CheckInto(ViolationCollector* violations, int coordinates) const;
 };
@@ -42,6 +47,10 @@ struct CoordinateMetrics {
   // |Q_k|, Q_k = (2/D) int q e^(-i k w t) dt over the orbit (k = 0: the mean, (1/D) int q),
   // k = 0..8 in multiples of the forcing frequency.
   std::array<double, 9> fourier_amplitudes{};
+  // Q_k themselves (Q_0 = (1/D) int q), so that q ~ Q_0 + sum_k Re(Q_k e^(i k w t)):
+  // the phases a driveline's powers are computed from (driveline.h).
+  std::array<std::complex<double>, 9> fourier_coefficients{};
+  double velocity_rms = 0.0;  // sqrt((1/D) int q'^2 dt)
 };
 
 struct ClearanceMetrics {
@@ -77,7 +86,10 @@ struct SystemSteadyResult {
   int multiplicity = -1;
   // The k strobe states (q then q', 2N each), the last at t = n T.
   std::vector<std::vector<double>> strobe_states;
-  double duration_s = 0.0;  // k T
+  double duration_s = 0.0;  // k T, or the averaging's time
+  // > 0: not converged, and the metrics are averages over this many periods after the
+  // iteration's last (SystemSteadyOptions::average_periods).
+  int averaged_periods = 0;
   std::vector<CoordinateMetrics> coordinates;
   std::vector<ClearanceMetrics> clearances;
   double input_power_w = 0.0;       // (1/D) int q'^T f dt

@@ -9,8 +9,10 @@ inline constexpr std::string_view kModelVersion = "gearrattle-model-1";
 inline constexpr std::string_view kSolverVersion = "gearrattle-solvers-1";
 // The system engine's own, in every system key: 2 when its scan stopped halving pieces
 // below the arithmetic's resolution and its shooting began to report the least period
-// (the gear pair's results did not move, so its keys stay).
-inline constexpr std::string_view kSystemEngineVersion = "gearrattle-system-engine-2";
+// (the gear pair's results did not move, so its keys stay); 3 when a system's result
+// gained its coordinates' complex Fourier coefficients and velocity RMS (a cached value
+// without them would answer a driveline wrongly).
+inline constexpr std::string_view kSystemEngineVersion = "gearrattle-system-engine-3";
 std::string_view SundialsVersion();
 
 }  // namespace gearrattle::core

@@ -1,0 +1,112 @@
+"""Drivelines through the CLI (`driveline --file F`) and the Python `Driveline` type,
+against a real server: the three examples of examples/drivelines run with physical
+outputs, one answer from either client, bad drivelines named by field in both.
+
+run_with_server.py starts the server and sets GEARRATTLE_SERVER (a missing one fails).
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from server_process import default_binary, required_server_address  # noqa: E402
+
+ADDRESS = required_server_address("test drivelines against")
+
+import gearrattle  # noqa: E402
+
+REPOSITORY = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
+EXAMPLES = os.path.join(REPOSITORY, "examples", "drivelines")
+FILES = ["neutral_rattle.json", "idler_train.json", "geared_rotor.json"]
+
+CONTACT_KEYS = {"name", "kind", "owner", "entries_drive", "entries_coast", "impact_rate_drive_hz",
+                "impact_rate_coast_hz", "contact_fraction_drive", "contact_fraction_coast",
+                "impact_velocity_rms", "impact_velocity_max", "impact_energy_rate_w",
+                "rattle_index", "dissipated_power_w"}
+BODY_KEYS = {"name", "nominal_speed_rpm", "prescribed", "relative_max_rad", "relative_min_rad",
+             "relative_rms_rad", "relative_speed_rms_rad_s", "orders"}
+
+
+def cli(*args):
+    command = [default_binary("gearrattle"), "--server", ADDRESS, *[str(a) for a in args]]
+    return subprocess.run(command, capture_output=True, text=True, timeout=240)
+
+
+def cli_json(*args):
+    completed = cli(*args)
+    assert completed.returncode == 0, completed.stderr
+    return json.loads(completed.stdout)
+
+
+@pytest.fixture(scope="module")
+def client():
+    with gearrattle.Client(ADDRESS) as connection:
+        yield connection
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_each_example_runs_with_physical_outputs(name):
+    d = cli_json("driveline", "--file", os.path.join(EXAMPLES, name), "--json")
+    assert d["converged"] or d["averaged_periods"] > 0, d["message"]
+    result = d["driveline"]
+    assert result["contacts"] and result["bodies"]
+    for c in result["contacts"]:
+        assert CONTACT_KEYS <= set(c)
+        assert c["kind"] in ("mesh", "clutch stage", "bearing")
+    for b in result["bodies"]:
+        assert BODY_KEYS <= set(b)
+        assert len(b["orders"]) == 8
+    assert sum(b["prescribed"] for b in result["bodies"]) == 1
+    # Mean powers in the fixed frame: input = dissipated + load on a periodic orbit (the
+    # unit tests hold it to 1e-8); averaged motion only approximately (1e-5 here).
+    balance = result["input_power_w"] - result["dissipated_power_w"] - result["load_power_w"]
+    assert abs(balance) <= (1e-8 if d["converged"] else 1e-5) * result["input_power_w"]
+    # The resolved system says what was solved.
+    assert len(d["resolved_system"]["clearances"]) == len(result["contacts"])
+
+
+def test_the_table_has_a_row_per_contact_and_a_total():
+    completed = cli("driveline", "--file", os.path.join(EXAMPLES, "neutral_rattle.json"))
+    assert completed.returncode == 0, completed.stderr
+    for word in ("constant mesh", "1st", "clutch damper drive stage 2", "total", "flywheel (prescribed)",
+                 "rattle index"):
+        assert word in completed.stdout, word
+
+
+def test_python_answers_what_the_cli_does(client):
+    path = os.path.join(EXAMPLES, "idler_train.json")
+    from_cli = cli_json("driveline", "--file", path, "--json")
+    line = gearrattle.Driveline.from_file(path)
+    from_python = client.driveline(line)
+    for key in ("driveline", "resolved_system", "cache_key", "multiplicity", "converged"):
+        assert from_python[key] == from_cli[key], key
+    assert from_python["cache_hit"]
+    # Another speed is another system, and another answer.
+    slower = client.driveline(line.with_excitation(speed_rpm=1000))
+    assert slower["cache_key"] != from_cli["cache_key"]
+    # rpm to rad/s and back: two roundings.
+    assert slower["driveline"]["bodies"][0]["nominal_speed_rpm"] == pytest.approx(1000, rel=1e-15)
+
+
+def test_bad_drivelines_name_the_field_in_both_clients(client, tmp_path):
+    with open(os.path.join(EXAMPLES, "idler_train.json"), encoding="utf-8") as f:
+        d = json.load(f)
+    d["meshes"][1]["driven"] = "idler"  # a mesh of a body with itself
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(d))
+    refused = cli("driveline", "--file", bad)
+    assert refused.returncode == 3 and "driveline.meshes[1].driven" in refused.stderr
+    with pytest.raises(gearrattle.GearRattleError) as e:
+        client.driveline(d)
+    assert e.value.code.name == "INVALID_ARGUMENT"
+    assert "driveline.meshes[1].driven" in str(e.value)
+    # An unknown key is the client's to refuse, before any call.
+    d["meshes"][1]["teeth"] = 3
+    with pytest.raises(ValueError):
+        gearrattle.Driveline.from_dict(d)
+    bad.write_text(json.dumps(d))
+    assert cli("driveline", "--file", bad).returncode == 2

@@ -1,0 +1,121 @@
+// SteadyState of a driveline through the service: the answer is core's resolution, solve
+// and description (each checked against independent truth in tests/unit/driveline_test.cc)
+// bit for bit, its resolved system comes back, a second call is a cache hit with the same
+// physical results, and bad drivelines are INVALID_ARGUMENT naming the field.
+#include <google/protobuf/util/json_util.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "gearrattle/driveline.h"
+#include "gearrattle/system_steady_state.h"
+#include "service/test_server.h"
+#include "src/conversion.h"
+
+namespace gearrattle::server {
+namespace {
+
+using ::testing::Contains;
+
+// examples/drivelines/idler_train.json with a lighter load, so that the meshes rattle
+// on a period-1 orbit at 500 rpm; given as the JSON the CLI reads (the message's fields).
+v1::DrivelineSpec IdlerTrain() {
+  const std::string json = R"({
+    "bodies": [
+      {"name": "input", "inertia_kg_m2": 2e-3},
+      {"name": "idler", "inertia_kg_m2": 4e-4, "drag_torque_nm": 0.05, "viscous_drag_nm_s": 5e-5},
+      {"name": "output", "inertia_kg_m2": 1.2e-3, "viscous_drag_nm_s": 1e-4, "load_torque_nm": 0.3}],
+    "meshes": [
+      {"name": "input-idler", "driver": "input", "driven": "idler", "driver_teeth": 24,
+       "driven_teeth": 31, "module_mm": 2.5, "half_backlash_m": 50e-6,
+       "mesh_stiffness_n_per_m": 2e8, "damping_ratio": 0.05},
+      {"name": "idler-output", "driver": "idler", "driven": "output", "driver_teeth": 31,
+       "driven_teeth": 40, "module_mm": 2.5, "half_backlash_m": 50e-6,
+       "mesh_stiffness_n_per_m": 2e8, "damping_ratio": 0.05}],
+    "excitation": {"body": "input", "speed_rpm": 500, "firing_order": 1,
+                   "acceleration_harmonics": [{"order": 1, "amplitude": 800},
+                                              {"order": 2, "amplitude": 200}]}})";
+  v1::DrivelineSpec spec;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(json, &spec).ok());
+  return spec;
+}
+
+struct Answer {
+  grpc::Status status;
+  v1::SteadyStateResponse response;
+};
+
+Answer Steady(TestServer& server, const v1::DrivelineSpec& driveline) {
+  v1::SteadyStateRequest request;
+  *request.mutable_driveline() = driveline;
+  grpc::ClientContext context;
+  Answer answer;
+  answer.status = server.stub().SteadyState(&context, request, &answer.response);
+  return answer;
+}
+
+TEST(DrivelineSteadyState, AnswersWhatCoreComputesAndCachesIt) {
+  TestServer server;
+  const v1::DrivelineSpec spec = IdlerTrain();
+  const Answer first = Steady(server, spec);
+  ASSERT_TRUE(first.status.ok()) << first.status.error_message();
+  const v1::SystemSteadyResult& r = first.response.system_result();
+  ASSERT_TRUE(r.converged()) << r.message();
+  EXPECT_FALSE(first.response.cache_hit());
+
+  const core::DrivelineModel model = FromProto(spec);
+  const core::ResolvedDriveline resolved = core::ResolveDriveline(model);
+  const core::SystemSteadyResult direct =
+      core::SolveSystemSteadyState(resolved.system, ToDrivelineSteadyOptions({}, spec, resolved));
+  ASSERT_TRUE(direct.converged());
+  const core::DrivelineResult physical = core::DescribeDriveline(model, resolved, direct);
+  EXPECT_EQ(first.response.resolved_system().coordinates_size(), 2);
+  EXPECT_EQ(first.response.resolved_system().clearances_size(), 2);
+  const v1::DrivelineResult& d = first.response.driveline_result();
+  ASSERT_EQ(d.contacts_size(), 2);
+  int entries = 0;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(d.contacts(i).name(), physical.contacts[i].name);
+    EXPECT_EQ(d.contacts(i).entries_drive(), physical.contacts[i].entries_drive);
+    EXPECT_EQ(d.contacts(i).impact_energy_rate_w(), physical.contacts[i].impact_energy_rate_w);
+    entries += d.contacts(i).entries_drive() + d.contacts(i).entries_coast();
+  }
+  EXPECT_GT(entries, 0);  // it rattles
+  // Through the cached proto and back: the same bits as core's own.
+  EXPECT_EQ(d.input_power_w(), physical.input_power_w);
+  EXPECT_EQ(d.dissipated_power_w(), physical.dissipated_power_w);
+  ASSERT_EQ(d.bodies_size(), 3);
+  EXPECT_EQ(d.bodies(2).orders(0).angle_rad(), physical.bodies[2].orders[0].angle_rad);
+
+  const Answer second = Steady(server, spec);
+  ASSERT_TRUE(second.status.ok());
+  EXPECT_TRUE(second.response.cache_hit());
+  EXPECT_EQ(second.response.cache_key(), first.response.cache_key());
+  EXPECT_EQ(second.response.driveline_result().SerializeAsString(), d.SerializeAsString());
+}
+
+TEST(DrivelineSteadyState, RefusesBadDrivelinesNamingTheField) {
+  TestServer server;
+  struct Bad {
+    std::string field;
+    void (*edit)(v1::DrivelineSpec*);
+  };
+  const Bad cases[] = {
+      {"driveline.meshes[0].driven", [](v1::DrivelineSpec* d) { d->mutable_meshes(0)->set_driven("input"); }},
+      {"driveline.bodies[1].inertia_kg_m2", [](v1::DrivelineSpec* d) { d->mutable_bodies(1)->set_inertia_kg_m2(-1); }},
+      {"driveline.excitation.body", [](v1::DrivelineSpec* d) { d->mutable_excitation()->set_body("engine"); }},
+      {"driveline.bodies[3].name", [](v1::DrivelineSpec* d) { d->add_bodies()->set_name("spare"); }},
+      {"driveline.meshes[1].half_backlash_m", [](v1::DrivelineSpec* d) { d->mutable_meshes(1)->set_half_backlash_m(0); }},
+  };
+  for (const Bad& bad : cases) {
+    v1::DrivelineSpec spec = IdlerTrain();
+    bad.edit(&spec);
+    const Answer answer = Steady(server, spec);
+    EXPECT_EQ(answer.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << bad.field;
+    EXPECT_THAT(BadRequestFields(answer.status), Contains(bad.field)) << answer.status.error_message();
+  }
+}
+
+}  // namespace
+}  // namespace gearrattle::server
