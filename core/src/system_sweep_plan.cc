@@ -20,7 +20,7 @@ SystemSweepPlan::SystemSweepPlan(SystemSweepSpec spec) : spec_(std::move(spec)) 
 
 SystemStart SystemSweepPlan::LineStart(std::size_t outer_index) const {
   SystemStart start{spec_.steady.initial_q, spec_.steady.initial_v};
-  if (spec_.outer) {
+  if (spec_.outer && !spec_.driveline) {
     StartAt(*spec_.outer, spec_.outer_values[outer_index], spec_.system.size(), &start.q,
             &start.v);
   }
@@ -35,13 +35,19 @@ SystemSweepPointInputs SystemSweepPlan::Point(std::size_t outer_index, std::size
   point.outer_index = outer_index;
   point.inner_value = spec_.inner_values[inner_index];
   point.outer_value = spec_.outer_values[outer_index];
+  point.steady = spec_.steady;
+  point.steady.initial_q = start.q;
+  point.steady.initial_v = start.v;
+  if (const std::optional<DrivelineSweepAxes>& d = spec_.driveline) {
+    point.two_dimensional = d->outer.has_value();
+    point.driveline = d->inner.At(d->driveline, point.inner_value);
+    if (d->outer) point.driveline = d->outer->At(*point.driveline, point.outer_value);
+    return point;
+  }
   point.two_dimensional = spec_.outer.has_value();
   point.system = SystemAt(spec_.system, spec_.inner, point.inner_value);
   // An outer axis over a start is in `start` already (LineStart).
   if (spec_.outer) point.system = SystemAt(point.system, *spec_.outer, point.outer_value);
-  point.steady = spec_.steady;
-  point.steady.initial_q = start.q;
-  point.steady.initial_v = start.v;
   StartAt(spec_.inner, point.inner_value, point.system.size(), &point.steady.initial_q,
           &point.steady.initial_v);
   return point;

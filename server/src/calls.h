@@ -32,6 +32,9 @@ grpc::ServerUnaryReactor* StartSystemPeriodicOrbitCall(ServiceContext* service,
                                                        const v1::PeriodicOrbitRequest& request,
                                                        v1::SteadyStateResponse* response);
 
+// The Sweep of a request whose `of` is a driveline (system_sweep_call.cc).
+grpc::ServerWriteReactor<v1::SweepPoint>* StartDrivelineSweepCall(ServiceContext* service,
+                                                                  const v1::SweepRequest& request);
 grpc::ServerWriteReactor<v1::SweepPoint>* StartSystemSweepCall(ServiceContext* service,
                                                                const v1::SweepRequest& request);
 

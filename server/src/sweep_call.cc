@@ -89,6 +89,7 @@ class GearPairSweep {
 grpc::ServerWriteReactor<v1::SweepPoint>* StartSweepCall(ServiceContext* service,
                                                          const v1::SweepRequest& request) {
   if (request.has_system()) return StartSystemSweepCall(service, request);
+  if (request.has_driveline()) return StartDrivelineSweepCall(service, request);
   return new SweepCall<GearPairSweep>(service, request);
 }
 

@@ -110,3 +110,39 @@ def test_bad_drivelines_name_the_field_in_both_clients(client, tmp_path):
         gearrattle.Driveline.from_dict(d)
     bad.write_text(json.dumps(d))
     assert cli("driveline", "--file", bad).returncode == 2
+
+
+def test_a_sweep_gives_each_point_in_order_in_both_clients(client):
+    path = os.path.join(EXAMPLES, "idler_train.json")
+    completed = cli("driveline", "--file", path, "--sweep", "speed_rpm", "--from", 500, "--to", 1500,
+                    "--steps", 3, "--json")
+    assert completed.returncode == 0, completed.stderr
+    lines = [json.loads(line) for line in completed.stdout.splitlines()]
+    assert [p["index"] for p in lines] == [0, 1, 2]
+    assert [p["value"] for p in lines] == [500, 1000, 1500]
+    for p in lines:
+        assert p["converged"] or p["averaged_periods"] > 0
+        assert p["driveline"]["bodies"][0]["nominal_speed_rpm"] == pytest.approx(p["value"], rel=1e-15)
+    points = client.driveline_sweep(path, "speed_rpm", from_=500, to=1500, steps=3)
+    assert [p["driveline"] for p in points] == [p["driveline"] for p in lines]
+    # A value the driveline rejects is that point's, named; the others are answered.
+    stages = client.driveline_sweep(os.path.join(EXAMPLES, "neutral_rattle.json"),
+                                    "couplings[clutch damper].drive_stages[1].stiffness_nm_per_rad",
+                                    values=[20.0, 900.0])
+    assert stages[0]["invalid"][0]["field"] == "driveline.couplings[0].drive_stages[1].stiffness_nm_per_rad"
+    assert "driveline" in stages[1]
+    refused = cli("driveline", "--file", path, "--sweep", "bodies[9].drag_torque_nm", "--values", "1")
+    assert refused.returncode == 3 and "inner.system_parameter" in refused.stderr
+
+
+def test_the_gearbox_coupled_mode_solves_the_gears_as_one_driveline():
+    gearbox = os.path.join(REPOSITORY, "examples", "gearbox", "idle_5speed.json")
+    d = cli_json("gearbox", "--file", gearbox, "--coupled", "--json")
+    names = [c["name"] for c in d["driveline"]["contacts"]]
+    assert names == ["1st", "2nd", "3rd", "5th", "reverse idler", "constant mesh"]
+    bodies = {b["name"]: b for b in d["driveline"]["bodies"]}
+    # The countershaft turns at the file's shaft speed (the input at 800 x 38 / 20).
+    assert bodies["countershaft"]["nominal_speed_rpm"] == pytest.approx(800, rel=1e-14)
+    assert bodies["input shaft"]["prescribed"]
+    table = cli("gearbox", "--file", gearbox, "--coupled")
+    assert table.returncode == 0 and "total (coupled)" in table.stdout

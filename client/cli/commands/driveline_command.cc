@@ -1,11 +1,14 @@
 // `gearrattle driveline --file F.json`: a driveline in physical terms (docs/drivelines.md)
 // resolved by the server into a coupled system and solved to its steady state; a table
 // per contact (meshes, clutch stages, bearings) with a total, one per body, the powers;
-// or one JSON object.
-#include <google/protobuf/util/json_util.h>
-
+// or one JSON object. With --sweep PATH (--from/--to/--steps or --values): one Sweep call
+// over that path of the driveline, a line per point in order (a row, or a JSON object).
+#include <algorithm>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "../errors.h"
 #include "../exit_codes.h"
@@ -13,10 +16,12 @@
 #include "../json_output.h"
 #include "../message_json.h"
 #include "../model_flags.h"
+#include "../connection.h"
 #include "../output_stream.h"
 #include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
+#include "driveline_answer.h"
 
 namespace gearrattle::cli {
 namespace v1 = gearrattle::v1;
@@ -26,6 +31,11 @@ struct DrivelineCommandOptions {
   ModelInputs inputs;  // the steady options
   std::string file;
   bool json = false;
+  std::string sweep;  // a path in the driveline
+  std::optional<double> from, to;
+  unsigned steps = 11;
+  std::vector<double> values;
+  std::string continuation = "none";
 };
 
 std::string Cell(double value) { return FormatForReading(value, 4); }
@@ -99,40 +109,100 @@ void PrintDrivelineTable(const v1::SteadyStateResponse& response, std::ostream& 
   if (!r.message().empty()) out << "message: " << r.message() << '\n';
 }
 
-// Every field, zeros included, under its proto name.
-Json Printed(const google::protobuf::Message& message) {
-  google::protobuf::util::JsonPrintOptions options;
-  options.always_print_primitive_fields = true;
-  options.preserve_proto_field_names = true;
-  std::string text;
-  if (!google::protobuf::util::MessageToJsonString(message, &text, options).ok()) {
-    throw UsageError("cannot print the answer as JSON");
+Json PointJson(const v1::SweepPoint& p) {
+  Json out = Json::object();
+  out["index"] = p.index();
+  out["value"] = p.inner_value();
+  if (p.has_invalid()) {
+    Json violations = Json::array();
+    for (const v1::FieldViolation& v : p.invalid().violations()) {
+      violations.push_back({{"field", v.field()}, {"description", v.description()}});
+    }
+    out["invalid"] = violations;
+    return out;
   }
-  return Json::parse(text);
+  const v1::SystemSteadyResult& r = p.system_result();
+  out["outcome"] = SteadyOutcomeName(r.outcome());
+  out["converged"] = r.converged();
+  out["multiplicity"] = r.multiplicity();
+  out["averaged_periods"] = r.averaged_periods();
+  out["stable"] = r.stable();
+  out["cache_key"] = p.cache_key();
+  out["driveline"] = Printed(p.driveline_result());
+  return out;
+}
+
+int RunDrivelineSweep(const DrivelineCommandOptions& options, const GlobalOptions& global,
+                      const v1::DrivelineSpec& driveline) {
+  v1::SweepRequest request;
+  *request.mutable_driveline() = driveline;
+  *request.mutable_options() = ToSteadyOptions(options.inputs);
+  v1::SweepAxis* axis = request.mutable_inner();
+  axis->set_system_parameter(options.sweep);
+  if (!options.values.empty()) {
+    axis->mutable_values()->Add(options.values.begin(), options.values.end());
+  } else {
+    if (!options.from || !options.to) throw UsageError("--sweep needs --from and --to, or --values");
+    axis->mutable_range()->set_start(*options.from);
+    axis->mutable_range()->set_stop(*options.to);
+    axis->mutable_range()->set_steps(options.steps);
+  }
+  if (options.continuation == "forward") request.set_continuation(v1::CONTINUATION_FORWARD);
+  else if (options.continuation == "backward") request.set_continuation(v1::CONTINUATION_BACKWARD);
+  else if (options.continuation != "none") throw UsageError("--continuation: none, forward or backward");
+  auto stub = v1::GearRattle::NewStub(OpenChannel(global));
+  grpc::ClientContext context;
+  ApplyDeadline(global, std::nullopt, &context);
+  auto reader = stub->Sweep(&context, request);
+  std::map<std::uint64_t, v1::SweepPoint> points;  // in index order (they come as they finish)
+  v1::SweepPoint point;
+  while (reader->Read(&point)) points[point.index()] = point;
+  const grpc::Status status = reader->Finish();
+  if (!status.ok()) throw RpcFailure("Sweep on " + global.server, status);
+  if (options.json) {
+    for (const auto& [index, p] : points) std::cout << PointJson(p).dump() << '\n';
+  } else {
+    std::vector<std::string> header = {options.sweep, "outcome", "rattle index (dB)", "impact power (W)"};
+    std::size_t contacts = 0;
+    for (const auto& [index, p] : points) contacts = std::max<std::size_t>(contacts, p.driveline_result().contacts_size());
+    for (const auto& [index, p] : points) {
+      if (static_cast<std::size_t>(p.driveline_result().contacts_size()) != contacts) continue;
+      for (const v1::DrivelineContactResult& c : p.driveline_result().contacts()) header.push_back(c.name() + " (dB)");
+      break;
+    }
+    TextTable table(header);
+    for (const auto& [index, p] : points) {
+      std::vector<std::string> row = {Cell(p.inner_value())};
+      if (p.has_invalid()) {
+        row.push_back("invalid: " + p.invalid().violations(0).field());
+        table.AddRow(row);
+        continue;
+      }
+      const v1::SystemSteadyResult& r = p.system_result();
+      row.push_back(r.converged() ? "period " + std::to_string(r.multiplicity()) + (r.stable() ? "" : " unstable")
+                                  : r.averaged_periods() > 0 ? "averaged" : SteadyOutcomeName(r.outcome()));
+      row.push_back(Cell(p.driveline_result().rattle_index()));
+      row.push_back(Cell(p.driveline_result().impact_energy_rate_w()));
+      for (const v1::DrivelineContactResult& c : p.driveline_result().contacts()) row.push_back(Cell(c.rattle_index()));
+      table.AddRow(row);
+    }
+    table.Print(std::cout);
+  }
+  RequireWritten(std::cout, "stdout");
+  return kExitSuccess;
 }
 
 int RunDriveline(const DrivelineCommandOptions& options, const GlobalOptions& global) {
   v1::SteadyStateRequest request;
   MessageFromJson(ReadJsonFile(options.file, "--file"), request.mutable_driveline(), options.file);
+  if (!options.sweep.empty()) return RunDrivelineSweep(options, global, request.driveline());
   *request.mutable_options() = ToSteadyOptions(options.inputs);
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));
   const v1::SteadyStateResponse response =
       CallSteadyStateRequest(*stub, global, request);
   const v1::SystemSteadyResult& r = response.system_result();
   if (options.json) {
-    Json out = Json::object();
-    out["outcome"] = SteadyOutcomeName(r.outcome());
-    out["converged"] = r.converged();
-    out["multiplicity"] = r.multiplicity();
-    out["averaged_periods"] = r.averaged_periods();
-    out["stable"] = r.stable();
-    out["message"] = r.message();
-    out["cache_key"] = response.cache_key();
-    out["cache_hit"] = response.cache_hit();
-    out["driveline"] = Printed(response.driveline_result());
-    out["system_result"] = Printed(r);
-    out["resolved_system"] = Printed(response.resolved_system());
-    std::cout << out.dump() << '\n';
+    std::cout << DrivelineAnswerJson(response).dump() << '\n';
   } else {
     PrintDrivelineTable(response, std::cout);
   }
@@ -153,7 +223,16 @@ Command AddDrivelineCommand(CLI::App* app, const GlobalOptions* global) {
                    "and the rattle of every mesh, clutch stage and bearing; cached");
   command->add_option("--file", options->file, "the driveline, as JSON (examples/drivelines/)")->required();
   AddSteadyFlags(command, &options->inputs);
-  command->add_flag("--json", options->json, "print one JSON object instead of tables");
+  command->add_flag("--json", options->json, "print one JSON object (a line per point) instead of tables");
+  command->add_option("--sweep", options->sweep,
+                      "sweep this path of the driveline: speed_rpm, excitation_scale, "
+                      "bodies[I].drag_torque_nm, couplings[I].drive_stages[J].stiffness_nm_per_rad, ...");
+  command->add_option("--from", options->from, "the sweep's first value");
+  command->add_option("--to", options->to, "the sweep's last value");
+  command->add_option("--steps", options->steps, "the sweep's number of values (default 11)");
+  command->add_option("--values", options->values, "the sweep's values, instead of a range")->delimiter(',');
+  command->add_option("--continuation", options->continuation,
+                      "none (default), forward or backward: each point from its neighbour's orbit");
   return {command, [options, global] { return RunDriveline(*options, *global); }};
 }
 

@@ -17,7 +17,7 @@ import grpc
 from gearrattle import model as model_inputs
 from gearrattle import results, schema
 from gearrattle.channel import open_channel, read_token
-from gearrattle.driveline import Driveline, driveline_result
+from gearrattle.driveline import Driveline, driveline_result, driveline_sweep_point
 from gearrattle.dynamics import DynamicsCalls
 from gearrattle._stubs import health_pb2, pb, pb_grpc
 from gearrattle.errors import GearRattleError, error_from_rpc, raise_as_gearrattle_error
@@ -165,15 +165,35 @@ class Client(DynamicsCalls):
         "system_result"; "resolved_system"). driveline: a gearrattle.Driveline, its dict or
         a file's path. Steady options (max_periods, average_periods, ...) are keyword
         arguments as with steady()."""
-        if isinstance(driveline, str):
-            driveline = Driveline.from_file(driveline)
-        elif isinstance(driveline, dict):
-            driveline = Driveline.from_dict(driveline)
-        request = pb.SteadyStateRequest(driveline=driveline.to_spec(),
+        request = pb.SteadyStateRequest(driveline=Driveline.of(driveline).to_spec(),
                                         options=model_inputs.steady_options(**inputs))
         response = raise_as_gearrattle_error(
             lambda: self._stub.SteadyState(request, timeout=self.timeout_s))
         return driveline_result(response)
+
+    def driveline_sweep(self, driveline, param, values=None, from_=None, to=None, steps=None,
+                        continuation="none", timeout_s=None, **inputs):
+        """One Sweep of a driveline over a path in it (docs/drivelines.md: "speed_rpm",
+        "excitation_scale", "bodies[I].drag_torque_nm", "couplings[I].drive_stages[J].
+        stiffness_nm_per_rad", ...): the points in index order, each a dict as
+        `driveline --sweep P --json` prints it ("value", "outcome", "driveline", ...; an
+        "invalid" list of violations for a value the driveline rejects)."""
+        request = pb.SweepRequest(driveline=Driveline.of(driveline).to_spec(),
+                                  options=model_inputs.steady_options(**inputs))
+        request.inner.system_parameter = param
+        if values is not None:
+            request.inner.values.extend(values)
+        else:
+            request.inner.range.start, request.inner.range.stop = from_, to
+            request.inner.range.steps = steps
+        request.continuation = {"none": pb.CONTINUATION_NONE, "forward": pb.CONTINUATION_FORWARD,
+                                "backward": pb.CONTINUATION_BACKWARD}[continuation]
+
+        def run():
+            return list(self._stub.Sweep(request, timeout=timeout_s or self.timeout_s))
+
+        points = raise_as_gearrattle_error(run)
+        return [driveline_sweep_point(p) for p in sorted(points, key=lambda p: p.index)]
 
     # -- Simulate --------------------------------------------------------------------
 

@@ -35,6 +35,15 @@ class Driveline:
         return cls(d)
 
     @classmethod
+    def of(cls, driveline):
+        """A Driveline from itself, its dict or a file's path."""
+        if isinstance(driveline, str):
+            return cls.from_file(driveline)
+        if isinstance(driveline, dict):
+            return cls.from_dict(driveline)
+        return driveline
+
+    @classmethod
     def from_file(cls, path):
         with open(path, encoding="utf-8") as f:
             return cls(json.load(f))
@@ -86,3 +95,23 @@ def driveline_result(response):
         "system_result": _printed(r),
         "resolved_system": _printed(response.resolved_system),
     }
+
+
+def driveline_sweep_point(point):
+    """One point of a driveline's sweep as `driveline --sweep P --json` prints it."""
+    out = {"index": point.index, "value": point.inner_value}
+    if point.HasField("invalid"):
+        out["invalid"] = [{"field": v.field, "description": v.description}
+                          for v in point.invalid.violations]
+        return out
+    r = point.system_result
+    out.update({
+        "outcome": pb.SteadyOutcome.Name(r.outcome).removeprefix("STEADY_OUTCOME_").lower(),
+        "converged": r.converged,
+        "multiplicity": r.multiplicity,
+        "averaged_periods": r.averaged_periods,
+        "stable": r.stable,
+        "cache_key": point.cache_key,
+        "driveline": _printed(point.driveline_result),
+    })
+    return out

@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "gearrattle/driveline_parameter.h"
 #include "gearrattle/sweep_plan.h"
 #include "gearrattle/system.h"
 #include "gearrattle/system_continuation.h"
@@ -22,7 +23,18 @@ struct SystemStart {
   std::vector<double> q, v;
 };
 
+// A driveline's sweep: its axes are paths in the driveline, and each point's system is
+// the driveline at the point's values, resolved where the point is solved (a value the
+// resolution rejects is that point's alone). SystemSweepSpec's system, inner and outer
+// are then not used.
+struct DrivelineSweepAxes {
+  DrivelineModel driveline;
+  DrivelineParameter inner;
+  std::optional<DrivelineParameter> outer;
+};
+
 struct SystemSweepSpec {
+  std::optional<DrivelineSweepAxes> driveline;
   SystemModel system;
   SystemSteadyOptions steady;  // its initial_q / initial_v: the base start
   SystemParameter inner;
@@ -36,6 +48,7 @@ struct SystemSweepSpec {
 struct SystemSweepPointInputs : SweepPointPlace {
   bool two_dimensional = false;
   SystemModel system;          // at both axes' values (validity is the point's to check)
+  std::optional<DrivelineModel> driveline;  // a driveline's sweep: at both values (system empty)
   SystemSteadyOptions steady;  // initial_q / initial_v: where this point starts
 };
 
