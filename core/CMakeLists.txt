@@ -5,6 +5,7 @@ add_library(gearrattle_core
   src/cvode_propagator.cc
   src/gear_pair_branch.cc
   src/contact_motion.cc
+  src/clutch_stages.cc
   src/driveline_parameter.cc
   src/driveline_resolution.cc
   src/driveline_results.cc

@@ -1,6 +1,7 @@
 #include "gearrattle/driveline_parameter.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdlib>
 
 namespace gearrattle::core {
@@ -34,8 +35,9 @@ int Index(std::string_view* rest, std::string_view list, const std::vector<Item>
   if (!rest->empty() && rest->front() == '.') *rest = rest->substr(1);
   const bool number = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (number) {
-    const std::size_t i = std::stoul(key);
-    if (i < items.size()) return static_cast<int>(i);
+    std::size_t i = 0;
+    const auto [end, error] = std::from_chars(key.data(), key.data() + key.size(), i);
+    if (error == std::errc() && end == key.data() + key.size() && i < items.size()) return static_cast<int>(i);
     Refuse(field, path, "an index below " + std::to_string(items.size()) + " in " + std::string(list));
   }
   if constexpr (requires { items.front().name; }) {
@@ -93,6 +95,10 @@ DrivelineParameter DrivelineParameter::Parse(std::string_view path, const Drivel
     p.index_ = Index(&rest, "meshes", d.meshes, field, path);
     if (!OneOf(rest, {"half_backlash_m", "mesh_stiffness_n_per_m", "damping_ratio"})) {
       Refuse(field, path, std::string("one of ") + std::string(kForms));
+    }
+    if (rest == "damping_ratio" && d.meshes[p.index_].damping_n_s_per_m) {
+      Refuse(field, path, "a mesh without damping_n_s_per_m: this one's coefficient is given, so its "
+                          "damping ratio would change nothing");
     }
     prefix = "meshes[" + std::to_string(p.index_) + "].";
   } else {

@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "gearrattle/driveline.h"
+#include "clutch_stages.h"
 #include "system_strobe.h"
 
 namespace gearrattle::core {
@@ -23,9 +24,10 @@ std::string Item(std::string_view list, std::size_t i) {
 // first, then the values of each part, then the ratios the parts imply.
 class Resolver {
  public:
-  explicit Resolver(const DrivelineModel& d) : d_(d) {}
+  Resolver(const DrivelineModel& d, const SystemLimits& limits) : d_(d), limits_(limits) {}
 
   ResolvedDriveline Run() {
+    CheckSize();
     CheckBodies();
     CheckExcitation();
     CheckCouplings();
@@ -35,6 +37,7 @@ class Resolver {
     CheckBearings();
     v_.ThrowIfAny();
     Build();
+    CheckGeneratedNames();
     v_.ThrowIfAny();
     return std::move(out_);
   }
@@ -46,6 +49,59 @@ class Resolver {
     if (it != index_.end()) return it->second;
     v_.Add(field, "'" + name + "'", "the name of one of driveline.bodies");
     return -1;
+  }
+
+  // What the system may hold, before anything is sized by the driveline.
+  void CheckSize() {
+    std::size_t coordinates = d_.bodies.size(), elements = d_.meshes.size();
+    for (const DrivelineBody& b : d_.bodies) coordinates += b.bearing.has_value();
+    for (const DrivelineBody& b : d_.bodies) elements += b.bearing.has_value();
+    for (const DrivelineCoupling& c : d_.couplings) elements += c.drive_stages.size() + c.coast_stages.size();
+    // The prescribed body has no coordinate.
+    if (coordinates > static_cast<std::size_t>(limits_.max_coordinates) + 1) {
+      v_.AddDerived("driveline.bodies", "coordinates (bodies and bearings)", std::to_string(coordinates),
+                    "at most " + std::to_string(limits_.max_coordinates + 1) +
+                        " (the system's limit of coordinates, and the prescribed body)");
+    }
+    if (elements > static_cast<std::size_t>(limits_.max_clearances)) {
+      v_.AddDerived("driveline.meshes", "contact elements (meshes, clutch stages, bearings)",
+                    std::to_string(elements),
+                    "at most " + std::to_string(limits_.max_clearances) + " (the system's limit of clearances)");
+    }
+    v_.ThrowIfAny();
+  }
+
+  // Each name once in its list (the results are named after them).
+  template <class Part>
+  void RequireDistinctNames(std::string_view list, const std::vector<Part>& parts) {
+    std::map<std::string, int> seen;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      if (!seen.emplace(parts[i].name, static_cast<int>(i)).second) {
+        v_.Add(Item(list, i) + ".name", "'" + parts[i].name + "'", "a name no other of " + std::string(list) + " has");
+      }
+    }
+  }
+
+  // The names the system is built with ("<body>.y", "<coupling> drive stage 2", "<body>
+  // bearing", the meshes') must not collide: its results are read back by them.
+  void CheckGeneratedNames() {
+    for (const auto& [names, what] : {std::pair{&out_.system.coordinates, "coordinate"}}) {
+      std::map<std::string, int> seen;
+      for (const std::string& n : *names) {
+        if (!seen.emplace(n, 0).second) {
+          v_.Add("driveline.bodies", "a " + std::string(what) + " named '" + n + "' twice",
+                 "names that do not collide (a body's translation is '<body>.y')");
+        }
+      }
+    }
+    std::map<std::string, int> seen;
+    for (const ClearanceSpec& c : out_.system.clearances) {
+      if (!seen.emplace(c.name, 0).second) {
+        v_.Add("driveline.meshes", "a contact named '" + c.name + "' twice",
+               "names that do not collide (a clutch stage is '<coupling> drive stage <k>', a "
+               "bearing's play '<body> bearing')");
+      }
+    }
   }
 
   void CheckBodies() {
@@ -142,35 +198,8 @@ class Resolver {
     return *ia >= 0 && *ib >= 0 && *ia != *ib;
   }
 
-  void CheckStages(const std::string& field, const std::vector<ClutchStage>& stages) {
-    double knee = -1.0, stiffness = 0.0, damping = 0.0;
-    for (std::size_t s = 0; s < stages.size(); ++s) {
-      const ClutchStage& st = stages[s];
-      const std::string at = field + "[" + std::to_string(s) + "]";
-      if (v_.RequireNonNegative(at + ".knee_rad", st.knee_rad) && !(st.knee_rad > knee)) {
-        v_.Add(at + ".knee_rad", FormatDouble(st.knee_rad), "> the previous stage's knee, " + FormatDouble(knee));
-      }
-      const bool k_ok = v_.RequireNonNegative(at + ".stiffness_nm_per_rad", st.stiffness_nm_per_rad);
-      const bool c_ok = v_.RequireNonNegative(at + ".damping_nm_s_per_rad", st.damping_nm_s_per_rad);
-      if (k_ok && st.stiffness_nm_per_rad < stiffness) {
-        v_.Add(at + ".stiffness_nm_per_rad", FormatDouble(st.stiffness_nm_per_rad),
-               ">= the previous stage's, " + FormatDouble(stiffness) + " (stages stiffen outwards)");
-      }
-      if (c_ok && st.damping_nm_s_per_rad < damping) {
-        v_.Add(at + ".damping_nm_s_per_rad", FormatDouble(st.damping_nm_s_per_rad),
-               ">= the previous stage's, " + FormatDouble(damping));
-      } else if (k_ok && c_ok && st.stiffness_nm_per_rad == stiffness && st.damping_nm_s_per_rad > damping) {
-        v_.Add(at + ".stiffness_nm_per_rad", FormatDouble(st.stiffness_nm_per_rad),
-               "> the previous stage's, " + FormatDouble(stiffness) +
-               ", when the stage adds damping (a stage engages a spring)");
-      }
-      knee = st.knee_rad;
-      stiffness = std::max(stiffness, st.stiffness_nm_per_rad);
-      damping = std::max(damping, st.damping_nm_s_per_rad);
-    }
-  }
-
   void CheckCouplings() {
+    RequireDistinctNames("couplings", d_.couplings);
     for (std::size_t i = 0; i < d_.couplings.size(); ++i) {
       const DrivelineCoupling& c = d_.couplings[i];
       const std::string field = Item("couplings", i);
@@ -183,8 +212,8 @@ class Resolver {
           v_.Add(field + ".stiffness_nm_per_rad", FormatDouble(c.stiffness_nm_per_rad),
                  "0 with stages: a clutch damper's stiffness and damping are its stages'");
         }
-        CheckStages(field + ".drive_stages", c.drive_stages);
-        CheckStages(field + ".coast_stages", c.coast_stages);
+        internal::CheckClutchStages(field + ".drive_stages", c.drive_stages, &v_);
+        internal::CheckClutchStages(field + ".coast_stages", c.coast_stages, &v_);
       } else if (k_ok && c_ok && c.stiffness_nm_per_rad == 0.0 && c.damping_nm_s_per_rad == 0.0) {
         v_.Add(field + ".stiffness_nm_per_rad", "0 with no damping and no stages",
                "> 0: a shaft needs a stiffness or a damping, a clutch damper its stages");
@@ -207,6 +236,7 @@ class Resolver {
   }
 
   void CheckMeshes() {
+    RequireDistinctNames("meshes", d_.meshes);
     radii_.resize(d_.meshes.size());
     for (std::size_t i = 0; i < d_.meshes.size(); ++i) {
       const DrivelineMesh& m = d_.meshes[i];
@@ -239,7 +269,7 @@ class Resolver {
     while (!todo.empty()) {
       const int at = todo.front();
       todo.pop();
-      for (const Edge& e : edges_) {
+      for (Edge& e : edges_) {
         if (e.a != at && e.b != at) continue;
         const int other = e.a == at ? e.b : e.a;
         const bool known = e.factor > 0.0;
@@ -248,7 +278,8 @@ class Resolver {
           reached[other] = true;
           out_.ratio[other] = ratio;
           todo.push(other);
-        } else if (known && std::abs(ratio - out_.ratio[other]) > 1e-9 * std::abs(out_.ratio[other])) {
+        } else if (known && !e.reported && std::abs(ratio - out_.ratio[other]) > 1e-9 * std::abs(out_.ratio[other])) {
+          e.reported = true;  // once, not again from its other end
           v_.Add(e.field, "a ratio of " + FormatDouble(ratio) + " for '" + d_.bodies[other].name +
                  "', " + FormatDouble(out_.ratio[other]) + " by another path",
                  "ratios that agree around every loop (this train would lock)");
@@ -289,10 +320,17 @@ class Resolver {
     double inverse = 0.0;
     for (std::size_t i = 0; i < w.size(); ++i) inverse += w[i] * w[i] / s.mass[i][i];
     role.effective_mass = 1.0 / inverse;
-    double largest = 0.0;
-    for (const double x : w) largest = std::max(largest, std::abs(x));
+    double turning = 0.0;  // the largest entry on an angle
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      if (rotation_[i]) turning = std::max(turning, std::abs(w[i]));
+    }
     for (const std::optional<double>& stop : {upper, lower}) {
-      if (stop && *stop != 0.0) scale_ = std::max(scale_, std::abs(*stop) / largest);
+      if (!stop || *stop == 0.0) continue;
+      if (turning > 0.0) {
+        scale_ = std::max(scale_, std::abs(*stop) / turning);
+      } else {
+        translation_scale_ = std::max(translation_scale_, std::abs(*stop));
+      }
     }
     s.clearances.push_back({std::move(name), w, upper, lower, k, c});
     out_.elements.push_back(role);
@@ -319,11 +357,13 @@ class Resolver {
         out_.rotation_coordinate[i] = s.size();
         s.coordinates.push_back(b.name);
         masses.push_back(b.inertia_kg_m2);
+        rotation_.push_back(true);
       }
       if (b.bearing) {
         out_.bearing_coordinate[i] = s.size();
         s.coordinates.push_back(b.name + ".y");
         masses.push_back(b.bearing->mass_kg);
+        rotation_.push_back(false);
       }
     }
     const int size = s.size();
@@ -501,13 +541,14 @@ class Resolver {
     BuildCouplings();
     BuildBearings();
     CheckFreeRotation();
-    out_.coordinate_scale = scale_ > 0.0 ? scale_ : 1.0;
+    out_.coordinate_scale = scale_ > 0.0 ? scale_ : translation_scale_ > 0.0 ? translation_scale_ : 1.0;
   }
 
   struct Edge {
     int a, b;
     double factor;  // r_b = r_a * factor; 0 when a radius is bad
     std::string field;
+    bool reported = false;
   };
 
   const DrivelineModel& d_;
@@ -515,14 +556,16 @@ class Resolver {
   std::map<std::string, int> index_;
   std::vector<Edge> edges_;
   std::vector<std::pair<double, double>> radii_;
+  const SystemLimits& limits_;
   ResolvedDriveline out_;
-  double scale_ = 0.0;
+  std::vector<bool> rotation_;  // per coordinate: an angle (else a bearing's translation)
+  double scale_ = 0.0, translation_scale_ = 0.0;
 };
 
 }  // namespace
 
-ResolvedDriveline ResolveDriveline(const DrivelineModel& driveline) {
-  return Resolver(driveline).Run();
+ResolvedDriveline ResolveDriveline(const DrivelineModel& driveline, const SystemLimits& limits) {
+  return Resolver(driveline, limits).Run();
 }
 
 double DrivelineStrobeTolerance(const ResolvedDriveline& resolved, const SolverOptions& solver) {

@@ -121,10 +121,10 @@ SystemSteadyResult SolveSystemSteadyState(const SystemModel& system,
   // plain iteration (the definition of this result) only reaches attracting ones.
   const bool check_stability = result.converged() && result.newton_steps > 0;
   const bool average = !result.converged() && options.average_periods > 0;
-  if (average) result.averaged_periods = options.average_periods;
   const RunOutcome described = internal::DescribeSystemOrbit(
       propagator.get(), length, average ? options.average_periods : k, &phase,
       (options.compute_floquet || check_stability) && result.converged(), cancel, &result);
+  if (described == RunOutcome::kCompleted && average) result.averaged_periods = options.average_periods;
   if (described != RunOutcome::kCompleted) {
     result.outcome = FromRun(described);
     result.message = described == RunOutcome::kCancelled ? "cancelled by the caller"

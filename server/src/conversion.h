@@ -132,6 +132,10 @@ core::SystemSteadyOptions ToDrivelineSteadyOptions(const v1::SteadyOptions& opti
 void ToProto(const core::SystemModel& system, v1::SystemSpec* out);
 core::SystemSteadyResult SystemResultFromProto(const v1::SystemSteadyResult& result);
 void ToProto(const core::DrivelineResult& result, v1::DrivelineResult* out);
+// The driveline's results of a system result, when it has metrics for each of the resolved
+// system's coordinates and elements (converged or averaged); nothing otherwise.
+void AddDrivelineResult(const core::DrivelineModel& driveline, const core::ResolvedDriveline& resolved,
+                        const v1::SystemSteadyResult& result, v1::DrivelineResult* out);
 
 // The dynamics requests (conversion_dynamics.cc). Unset optional fields take core's
 // defaults; the solver and initial state (the guess, the start) come from the model.

@@ -207,4 +207,15 @@ void ToProto(const core::DrivelineResult& r, v1::DrivelineResult* out) {
   out->set_rattle_index(r.rattle_index);
 }
 
+void AddDrivelineResult(const core::DrivelineModel& driveline, const core::ResolvedDriveline& resolved,
+                        const v1::SystemSteadyResult& result, v1::DrivelineResult* out) {
+  const bool metrics = result.converged() || (result.outcome() == v1::STEADY_OUTCOME_NOT_CONVERGED &&
+                                              result.averaged_periods() > 0);
+  if (!metrics || result.coordinates_size() != resolved.system.size() ||
+      result.clearances_size() != static_cast<int>(resolved.system.clearances.size())) {
+    return;
+  }
+  ToProto(core::DescribeDriveline(driveline, resolved, SystemResultFromProto(result)), out);
+}
+
 }  // namespace gearrattle::server

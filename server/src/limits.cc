@@ -125,6 +125,12 @@ void CheckSystemSteadyLimits(const core::SystemSteadyOptions& options,
     Exceeded("options.max_periods", "options.max_periods", std::to_string(options.max_periods),
              std::to_string(limits.max_periods));
   }
+  // The averaging walks that many periods more, with the metrics observer on each.
+  const std::int64_t walked = std::int64_t{options.max_periods} + options.average_periods;
+  if (walked > limits.max_periods) {
+    Exceeded("options.average_periods", "options.max_periods + options.average_periods",
+             std::to_string(walked), std::to_string(limits.max_periods));
+  }
 }
 
 void CheckSystemSweepLimits(const core::SweepAxis& inner, const core::SweepAxis* outer,

@@ -42,8 +42,10 @@ SystemSteadyLookup SolveSystemThroughCache(SingleFlightCache* cache, const std::
   CachedComputation computation;
   computation.compute = [&]() -> SingleFlightCache::Computed {
     const core::SystemSteadyResult result = solve(cancel);
-    // Averaged metrics are as deterministic as an orbit's: stored too.
-    return {Encode(result), result.converged() || result.averaged_periods > 0};
+    // Averaged metrics are as deterministic as an orbit's: stored too (a cancelled or
+    // failed averaging has none: its outcome is not kNotConverged).
+    const bool averaged = result.outcome == core::SteadyOutcome::kNotConverged && result.averaged_periods > 0;
+    return {Encode(result), result.converged() || averaged};
   };
   computation.open = [&](const std::string& bytes) {
     lookup.result.Clear();

@@ -109,7 +109,7 @@ class DrivelineSteadyStateCall final : public SteadyCall {
       : SteadyCall(service, "SteadyState", response) {
     Start([&] {
       driveline_ = FromProto(request.driveline());
-      resolved_ = core::ResolveDriveline(driveline_);
+      resolved_ = core::ResolveDriveline(driveline_, this->service()->limits.system);
       system_ = resolved_.system;
       core::ValidateSystem(system_, this->service()->limits.system);
       SetSteadyOptions(ToDrivelineSteadyOptions(request.options(), request.driveline(), resolved_));
@@ -119,10 +119,8 @@ class DrivelineSteadyStateCall final : public SteadyCall {
  private:
   void Complete(v1::SteadyStateResponse* response) override {
     ToProto(system_, response->mutable_resolved_system());
-    const v1::SystemSteadyResult& result = response->system_result();
-    if (!result.converged() && result.averaged_periods() == 0) return;
-    ToProto(core::DescribeDriveline(driveline_, resolved_, SystemResultFromProto(result)),
-            response->mutable_driveline_result());
+    AddDrivelineResult(driveline_, resolved_, response->system_result(),
+                       response->mutable_driveline_result());
   }
 
   core::DrivelineModel driveline_;

@@ -160,7 +160,7 @@ class DrivelineSweep {
 
   core::SystemSweepPlan MakePlan(const v1::SweepRequest& request) {
     const core::DrivelineModel base = FromProto(request.driveline());
-    const core::ResolvedDriveline resolved = core::ResolveDriveline(base);  // the base point is valid
+    const core::ResolvedDriveline resolved = core::ResolveDriveline(base, service_->limits.system);  // the base point is valid
     core::ValidateSystem(resolved.system, service_->limits.system);
     spec_ = request.driveline();
     options_ = request.options();
@@ -195,7 +195,7 @@ class DrivelineSweep {
     core::ResolvedDriveline resolved;
     core::SystemSteadyOptions steady = inputs.steady;
     try {
-      resolved = core::ResolveDriveline(*inputs.driveline);
+      resolved = core::ResolveDriveline(*inputs.driveline, service_->limits.system);
       core::ValidateSystem(resolved.system, service_->limits.system);
       // The tolerance follows the point's own coordinate scale (a backlash may vary).
       steady = ToDrivelineSteadyOptions(options_, spec_, resolved);
@@ -206,11 +206,7 @@ class DrivelineSweep {
       return true;
     }
     if (!SolveThroughCache(service_, resolved.system, steady, cancel, point, next_start)) return false;
-    const v1::SystemSteadyResult& result = point->system_result();
-    if (result.converged() || result.averaged_periods() > 0) {
-      ToProto(core::DescribeDriveline(*inputs.driveline, resolved, SystemResultFromProto(result)),
-              point->mutable_driveline_result());
-    }
+    AddDrivelineResult(*inputs.driveline, resolved, point->system_result(), point->mutable_driveline_result());
     return true;
   }
 

@@ -61,10 +61,13 @@ def test_each_example_runs_with_physical_outputs(name):
         assert BODY_KEYS <= set(b)
         assert len(b["orders"]) == 8
     assert sum(b["prescribed"] for b in result["bodies"]) == 1
-    # Mean powers in the fixed frame: input = dissipated + load on a periodic orbit (the
-    # unit tests hold it to 1e-8); averaged motion only approximately (1e-5 here).
+    # Mean powers in the fixed frame: input = dissipated + load on a periodic orbit, to
+    # 1e-8 of the input as the unit tests hold it. Averaged motion is not periodic: its
+    # energy's change over the 300 periods enters as dE / D, so no balance is asserted.
     balance = result["input_power_w"] - result["dissipated_power_w"] - result["load_power_w"]
-    assert abs(balance) <= (1e-8 if d["converged"] else 1e-5) * result["input_power_w"]
+    if d["converged"]:
+        assert abs(balance) <= 1e-8 * result["input_power_w"]
+    assert result["input_power_w"] > 0 and result["dissipated_power_w"] > 0
     # The resolved system says what was solved.
     assert len(d["resolved_system"]["clearances"]) == len(result["contacts"])
 

@@ -13,6 +13,7 @@
 
 #include "driveline_test_models.h"
 #include "gearrattle/driveline.h"
+#include "gearrattle/driveline_parameter.h"
 #include "gearrattle/model.h"
 #include "gearrattle/steady_state.h"
 #include "gearrattle/system_simulate.h"
@@ -335,7 +336,9 @@ TEST(Driveline, CoupledLooseGearsTendToTheIndependentOnesAsTheCountershaftStiffe
     EXPECT_LT(error, 0.5 * previous);  // it converges
     previous = error;
   }
-  EXPECT_LT(previous, 1e-2);
+  // At 10^4 times the gear's inertia the inverse-inertia trend (3.0e-2 at 10) puts it
+  // near 3e-5 (measured 3.7e-5).
+  EXPECT_LT(previous, 1e-4);
 }
 
 std::vector<std::string> Fields(const DrivelineModel& d) {
@@ -402,12 +405,27 @@ TEST(Driveline, BadDrivelinesNameTheField) {
   d.meshes[2].driver_teeth = 0;
   EXPECT_TRUE(Names(d, "driveline.meshes[2].driver_base_radius_m"));
 
+  d = NeutralRattle();
+  d.meshes[2].name = "1st";
+  EXPECT_TRUE(Names(d, "driveline.meshes[2].name"));  // two meshes of one name
+
+  d = NeutralRattle();
+  d.bodies[5].name = "clutch damper drive stage 2";  // a body is no contact...
+  d.meshes[3].name = "clutch damper drive stage 2";  // ...but a mesh of a stage's name is
+  d.meshes[3].driven = "clutch damper drive stage 2";
+  EXPECT_TRUE(Names(d, "driveline.meshes"));
+
+  d = NeutralRattle();
+  for (int i = 0; i < 40; ++i) d.bodies.push_back(Body("spare " + std::to_string(i), 1e-3));
+  EXPECT_TRUE(Names(d, "driveline.bodies"));  // more coordinates than a system may hold
+
   // A loop whose ratios disagree: a second mesh from the input shaft to the 3rd gear.
   d = NeutralRattle();
   // The walk from the flywheel reaches the 3rd gear through the new mesh first; the 3rd
   // gear's own mesh closes the loop and is named.
   d.meshes.push_back(Mesh("loop", "input shaft", "3rd gear", 20, 21, 50e-6));
   EXPECT_TRUE(Names(d, "driveline.meshes[3]"));
+  EXPECT_EQ(Fields(d).size(), 1u);  // once, not from both of its ends
 }
 
 // Without a prescribed body the driveline turns freely: refused with the reason, one
@@ -446,6 +464,37 @@ TEST(Driveline, AFreelyTurningDrivelineIsRefusedWithTheReason) {
   }
   d.bodies[0].drive_torque_nm = resisting;
   EXPECT_NE(Requirement(d).find("neutral angle"), std::string::npos);
+}
+
+// A sweep's path: by index or name, to its canonical form, setting only its number; a path
+// that is not a number of this driveline is refused naming the field.
+TEST(DrivelineParameter, ParsesPathsAndSetsOnlyTheirNumber) {
+  const DrivelineModel d = NeutralRattle();
+  const DrivelineParameter stage =
+      DrivelineParameter::Parse("couplings[clutch damper].drive_stages[1].stiffness_nm_per_rad", d, "inner");
+  EXPECT_EQ(stage.path(), "couplings[0].drive_stages[1].stiffness_nm_per_rad");
+  const DrivelineModel stiffer = stage.At(d, 900.0);
+  EXPECT_EQ(stiffer.couplings[0].drive_stages[1].stiffness_nm_per_rad, 900.0);
+  EXPECT_EQ(stiffer.couplings[0].coast_stages[1].stiffness_nm_per_rad, 600.0);  // untouched
+  EXPECT_EQ(DrivelineParameter::Parse("excitation.speed_rpm", d, "inner").At(d, 950.0).excitation.speed_rpm, 950.0);
+  EXPECT_EQ(DrivelineParameter::Parse("bodies[3].drag_torque_nm", d, "inner").At(d, 0.2).bodies[3].drag_torque_nm, 0.2);
+  EXPECT_EQ(DrivelineParameter::Parse("meshes[2nd].half_backlash_m", d, "inner").path(), "meshes[2].half_backlash_m");
+
+  DrivelineModel given = d;
+  given.meshes[0].damping_n_s_per_m = 500.0;
+  for (const auto& [path, model] : {std::pair{"bodies[99999999999999999999].drag_torque_nm", d},
+                                    std::pair{"bodies[6].drag_torque_nm", d},
+                                    std::pair{"bodies[flywheel].mass", d},
+                                    std::pair{"couplings[0].drive_stages[2].knee_rad", d},
+                                    std::pair{"meshes[0].damping_ratio", given},
+                                    std::pair{"frequency_hz", d}}) {
+    try {
+      DrivelineParameter::Parse(path, model, "inner.system_parameter");
+      ADD_FAILURE() << path << " accepted";
+    } catch (const InvalidInputError& e) {
+      EXPECT_EQ(e.violations().at(0).field, "inner.system_parameter") << path;
+    }
+  }
 }
 
 }  // namespace

@@ -171,7 +171,7 @@ class Client(DynamicsCalls):
             lambda: self._stub.SteadyState(request, timeout=self.timeout_s))
         return driveline_result(response)
 
-    def driveline_sweep(self, driveline, param, values=None, from_=None, to=None, steps=None,
+    def driveline_sweep(self, driveline, param, values=None, from_=None, to=None, steps=11,
                         continuation="none", timeout_s=None, **inputs):
         """One Sweep of a driveline over a path in it (docs/drivelines.md: "speed_rpm",
         "excitation_scale", "bodies[I].drag_torque_nm", "couplings[I].drive_stages[J].

@@ -143,8 +143,8 @@ struct ResolvedDriveline {
   std::array<std::complex<double>, 9> prescribed_angle{};
   double omega_rad_s = 0.0;                // w
   // The coordinates' scale: over the elements, the largest stop distance over its
-  // direction's largest entry (how far a coordinate moves to reach a stop: b / R for a
-  // mesh, in rad). The system's own length scale is the stops' (a mesh's b, in m), too
+  // direction's largest entry on a rotation (how far an angle moves to reach a stop: b / R
+  // for a mesh, in rad; a bearing's play only when no element turns a body). The system's own length scale is the stops' (a mesh's b, in m), too
   // small a tolerance for angles of a few mrad.
   double coordinate_scale = 1.0;
 };
@@ -162,8 +162,10 @@ double DrivelineStrobeTolerance(const ResolvedDriveline& resolved, const SolverO
 // softer than the one before it, an excitation body not in the driveline, a torque on
 // the prescribed body, orders outside 1..8, and a driveline that turns freely (no
 // prescribed body): with unbalanced mean torques its speed drifts; balanced, its neutral
-// angle has no steady state (not supported yet).
-ResolvedDriveline ResolveDriveline(const DrivelineModel& driveline);
+// angle has no steady state (not supported yet). A driveline larger than `limits` allow
+// (its coordinates, its elements) is refused before anything is built.
+ResolvedDriveline ResolveDriveline(const DrivelineModel& driveline,
+                                   const SystemLimits& limits = SystemLimits{});
 
 // The metrics of one contact (a mesh, a clutch stage, a bearing's play), as the gear
 // pair's rattle metrics (docs/rattle.md): entries per second on each side, |g'| at entry,
