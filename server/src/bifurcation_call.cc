@@ -71,7 +71,7 @@ class BifurcationCall final : public DiagramCall {
 
 grpc::ServerWriteReactor<v1::DiagramPoint>* StartBifurcationCall(
     ServiceContext* service, const v1::BifurcationRequest& request) {
-  if (request.has_system()) return StartSystemBifurcationCall(service, request);
+  if (request.has_system() || request.has_driveline()) return StartSystemBifurcationCall(service, request);
   return new BifurcationCall(service, request);
 }
 

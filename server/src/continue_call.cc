@@ -76,7 +76,7 @@ class ContinueCall final : public PooledStreamCall<v1::ContinueResponse> {
 
 grpc::ServerWriteReactor<v1::ContinueResponse>* StartContinueCall(
     ServiceContext* service, const v1::ContinueRequest& request) {
-  if (request.has_system()) return StartSystemContinueCall(service, request);
+  if (request.has_system() || request.has_driveline()) return StartSystemContinueCall(service, request);
   return new ContinueCall(service, request);
 }
 

@@ -137,6 +137,31 @@ void ToProto(const core::DrivelineResult& result, v1::DrivelineResult* out);
 void AddDrivelineResult(const core::DrivelineModel& driveline, const core::ResolvedDriveline& resolved,
                         const v1::SystemSteadyResult& result, v1::DrivelineResult* out);
 
+// A driveline's resolved system as a SystemSpec (its solver; no start), under `limits`,
+// with the strobe tolerance its steady states take (DrivelineStrobeTolerance); throws
+// core::InvalidInputError naming the driveline's fields.
+struct ResolvedSystemRequest {
+  v1::SystemSpec system;
+  double strobe_tolerance = 0.0;
+};
+ResolvedSystemRequest ResolvedSystemSpec(const v1::DrivelineSpec& driveline, const core::SystemLimits& limits);
+// The request as given, or, when its `of` is a driveline, the same request with the
+// driveline's resolved system in `system` (and, for steady options that leave it unset,
+// the driveline's strobe tolerance): the system calls serve it so (Continue, Lyapunov,
+// Bifurcation; their answers in the system's terms, its coordinates named after the
+// bodies).
+template <class Request>
+Request WithResolvedSystem(const Request& request, const core::SystemLimits& limits) {
+  if (!request.has_driveline()) return request;
+  Request out = request;
+  ResolvedSystemRequest resolved = ResolvedSystemSpec(request.driveline(), limits);
+  *out.mutable_system() = std::move(resolved.system);
+  if constexpr (requires { out.options().has_x_tolerance_m(); }) {
+    if (!out.options().has_x_tolerance_m()) out.mutable_options()->set_x_tolerance_m(resolved.strobe_tolerance);
+  }
+  return out;
+}
+
 // The dynamics requests (conversion_dynamics.cc). Unset optional fields take core's
 // defaults; the solver and initial state (the guess, the start) come from the model.
 core::ShootingOptions ToShootingOptions(const v1::ShootingOptions& options,

@@ -123,6 +123,17 @@ void ToProto(const core::SystemModel& system, v1::SystemSpec* out) {
   }
 }
 
+ResolvedSystemRequest ResolvedSystemSpec(const v1::DrivelineSpec& driveline, const core::SystemLimits& limits) {
+  const core::ResolvedDriveline resolved = core::ResolveDriveline(FromProto(driveline), limits);
+  ResolvedSystemRequest out;
+  ToProto(resolved.system, &out.system);
+  *out.system.mutable_solver() = driveline.solver();
+  std::vector<core::FieldViolation> violations;
+  out.strobe_tolerance = core::DrivelineStrobeTolerance(resolved, FromProto(driveline.solver(), "driveline.solver", &violations));
+  if (!violations.empty()) throw core::InvalidInputError(std::move(violations));
+  return out;
+}
+
 core::SystemSteadyResult SystemResultFromProto(const v1::SystemSteadyResult& r) {
   core::SystemSteadyResult out;
   out.outcome = r.converged() ? core::SteadyOutcome::kConverged : core::SteadyOutcome::kNotConverged;

@@ -59,7 +59,7 @@ class LyapunovCall final : public PooledUnaryCall {
 grpc::ServerUnaryReactor* StartLyapunovCall(ServiceContext* service,
                                             const v1::LyapunovRequest& request,
                                             v1::LyapunovResponse* response) {
-  if (request.has_system()) return StartSystemLyapunovCall(service, request, response);
+  if (request.has_system() || request.has_driveline()) return StartSystemLyapunovCall(service, request, response);
   return new LyapunovCall(service, request, response);
 }
 

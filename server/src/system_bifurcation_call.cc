@@ -23,7 +23,7 @@ class SystemBifurcationCall final : public DiagramCall {
   SystemBifurcationCall(ServiceContext* service, const v1::BifurcationRequest& request)
       : DiagramCall(service) {
     Start([&] {
-      spec_ = ToSystemBifurcationSpec(request);
+      spec_ = ToSystemBifurcationSpec(WithResolvedSystem(request, this->service()->limits.system));
       core::ValidateSystem(spec_.system, this->service()->limits.system);
       core::ViolationCollector violations;
       spec_.CheckInto(&violations);

@@ -22,7 +22,7 @@ class SystemContinueCall final : public PooledStreamCall<v1::ContinueResponse> {
   SystemContinueCall(ServiceContext* service, const v1::ContinueRequest& request)
       : PooledStreamCall(service, "Continue", kQueuedMessages) {
     Start([&] {
-      spec_ = ToSystemContinuationSpec(request);
+      spec_ = ToSystemContinuationSpec(WithResolvedSystem(request, this->service()->limits.system));
       core::ValidateSystem(spec_.system, this->service()->limits.system);
       core::ValidateSystemContinuation(spec_);  // the system at both ends valid too
       CheckSystemContinuationLimits(spec_, this->service()->limits);

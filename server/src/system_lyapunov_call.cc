@@ -21,8 +21,9 @@ class SystemLyapunovCall final : public PooledUnaryCall {
                      v1::LyapunovResponse* response)
       : PooledUnaryCall(service, "Lyapunov"), response_(response) {
     Start([&] {
-      system_ = FromProto(request.system());
-      options_ = ToSystemLyapunovOptions(request.options(), request.system());
+      const v1::LyapunovRequest resolved = WithResolvedSystem(request, this->service()->limits.system);
+      system_ = FromProto(resolved.system());
+      options_ = ToSystemLyapunovOptions(resolved.options(), resolved.system());
       core::ValidateSystem(system_, this->service()->limits.system);
       core::ViolationCollector violations;
       options_.CheckInto(&violations, system_.size());

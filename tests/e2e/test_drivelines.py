@@ -149,3 +149,15 @@ def test_the_gearbox_coupled_mode_solves_the_gears_as_one_driveline():
     assert bodies["input shaft"]["prescribed"]
     table = cli("gearbox", "--file", gearbox, "--coupled")
     assert table.returncode == 0 and "total (coupled)" in table.stdout
+
+
+def test_lyapunov_and_continue_take_a_driveline_file():
+    path = os.path.join(EXAMPLES, "geared_rotor.json")
+    d = cli_json("lyapunov", "--driveline", path, "--transient-periods", 50, "--periods", 100, "--json")
+    assert len(d["exponents"]) == 6  # 2N: the pinion's angle and translation, the gear's angle
+    assert d["driveline"]["excitation"]["body"] == "motor"
+    completed = cli("continue", "--driveline", path, "--param", "excitation_scale", "--from", 1,
+                    "--to", 0.8, "--max-points", 4, "--json")
+    assert completed.returncode == 0, completed.stderr
+    lines = [json.loads(line) for line in completed.stdout.splitlines()]
+    assert len(lines) >= 2 and lines[0]["value"] == 1

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "gearrattle/driveline.h"
 #include "gearrattle/system_steady_state.h"
@@ -115,6 +116,65 @@ TEST(DrivelineSteadyState, RefusesBadDrivelinesNamingTheField) {
     EXPECT_EQ(answer.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << bad.field;
     EXPECT_THAT(BadRequestFields(answer.status), Contains(bad.field)) << answer.status.error_message();
   }
+}
+
+// Lyapunov, Continue and Bifurcation serve a driveline as its resolved system: the same
+// answer as the system's own request, bit for bit; a bad driveline is refused naming it.
+TEST(DrivelineDynamics, LyapunovAndContinueServeTheResolvedSystem) {
+  TestServer server;
+  const v1::DrivelineSpec spec = IdlerTrain();
+  v1::LyapunovRequest by_driveline;
+  *by_driveline.mutable_driveline() = spec;
+  by_driveline.mutable_options()->set_transient_periods(100);
+  by_driveline.mutable_options()->set_periods(200);
+  v1::LyapunovRequest by_system = by_driveline;
+  *by_system.mutable_system() = ResolvedSystemSpec(spec, core::SystemLimits{}).system;
+  v1::LyapunovResponse a, b;
+  grpc::ClientContext ca, cb;
+  ASSERT_TRUE(server.stub().Lyapunov(&ca, by_driveline, &a).ok());
+  ASSERT_TRUE(server.stub().Lyapunov(&cb, by_system, &b).ok());
+  ASSERT_EQ(a.result().exponents_size(), 4);  // 2N of the idler and the output
+  EXPECT_EQ(a.result().SerializeAsString(), b.result().SerializeAsString());
+  EXPECT_TRUE(b.cache_hit());  // the same key: the same system
+
+  // The branch of the train under its heavier load (the meshes in contact: a smooth orbit
+  // the corrector starts from at once), against the same request by its system.
+  v1::ContinueRequest branch;
+  *branch.mutable_driveline() = spec;
+  branch.mutable_driveline()->mutable_bodies(2)->set_load_torque_nm(2.0);
+  branch.mutable_continuation()->set_parameter(v1::SWEEP_PARAMETER_EXCITATION_SCALE);
+  branch.mutable_continuation()->set_start(1.0);
+  branch.mutable_continuation()->set_stop(0.9);
+  branch.mutable_continuation()->set_max_points(5);
+  grpc::ClientContext cc;
+  auto reader = server.stub().Continue(&cc, branch);
+  v1::ContinueResponse message;
+  std::vector<std::string> points;
+  while (reader->Read(&message)) {
+    if (message.has_point()) points.push_back(message.point().SerializeAsString());
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_GE(points.size(), 2u);
+  v1::ContinueRequest by_its_system = branch;
+  v1::ContinueRequest resolved = WithResolvedSystem(branch, core::SystemLimits{});
+  *by_its_system.mutable_system() = resolved.system();
+  *by_its_system.mutable_options() = resolved.options();  // the driveline's strobe tolerance
+  grpc::ClientContext cs;
+  auto again = server.stub().Continue(&cs, by_its_system);
+  std::vector<std::string> same;
+  while (again->Read(&message)) {
+    if (message.has_point()) same.push_back(message.point().SerializeAsString());
+  }
+  ASSERT_TRUE(again->Finish().ok());
+  EXPECT_EQ(same, points);
+
+  v1::LyapunovRequest bad = by_driveline;
+  bad.mutable_driveline()->mutable_excitation()->set_body("engine");
+  v1::LyapunovResponse refused;
+  grpc::ClientContext cr;
+  const grpc::Status status = server.stub().Lyapunov(&cr, bad, &refused);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(BadRequestFields(status), Contains("driveline.excitation.body"));
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "../system_json.h"
 #include "../system_request.h"
 #include "../text_table.h"
+#include "../driveline_file.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
 
@@ -31,6 +32,7 @@ struct BifurcationCommandOptions {
   std::string direction = "up";
   bool json = false;
   std::string system_file;  // empty: the gear pair
+  std::string driveline_file;
 };
 
 v1::DiagramDirection ParseDirection(const std::string& name) {
@@ -80,9 +82,11 @@ int RunBifurcation(const BifurcationCommandOptions& options, const GlobalOptions
     throw UsageError("--param is required (e.g. frequency_hz; `gearrattle describe` lists them)");
   }
   v1::BifurcationRequest request;
-  const bool is_system = !options.system_file.empty();
-  if (is_system) {
+  const bool is_system = !options.system_file.empty() || !options.driveline_file.empty();
+  if (!options.system_file.empty()) {
     *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  } else if (!options.driveline_file.empty()) {
+    *request.mutable_driveline() = DrivelineSpecFromFile(options.driveline_file, "--driveline");
   } else {
     *request.mutable_model() = ToModelSpec(options.inputs);
   }
@@ -147,6 +151,8 @@ Command AddBifurcationCommand(CLI::App* app, const GlobalOptions* global) {
   AddModelFlags(command, &options->inputs);
   AddLyapunovFlags(command, &options->inputs);
   AddAxisFlags(command, &options->axis, "", "Diagram axis");
+  command->add_option("--driveline", options->driveline_file,
+                      "a driveline as JSON (docs/drivelines.md), served as its resolved system");
   command->add_option("--system", options->system_file,
                       "a coupled system as JSON (docs/systems.md) instead of the gear pair; "
                       "--param frequency_hz, excitation_scale or a path (clearances[stop].upper, "

@@ -21,6 +21,7 @@
 #include "../system_json.h"
 #include "../system_request.h"
 #include "../text_table.h"
+#include "../driveline_file.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
 
@@ -38,6 +39,7 @@ struct ContinueCommandOptions {
   std::optional<double> max_step;
   std::optional<double> min_step;
   std::string system_file;
+  std::string driveline_file;
   bool json = false;
 };
 
@@ -48,12 +50,14 @@ v1::ContinueRequest BuildRequest(const ContinueCommandOptions& options) {
   v1::ContinueRequest request;
   if (!options.system_file.empty()) {
     *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  } else if (!options.driveline_file.empty()) {
+    *request.mutable_driveline() = DrivelineSpecFromFile(options.driveline_file, "--driveline");
   } else {
     *request.mutable_model() = ToModelSpec(options.inputs);
   }
   *request.mutable_options() = ToSteadyOptions(options.inputs);
   v1::ContinuationOptions* c = request.mutable_continuation();
-  if (request.has_system() && IsSystemParameterPath(options.parameter)) {
+  if ((request.has_system() || request.has_driveline()) && IsSystemParameterPath(options.parameter)) {
     c->set_system_parameter(options.parameter);
   } else {
     c->set_parameter(ParseSweepParameter(options.parameter, "--param"));
@@ -142,7 +146,7 @@ int RunContinue(const ContinueCommandOptions& options, const GlobalOptions& glob
     if (!message.has_point()) continue;
     const v1::BranchPoint& point = message.point();
     try {
-      if (options.json && request.has_system()) {
+      if (options.json && (request.has_system() || request.has_driveline())) {
         std::cout << SystemBranchPointToJson(point, name, params).dump() << '\n';
       } else if (options.json) {
         std::cout << BranchPointToJson(point, name, params).dump() << '\n';
@@ -216,6 +220,9 @@ Command AddContinueCommand(CLI::App* app, const GlobalOptions* global) {
                 "largest arclength step", "S");
   AddNumberFlag(command, "--min-step", &options->min_step, ParseFiniteDouble,
                 "smallest arclength step before the branch ends", "S");
+  command->add_option("--driveline", options->driveline_file,
+                      "a driveline as JSON (docs/drivelines.md), served as its resolved system: "
+                      "--param excitation_scale or a system path (its coordinates are the bodies)");
   command->add_option("--system", options->system_file,
                       "a coupled system as JSON (docs/systems.md) instead of the gear pair; "
                       "--param frequency_hz or excitation_scale");

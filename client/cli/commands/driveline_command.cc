@@ -12,9 +12,8 @@
 
 #include "../errors.h"
 #include "../exit_codes.h"
-#include "../json_file.h"
+#include "../driveline_file.h"
 #include "../json_output.h"
-#include "../message_json.h"
 #include "../model_flags.h"
 #include "../connection.h"
 #include "../output_stream.h"
@@ -194,7 +193,7 @@ int RunDrivelineSweep(const DrivelineCommandOptions& options, const GlobalOption
 
 int RunDriveline(const DrivelineCommandOptions& options, const GlobalOptions& global) {
   v1::SteadyStateRequest request;
-  MessageFromJson(ReadJsonFile(options.file, "--file"), request.mutable_driveline(), options.file);
+  *request.mutable_driveline() = DrivelineSpecFromFile(options.file, "--file");
   if (!options.sweep.empty()) return RunDrivelineSweep(options, global, request.driveline());
   *request.mutable_options() = ToSteadyOptions(options.inputs);
   auto stub = v1::GearRattle::NewStub(OpenChannel(global));

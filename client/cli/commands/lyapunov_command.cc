@@ -15,6 +15,8 @@
 #include "../system_json.h"
 #include "../system_request.h"
 #include "../text_table.h"
+#include "../driveline_file.h"
+#include "../message_json.h"
 #include "command.h"
 #include "gearrattle/v1/gearrattle.grpc.pb.h"
 
@@ -25,6 +27,7 @@ namespace {
 struct LyapunovCommandOptions {
   ModelInputs inputs;
   std::string system_file;
+  std::string driveline_file;
   bool json = false;
 };
 
@@ -61,9 +64,11 @@ void PrintTable(const v1::LyapunovResponse& response, std::ostream& out) {
 
 int RunLyapunov(const LyapunovCommandOptions& options, const GlobalOptions& global) {
   v1::LyapunovRequest request;
-  const bool system = !options.system_file.empty();
-  if (system) {
+  const bool system = !options.system_file.empty() || !options.driveline_file.empty();
+  if (!options.system_file.empty()) {
     *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
+  } else if (!options.driveline_file.empty()) {
+    *request.mutable_driveline() = DrivelineSpecFromFile(options.driveline_file, "--driveline");
   } else {
     *request.mutable_model() = ToModelSpec(options.inputs);
   }
@@ -72,7 +77,13 @@ int RunLyapunov(const LyapunovCommandOptions& options, const GlobalOptions& glob
   const v1::LyapunovResponse response = CallLyapunov(*stub, global, request);
 
   const v1::AttractorResult& result = response.result();
-  if (options.json) {
+  if (options.json && request.has_driveline()) {
+    // Served as its resolved system; the answer names the driveline it came from.
+    Json out = SystemLyapunovResponseToJson(response, v1::SystemSpec(), Json::object());
+    out.erase("system");
+    out["driveline"] = MessageToJson(request.driveline());
+    std::cout << out.dump() << '\n';
+  } else if (options.json) {
     const Json params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
     std::cout << (system ? SystemLyapunovResponseToJson(response, request.system(), params)
                          : LyapunovResponseToJson(response, params))
@@ -100,6 +111,8 @@ Command AddLyapunovCommand(CLI::App* app, const GlobalOptions* global) {
       "quasi_periodic, chaotic or not_settled; cached");
   AddModelFlags(command, &options->inputs);
   AddLyapunovFlags(command, &options->inputs);
+  command->add_option("--driveline", options->driveline_file,
+                      "a driveline as JSON (docs/drivelines.md), served as its resolved system");
   command->add_option("--system", options->system_file,
                       "a coupled system as JSON (docs/systems.md) instead of the gear pair: "
                       "all 2N exponents");
