@@ -54,8 +54,10 @@ class Resolver {
   // What the system may hold, before anything is sized by the driveline.
   void CheckSize() {
     std::size_t coordinates = d_.bodies.size(), elements = d_.meshes.size();
-    for (const DrivelineBody& b : d_.bodies) coordinates += b.bearing.has_value();
-    for (const DrivelineBody& b : d_.bodies) elements += b.bearing.has_value();
+    for (const DrivelineBody& b : d_.bodies) {
+      coordinates += b.bearing.has_value();
+      elements += b.bearing.has_value();
+    }
     for (const DrivelineCoupling& c : d_.couplings) elements += c.drive_stages.size() + c.coast_stages.size();
     // The prescribed body has no coordinate.
     if (coordinates > static_cast<std::size_t>(limits_.max_coordinates) + 1) {
@@ -85,18 +87,15 @@ class Resolver {
   // The names the system is built with ("<body>.y", "<coupling> drive stage 2", "<body>
   // bearing", the meshes') must not collide: its results are read back by them.
   void CheckGeneratedNames() {
-    for (const auto& [names, what] : {std::pair{&out_.system.coordinates, "coordinate"}}) {
-      std::map<std::string, int> seen;
-      for (const std::string& n : *names) {
-        if (!seen.emplace(n, 0).second) {
-          v_.Add("driveline.bodies", "a " + std::string(what) + " named '" + n + "' twice",
-                 "names that do not collide (a body's translation is '<body>.y')");
-        }
+    std::map<std::string, int> coordinates, contacts;
+    for (const std::string& n : out_.system.coordinates) {
+      if (!coordinates.emplace(n, 0).second) {
+        v_.Add("driveline.bodies", "a coordinate named '" + n + "' twice",
+               "names that do not collide (a body's translation is '<body>.y')");
       }
     }
-    std::map<std::string, int> seen;
     for (const ClearanceSpec& c : out_.system.clearances) {
-      if (!seen.emplace(c.name, 0).second) {
+      if (!contacts.emplace(c.name, 0).second) {
         v_.Add("driveline.meshes", "a contact named '" + c.name + "' twice",
                "names that do not collide (a clutch stage is '<coupling> drive stage <k>', a "
                "bearing's play '<body> bearing')");
@@ -480,18 +479,20 @@ class Resolver {
       const double ground_share = b.viscous_drag_to_mean_speed ? 0.0 : b.viscous_drag_nm_s * out_.nominal_speed_rad_s[i];
       s.forcing.mean[q] = b.drive_torque_nm - b.drag_torque_nm - b.load_torque_nm - ground_share;
       s.damping[q][q] += b.viscous_drag_nm_s;
-      // theta_i = r_i theta_p + phi_i: -J_i r_i theta_p'' - c_i r_i theta_p' on phi_i, with
-      // theta_p'' = A sin(psi) and theta_p' = -A / (j w) cos(psi).
-      for (const HarmonicSpec& h : e.acceleration_harmonics) {
-        const Phasor a = e.excitation_scale * h.amplitude * std::polar(1.0, h.phase_rad);
-        at_order(h.order)[q] += out_.ratio[i] * a * Phasor(-b.inertia_kg_m2, b.viscous_drag_nm_s / (h.order * w));
-      }
     }
     for (const HarmonicSpec& h : e.acceleration_harmonics) {
       const Phasor a = e.excitation_scale * h.amplitude * std::polar(1.0, h.phase_rad);
       const double jw = h.order * w;
       // theta_p = -A / (j w)^2 sin(psi) = Re(Q e^(i j w t)) with Q = i A e^(i phi) / (j w)^2.
       out_.prescribed_angle[h.order] += Phasor(0.0, 1.0) * a / (jw * jw);
+      // theta_i = r_i theta_p + phi_i: -J_i r_i theta_p'' - c_i r_i theta_p' on phi_i, with
+      // theta_p'' = A sin(psi) and theta_p' = -A / (j w) cos(psi).
+      for (std::size_t i = 0; i < d_.bodies.size(); ++i) {
+        const int q = out_.rotation_coordinate[i];
+        if (q < 0) continue;
+        const DrivelineBody& b = d_.bodies[i];
+        at_order(h.order)[q] += out_.ratio[i] * a * Phasor(-b.inertia_kg_m2, b.viscous_drag_nm_s / jw);
+      }
     }
     for (const DrivelineTorque& t : e.torques) {
       const int q = out_.rotation_coordinate[index_.at(t.body)];

@@ -27,8 +27,6 @@ Coefficients Derivative(const Coefficients& q, double w, int n) {
   return out;
 }
 
-Coefficients Zero() { return Coefficients{}; }
-
 DrivelineContactResult Contact(const DrivelineModel& d, const DrivelineElement& role,
                                const ClearanceMetrics& m, double duration) {
   DrivelineContactResult c;
@@ -83,7 +81,7 @@ DrivelineResult DescribeDriveline(const DrivelineModel& d, const ResolvedDriveli
   const Coefficients theta_p_rate = Derivative(theta_p, w, 1);
   const double prescribed_speed = r.prescribed >= 0 ? r.nominal_speed_rad_s[r.prescribed] : 0.0;
   // The harmonic torques' coefficients per body: T sin(k w t + phi) = Re(-i T e^(i phi) e^(i k w t)).
-  std::vector<Coefficients> torque(d.bodies.size(), Zero());
+  std::vector<Coefficients> torque(d.bodies.size(), Coefficients{});
   for (const DrivelineTorque& t : d.excitation.torques) {
     for (std::size_t i = 0; i < d.bodies.size(); ++i) {
       if (d.bodies[i].name != t.body) continue;
@@ -101,7 +99,7 @@ DrivelineResult DescribeDriveline(const DrivelineModel& d, const ResolvedDriveli
     body.nominal_speed_rpm = r.nominal_speed_rad_s[i] * 60.0 / (2.0 * std::numbers::pi);
     body.prescribed = static_cast<int>(i) == r.prescribed;
     const int q = r.rotation_coordinate[i];
-    const Coefficients phi = q >= 0 ? result.coordinates[q].fourier_coefficients : Zero();
+    const Coefficients phi = q >= 0 ? result.coordinates[q].fourier_coefficients : Coefficients{};
     if (q >= 0) {
       const CoordinateMetrics& c = result.coordinates[q];
       body.relative_max_rad = c.max;

@@ -175,6 +175,8 @@ void SystemOrbitObserver::Finish(SystemSteadyResult* result) const {
     }
     c.rms = std::sqrt(square_integral_(i) / duration_);
     c.velocity_rms = std::sqrt(velocity_square_integral_(i) / duration_);
+    // The amplitudes as they always were (|2 I| / D, not |Q_k|, which may differ in the
+    // last bit): pinned references hold them to the bit.
     const double share = 1.0 / duration_;
     c.fourier_amplitudes[0] = std::abs(fourier_integral_(i, 0)) / duration_;
     c.fourier_coefficients[0] = share * fourier_integral_(i, 0);

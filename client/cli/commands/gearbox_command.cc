@@ -97,8 +97,11 @@ v1::DrivelineSpec CoupledDriveline(const GearboxCommandOptions& options, const v
   for (int i = 0; i < request.gears_size(); ++i) {
     const v1::GearboxGear& gear = request.gears(i);
     const Json p = FullParams(defaults, gear.model(), request.options());
-    const Json this_shaft = {p["shaft_speed_rpm"], p["firing_order"], p["acceleration_harmonic"],
-                             p["excitation_scale"], p["module_mm"], p["mesh_stiffness"], p["damping_ratio"]};
+    Json this_shaft = Json::object();
+    for (const char* key : {"shaft_speed_rpm", "firing_order", "acceleration_harmonic", "excitation_scale",
+                            "module_mm", "mesh_stiffness", "damping_ratio"}) {
+      this_shaft[key] = p[key];
+    }
     if (i == 0) shaft = this_shaft;
     if (this_shaft != shaft) {
       throw UsageError("--coupled: gear '" + gear.name() + "' has its own shaft speed, firing order, "
@@ -130,16 +133,16 @@ v1::DrivelineSpec CoupledDriveline(const GearboxCommandOptions& options, const v
   constant->set_driven("countershaft");
   constant->set_driver_teeth(options.input_teeth);
   constant->set_driven_teeth(options.countershaft_teeth);
-  constant->set_module_mm(shaft[4].get<double>());
+  constant->set_module_mm(shaft["module_mm"].get<double>());
   constant->set_half_backlash_m(options.constant_mesh_backlash);
-  constant->set_mesh_stiffness_n_per_m(options.constant_mesh_stiffness.value_or(shaft[5].get<double>()));
-  constant->set_damping_ratio(shaft[6].get<double>());
+  constant->set_mesh_stiffness_n_per_m(options.constant_mesh_stiffness.value_or(shaft["mesh_stiffness"].get<double>()));
+  constant->set_damping_ratio(shaft["damping_ratio"].get<double>());
   v1::DrivelineExcitation* e = d.mutable_excitation();
   e->set_body("input shaft");
-  e->set_speed_rpm(shaft[0].get<double>() * ratio);
-  e->set_firing_order(shaft[1].get<double>() / ratio);
-  e->set_excitation_scale(shaft[3].get<double>());
-  for (const Json& h : shaft[2]) {
+  e->set_speed_rpm(shaft["shaft_speed_rpm"].get<double>() * ratio);
+  e->set_firing_order(shaft["firing_order"].get<double>() / ratio);
+  e->set_excitation_scale(shaft["excitation_scale"].get<double>());
+  for (const Json& h : shaft["acceleration_harmonic"]) {
     v1::Harmonic* a = e->add_acceleration_harmonics();
     a->set_order(h["order"].get<int>());
     a->set_amplitude(h["amplitude"].get<double>() * ratio);
