@@ -14,10 +14,14 @@ Message Merged(const Message& defaults, const Message& given) {
   return merged;
 }
 
-// A coupled system has no server defaults: its file is complete as given.
+// A coupled system and a driveline have no server defaults: their files are complete as
+// given (and writing the model in would replace them in the request's oneof).
 template <typename Request>
 void MergeModel(const v1::DescribeResponse& d, Request* request) {
   if (request->has_system()) return;
+  if constexpr (requires { request->has_driveline(); }) {
+    if (request->has_driveline()) return;
+  }
   *request->mutable_model() = MergeOverDefaults(d, request->model());
 }
 

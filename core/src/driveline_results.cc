@@ -106,6 +106,8 @@ DrivelineResult DescribeDriveline(const DrivelineModel& d, const ResolvedDriveli
       body.relative_min_rad = c.min;
       body.relative_rms_rad = c.rms;
       body.relative_speed_rms_rad_s = c.velocity_rms;
+      body.relative_speed_max_rad_s = c.velocity_max;
+      body.relative_speed_min_rad_s = c.velocity_min;
     }
     const double ratio = r.ratio[i];
     Coefficients theta{};

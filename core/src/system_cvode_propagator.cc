@@ -52,12 +52,16 @@ class SystemOde final : public OdeSystem {
   }
   RegionKey region() const { return key_; }
 
-  void RightHandSide(double t, const double* y, double* y_dot) const override {
+  // q'' of a state (y: q then q') in the current region.
+  Eigen::VectorXd Acceleration(double t, const double* y) const {
     const Eigen::Map<const Eigen::VectorXd> q(y, n_), v(y + n_, n_);
-    Eigen::Map<Eigen::VectorXd>(y_dot, n_) = v;
-    Eigen::Map<Eigen::VectorXd>(y_dot + n_, n_) =
-        dynamics_->inverse_mass() * dynamics_->Force(t) + current_->offset - current_->k * q -
-        current_->c * v;
+    return dynamics_->inverse_mass() * dynamics_->Force(t) + current_->offset - current_->k * q -
+           current_->c * v;
+  }
+
+  void RightHandSide(double t, const double* y, double* y_dot) const override {
+    Eigen::Map<Eigen::VectorXd>(y_dot, n_) = Eigen::Map<const Eigen::VectorXd>(y + n_, n_);
+    Eigen::Map<Eigen::VectorXd>(y_dot + n_, n_) = Acceleration(t, y);
     if (!tangent_) return;
     const int d = 2 * n_;
     const Eigen::Map<const Eigen::MatrixXd> phi(y + d, d, d);
@@ -310,6 +314,22 @@ bool SystemCvodePropagator::DeliverStep(double time_origin, double tau0, double 
       observer->OnTurningPoint(time_origin + tau, index,
                                c.dot(Eigen::Map<const Eigen::VectorXd>(s.data(), n_)), r0 > 0.0);
     }
+    // The rates' turning points: sign changes of q_i'' over the step, the acceleration
+    // taken from the equations at the dense output's state.
+    const SystemOde& ode = odes_[active_];
+    const Eigen::VectorXd a0 = ode.Acceleration(tau0, y0.data()), a1 = ode.Acceleration(tau1, y1.data());
+    for (int i = 0; i < n_; ++i) {
+      if (!(a0(i) * a1(i) < 0.0)) continue;
+      std::vector<double> s;
+      const double tau = FindSignChange(
+          [&](double t) {
+            Interpolate(t, &s);
+            return ode.Acceleration(t, s.data())(i);
+          },
+          tau0, tau1, a0(i), a1(i), TimeTolerance(tau1));
+      if (!Interpolate(tau, &s)) return false;
+      observer->OnRateTurningPoint(time_origin + tau, i, s[static_cast<std::size_t>(n_) + static_cast<std::size_t>(i)]);
+    }
   }
   return true;
 }
@@ -342,7 +362,7 @@ RunOutcome SystemCvodePropagator::Advance(std::int64_t period_index, double tau_
     state->v = Eigen::Map<const Eigen::VectorXd>(at.data() + n_, n_);
     ++statistics_.segments;
     if (observer == nullptr) return;
-    observer->OnArc(ode.region(), time_origin + arc_start, time_origin + tau, state->q);
+    observer->OnArc(ode.region(), time_origin + arc_start, time_origin + tau, state->q, state->v);
     if (tangent) observer->OnTransition(Eigen::Map<const Eigen::MatrixXd>(at.data() + d, d, d));
   };
   for (;;) {

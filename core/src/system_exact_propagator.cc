@@ -187,10 +187,12 @@ class SystemExactPropagator final : public SystemPropagator {
                                    const ArcPoint& right, int depth);
   double LocateZero(const SystemArc& arc, const ArcFunctional& f, double offset, double sign,
                     int n, const ArcPoint& left, const ArcPoint& right, double tau0);
-  // The turning points of every coordinate in [left, right].
+  // The turning points of every coordinate and gap in [left, right], and those of every
+  // coordinate's rate.
   void ReportTurningPoints(const SystemArc& arc, const ArcPoint& left, const ArcPoint& right,
                            double time_origin, SystemObserver* observer);
-  void TurningPointsIn(const SystemArc& arc, int coordinate, const ArcFunctional& f,
+  // Those of f^(order) (order 0: f itself, 1: its rate), reported as `index`'s.
+  void TurningPointsIn(const SystemArc& arc, int index, int order, const ArcFunctional& f,
                        const ArcPoint& left, const ArcPoint& right, double time_origin,
                        SystemObserver* observer, int depth);
   const Crossing& Scan(const SystemArc& arc, std::vector<Watched>& watched, double s_max,
@@ -339,32 +341,43 @@ std::optional<double> SystemExactPropagator::CrossingIn(const SystemArc& arc, co
   return CrossingIn(arc, w, middle, right, depth + 1);
 }
 
-void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int coordinate,
+void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int index, int order,
                                             const ArcFunctional& f, const ArcPoint& left,
                                             const ArcPoint& right, double time_origin,
                                             SystemObserver* observer, int depth) {
+  // g = f^(order): its turning points are the zeros of g' = f^(order + 1).
   const double h = right.s - left.s;
-  const double rate_left = arc.Value(f, left, 1), rate_right = arc.Value(f, right, 1);
-  const double curvature_left = arc.Value(f, left, 2), curvature_right = arc.Value(f, right, 2);
+  const double rate_left = arc.Value(f, left, order + 1), rate_right = arc.Value(f, right, order + 1);
+  const double curvature_left = arc.Value(f, left, order + 2),
+               curvature_right = arc.Value(f, right, order + 2);
+  // The rounding of g': from c^T q' and its increments for a position, from the sums
+  // themselves (bounded by their terms' moduli) for a rate, whose q'' has no start value.
+  const double rounding =
+      order == 0 ? RoundingOf({f.rate0, rate_left, rate_right})
+                 : RoundingOf({rate_left, rate_right, arc.DerivativeBound(f, left, 2, 0.0)});
   if (KeepsSign(rate_left, curvature_left, rate_right, curvature_right, h,
-                arc.DerivativeBound(f, left, 5, h), RoundingOf({f.rate0, rate_left, rate_right}))) {
+                arc.DerivativeBound(f, left, order + 5, h), rounding)) {
     return;
   }
   const bool simple = CannotVanish(curvature_left, curvature_right, h,
-                                   arc.DerivativeBound(f, left, 4, h));
+                                   arc.DerivativeBound(f, left, order + 4, h));
   if (simple || depth >= kMaxSubdivisions ||
-      BelowResolution(curvature_left, h, [&] { return arc.DerivativeBound(f, left, 3, h); },
-                      RoundingOf({f.rate0, rate_left, rate_right}))) {
+      BelowResolution(curvature_left, h, [&] { return arc.DerivativeBound(f, left, order + 3, h); },
+                      rounding)) {
     if (!(rate_left * rate_right < 0.0)) return;
-    const double s = LocateZero(arc, f, 0.0, 1.0, 1, left, right, arc.tau0());
+    const double s = LocateZero(arc, f, 0.0, 1.0, order + 1, left, right, arc.tau0());
     const ArcPoint& p = PointAt(arc, s, &sample_point_);
-    observer->OnTurningPoint(time_origin + (arc.tau0() + s), coordinate, arc.Value(f, p, 0),
-                             rate_left > 0.0);
+    const double t = time_origin + (arc.tau0() + s);
+    if (order == 0) {
+      observer->OnTurningPoint(t, index, arc.Value(f, p, 0), rate_left > 0.0);
+    } else {
+      observer->OnRateTurningPoint(t, index, arc.Value(f, p, 1));
+    }
     return;
   }
   const ArcPoint& middle = At(arc, left.s + 0.5 * h, &turning_points_[depth]);
-  TurningPointsIn(arc, coordinate, f, left, middle, time_origin, observer, depth + 1);
-  TurningPointsIn(arc, coordinate, f, middle, right, time_origin, observer, depth + 1);
+  TurningPointsIn(arc, index, order, f, left, middle, time_origin, observer, depth + 1);
+  TurningPointsIn(arc, index, order, f, middle, right, time_origin, observer, depth + 1);
 }
 
 void SystemExactPropagator::ReportTurningPoints(const SystemArc& arc, const ArcPoint& left,
@@ -373,12 +386,13 @@ void SystemExactPropagator::ReportTurningPoints(const SystemArc& arc, const ArcP
   const int n = dynamics_.size();
   for (int i = 0; i < n; ++i) {
     const ArcFunctional f = arc.Functional(arc.constants().coordinates[i]);
-    TurningPointsIn(arc, i, f, left, right, time_origin, observer, 0);
+    TurningPointsIn(arc, i, 0, f, left, right, time_origin, observer, 0);
+    TurningPointsIn(arc, i, 1, f, left, right, time_origin, observer, 0);
   }
   const std::vector<SystemElement>& elements = dynamics_.elements();
   for (int e = 0; e < static_cast<int>(elements.size()); ++e) {
     const ArcFunctional f = arc.Functional(arc.constants().elements[e]);
-    TurningPointsIn(arc, n + e, f, left, right, time_origin, observer, 0);
+    TurningPointsIn(arc, n + e, 0, f, left, right, time_origin, observer, 0);
   }
 }
 
@@ -499,7 +513,7 @@ RunOutcome SystemExactPropagator::Advance(std::int64_t period_index, double tau_
     arc.StateAt(end, &state->q, &state->v);
     if (observer != nullptr) {
       Deliver(arc, key, s_end, time_origin, observer);
-      observer->OnArc(key, time_origin + tau, time_origin + tau_next, state->q);
+      observer->OnArc(key, time_origin + tau, time_origin + tau_next, state->q, state->v);
       if (observer->WantsTangent()) observer->OnTransition(arc.Transition(s_end));
     }
     arcs_without_progress = tau_next > tau ? 0 : arcs_without_progress + 1;

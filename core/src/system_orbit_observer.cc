@@ -96,21 +96,24 @@ SystemOrbitObserver::SystemOrbitObserver(const SystemDynamics& dynamics, double 
       entries_upper_(elements_, 0), entries_lower_(elements_, 0),
       grazing_margin_(length_scale), monodromy_(2 * n_) {}
 
-void SystemOrbitObserver::Consider(const Eigen::VectorXd& q) {
+void SystemOrbitObserver::Consider(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   if (!have_extremes_) {
     max_ = min_ = q;
+    rate_max_ = rate_min_ = v;
     have_extremes_ = true;
     return;
   }
   max_ = max_.cwiseMax(q);
   min_ = min_.cwiseMin(q);
+  rate_max_ = rate_max_.cwiseMax(v);
+  rate_min_ = rate_min_.cwiseMin(v);
 }
 
-void SystemOrbitObserver::Start(const Eigen::VectorXd& q) { Consider(q); }
+void SystemOrbitObserver::Start(const Eigen::VectorXd& q, const Eigen::VectorXd& v) { Consider(q, v); }
 
 void SystemOrbitObserver::OnArc(RegionKey region, double t_begin, double t_end,
-                                const Eigen::VectorXd& q_end) {
-  Consider(q_end);
+                                const Eigen::VectorXd& q_end, const Eigen::VectorXd& v_end) {
+  Consider(q_end, v_end);
   for (int e = 0; e < elements_; ++e) {
     const ElementState state = StateOf(region, e);
     if (state == ElementState::kUpper) time_upper_[e] += t_end - t_begin;
@@ -143,6 +146,12 @@ void SystemOrbitObserver::OnTurningPoint(double /*t*/, int index, double value,
   grazing_margin_ = std::min(grazing_margin_, distance);
 }
 
+void SystemOrbitObserver::OnRateTurningPoint(double /*t*/, int coordinate, double rate) {
+  if (!have_extremes_) return;
+  rate_max_(coordinate) = std::max(rate_max_(coordinate), rate);
+  rate_min_(coordinate) = std::min(rate_min_(coordinate), rate);
+}
+
 void SystemOrbitObserver::OnQuadratureNode(RegionKey region, double tau, double weight,
                                            const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   square_integral_ += weight * q.cwiseAbs2();
@@ -172,6 +181,8 @@ void SystemOrbitObserver::Finish(SystemSteadyResult* result) const {
     if (have_extremes_) {
       c.max = max_(i);
       c.min = min_(i);
+      c.velocity_max = rate_max_(i);
+      c.velocity_min = rate_min_(i);
     }
     c.rms = std::sqrt(square_integral_(i) / duration_);
     c.velocity_rms = std::sqrt(velocity_square_integral_(i) / duration_);
@@ -213,7 +224,7 @@ RunOutcome DescribeSystemOrbit(SystemPropagator* propagator, double length_scale
   const SystemDynamics& dynamics = propagator->dynamics();
   const double period = dynamics.period();
   SystemOrbitObserver orbit(dynamics, k * period, length_scale);
-  orbit.Start(phase->q);
+  orbit.Start(phase->q, phase->v);
   for (int p = 0; p < k; ++p) {
     const RunOutcome outcome = propagator->Advance(p, 0.0, period, phase, &orbit, cancel);
     if (outcome != RunOutcome::kCompleted) return outcome;

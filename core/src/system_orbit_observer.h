@@ -1,5 +1,5 @@
 // Internal: the metrics of one steady orbit of a system (k forcing periods) from what a
-// system propagator reports, for both engines: extrema from the turning points, the
+// system propagator reports, for both engines: extrema (of q and q') from the turning points, the
 // integrals (RMS, order spectrum, powers) by the propagators' Gauss-Legendre rule on the
 // closed-form (or dense-output) arcs, contacts from the switches, and the monodromy.
 #pragma once
@@ -40,11 +40,13 @@ class SystemOrbitObserver final : public SystemObserver {
  public:
   SystemOrbitObserver(const SystemDynamics& dynamics, double duration, double length_scale);
 
-  void OnArc(RegionKey region, double t_begin, double t_end, const Eigen::VectorXd& q_end) override;
+  void OnArc(RegionKey region, double t_begin, double t_end, const Eigen::VectorXd& q_end,
+             const Eigen::VectorXd& v_end) override;
   void OnSwitch(double t, int element, ElementState before, ElementState after,
                 double gap_rate) override;
   bool WantsTurningPoints() const override { return true; }
   void OnTurningPoint(double t, int index, double value, bool is_maximum) override;
+  void OnRateTurningPoint(double t, int coordinate, double rate) override;
   bool WantsTangent() const override { return true; }
   void OnTransition(const Eigen::MatrixXd& transition) override { monodromy_.PreMultiply(transition); }
   void OnSaltation(const Eigen::MatrixXd& saltation) override { monodromy_.PreMultiply(saltation); }
@@ -53,20 +55,20 @@ class SystemOrbitObserver final : public SystemObserver {
                         const Eigen::VectorXd& v) override;
 
   // The start of the orbit (an extremum may sit there).
-  void Start(const Eigen::VectorXd& q);
+  void Start(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
   // Fills the metrics (coordinates, clearances, powers, grazing margin) of `result`.
   void Finish(SystemSteadyResult* result) const;
   const ScaledMatrix& monodromy() const { return monodromy_; }
   double grazing_margin() const { return grazing_margin_; }
 
  private:
-  void Consider(const Eigen::VectorXd& q);
+  void Consider(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
   const SystemDynamics& dynamics_;
   const double duration_;
   const int n_, elements_;
   bool have_extremes_ = false;
-  Eigen::VectorXd max_, min_;
+  Eigen::VectorXd max_, min_, rate_max_, rate_min_;
   Eigen::VectorXd square_integral_, velocity_square_integral_;
   Eigen::MatrixXcd fourier_integral_;  // N x 9: int q e^(-i k w tau)
   double input_work_ = 0.0, dissipated_ = 0.0;

@@ -30,10 +30,11 @@ class SystemObserver {
   virtual double NextSampleTime() const { return std::numeric_limits<double>::infinity(); }
   virtual void OnSample(double /*t*/, RegionKey /*region*/, const Eigen::VectorXd& /*q*/,
                         const Eigen::VectorXd& /*v*/, const Eigen::VectorXd& /*acceleration*/) {}
-  // Every arc [t_begin, t_end] spent in one region, in order, and q at its end (extrema of
-  // the coordinates may sit exactly on an arc's end).
+  // Every arc [t_begin, t_end] spent in one region, in order, and q and q' at its end
+  // (extrema of the coordinates may sit exactly on an arc's end, and those of their rates
+  // there too, where q'' jumps).
   virtual void OnArc(RegionKey /*region*/, double /*t_begin*/, double /*t_end*/,
-                     const Eigen::VectorXd& /*q_end*/) {}
+                     const Eigen::VectorXd& /*q_end*/, const Eigen::VectorXd& /*v_end*/) {}
   // An element leaves `before` for `after` at t; gap_rate is w_e . q' there.
   virtual void OnSwitch(double /*t*/, int /*element*/, ElementState /*before*/,
                         ElementState /*after*/, double /*gap_rate*/) {}
@@ -42,6 +43,9 @@ class SystemObserver {
   virtual bool WantsTurningPoints() const { return false; }
   virtual void OnTurningPoint(double /*t*/, int /*index*/, double /*value*/,
                               bool /*is_maximum*/) {}
+  // With the turning points: those of every coordinate's rate q_i' (zeros of q_i''
+  // inside the arcs), and q_i' there.
+  virtual void OnRateTurningPoint(double /*t*/, int /*coordinate*/, double /*rate*/) {}
   // The tangent dynamics: after each OnArc its state-transition matrix (2N x 2N), then at
   // a switch the saltation matrix.
   virtual bool WantsTangent() const { return false; }

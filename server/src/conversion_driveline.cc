@@ -147,6 +147,8 @@ core::SystemSteadyResult SystemResultFromProto(const v1::SystemSteadyResult& r) 
     m.min = c.min();
     m.rms = c.rms();
     m.velocity_rms = c.velocity_rms();
+    m.velocity_max = c.velocity_max();
+    m.velocity_min = c.velocity_min();
     for (int k = 0; k < c.fourier_amplitudes_size() && k < 9; ++k) m.fourier_amplitudes[k] = c.fourier_amplitudes(k);
     for (int k = 0; k < c.fourier_real_size() && k < c.fourier_imag_size() && k < 9; ++k) {
       m.fourier_coefficients[k] = {c.fourier_real(k), c.fourier_imag(k)};
@@ -199,6 +201,8 @@ void ToProto(const core::DrivelineResult& r, v1::DrivelineResult* out) {
     p->set_relative_min_rad(b.relative_min_rad);
     p->set_relative_rms_rad(b.relative_rms_rad);
     p->set_relative_speed_rms_rad_s(b.relative_speed_rms_rad_s);
+    p->set_relative_speed_max_rad_s(b.relative_speed_max_rad_s);
+    p->set_relative_speed_min_rad_s(b.relative_speed_min_rad_s);
     for (const core::DrivelineOrderLine& line : b.orders) {
       v1::DrivelineOrderLine* l = p->add_orders();
       l->set_engine_order(line.engine_order);

@@ -209,6 +209,8 @@ void ToProto(const core::SystemSteadyResult& r, v1::SystemSteadyResult* out) {
       m->add_fourier_imag(q.imag());
     }
     m->set_velocity_rms(c.velocity_rms);
+    m->set_velocity_max(c.velocity_max);
+    m->set_velocity_min(c.velocity_min);
   }
   for (const core::ClearanceMetrics& c : r.clearances) {
     v1::SystemClearanceResult* m = out->add_clearances();

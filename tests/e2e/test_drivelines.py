@@ -42,6 +42,12 @@ def cli_json(*args):
     return json.loads(completed.stdout)
 
 
+def cli_json_lines(*args):
+    completed = cli(*args, "--json")
+    assert completed.returncode == 0, completed.stderr
+    return [json.loads(line) for line in completed.stdout.splitlines()]
+
+
 @pytest.fixture(scope="module")
 def client():
     with gearrattle.Client(ADDRESS) as connection:
@@ -161,3 +167,22 @@ def test_lyapunov_and_continue_take_a_driveline_file():
     assert completed.returncode == 0, completed.stderr
     lines = [json.loads(line) for line in completed.stdout.splitlines()]
     assert len(lines) >= 2 and lines[0]["value"] == 1
+
+
+def test_sweep_takes_a_driveline_over_two_paths():
+    path = os.path.join(EXAMPLES, "idler_train.json")
+    completed = cli("sweep", "--driveline", path, "--param", "speed_rpm", "--values", "500,1000",
+                    "--outer-param", "bodies[idler].drag_torque_nm", "--outer-values", "0.05,0.1", "--json")
+    assert completed.returncode == 0, completed.stderr
+    lines = [json.loads(line) for line in completed.stdout.splitlines()]
+    assert [(p["outer_value"], p["value"]) for p in lines] == [(0.05, 500), (0.05, 1000), (0.1, 500), (0.1, 1000)]
+    # The inner axis alone is `driveline --sweep`'s, point for point.
+    alone = cli_json_lines("driveline", "--file", path, "--sweep", "speed_rpm", "--values", "500,1000")
+    assert [p["driveline"] for p in lines[:2]] == [p["driveline"] for p in alone]
+    # Each body's relative speed swings about zero, its RMS inside its extrema.
+    for body in lines[0]["driveline"]["bodies"][1:]:
+        assert body["relative_speed_min_rad_s"] < 0 < body["relative_speed_max_rad_s"]
+        assert body["relative_speed_rms_rad_s"] <= max(-body["relative_speed_min_rad_s"],
+                                                       body["relative_speed_max_rad_s"])
+    refused = cli("sweep", "--driveline", path, "--system", path, "--param", "speed_rpm", "--values", "500")
+    assert refused.returncode == 2 and "--driveline conflicts with --system" in refused.stderr

@@ -24,6 +24,8 @@ SYSTEMS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "
                        "systems")
 IDLER_TRAIN = os.path.join(SYSTEMS, "idler_train.json")
 NLVIB = os.path.join(SYSTEMS, "nlvib_two_dof.json")  # NLvib's two-DOF oscillator with a stop
+# The driveline of examples/drivelines: input, idler and output on two meshes (periodic).
+DRIVELINE_IDLER = os.path.join(SYSTEMS, "..", "drivelines", "idler_train.json")
 
 # One small run of every kind the CLI prints as JSON.
 EVERY_KIND = {
@@ -47,6 +49,7 @@ EVERY_KIND = {
     "system_sweep": ["sweep", "--system", NLVIB, "--frequency-hz", "0.12", "--param",
                      "initial_state.q[q1]", "--values=-1,0,1", "--outer-param",
                      "initial_state.v[0]", "--outer-values=-1,1"],
+    "driveline": ["driveline", "--file", DRIVELINE_IDLER],
 }
 
 
@@ -141,6 +144,20 @@ def test_a_perturbed_system_coordinate_fails_with_4_naming_the_nested_field(cli,
     perturbed = tmp_path / "perturbed.json"
     perturbed.write_text(json.dumps(reference))
     assert_one_mismatch(cli, server, perturbed, "coordinates[0].rms")
+
+
+def test_a_perturbed_driveline_order_fails_with_4_naming_the_body_and_order(cli, server, tmp_path):
+    saved = run_json(cli, server, EVERY_KIND["driveline"], tmp_path / "saved.json")
+    reference = pin(cli, server, saved, tmp_path / "pinned.json")
+    case = reference["cases"][0]
+    assert "resolved_system" not in case["expected"] and "system_result" not in case["expected"]
+    order = case["expected"]["driveline"]["bodies"][1]["orders"][2]
+    # 1e-6 of the order's own angle: its bound is 1e-9 of the larger of that angle and the
+    # idler's relative excursion, which is 2.5 times the angle here.
+    order["angle_rad"] *= 1 + 1e-6
+    perturbed = tmp_path / "perturbed.json"
+    perturbed.write_text(json.dumps(reference))
+    assert_one_mismatch(cli, server, perturbed, "driveline.bodies[1].orders[2].angle_rad")
 
 
 def test_an_event_found_at_another_point_is_a_mismatch(cli, server, tmp_path, pinned_branch):

@@ -169,6 +169,12 @@ TEST(SystemEngine, TheExactEngineAgreesWithCvodeOnImpactingOrbits) {
       worst = std::max(worst, std::abs(cvode.strobe_states.back()[i] - z[i]) / length);
       EXPECT_NEAR(cvode.coordinates[i].max, exact.coordinates[i].max, 1e-7 * length);
       EXPECT_NEAR(cvode.coordinates[i].rms, exact.coordinates[i].rms, 1e-7 * length);
+      // Rates in the orbit's own rate scale (the largest |q'| extremum), for the reason the
+      // states agree to 1e-7.
+      const double rate = std::max(std::abs(exact.coordinates[i].velocity_max),
+                                   std::abs(exact.coordinates[i].velocity_min));
+      EXPECT_NEAR(cvode.coordinates[i].velocity_max, exact.coordinates[i].velocity_max, 1e-7 * rate);
+      EXPECT_NEAR(cvode.coordinates[i].velocity_min, exact.coordinates[i].velocity_min, 1e-7 * rate);
     }
     EXPECT_LE(worst, 1e-7);
     for (std::size_t e = 0; e < exact.clearances.size(); ++e) {
@@ -208,7 +214,8 @@ TEST(SystemEngine, InputPowerEqualsDissipatedPowerOnPeriodicOrbits) {
 class TraceIntegral final : public internal::SystemObserver {
  public:
   explicit TraceIntegral(const internal::SystemDynamics& d) : dynamics_(d) {}
-  void OnArc(internal::RegionKey region, double t0, double t1, const Eigen::VectorXd&) override {
+  void OnArc(internal::RegionKey region, double t0, double t1, const Eigen::VectorXd&,
+             const Eigen::VectorXd&) override {
     integral += dynamics_.Region(region).damping_trace() * (t1 - t0);
   }
   double integral = 0.0;
@@ -285,6 +292,84 @@ TEST(SystemEngine, TheMultipliersAreThoseOfTheFiniteDifferenceJacobianOfThePerio
       const double mu = std::exp(r.floquet.multipliers[i].log_modulus);
       EXPECT_NEAR(moduli(i), mu, 1e-5 * std::max(mu, 1e-3)) << "multiplier " << i;
     }
+  }
+}
+
+// The rates' extrema of the paper's gear pair (as a system) against the gear-pair engine's
+// own orbit: its 20,000 samples a period and its contact switches, where q'' jumps and a
+// rate's extremum may sit (GSND's damping force sets in there). An extremum at a switch
+// is that switch's rate, to the 1e-12 b w_n of two exact solutions (as above). One inside
+// an arc is a sample's within 2 max|a| dt, max|a| over the sample and its neighbours (the
+// extremum lies within dt of it, and q' moves by at most |a| dt over that; twice, for the
+// acceleration between samples); no sample may exceed it.
+struct SampledExtremum {
+  double value = 0.0;
+  double slack = 0.0;  // how far the true extremum may lie beyond it
+};
+
+SampledExtremum SampledRateExtremum(const SteadyStateResult& pair, double sign, double round_off) {
+  const SampleBlock& orbit = pair.orbit;
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < orbit.size(); ++i) {
+    if (sign * orbit.v_m_s[i] > sign * orbit.v_m_s[best]) best = i;
+  }
+  SampledExtremum out{orbit.v_m_s[best], 0.0};
+  for (const ContactEvent& e : pair.orbit_events) {
+    if (sign * e.v_m_s > sign * out.value) out = {e.v_m_s, round_off};
+  }
+  if (out.slack > 0.0) return out;
+  const std::size_t lo = best == 0 ? 0 : best - 1, hi = std::min(best + 1, orbit.size() - 1);
+  double a = 0.0;
+  for (std::size_t j = lo; j <= hi; ++j) a = std::max(a, std::abs(orbit.a_m_s2[j]));
+  out.slack = 2.0 * a * (orbit.t_s[1] - orbit.t_s[0]);
+  return out;
+}
+
+TEST(SystemEngine, TheRatesExtremaAreTheGearPairsSampledOrSwitchRates) {
+  for (const PaperCase& c : {PaperCase{DampingLaw::kNonlinear, 0.5}, {DampingLaw::kNonlinear, 2.0},
+                             {DampingLaw::kLinear, 2.0}}) {
+    SCOPED_TRACE(std::string(ToString(c.law)) + " alpha " + std::to_string(c.alpha));
+    const Model model = testing::PaperModel(c.alpha, c.law);
+    SteadyStateOptions options;
+    options.samples_per_period = 20000;
+    const SteadyStateResult pair = SolveSteadyState(model, options);
+    const SystemSteadyResult system = SolveSystemSteadyState(GearPairAsSystem(model), SystemSteadyOptions{});
+    ASSERT_TRUE(pair.converged() && system.converged());
+    const double round_off = 1e-12 * model.half_backlash_m * model.NaturalFrequency();
+    const SampledExtremum top = SampledRateExtremum(pair, 1.0, round_off);
+    const SampledExtremum bottom = SampledRateExtremum(pair, -1.0, round_off);
+    const CoordinateMetrics& x = system.coordinates[0];
+    EXPECT_GE(x.velocity_max, top.value - round_off);
+    EXPECT_LE(x.velocity_max, top.value + top.slack);
+    EXPECT_LE(x.velocity_min, bottom.value + round_off);
+    EXPECT_GE(x.velocity_min, bottom.value - bottom.slack);
+    const double range = top.value - bottom.value;
+    std::printf("[ measured ] %s alpha %.3g: rate extrema beyond the pair's %.1e, %.1e of the range "
+                "(allowed %.1e, %.1e)\n",
+                std::string(ToString(c.law)).c_str(), c.alpha, (x.velocity_max - top.value) / range,
+                (bottom.value - x.velocity_min) / range, top.slack / range, bottom.slack / range);
+    EXPECT_LT(std::max(top.slack, bottom.slack), 1e-4 * range);  // the check has teeth
+  }
+}
+
+// A linear limit: NLvib's oscillator with its stop moved out of reach moves as
+// Q e^(i W t), Q = (K - W^2 M + i W C)^-1 F, so each rate swings between -+W |Q_i|.
+// 1e-9 of that: the extremum is a root of q'' located to a few ulps of time, where q' is
+// flat, so the value is good to round-off of the closed form's sums.
+TEST(SystemEngine, ALinearOrbitsRatesSwingByTheFrequencyResponse) {
+  const double w = 0.65;
+  SystemModel s = Nlvib(w);
+  s.clearances[0].upper = 1e3;
+  const SystemSteadyResult r = SolveSystemSteadyState(s, SystemSteadyOptions{});
+  ASSERT_TRUE(r.converged()) << r.message;
+  Eigen::Matrix2cd dynamic;
+  dynamic << std::complex<double>(1.0 - w * w, 0.03 * w), std::complex<double>(-1.0, -0.03 * w),
+      std::complex<double>(-1.0, -0.03 * w), std::complex<double>(2.0 - w * w, 0.06 * w);
+  const Eigen::Vector2cd q = dynamic.inverse() * Eigen::Vector2cd(0.0, std::polar(0.1, M_PI / 2));
+  for (int i = 0; i < 2; ++i) {
+    const double swing = w * std::abs(q(i));
+    EXPECT_NEAR(r.coordinates[i].velocity_max, swing, 1e-9 * swing);
+    EXPECT_NEAR(r.coordinates[i].velocity_min, -swing, 1e-9 * swing);
   }
 }
 

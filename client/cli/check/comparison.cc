@@ -18,13 +18,21 @@ std::string ValueText(const Json& value) {
   return value.dump();
 }
 
+// A value as a table cell where it is not compared: an object or a list by its size.
+std::string BriefText(const Json& value) {
+  if (value.is_object()) return "{" + std::to_string(value.size()) + " fields}";
+  if (value.is_array()) return std::to_string(value.size()) + " values";
+  return ValueText(value);
+}
+
 // The tolerance of one field of one row: the file's, else the first matching default.
 class FieldTolerance {
  public:
-  // `outer`: the row holding `expected_row` when that is an object nested in it.
+  // `outer`: the row holding `expected_row` when that is an object nested in it;
+  // `parent`: the object holding it, when that is not the row.
   FieldTolerance(const std::string& field, const Json& expected_row, const ComparisonRules& rules,
-                 const Json* outer = nullptr)
-      : expected_row_(expected_row), outer_(outer), rules_(rules) {
+                 const Json* outer = nullptr, const Json* parent = nullptr)
+      : expected_row_(expected_row), outer_(outer), parent_(parent), rules_(rules) {
     if (rules.overrides.contains(field)) {
       fixed_ = ToleranceFromJson(rules.overrides[field], field);
       return;
@@ -44,7 +52,7 @@ class FieldTolerance {
   Tolerance At(std::size_t element, std::size_t inner) const {
     if (fixed_) return *fixed_;
     if (rule_ == nullptr) return {Tolerance::Form::kExact, 0.0, 0.0, "exact"};
-    Tolerance tolerance = rule_->Resolve(rules_.context, expected_row_, element, inner, outer_);
+    Tolerance tolerance = rule_->Resolve(rules_.context, expected_row_, element, inner, outer_, parent_);
     if (rules_.widening != 1.0 && tolerance.form == Tolerance::Form::kBound) {
       tolerance.absolute *= rules_.widening;
       tolerance.relative *= rules_.widening;
@@ -60,6 +68,7 @@ class FieldTolerance {
  private:
   const Json& expected_row_;
   const Json* outer_;
+  const Json* parent_;
   const ComparisonRules& rules_;
   std::optional<Tolerance> fixed_;
   const ToleranceRule* rule_ = nullptr;
@@ -86,19 +95,21 @@ void CompareNumber(FieldComparison row, double expected, double got, const Toler
 }
 
 void CompareObject(const std::string& name, const Json& expected, const Json& got,
-                   const ComparisonRules& rules, const Json* outer,
+                   const ComparisonRules& rules, const Json* outer, const Json* parent,
                    std::vector<FieldComparison>* results);
 
 // `element`: the index in the field's top-level array, once inside it; `inner`: the
 // index in the innermost array. `rules` and `holder` are the row's, for an object nested
-// in the value (a coordinate of a system), which is compared field by field.
+// in the value (a coordinate of a system), which is compared field by field; `container`:
+// the object whose field this is (the parent of such a nested object).
 void CompareValue(const std::string& field, const Json& expected, const Json& got,
                   const FieldTolerance& tolerance, std::optional<std::size_t> element,
                   std::size_t inner, const ComparisonRules& rules, const Json& holder,
-                  std::vector<FieldComparison>* results) {
+                  const Json& container, std::vector<FieldComparison>* results) {
   const double scale = rules.context.scale;
   if (expected.is_object() && got.is_object()) {
-    CompareObject(field + ".", expected, got, rules, &holder, results);
+    CompareObject(field + ".", expected, got, rules, &holder, &holder == &container ? nullptr : &container,
+                  results);
     return;
   }
   if (expected.is_array() || got.is_array()) {
@@ -114,7 +125,7 @@ void CompareValue(const std::string& field, const Json& expected, const Json& go
     }
     for (std::size_t i = 0; i < expected.size(); ++i) {
       CompareValue(field + "[" + std::to_string(i) + "]", expected[i], got[i], tolerance,
-                   element.value_or(i), i, rules, holder, results);
+                   element.value_or(i), i, rules, holder, container, results);
     }
     return;
   }
@@ -133,9 +144,10 @@ void CompareValue(const std::string& field, const Json& expected, const Json& go
 
 // Every field of `expected` with the same field of `got`, each named `prefix` + field;
 // `outer`: the row holding `expected` when it is a nested object (whose fields take the
-// rules by their own names, with that row's scales).
+// rules by their own names, with that row's scales; `parent`: the object holding
+// `expected`, when that is not the row).
 void CompareObject(const std::string& prefix, const Json& expected, const Json& got,
-                   const ComparisonRules& rules, const Json* outer,
+                   const ComparisonRules& rules, const Json* outer, const Json* parent,
                    std::vector<FieldComparison>* results) {
   for (const auto& [field, expected_value] : expected.items()) {
     if (field.rfind('_', 0) == 0) continue;  // diagnostics, by the reference data's convention
@@ -147,14 +159,14 @@ void CompareObject(const std::string& prefix, const Json& expected, const Json& 
                           outer != nullptr ? Verdict::kMismatch : Verdict::kSkipped});
       continue;
     }
-    const FieldTolerance tolerance(field, expected, rules, outer);
+    const FieldTolerance tolerance(field, expected, rules, outer, parent);
     if (tolerance.NotComparable()) {
-      results->push_back({name, ValueText(expected_value), ValueText(got[field]), "",
+      results->push_back({name, BriefText(expected_value), BriefText(got[field]), "",
                           "not compared (check --list-tolerances)", Verdict::kNotComparable});
       continue;
     }
     CompareValue(name, expected_value, got[field], tolerance, std::nullopt, 0, rules,
-                 outer != nullptr ? *outer : expected, results);
+                 outer != nullptr ? *outer : expected, expected, results);
   }
 }
 
@@ -164,7 +176,7 @@ std::vector<FieldComparison> CompareFields(const Json& expected, const Json& got
                                            const ComparisonRules& rules,
                                            const std::string& prefix) {
   std::vector<FieldComparison> results;
-  CompareObject(prefix, expected, got, rules, nullptr, &results);
+  CompareObject(prefix, expected, got, rules, nullptr, nullptr, &results);
   return results;
 }
 

@@ -163,6 +163,12 @@ std::vector<ToleranceRule> SystemSteadyRules() {
                               "coordinate's own largest excursion (an order far below it is "
                               "bounded in that scale, not relative to itself)"));
   }
+  for (const char* name : {"velocity_max", "velocity_min", "velocity_rms"}) {
+    rules.push_back(LargestOf(Match::kName, name, {"velocity_max", "velocity_min"},
+                              "a coordinate's rate extrema (closed-form values at roots of q'' "
+                              "or at switches) and its RMS: 1e-9 of its largest rate, as the "
+                              "extrema of q in theirs"));
+  }
   rules.push_back({Match::kPrefix, "contact_fraction_", Unit::kAbsolute, 1e-9,
                    "time fractions in [0, 1], from switch times good to a few ulps of the "
                    "period"});
@@ -174,6 +180,52 @@ std::vector<ToleranceRule> SystemSteadyRules() {
                             "on a periodic orbit, and a clearance's share is part of the "
                             "dissipation: 1e-9 of the input power (or of the value, if larger) "
                             "bounds each, also one that is 0"));
+  rules.push_back({Match::kAny, "", Unit::kRelative, 1e-9, kOtherNumbers});
+  return rules;
+}
+
+// A driveline's steady state. Averages over motion that does not repeat (the neutral
+// rattle at idle) carry no error estimate yet, so only their outcome and length are
+// compared. On an orbit: the discrete fields exactly, then each field of the contacts,
+// bodies and powers in its own object's scales (a body's order line in its body's).
+std::vector<ToleranceRule> DrivelineRules() {
+  std::vector<ToleranceRule> rules;
+  rules.push_back({Match::kName, "averaged_periods", Unit::kExact, 0.0, kDiscrete, When::kNotConverged});
+  AddUnsettledRules(&rules, "a driveline's averages over it have no error estimate of their own "
+                            "yet, so only outcome, converged and averaged_periods are compared");
+  for (const char* name : {"outcome", "converged", "multiplicity", "averaged_periods", "stable",
+                           "prescribed", "has_bearing"}) {
+    rules.push_back({Match::kName, name, Unit::kExact, 0.0, kDiscrete});
+  }
+  rules.push_back({Match::kPrefix, "entries_", Unit::kExact, 0.0, "contact counts: discrete"});
+  rules.push_back({Match::kPrefix, "contact_fraction_", Unit::kAbsolute, 1e-9,
+                   "time fractions in [0, 1], from switch times good to a few ulps of the period"});
+  rules.push_back(LargestOf(Match::kPrefix, "impact_velocity_", {"impact_velocity_max"},
+                            "a contact's gap rate at its entries, closed-form sums at roots good to "
+                            "a few ulps of time: 1e-9 of its largest impact velocity"));
+  AddEnergyRules(&rules);  // impact energy rate, rattle index, and the powers below
+  rules.push_back({Match::kName, "prescribed_mean_torque_nm", Unit::kRelative, 1e-9,
+                   "the mean of the bodies' drags and loads through the ratios, at the orbit's "
+                   "mean speeds: a short sum"});
+  for (const char* name : {"relative_max_rad", "relative_min_rad", "relative_rms_rad"}) {
+    rules.push_back(LargestOf(Match::kName, name, {"relative_max_rad", "relative_min_rad"},
+                              "a body's relative angle's extrema and RMS (closed-form values and "
+                              "integrals on the arcs): 1e-9 of its own largest excursion"));
+  }
+  rules.push_back(LargestOf(Match::kPrefix, "relative_speed_",
+                            {"relative_speed_max_rad_s", "relative_speed_min_rad_s"},
+                            "a body's relative speed's extrema and RMS: 1e-9 of its largest"));
+  rules.push_back(LargestOf(Match::kPrefix, "bearing_", {"bearing_max_m", "bearing_min_m"},
+                            "a bearing's displacement extrema and RMS: 1e-9 of its largest"));
+  rules.push_back(LargestOf(Match::kName, "angle_rad", {"angle_rad", "relative_max_rad", "relative_min_rad"},
+                            "an order of the absolute angle r_i Theta_k + Phi_k: the prescribed "
+                            "part is exact, the relative one a Fourier integral good to round-off "
+                            "of the body's excursion; 1e-9 of the larger of the two bounds it, "
+                            "also an order far below the others"));
+  rules.push_back(LargestOf(Match::kName, "speed_rad_s",
+                            {"speed_rad_s", "relative_speed_max_rad_s", "relative_speed_min_rad_s"},
+                            "an order's speed, k w times its angle: as angle_rad, in the body's "
+                            "rates"));
   rules.push_back({Match::kAny, "", Unit::kRelative, 1e-9, kOtherNumbers});
   return rules;
 }
@@ -363,6 +415,11 @@ const std::vector<ToleranceRule>& SteadyResultTolerances() {
 
 const std::vector<ToleranceRule>& SystemSteadyTolerances() {
   static const std::vector<ToleranceRule> rules = SystemSteadyRules();
+  return rules;
+}
+
+const std::vector<ToleranceRule>& DrivelineTolerances() {
+  static const std::vector<ToleranceRule> rules = DrivelineRules();
   return rules;
 }
 

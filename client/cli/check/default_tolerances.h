@@ -25,6 +25,10 @@ const std::vector<ToleranceRule>& SystemBranchPointTolerances();
 const std::vector<ToleranceRule>& SystemSweepPointTolerances();
 const std::vector<ToleranceRule>& SystemAttractorTolerances();
 
+// A driveline's steady state (`driveline --json`): its discrete fields, then its
+// `driveline` object's contacts, bodies and powers, each in its own scales.
+const std::vector<ToleranceRule>& DrivelineTolerances();
+
 // A branch point of `continue`: the parameter value and the doubled branch's start,
 // then the orbit's fields as SteadyResultTolerances.
 const std::vector<ToleranceRule>& BranchPointTolerances();

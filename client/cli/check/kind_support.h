@@ -44,6 +44,13 @@ Request WithDefaultsAs(const gearrattle::v1::DescribeResponse& describe,
       WithServerDefaults(describe, static_cast<const Message&>(request)));
 }
 
+// A request of a file complete as given (a coupled system, a driveline): no server
+// default is pinned.
+template <typename Message>
+Request AsGivenAs(const gearrattle::v1::DescribeResponse&, const google::protobuf::Message& request) {
+  return std::make_shared<Message>(static_cast<const Message&>(request));
+}
+
 // b and w_n of a resolved model (with fallbacks for a server that leaves it empty).
 ToleranceContext ContextOf(const gearrattle::v1::ResolvedModel& model);
 
@@ -61,5 +68,6 @@ ResultKind SystemLyapunovKind();
 ResultKind SystemOrbitKind();
 ResultKind SystemBifurcationKind();
 ResultKind SystemSweepKind();
+ResultKind DrivelineKind();
 
 }  // namespace gearrattle::cli::kinds

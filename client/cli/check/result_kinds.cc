@@ -14,7 +14,7 @@ std::vector<ResultKind> Table() {
           kinds::ContinueKind(), kinds::LyapunovKind(),    kinds::BifurcationKind(),
           kinds::GearboxKind(),  kinds::SystemSteadyKind(), kinds::SystemContinueKind(),
           kinds::SystemLyapunovKind(), kinds::SystemOrbitKind(), kinds::SystemBifurcationKind(),
-          kinds::SystemSweepKind()};
+          kinds::SystemSweepKind(), kinds::DrivelineKind()};
 }
 
 std::string KindNames() {

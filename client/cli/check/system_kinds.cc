@@ -42,10 +42,6 @@ KindRun RunSystemSweep(const google::protobuf::Message& message, v1::GearRattle:
   return run;
 }
 
-Request AsGiven(const v1::DescribeResponse&, const google::protobuf::Message& request) {
-  return std::make_shared<v1::SweepRequest>(static_cast<const v1::SweepRequest&>(request));
-}
-
 }  // namespace
 
 ResultKind SystemSweepKind() {
@@ -53,7 +49,7 @@ ResultKind SystemSweepKind() {
           .row_noun = "point",
           .describes = &DescribesSystemSweepLine,
           .read_request = &ReadRequestAs<v1::SweepRequest>,
-          .with_defaults = &AsGiven,
+          .with_defaults = &AsGivenAs<v1::SweepRequest>,
           .run = &RunSystemSweep,
           .tolerances = &SystemSweepPointTolerances};
 }

@@ -116,7 +116,7 @@ bool ToleranceRule::Matches(const std::string& field, const Json& expected_row) 
 
 Tolerance ToleranceRule::Resolve(const ToleranceContext& context, const Json& expected_row,
                                  std::size_t element, std::size_t inner,
-                                 const Json* outer) const {
+                                 const Json* outer, const Json* parent) const {
   const std::string basis = Description();
   switch (unit) {
     case Unit::kExact: return {Tolerance::Form::kExact, 0.0, 0.0, "exact"};
@@ -162,10 +162,10 @@ Tolerance ToleranceRule::Resolve(const ToleranceContext& context, const Json& ex
     case Unit::kLargestOf: {
       double largest = 0.0;
       for (const std::string& name : sources) {
-        const Json& value = expected_row.contains(name) || outer == nullptr
-                                ? expected_row.value(name, Json())
-                                : outer->value(name, Json());
-        largest = std::max(largest, LargestMagnitude(value));
+        const Json* holder = &expected_row;
+        if (!holder->contains(name) && parent != nullptr && parent->contains(name)) holder = parent;
+        if (!holder->contains(name) && outer != nullptr) holder = outer;
+        largest = std::max(largest, LargestMagnitude(holder->value(name, Json())));
       }
       return {Tolerance::Form::kBound, factor * largest, 0.0, basis};
     }

@@ -78,10 +78,13 @@ struct ToleranceRule {
     return Resolve(context, expected_row, element, element, nullptr);
   }
   // The same where the field may sit in an object nested in the row (`outer`: the row
-  // that holds it, whose fields kLargestOf's sources fall back to) and in nested lists
-  // (`inner`: the index in the innermost one).
+  // that holds it; `parent`: the object whose field holds the field's object, when that
+  // is not the row itself, as a body holds its order lines) and in nested lists (`inner`:
+  // the index in the innermost one). kLargestOf's sources are looked up in the field's
+  // object, then its parent, then the row.
   Tolerance Resolve(const ToleranceContext& context, const Json& expected_row,
-                    std::size_t element, std::size_t inner, const Json* outer) const;
+                    std::size_t element, std::size_t inner, const Json* outer,
+                    const Json* parent = nullptr) const;
   // "1e-9 b", "3 exponent_uncertainty[i], >= 10 |lambda_1| / sqrt(N)", "exact", ...
   std::string Description() const;
   std::string FieldsDescription() const;  // "x_*", "value", "*_m", "other numbers"

@@ -10,17 +10,19 @@
 #include <optional>
 #include <vector>
 
+#include "../connection.h"
+#include "../driveline_answer.h"
+#include "../driveline_file.h"
+#include "../driveline_sweep.h"
 #include "../errors.h"
 #include "../exit_codes.h"
-#include "../driveline_file.h"
 #include "../json_output.h"
 #include "../model_flags.h"
-#include "../connection.h"
 #include "../output_stream.h"
+#include "../params_json.h"
 #include "../server_calls.h"
 #include "../text_table.h"
 #include "command.h"
-#include "driveline_answer.h"
 
 namespace gearrattle::cli {
 namespace v1 = gearrattle::v1;
@@ -61,7 +63,8 @@ void PrintContacts(const v1::DrivelineResult& d, std::ostream& out) {
 
 void PrintBodies(const v1::DrivelineResult& d, std::ostream& out) {
   TextTable table({"body", "speed (rpm)", "relative min (rad)", "relative max (rad)",
-                   "relative speed rms (rad/s)", "order", "speed amplitude (rad/s)", "bearing min/max (m)"});
+                   "relative speed min / max (rad/s)", "relative speed rms (rad/s)", "order",
+                   "speed amplitude (rad/s)", "bearing min/max (m)"});
   for (const v1::DrivelineBodyResult& b : d.bodies()) {
     // The order that moves the body's speed most.
     v1::DrivelineOrderLine top;
@@ -71,6 +74,7 @@ void PrintBodies(const v1::DrivelineResult& d, std::ostream& out) {
     const std::string bearing = b.has_bearing() ? Cell(b.bearing_min_m()) + " / " + Cell(b.bearing_max_m()) : "";
     table.AddRow({b.name() + (b.prescribed() ? " (prescribed)" : ""), Cell(b.nominal_speed_rpm()),
                   b.prescribed() ? "" : Cell(b.relative_min_rad()), b.prescribed() ? "" : Cell(b.relative_max_rad()),
+                  b.prescribed() ? "" : Cell(b.relative_speed_min_rad_s()) + " / " + Cell(b.relative_speed_max_rad_s()),
                   b.prescribed() ? "" : Cell(b.relative_speed_rms_rad_s()), Cell(top.engine_order()),
                   Cell(top.speed_rad_s()), bearing});
   }
@@ -108,29 +112,6 @@ void PrintDrivelineTable(const v1::SteadyStateResponse& response, std::ostream& 
   if (!r.message().empty()) out << "message: " << r.message() << '\n';
 }
 
-Json PointJson(const v1::SweepPoint& p) {
-  Json out = Json::object();
-  out["index"] = p.index();
-  out["value"] = p.inner_value();
-  if (p.has_invalid()) {
-    Json violations = Json::array();
-    for (const v1::FieldViolation& v : p.invalid().violations()) {
-      violations.push_back({{"field", v.field()}, {"description", v.description()}});
-    }
-    out["invalid"] = violations;
-    return out;
-  }
-  const v1::SystemSteadyResult& r = p.system_result();
-  out["outcome"] = SteadyOutcomeName(r.outcome());
-  out["converged"] = r.converged();
-  out["multiplicity"] = r.multiplicity();
-  out["averaged_periods"] = r.averaged_periods();
-  out["stable"] = r.stable();
-  out["cache_key"] = p.cache_key();
-  out["driveline"] = Printed(p.driveline_result());
-  return out;
-}
-
 int RunDrivelineSweep(const DrivelineCommandOptions& options, const GlobalOptions& global,
                       const v1::DrivelineSpec& driveline) {
   v1::SweepRequest request;
@@ -146,49 +127,8 @@ int RunDrivelineSweep(const DrivelineCommandOptions& options, const GlobalOption
     axis->mutable_range()->set_stop(*options.to);
     axis->mutable_range()->set_steps(options.steps);
   }
-  if (options.continuation == "forward") request.set_continuation(v1::CONTINUATION_FORWARD);
-  else if (options.continuation == "backward") request.set_continuation(v1::CONTINUATION_BACKWARD);
-  else if (options.continuation != "none") throw UsageError("--continuation: none, forward or backward");
-  auto stub = v1::GearRattle::NewStub(OpenChannel(global));
-  grpc::ClientContext context;
-  ApplyDeadline(global, std::nullopt, &context);
-  auto reader = stub->Sweep(&context, request);
-  std::map<std::uint64_t, v1::SweepPoint> points;  // in index order (they come as they finish)
-  v1::SweepPoint point;
-  while (reader->Read(&point)) points[point.index()] = point;
-  const grpc::Status status = reader->Finish();
-  if (!status.ok()) throw RpcFailure("Sweep on " + global.server, status);
-  if (options.json) {
-    for (const auto& [index, p] : points) std::cout << PointJson(p).dump() << '\n';
-  } else {
-    std::vector<std::string> header = {options.sweep, "outcome", "rattle index (dB)", "impact power (W)"};
-    std::size_t contacts = 0;
-    for (const auto& [index, p] : points) contacts = std::max<std::size_t>(contacts, p.driveline_result().contacts_size());
-    for (const auto& [index, p] : points) {
-      if (static_cast<std::size_t>(p.driveline_result().contacts_size()) != contacts) continue;
-      for (const v1::DrivelineContactResult& c : p.driveline_result().contacts()) header.push_back(c.name() + " (dB)");
-      break;
-    }
-    TextTable table(header);
-    for (const auto& [index, p] : points) {
-      std::vector<std::string> row = {Cell(p.inner_value())};
-      if (p.has_invalid()) {
-        row.push_back("invalid: " + p.invalid().violations(0).field());
-        table.AddRow(row);
-        continue;
-      }
-      const v1::SystemSteadyResult& r = p.system_result();
-      row.push_back(r.converged() ? "period " + std::to_string(r.multiplicity()) + (r.stable() ? "" : " unstable")
-                                  : r.averaged_periods() > 0 ? "averaged" : SteadyOutcomeName(r.outcome()));
-      row.push_back(Cell(p.driveline_result().rattle_index()));
-      row.push_back(Cell(p.driveline_result().impact_energy_rate_w()));
-      for (const v1::DrivelineContactResult& c : p.driveline_result().contacts()) row.push_back(Cell(c.rattle_index()));
-      table.AddRow(row);
-    }
-    table.Print(std::cout);
-  }
-  RequireWritten(std::cout, "stdout");
-  return kExitSuccess;
+  request.set_continuation(ParseContinuation(options.continuation));
+  return RunDrivelineSweepRequest(request, options.json, global);
 }
 
 int RunDriveline(const DrivelineCommandOptions& options, const GlobalOptions& global) {
@@ -201,7 +141,7 @@ int RunDriveline(const DrivelineCommandOptions& options, const GlobalOptions& gl
       CallSteadyStateRequest(*stub, global, request);
   const v1::SystemSteadyResult& r = response.system_result();
   if (options.json) {
-    std::cout << DrivelineAnswerJson(response).dump() << '\n';
+    std::cout << DrivelineAnswerJson(response, RequestParamsJson(request)).dump() << '\n';
   } else {
     PrintDrivelineTable(response, std::cout);
   }

@@ -17,7 +17,7 @@
 #include "../gearbox_json.h"
 #include "../json_output.h"
 #include "../message_json.h"
-#include "driveline_answer.h"
+#include "../driveline_answer.h"
 #include "../output_stream.h"
 #include "../params_json.h"
 #include "../result_json.h"

@@ -24,6 +24,8 @@
 #include "../result_json.h"
 #include "../sharded_sweep.h"
 #include "../sweep_shards.h"
+#include "../driveline_file.h"
+#include "../driveline_sweep.h"
 #include "../system_json.h"
 #include "../system_request.h"
 #include "../axis_flags.h"
@@ -47,14 +49,8 @@ struct SweepCommandOptions {
   bool json = false;
   int shards = 1;
   std::string system_file;
+  std::string driveline_file;
 };
-
-v1::Continuation ParseContinuation(const std::string& name) {
-  if (name == "none") return v1::CONTINUATION_NONE;
-  if (name == "forward") return v1::CONTINUATION_FORWARD;
-  if (name == "backward") return v1::CONTINUATION_BACKWARD;
-  throw UsageError("--continuation = '" + name + "' is not one of: none, forward, backward");
-}
 
 class OrderedSweepPrinter {
  public:
@@ -220,10 +216,33 @@ std::string IndexList(const std::vector<std::uint64_t>& indices) {
   return text;
 }
 
+// A driveline's axis: a path of the driveline (speed_rpm, bodies[I].drag_torque_nm, ...),
+// its values' flags checked as any axis's.
+void FillDrivelineAxis(const AxisFlags& axis, const std::string& flag_prefix, v1::SweepAxis* out) {
+  AxisFlags values = axis;
+  values.parameter = "frequency_hz";
+  FillAxis(values, flag_prefix, out);
+  out->clear_parameter();
+  out->set_system_parameter(axis.parameter);
+}
+
+v1::SweepRequest BuildDrivelineRequest(const SweepCommandOptions& options) {
+  if (!options.system_file.empty()) throw UsageError("--driveline conflicts with --system; give one");
+  if (options.shards > 1) throw UsageError("--shards: a driveline's sweep is one call");
+  v1::SweepRequest request;
+  *request.mutable_driveline() = DrivelineSpecFromFile(options.driveline_file, "--driveline");
+  *request.mutable_options() = ToSteadyOptions(options.inputs);
+  FillDrivelineAxis(options.inner, "", request.mutable_inner());
+  if (!options.outer.parameter.empty()) FillDrivelineAxis(options.outer, "outer-", request.mutable_outer());
+  request.set_continuation(ParseContinuation(options.continuation));
+  return request;
+}
+
 v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
   if (options.inner.parameter.empty()) {
     throw UsageError("--param is required (e.g. load_ratio; `gearrattle describe` lists them)");
   }
+  if (!options.driveline_file.empty()) return BuildDrivelineRequest(options);
   v1::SweepRequest request;
   if (!options.system_file.empty()) {
     *request.mutable_system() = SystemSpecFromCommandLine(options.system_file, options.inputs);
@@ -251,6 +270,7 @@ v1::SweepRequest BuildRequest(const SweepCommandOptions& options) {
 
 int RunSweep(const SweepCommandOptions& options, const GlobalOptions& global) {
   const v1::SweepRequest request = BuildRequest(options);
+  if (request.has_driveline()) return RunDrivelineSweepRequest(request, options.json, global);
   const std::uint64_t total = GridSize(request);
 
   const std::shared_ptr<grpc::Channel> channel = OpenChannel(global);
@@ -345,6 +365,11 @@ Command AddSweepCommand(CLI::App* app, const GlobalOptions* global) {
                       "a coupled system as JSON (docs/systems.md) instead of the gear pair: "
                       "--param and --outer-param frequency_hz, excitation_scale or a path "
                       "(clearances[I].upper, stiffness[I][J], initial_state.q[I], ...)");
+  command->add_option("--driveline", options->driveline_file,
+                      "a driveline as JSON (docs/drivelines.md): --param and --outer-param are "
+                      "paths in it (speed_rpm, excitation_scale, bodies[I].drag_torque_nm, "
+                      "couplings[I].drive_stages[J].stiffness_nm_per_rad, ...), printed as "
+                      "`driveline --sweep` prints");
   command->add_flag("--json", options->json,
                     "one JSON object per point and line (steady keys plus index and value)");
   return {command, [options, global] { return RunSweep(*options, *global); }};

@@ -199,6 +199,7 @@ struct DrivelineBodyResult {
   // through the ratios (theta_i itself without a prescribed body).
   double relative_max_rad = 0.0, relative_min_rad = 0.0, relative_rms_rad = 0.0;
   double relative_speed_rms_rad_s = 0.0;
+  double relative_speed_max_rad_s = 0.0, relative_speed_min_rad_s = 0.0;  // of phi_i'
   std::vector<DrivelineOrderLine> orders;  // of theta_i, orders 1..8 of the forcing
   bool has_bearing = false;
   double bearing_max_m = 0.0, bearing_min_m = 0.0, bearing_rms_m = 0.0;

@@ -51,6 +51,7 @@ struct CoordinateMetrics {
   // the phases a driveline's powers are computed from (driveline.h).
   std::array<std::complex<double>, 9> fourier_coefficients{};
   double velocity_rms = 0.0;  // sqrt((1/D) int q'^2 dt)
+  double velocity_max = 0.0, velocity_min = 0.0;  // extrema of q' over the orbit
 };
 
 struct ClearanceMetrics {

@@ -11,8 +11,9 @@ inline constexpr std::string_view kSolverVersion = "gearrattle-solvers-1";
 // below the arithmetic's resolution and its shooting began to report the least period
 // (the gear pair's results did not move, so its keys stay); 3 when a system's result
 // gained its coordinates' complex Fourier coefficients and velocity RMS (a cached value
-// without them would answer a driveline wrongly).
-inline constexpr std::string_view kSystemEngineVersion = "gearrattle-system-engine-3";
+// without them would answer a driveline wrongly); 4 when it gained its coordinates' rate
+// extrema (the same reason).
+inline constexpr std::string_view kSystemEngineVersion = "gearrattle-system-engine-4";
 std::string_view SundialsVersion();
 
 }  // namespace gearrattle::core

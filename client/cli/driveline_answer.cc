@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "../errors.h"
-#include "../json_output.h"
+#include "errors.h"
+#include "json_output.h"
 
 namespace gearrattle::cli {
 
@@ -20,14 +20,22 @@ Json Printed(const google::protobuf::Message& message) {
   return Json::parse(text);
 }
 
-Json DrivelineAnswerJson(const gearrattle::v1::SteadyStateResponse& response) {
+void AddDrivelineOutcome(const gearrattle::v1::SystemSteadyResult& r, Json* out) {
+  (*out)["outcome"] = SteadyOutcomeName(r.outcome());
+  (*out)["converged"] = r.converged();
+  (*out)["multiplicity"] = r.multiplicity();
+  (*out)["averaged_periods"] = r.averaged_periods();
+  (*out)["stable"] = r.stable();
+}
+
+Json DrivelineAnswerJson(const gearrattle::v1::SteadyStateResponse& response, const Json& params) {
   const gearrattle::v1::SystemSteadyResult& r = response.system_result();
   Json out = Json::object();
-  out["outcome"] = SteadyOutcomeName(r.outcome());
-  out["converged"] = r.converged();
-  out["multiplicity"] = r.multiplicity();
-  out["averaged_periods"] = r.averaged_periods();
-  out["stable"] = r.stable();
+  if (!params.is_null()) {
+    out["kind"] = kDrivelineKind;
+    out["params"] = params;
+  }
+  AddDrivelineOutcome(r, &out);
   out["message"] = r.message();
   out["cache_key"] = response.cache_key();
   out["cache_hit"] = response.cache_hit();
