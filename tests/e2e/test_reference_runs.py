@@ -52,6 +52,17 @@ EVERY_KIND = {
     "driveline": ["driveline", "--file", DRIVELINE_IDLER],
 }
 
+# A driveline's dynamics, served as its resolved system: each re-runs from its params.
+GEARED_ROTOR = os.path.join(SYSTEMS, "..", "drivelines", "geared_rotor.json")
+DRIVELINE_DYNAMICS = {
+    "system_continue": ["continue", "--driveline", GEARED_ROTOR, "--param", "excitation_scale",
+                        "--from", "1", "--to", "0.8", "--max-points", "4"],
+    "system_lyapunov": ["lyapunov", "--driveline", GEARED_ROTOR, "--transient-periods", "50",
+                        "--periods", "100"],
+    "system_bifurcation": ["bifurcation", "--driveline", GEARED_ROTOR, "--param",
+                           "excitation_scale", "--values", "0.9,1", "--strobe-points", "4"],
+}
+
 
 def run_json(cli, server, arguments, path):
     """Saves the --json output of `arguments` to `path`."""
@@ -144,6 +155,15 @@ def test_a_perturbed_system_coordinate_fails_with_4_naming_the_nested_field(cli,
     perturbed = tmp_path / "perturbed.json"
     perturbed.write_text(json.dumps(reference))
     assert_one_mismatch(cli, server, perturbed, "coordinates[0].rms")
+
+
+@pytest.mark.parametrize("kind", DRIVELINE_DYNAMICS)
+def test_a_drivelines_dynamics_recheck_green_from_their_params(cli, server, tmp_path, kind):
+    saved = run_json(cli, server, DRIVELINE_DYNAMICS[kind], tmp_path / "saved.jsonl")
+    first = json.loads(saved.read_text().splitlines()[0])
+    assert first["kind"] == kind and "driveline" in first["params"], first["params"].keys()
+    result = check(cli, server, saved)
+    assert result.returncode == 0, result.stdout + result.stderr
 
 
 def test_a_perturbed_driveline_order_fails_with_4_naming_the_body_and_order(cli, server, tmp_path):

@@ -26,8 +26,9 @@ KindRun RunLyapunov(const google::protobuf::Message& message, v1::GearRattle::St
                     const GlobalOptions& global) {
   const auto& request = static_cast<const v1::LyapunovRequest&>(message);
   const v1::LyapunovResponse response = CallLyapunov(stub, global, request);
-  if (request.has_system()) {
-    // A system's scales come from its own states (default_tolerances.h).
+  if (request.has_system() || request.has_driveline()) {
+    // A system's scales come from its own states (default_tolerances.h); a driveline is
+    // served as its resolved system.
     return {SystemLyapunovResponseToJson(response, request.system()), ToleranceContext{}};
   }
   return {LyapunovResponseToJson(response, Json::object()), ContextOf(response.model())};
@@ -36,7 +37,7 @@ KindRun RunLyapunov(const google::protobuf::Message& message, v1::GearRattle::St
 KindRun RunDiagram(const google::protobuf::Message& message, v1::GearRattle::Stub& stub,
                    const GlobalOptions& global) {
   const auto& request = static_cast<const v1::BifurcationRequest&>(message);
-  const bool system = request.has_system();
+  const bool system = request.has_system() || request.has_driveline();
   const std::string name = request.axis().system_parameter().empty()
                                ? ParameterName(request.axis().parameter())
                                : request.axis().system_parameter();

@@ -28,7 +28,7 @@ bool AtEvent(const Json& expected_row) {
 KindRun RunBranch(const google::protobuf::Message& message, v1::GearRattle::Stub& stub,
                   const GlobalOptions& global) {
   const auto& request = static_cast<const v1::ContinueRequest&>(message);
-  const bool system = request.has_system();
+  const bool system = request.has_system() || request.has_driveline();  // as its resolved system
   const std::string name = request.continuation().system_parameter().empty()
                                ? ParameterName(request.continuation().parameter())
                                : request.continuation().system_parameter();

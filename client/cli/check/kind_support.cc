@@ -14,10 +14,10 @@ bool DescribesAnyRun(const std::string& key) {
 
 namespace {
 
-// DescribesAnyRun's keys and "system": a system result's printed copy of the request's
-// system (its params hold the same).
+// DescribesAnyRun's keys, "system" and "driveline": a system result's printed copy of the
+// request's system or driveline (its params hold the same).
 bool DescribesSystemRun(const std::string& key, const Json&) {
-  return DescribesAnyRun(key) || key == "system";
+  return DescribesAnyRun(key) || key == "system" || key == "driveline";
 }
 
 }  // namespace

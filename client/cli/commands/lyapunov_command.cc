@@ -79,7 +79,8 @@ int RunLyapunov(const LyapunovCommandOptions& options, const GlobalOptions& glob
   const v1::AttractorResult& result = response.result();
   if (options.json && request.has_driveline()) {
     // Served as its resolved system; the answer names the driveline it came from.
-    Json out = SystemLyapunovResponseToJson(response, v1::SystemSpec(), Json::object());
+    const Json params = PinnedParams(FetchDescribe(*stub, global, kParamsWithoutDefaults), request);
+    Json out = SystemLyapunovResponseToJson(response, v1::SystemSpec(), params);
     out.erase("system");
     out["driveline"] = MessageToJson(request.driveline());
     std::cout << out.dump() << '\n';
