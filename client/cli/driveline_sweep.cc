@@ -55,11 +55,16 @@ void PrintTable(const v1::SweepRequest& request, const std::map<std::uint64_t, v
   if (outer) header.push_back(request.outer().system_parameter());
   for (const char* column : {"outcome", "rattle index (dB)", "impact power (W)"}) header.push_back(column);
   header.insert(header.begin() + (outer ? 1 : 0), request.inner().system_parameter());
-  // The contacts' names from the first point that was answered.
+  // The contacts' names from a point that has them all (a point that failed has none:
+  // its driveline_result is empty).
+  const v1::SweepPoint* named = nullptr;
   for (const auto& [index, p] : points) {
-    if (!p.has_driveline_result()) continue;
-    for (const v1::DrivelineContactResult& c : p.driveline_result().contacts()) header.push_back(c.name() + " (dB)");
-    break;
+    if (named == nullptr || p.driveline_result().contacts_size() > named->driveline_result().contacts_size()) {
+      named = &p;
+    }
+  }
+  if (named != nullptr) {
+    for (const v1::DrivelineContactResult& c : named->driveline_result().contacts()) header.push_back(c.name() + " (dB)");
   }
   TextTable table(header);
   for (const auto& [index, p] : points) {

@@ -119,9 +119,9 @@ class SystemArc {
   ArcFunctional Functional(const Eigen::VectorXd& c) const;
   // The n-th derivative (0..3) of a functional at a point.
   double Value(const ArcFunctional& f, const ArcPoint& p, int n) const;
-  // A bound on |d^n/ds^n f| over [p.s, p.s + h] (n = 2 to 5). Every mode has Re lambda
-  // <= 0 (the region is passive) and every forcing rate is imaginary or zero, which the
-  // bounds use.
+  // A bound on |d^n/ds^n f| over [p.s, p.s + h] (n = 2 to 6; 6 for the turning points of
+  // a rate). Every mode has Re lambda <= 0 (the region is passive) and every forcing rate
+  // is imaginary or zero, which the bounds use.
   double DerivativeBound(const ArcFunctional& f, const ArcPoint& p, int n, double h) const;
 
   // exp(A_R s) in (q, v) coordinates: the state-transition matrix of the arc up to s.

@@ -350,8 +350,10 @@ void SystemExactPropagator::TurningPointsIn(const SystemArc& arc, int index, int
   const double rate_left = arc.Value(f, left, order + 1), rate_right = arc.Value(f, right, order + 1);
   const double curvature_left = arc.Value(f, left, order + 2),
                curvature_right = arc.Value(f, right, order + 2);
-  // The rounding of g': from c^T q' and its increments for a position, from the sums
-  // themselves (bounded by their terms' moduli) for a rate, whose q'' has no start value.
+  // The rounding of g': from c^T q' and its increments for a position; for a rate, whose
+  // q'' has no start value, from its two values and the bound on |q''| at the piece's
+  // start (the size of the sums, though not of their largest terms where modes cancel:
+  // too small a rounding only costs halvings, which kMaxSubdivisions ends).
   const double rounding =
       order == 0 ? RoundingOf({f.rate0, rate_left, rate_right})
                  : RoundingOf({rate_left, rate_right, arc.DerivativeBound(f, left, 2, 0.0)});

@@ -173,7 +173,7 @@ def test_a_perturbed_driveline_order_fails_with_4_naming_the_body_and_order(cli,
     assert "resolved_system" not in case["expected"] and "system_result" not in case["expected"]
     order = case["expected"]["driveline"]["bodies"][1]["orders"][2]
     # 1e-6 of the order's own angle: its bound is 1e-9 of the larger of that angle and the
-    # idler's relative excursion, which is 2.5 times the angle here.
+    # idler's relative excursion, a few times the angle here.
     order["angle_rad"] *= 1 + 1e-6
     perturbed = tmp_path / "perturbed.json"
     perturbed.write_text(json.dumps(reference))

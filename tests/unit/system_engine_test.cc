@@ -298,7 +298,9 @@ TEST(SystemEngine, TheMultipliersAreThoseOfTheFiniteDifferenceJacobianOfThePerio
 // The rates' extrema of the paper's gear pair (as a system) against the gear-pair engine's
 // own orbit: its 20,000 samples a period and its contact switches, where q'' jumps and a
 // rate's extremum may sit (GSND's damping force sets in there). An extremum at a switch
-// is that switch's rate, to the 1e-12 b w_n of two exact solutions (as above). One inside
+// is that switch's rate, to the 1e-12 b w_n of two exact solutions (as above); this
+// assumes the switch's rate is the extremum whenever it beats every sample, which holds
+// in these cases (a true extremum just inside the next arc would fail the test, not pass it). One inside
 // an arc is a sample's within 2 max|a| dt, max|a| over the sample and its neighbours (the
 // extremum lies within dt of it, and q' moves by at most |a| dt over that; twice, for the
 // acceleration between samples); no sample may exceed it.

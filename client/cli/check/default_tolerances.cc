@@ -28,9 +28,10 @@ void AddEnergyRules(std::vector<ToleranceRule>* rules) {
                     "10 log10(1 + E / 1 pW) dB moves by at most 4.34 dB times the relative "
                     "change of the impact energy rate E, whose bound is 1e-6"});
   ToleranceRule powers{Match::kSuffix, "_power_w", Unit::kLargestOf, 1e-9,
-                       "the forcing's and the damping's mean powers are equal over a periodic "
-                       "orbit (the energy balance): 1e-9 of the larger bounds each, also one "
-                       "that the balance makes 0"};
+                       "the forcing's and the damping's mean powers balance over a periodic "
+                       "orbit (with a driveline's load power beside them): 1e-9 of the larger "
+                       "of input and dissipated power, the row's own (a contact's share first) "
+                       "or else its holder's, bounds each, also one that the balance makes 0"};
   powers.sources = {"input_power_w", "dissipated_power_w"};
   rules->push_back(powers);
 }

@@ -233,7 +233,11 @@ v1::SweepRequest BuildDrivelineRequest(const SweepCommandOptions& options) {
   *request.mutable_driveline() = DrivelineSpecFromFile(options.driveline_file, "--driveline");
   *request.mutable_options() = ToSteadyOptions(options.inputs);
   FillDrivelineAxis(options.inner, "", request.mutable_inner());
-  if (!options.outer.parameter.empty()) FillDrivelineAxis(options.outer, "outer-", request.mutable_outer());
+  if (!options.outer.parameter.empty()) {
+    FillDrivelineAxis(options.outer, "outer-", request.mutable_outer());
+  } else if (options.outer.values || options.outer.from || options.outer.to || options.outer.steps) {
+    throw UsageError("--outer-values/--outer-from/--outer-to/--outer-steps need --outer-param");
+  }
   request.set_continuation(ParseContinuation(options.continuation));
   return request;
 }
