@@ -160,6 +160,66 @@ Kinematics ContactMotion::At(double s) const {
   return k;
 }
 
+Kinematics ContactMotion::FromPhasors(std::complex<double> p, std::complex<double> transient,
+                                      const std::complex<double>* harmonics) const {
+  const double w = c_->omega;
+  auto part = [&](int n) {
+    return transient_[n].cosine * transient.real() + transient_[n].sine * transient.imag();
+  };
+  Kinematics k;
+  k.x = offset_ + c_->static_deflection + p.imag() + part(0);
+  k.v = w * p.real() + part(1);
+  k.a = -w * w * p.imag() + part(2);
+  for (std::size_t j = 0; j < harmonic_phasors0_.size(); ++j) {
+    const double wj = c_->harmonics[j].frequency;
+    const std::complex<double> q = harmonics[j];
+    k.x += q.imag();
+    k.v += wj * q.real();
+    k.a -= wj * wj * q.imag();
+  }
+  return k;
+}
+
+void ContactSampleWalk::Anchor(double s) {
+  const ContactMotion& m = motion_;
+  forced_ = m.phasor0_ * std::polar(1.0, m.c_->omega * s);
+  transient_ = std::polar(std::exp(-m.c_->sigma * s), m.c_->damped_frequency * s);
+  harmonics_.resize(m.harmonic_phasors0_.size());
+  for (std::size_t j = 0; j < harmonics_.size(); ++j) {
+    harmonics_[j] = m.harmonic_phasors0_[j] * std::polar(1.0, m.c_->harmonics[j].frequency * s);
+  }
+  s_ = s;
+  steps_ = 0;
+}
+
+void ContactSampleWalk::SetTurns(double step) {
+  const ContactMotion& m = motion_;
+  step_ = step;
+  forced_turn_ = std::polar(1.0, m.c_->omega * step);
+  transient_turn_ = std::polar(std::exp(-m.c_->sigma * step), m.c_->damped_frequency * step);
+  harmonic_turns_.resize(harmonics_.size());
+  for (std::size_t j = 0; j < harmonics_.size(); ++j) {
+    harmonic_turns_[j] = std::polar(1.0, m.c_->harmonics[j].frequency * step);
+  }
+}
+
+Kinematics ContactSampleWalk::At(double s) {
+  const double step = s - s_;
+  const bool known_step = std::abs(step - step_) <= 1e-9 * step_;
+  if (steps_ == 0 && step > 0.0 && !known_step) SetTurns(step);  // the walk's first step
+  if (steps_ >= 0 && steps_ < kAnchorSteps && step > 0.0 && std::abs(step - step_) <= 1e-9 * step_) {
+    forced_ *= forced_turn_;
+    transient_ *= transient_turn_;
+    for (std::size_t j = 0; j < harmonics_.size(); ++j) harmonics_[j] *= harmonic_turns_[j];
+    s_ = s;
+    ++steps_;
+  } else {
+    Anchor(s);
+    if (s == 0.0) return motion_.At(0.0);  // the start state itself, as At gives it
+  }
+  return motion_.FromPhasors(forced_, transient_, harmonics_.data());
+}
+
 ArcPowerIntegrals ContactMotion::PowerIntegrals(double span, double x_end) const {
   using Complex = std::complex<double>;
   // x' = Re[(C' - i D') e^((-sigma + i w_d) s)] + Re[w Z e^(i theta0) e^(i w s)] + the

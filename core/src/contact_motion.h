@@ -51,6 +51,8 @@ struct ContactConstants {
   std::vector<HarmonicGain> harmonics;  // the model's orders >= 2
 };
 
+class ContactSampleWalk;
+
 class ContactMotion {
  public:
   // side = +1 (driving, x >= b) or -1 (driven, x <= -b); theta0 = forcing phase at s = 0,
@@ -82,7 +84,12 @@ class ContactMotion {
   double DerivativeBound(int n, const Kinematics& at_s) const;
 
  private:
+  friend class ContactSampleWalk;
   void AddHarmonics(double s, Kinematics* k) const;
+  // x, v and a (a sample's; nothing else is filled) from the forced phasor Z e^(i
+  // theta(s)), the transient's e^((-sigma + i w_d) s) and the harmonics' phasors.
+  Kinematics FromPhasors(std::complex<double> forced, std::complex<double> transient,
+                         const std::complex<double>* harmonics) const;
 
   const ContactConstants* c_;
   double offset_;                // side * b
@@ -100,6 +107,29 @@ class ContactMotion {
   double forced_amplitude_[5];
   // Z_j e^(i theta_j0) of the extra harmonics (empty for the paper's model).
   std::vector<std::complex<double>> harmonic_phasors0_;
+};
+
+// An arc's samples, equally spaced in s: each from the one before by the rotations
+// e^(i w h), e^((-sigma + i w_d) h) and e^(i j w h) of the motion's phasors (a few
+// multiplications instead of two sines and cosines and an exponential), restarted on the
+// closed form every kAnchorSteps steps and wherever the spacing changes, so that the
+// recurrence's rounding (an ulp or two a step) stays within ~1e-14 of the motion's size.
+// For samples only: the searches, and so the motion itself, evaluate At.
+class ContactSampleWalk {
+ public:
+  static constexpr int kAnchorSteps = 32;
+  explicit ContactSampleWalk(const ContactMotion& motion) : motion_(motion) {}
+  // x, v and a at s (nothing else is filled).
+  Kinematics At(double s);
+
+ private:
+  void Anchor(double s);
+  void SetTurns(double step);
+  const ContactMotion& motion_;
+  double s_ = 0.0, step_ = 0.0;
+  int steps_ = -1;  // since the anchor; -1 before the first
+  std::complex<double> forced_, transient_, forced_turn_, transient_turn_;
+  std::vector<std::complex<double>> harmonics_, harmonic_turns_;
 };
 
 }  // namespace gearrattle::core::internal

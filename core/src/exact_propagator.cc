@@ -48,16 +48,34 @@ Sample KinematicSample(const Model& model, double t, Region region, const Kinema
   return MakeSample(model, t, region, k.x, k.v, k.a);
 }
 
-// Delivers the samples the observer wants inside the arc [tau0, tau0 + s_end).
-template <typename Motion>
-void EmitSamples(const Model& model, const Motion& motion, Region region, double tau0,
-                 double s_end, double time_origin, PropagationObserver* observer) {
-  for (;;) {
+// Delivers the samples the observer wants inside the arc [tau0, tau0 + s_end), each
+// evaluated by `at` (s -> Kinematics); returns how many.
+template <typename At>
+std::int64_t EmitSamples(const Model& model, At&& at, Region region, double tau0, double s_end,
+                         double time_origin, PropagationObserver* observer) {
+  for (std::int64_t emitted = 0;; ++emitted) {
     const double t = observer->NextSampleTime();
     const double s = (t - time_origin) - tau0;
-    if (!(s < s_end)) return;  // also ends on +inf
-    observer->OnSample(KinematicSample(model, t, region, motion.At(s)));
+    if (!(s < s_end)) return emitted;  // also ends on +inf
+    observer->OnSample(KinematicSample(model, t, region, at(s)));
   }
+}
+
+// In contact the samples walk (ContactSampleWalk: equally spaced samples by rotations of
+// the phasors) instead of evaluating the closed form. Free flight keeps At: its periodic
+// part alone is F_p / (m w^2), metres at 20 Hz against b = 50 um, so a walk on it (tried)
+// rounded to 2e-11 b where At's increments keep 1e-15; and free flights are short.
+void EmitArcSamples(const Model& model, const CountedMotion<FreeFlightMotion>& motion, Region region,
+                    double tau0, double s_end, double time_origin, PropagationObserver* observer,
+                    std::int64_t* /*walked*/) {
+  EmitSamples(model, [&](double s) { return motion.At(s); }, region, tau0, s_end, time_origin, observer);
+}
+void EmitArcSamples(const Model& model, const CountedMotion<ContactMotion>& motion, Region region,
+                    double tau0, double s_end, double time_origin, PropagationObserver* observer,
+                    std::int64_t* walked) {
+  ContactSampleWalk walk(motion.motion());
+  *walked += EmitSamples(model, [&](double s) { return walk.At(s); }, region, tau0, s_end,
+                         time_origin, observer);
 }
 
 class ExactPropagator final : public Propagator {
@@ -81,6 +99,7 @@ class ExactPropagator final : public Propagator {
     RequireSolverSupports(model, SolverOptions{});  // the smooth wave has no closed form
     statistics_.evaluations = 0;
     statistics_.root_searches = 0;
+    statistics_.walked_samples = 0;
     if (!model.harmonics.empty()) harmonic_cuts_ = ForceSignChanges(model);
   }
 
@@ -102,7 +121,8 @@ class ExactPropagator final : public Propagator {
                                           time_origin, observer, &statistics_.root_searches)
                      .Scan();
     if (observer != nullptr) {
-      EmitSamples(model_, motion, region, tau0, end.s, time_origin, observer);
+      EmitArcSamples(model_, motion, region, tau0, end.s, time_origin, observer,
+                     &statistics_.walked_samples);
       if (observer->WantsPower()) ReportPower(motion, region, tau0, end, observer);
       if (observer->WantsQuadrature()) {
         ForEachQuadratureNode(0.0, end.s, quadrature_piece_, [&](double s, double weight) {

@@ -19,9 +19,9 @@ namespace {
 struct BudgetCase {
   DampingLaw law;
   double load_ratio;
-  // Measured when the budget was set (issue 23, 9d22e9a), with the default options (2048
-  // samples per period, Floquet multipliers on): 2 transient periods and the metrics
-  // period in every case.
+  // Measured when the budget was set (issue 23, 9d22e9a; evaluations again when the
+  // contact samples began to walk), with the default options (2048 samples per period,
+  // Floquet multipliers on): 2 transient periods and the metrics period in every case.
   std::int64_t evaluations;
   std::int64_t root_searches;
   std::int64_t rhs_evaluations;  // CVODE Adams at its defaults
@@ -29,12 +29,12 @@ struct BudgetCase {
 
 // The six cases of the paper (docs/validation.md).
 constexpr BudgetCase kCases[] = {
-    {DampingLaw::kNonlinear, 0.5, 9178, 735, 45543},
-    {DampingLaw::kNonlinear, 0.996, 6086, 381, 33259},
-    {DampingLaw::kNonlinear, 2.0, 2484, 30, 21527},
-    {DampingLaw::kLinear, 0.5, 8260, 610, 51706},
-    {DampingLaw::kLinear, 0.996, 5149, 271, 33359},
-    {DampingLaw::kLinear, 2.0, 2381, 22, 48971},
+    {DampingLaw::kNonlinear, 0.5, 7276, 735, 45543},
+    {DampingLaw::kNonlinear, 0.996, 4221, 381, 33259},
+    {DampingLaw::kNonlinear, 2.0, 436, 30, 21527},
+    {DampingLaw::kLinear, 0.5, 6310, 610, 51706},
+    {DampingLaw::kLinear, 0.996, 3211, 271, 33359},
+    {DampingLaw::kLinear, 2.0, 333, 22, 48971},
 };
 
 // Headroom over the counts measured: a change that leaves the algorithm as it is moves
@@ -44,9 +44,11 @@ constexpr BudgetCase kCases[] = {
 constexpr double kHeadroom = 1.25;
 // The minimum docs/performance.md derives for the exact solver: the orbit's samples (the
 // RMS values need them) plus 4 evaluations per root search (a Newton iteration with the
-// closed form's slope to 4 ulps in time takes 3 to 5). The measured ratio is 1.11 to 1.84
-// (the rest: the search steps through the bounce trains and their halvings); 2.5 is the
-// ceiling a later feature may not lift.
+// closed form's slope to 4 ulps in time takes 3 to 5). A sample in contact walks (a few
+// multiplications, SolverStatistics::walked_samples) and one in free flight is an
+// evaluation; counted as one unit each, the work measured is 1.11 to 1.84 times the
+// minimum (the rest: the search steps through the bounce trains and their halvings);
+// 2.5 is the ceiling a later feature may not lift.
 constexpr double kMostOverMinimum = 2.5;
 
 std::string Name(const BudgetCase& c) {
@@ -67,13 +69,17 @@ TEST(CostBudget, ExactPaperSteadyStatesStayWithinTheirEvaluationBudget) {
     EXPECT_LE(static_cast<double>(s.evaluations), kHeadroom * static_cast<double>(c.evaluations));
     EXPECT_LE(static_cast<double>(s.root_searches),
               kHeadroom * static_cast<double>(c.root_searches));
-    EXPECT_LE(static_cast<double>(s.evaluations), kMostOverMinimum * static_cast<double>(minimum));
-    std::printf("[ measured ] %-18s evaluations %lld, root searches %lld, segments %lld, "
-                "periods %d, minimum %lld, ratio %.2f\n",
+    const double work = static_cast<double>(s.evaluations + s.walked_samples);
+    EXPECT_LE(work, kMostOverMinimum * static_cast<double>(minimum));
+    // Only the orbit's samples walk (the transient periods take none), each at most once.
+    EXPECT_GT(s.walked_samples, 0);
+    EXPECT_LE(s.walked_samples, samples);
+    std::printf("[ measured ] %-18s evaluations %lld, walked samples %lld, root searches %lld, "
+                "segments %lld, periods %d, minimum %lld, ratio %.2f\n",
                 Name(c).c_str(), static_cast<long long>(s.evaluations),
-                static_cast<long long>(s.root_searches), static_cast<long long>(s.segments),
-                r.periods_to_converge, minimum,
-                static_cast<double>(s.evaluations) / static_cast<double>(minimum));
+                static_cast<long long>(s.walked_samples), static_cast<long long>(s.root_searches),
+                static_cast<long long>(s.segments), r.periods_to_converge, minimum,
+                work / static_cast<double>(minimum));
   }
 }
 

@@ -21,6 +21,10 @@ struct SolverStatistics {
   // (cost_budget_test.cc) holds them; -1 for CVODE.
   std::int64_t evaluations = -1;
   std::int64_t root_searches = -1;
+  // Exact solver: samples in contact taken by the phasors' rotation from the sample before
+  // (ContactSampleWalk), a few multiplications each, not counted in evaluations; -1 for
+  // CVODE.
+  std::int64_t walked_samples = -1;
 };
 
 struct CvodeOptions {
