@@ -31,8 +31,6 @@ Json CoordinateJson(const v1::SystemCoordinateResult& c) {
   out["rms"] = c.rms();
   out["fourier_amplitudes"] = ToJson(c.fourier_amplitudes());
   out["velocity_rms"] = c.velocity_rms();
-  out["velocity_max"] = c.velocity_max();
-  out["velocity_min"] = c.velocity_min();
   return out;
 }
 

@@ -314,8 +314,9 @@ bool SystemCvodePropagator::DeliverStep(double time_origin, double tau0, double 
       observer->OnTurningPoint(time_origin + tau, index,
                                c.dot(Eigen::Map<const Eigen::VectorXd>(s.data(), n_)), r0 > 0.0);
     }
-    // The rates' turning points: sign changes of q_i'' over the step, the acceleration
-    // taken from the equations at the dense output's state.
+    // The rates' turning points, when wanted: sign changes of q_i'' over the step, the
+    // acceleration taken from the equations at the dense output's state.
+    if (!observer->WantsRateTurningPoints()) return true;
     const SystemOde& ode = odes_[active_];
     const Eigen::VectorXd a0 = ode.Acceleration(tau0, y0.data()), a1 = ode.Acceleration(tau1, y1.data());
     for (int i = 0; i < n_; ++i) {

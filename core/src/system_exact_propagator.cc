@@ -386,10 +386,11 @@ void SystemExactPropagator::ReportTurningPoints(const SystemArc& arc, const ArcP
                                                 const ArcPoint& right, double time_origin,
                                                 SystemObserver* observer) {
   const int n = dynamics_.size();
+  const bool rates = observer->WantsRateTurningPoints();
   for (int i = 0; i < n; ++i) {
     const ArcFunctional f = arc.Functional(arc.constants().coordinates[i]);
     TurningPointsIn(arc, i, 0, f, left, right, time_origin, observer, 0);
-    TurningPointsIn(arc, i, 1, f, left, right, time_origin, observer, 0);
+    if (rates) TurningPointsIn(arc, i, 1, f, left, right, time_origin, observer, 0);
   }
   const std::vector<SystemElement>& elements = dynamics_.elements();
   for (int e = 0; e < static_cast<int>(elements.size()); ++e) {

@@ -85,9 +85,9 @@ SystemFloquet AnalyzeSystemMonodromy(const ScaledMatrix& monodromy, bool grazing
 }
 
 SystemOrbitObserver::SystemOrbitObserver(const SystemDynamics& dynamics, double duration,
-                                         double length_scale)
+                                         double length_scale, bool rate_extrema)
     : dynamics_(dynamics), duration_(duration), n_(dynamics.size()),
-      elements_(static_cast<int>(dynamics.elements().size())),
+      elements_(static_cast<int>(dynamics.elements().size())), rate_extrema_(rate_extrema),
       square_integral_(Eigen::VectorXd::Zero(n_)),
       velocity_square_integral_(Eigen::VectorXd::Zero(n_)),
       fourier_integral_(Eigen::MatrixXcd::Zero(n_, 9)),
@@ -181,8 +181,10 @@ void SystemOrbitObserver::Finish(SystemSteadyResult* result) const {
     if (have_extremes_) {
       c.max = max_(i);
       c.min = min_(i);
-      c.velocity_max = rate_max_(i);
-      c.velocity_min = rate_min_(i);
+      if (rate_extrema_) {
+        c.velocity_max = rate_max_(i);
+        c.velocity_min = rate_min_(i);
+      }
     }
     c.rms = std::sqrt(square_integral_(i) / duration_);
     c.velocity_rms = std::sqrt(velocity_square_integral_(i) / duration_);
@@ -220,10 +222,10 @@ void SystemOrbitObserver::Finish(SystemSteadyResult* result) const {
 RunOutcome DescribeSystemOrbit(SystemPropagator* propagator, double length_scale, int k,
                                SystemPhaseState* phase, bool floquet,
                                const CancellationToken* cancel, SystemSteadyResult* result,
-                               std::vector<std::vector<double>>* strobes) {
+                               std::vector<std::vector<double>>* strobes, bool rate_extrema) {
   const SystemDynamics& dynamics = propagator->dynamics();
   const double period = dynamics.period();
-  SystemOrbitObserver orbit(dynamics, k * period, length_scale);
+  SystemOrbitObserver orbit(dynamics, k * period, length_scale, rate_extrema);
   orbit.Start(phase->q, phase->v);
   for (int p = 0; p < k; ++p) {
     const RunOutcome outcome = propagator->Advance(p, 0.0, period, phase, &orbit, cancel);

@@ -38,7 +38,9 @@ SystemFloquet AnalyzeSystemMonodromy(const ScaledMatrix& monodromy, bool grazing
 
 class SystemOrbitObserver final : public SystemObserver {
  public:
-  SystemOrbitObserver(const SystemDynamics& dynamics, double duration, double length_scale);
+  // rate_extrema: find the coordinates' rate extrema (SystemSteadyOptions::rate_extrema).
+  SystemOrbitObserver(const SystemDynamics& dynamics, double duration, double length_scale,
+                      bool rate_extrema = false);
 
   void OnArc(RegionKey region, double t_begin, double t_end, const Eigen::VectorXd& q_end,
              const Eigen::VectorXd& v_end) override;
@@ -46,6 +48,7 @@ class SystemOrbitObserver final : public SystemObserver {
                 double gap_rate) override;
   bool WantsTurningPoints() const override { return true; }
   void OnTurningPoint(double t, int index, double value, bool is_maximum) override;
+  bool WantsRateTurningPoints() const override { return rate_extrema_; }
   void OnRateTurningPoint(double t, int coordinate, double rate) override;
   bool WantsTangent() const override { return true; }
   void OnTransition(const Eigen::MatrixXd& transition) override { monodromy_.PreMultiply(transition); }
@@ -67,6 +70,7 @@ class SystemOrbitObserver final : public SystemObserver {
   const SystemDynamics& dynamics_;
   const double duration_;
   const int n_, elements_;
+  const bool rate_extrema_;
   bool have_extremes_ = false;
   Eigen::VectorXd max_, min_, rate_max_, rate_min_;
   Eigen::VectorXd square_integral_, velocity_square_integral_;
@@ -86,6 +90,7 @@ class SystemOrbitObserver final : public SystemObserver {
 RunOutcome DescribeSystemOrbit(SystemPropagator* propagator, double length_scale, int k,
                                SystemPhaseState* phase, bool floquet,
                                const CancellationToken* cancel, SystemSteadyResult* result,
-                               std::vector<std::vector<double>>* strobes = nullptr);
+                               std::vector<std::vector<double>>* strobes = nullptr,
+                               bool rate_extrema = false);
 
 }  // namespace gearrattle::core::internal

@@ -43,8 +43,9 @@ class SystemObserver {
   virtual bool WantsTurningPoints() const { return false; }
   virtual void OnTurningPoint(double /*t*/, int /*index*/, double /*value*/,
                               bool /*is_maximum*/) {}
-  // With the turning points: those of every coordinate's rate q_i' (zeros of q_i''
-  // inside the arcs), and q_i' there.
+  // With the turning points, only when wanted too: those of every coordinate's rate q_i'
+  // (zeros of q_i'' inside the arcs), and q_i' there.
+  virtual bool WantsRateTurningPoints() const { return false; }
   virtual void OnRateTurningPoint(double /*t*/, int /*coordinate*/, double /*rate*/) {}
   // The tangent dynamics: after each OnArc its state-transition matrix (2N x 2N), then at
   // a switch the saltation matrix.

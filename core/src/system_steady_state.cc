@@ -123,7 +123,8 @@ SystemSteadyResult SolveSystemSteadyState(const SystemModel& system,
   const bool average = !result.converged() && options.average_periods > 0;
   const RunOutcome described = internal::DescribeSystemOrbit(
       propagator.get(), length, average ? options.average_periods : k, &phase,
-      (options.compute_floquet || check_stability) && result.converged(), cancel, &result);
+      (options.compute_floquet || check_stability) && result.converged(), cancel, &result,
+      nullptr, options.rate_extrema);
   if (described == RunOutcome::kCompleted && average) result.averaged_periods = options.average_periods;
   if (described != RunOutcome::kCompleted) {
     result.outcome = FromRun(described);

@@ -275,6 +275,7 @@ std::string SystemSteadyStateCacheKey(const core::SystemModel& system,
   encoder.AppendDouble("options.x_tolerance_m", options.tolerance);
   encoder.AppendUint64(options.compute_floquet ? 1 : 0);
   encoder.AppendInt64(options.average_periods);
+  encoder.AppendUint64(options.rate_extrema ? 1 : 0);
   return Sha256Hex(encoder.bytes());
 }
 

@@ -74,8 +74,8 @@ std::string LyapunovCacheKey(const core::Model& model, const core::LyapunovOptio
 // direction, whether each stop is given and its value, stiffness, damping); the forcing
 // (frequency, mean as N numbers, the harmonics in the order given: order, amplitudes,
 // phases as N numbers each); the initial q and v as N numbers each; the solver; then
-// max_periods, max_multiplicity, the tolerance as given (0 for the default) and
-// compute_floquet. Names are in the key because they are in the result.
+// max_periods, max_multiplicity, the tolerance as given (0 for the default),
+// compute_floquet, average_periods and rate_extrema. Names are in the key because they are in the result.
 // Key of a system's time history: the header under "gearrattle-system-simulation-key",
 // the system, the initial q and v, the solver, then t_end_s, sample_dt_s and the sample
 // times as the gear pair's simulation key has them.

@@ -92,6 +92,7 @@ core::SystemSteadyOptions ToDrivelineSteadyOptions(const v1::SteadyOptions& opti
   core::SystemSteadyOptions out = ToSystemSteadyOptions(options, solver_only);
   out.average_periods = options.has_average_periods() ? options.average_periods() : kDrivelineAveragePeriods;
   if (!options.has_x_tolerance_m()) out.tolerance = core::DrivelineStrobeTolerance(resolved, out.solver);
+  out.rate_extrema = true;  // the bodies' relative speed extrema
   return out;
 }
 

@@ -150,10 +150,12 @@ double WorkScale(const SystemModel& m, const SystemSteadyResult& r) {
 TEST(SystemEngine, TheExactEngineAgreesWithCvodeOnImpactingOrbits) {
   for (const SystemCase& c : ImpactingSystems()) {
     SCOPED_TRACE(c.name);
-    const SystemSteadyResult exact = SolveSystemSteadyState(c.model, SystemSteadyOptions{});
+    SystemSteadyOptions with_rates;
+    with_rates.rate_extrema = true;
+    const SystemSteadyResult exact = SolveSystemSteadyState(c.model, with_rates);
     ASSERT_TRUE(exact.converged()) << exact.message;
     EXPECT_GT(Entries(exact), 0);
-    SystemSteadyOptions options;
+    SystemSteadyOptions options = with_rates;
     options.solver.kind = SolverKind::kCvode;
     options.solver.cvode.relative_tolerance = 1e-12;
     const int n = c.model.size();
@@ -335,7 +337,9 @@ TEST(SystemEngine, TheRatesExtremaAreTheGearPairsSampledOrSwitchRates) {
     SteadyStateOptions options;
     options.samples_per_period = 20000;
     const SteadyStateResult pair = SolveSteadyState(model, options);
-    const SystemSteadyResult system = SolveSystemSteadyState(GearPairAsSystem(model), SystemSteadyOptions{});
+    SystemSteadyOptions with_rates;
+    with_rates.rate_extrema = true;
+    const SystemSteadyResult system = SolveSystemSteadyState(GearPairAsSystem(model), with_rates);
     ASSERT_TRUE(pair.converged() && system.converged());
     const double round_off = 1e-12 * model.half_backlash_m * model.NaturalFrequency();
     const SampledExtremum top = SampledRateExtremum(pair, 1.0, round_off);
@@ -362,7 +366,9 @@ TEST(SystemEngine, ALinearOrbitsRatesSwingByTheFrequencyResponse) {
   const double w = 0.65;
   SystemModel s = Nlvib(w);
   s.clearances[0].upper = 1e3;
-  const SystemSteadyResult r = SolveSystemSteadyState(s, SystemSteadyOptions{});
+  SystemSteadyOptions with_rates;
+  with_rates.rate_extrema = true;
+  const SystemSteadyResult r = SolveSystemSteadyState(s, with_rates);
   ASSERT_TRUE(r.converged()) << r.message;
   Eigen::Matrix2cd dynamic;
   dynamic << std::complex<double>(1.0 - w * w, 0.03 * w), std::complex<double>(-1.0, -0.03 * w),
@@ -372,6 +378,30 @@ TEST(SystemEngine, ALinearOrbitsRatesSwingByTheFrequencyResponse) {
     const double swing = w * std::abs(q(i));
     EXPECT_NEAR(r.coordinates[i].velocity_max, swing, 1e-9 * swing);
     EXPECT_NEAR(r.coordinates[i].velocity_min, -swing, 1e-9 * swing);
+  }
+}
+
+// The rates' extrema cost a search on every arc, so they are found only when asked; asking
+// changes nothing else, to the bit, in either engine (the search only observes).
+TEST(SystemEngine, RateExtremaAreFoundOnlyWhenAskedAndChangeNothingElse) {
+  for (const SolverKind kind : {SolverKind::kExact, SolverKind::kCvode}) {
+    SystemSteadyOptions plain;
+    plain.solver.kind = kind;
+    SystemSteadyOptions with_rates = plain;
+    with_rates.rate_extrema = true;
+    const SystemSteadyResult a = SolveSystemSteadyState(Chain(3, 0.6), plain);
+    const SystemSteadyResult b = SolveSystemSteadyState(Chain(3, 0.6), with_rates);
+    ASSERT_TRUE(a.converged() && b.converged());
+    EXPECT_EQ(a.strobe_states, b.strobe_states);
+    EXPECT_EQ(a.input_power_w, b.input_power_w);
+    for (std::size_t i = 0; i < a.coordinates.size(); ++i) {
+      EXPECT_EQ(a.coordinates[i].max, b.coordinates[i].max);
+      EXPECT_EQ(a.coordinates[i].rms, b.coordinates[i].rms);
+      EXPECT_EQ(a.coordinates[i].velocity_max, 0.0);
+      EXPECT_EQ(a.coordinates[i].velocity_min, 0.0);
+      EXPECT_GT(b.coordinates[i].velocity_max, 0.0);
+      EXPECT_LT(b.coordinates[i].velocity_min, 0.0);
+    }
   }
 }
 

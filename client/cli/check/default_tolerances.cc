@@ -164,12 +164,6 @@ std::vector<ToleranceRule> SystemSteadyRules() {
                               "coordinate's own largest excursion (an order far below it is "
                               "bounded in that scale, not relative to itself)"));
   }
-  for (const char* name : {"velocity_max", "velocity_min", "velocity_rms"}) {
-    rules.push_back(LargestOf(Match::kName, name, {"velocity_max", "velocity_min"},
-                              "a coordinate's rate extrema (closed-form values at roots of q'' "
-                              "or at switches) and its RMS: 1e-9 of its largest rate, as the "
-                              "extrema of q in theirs"));
-  }
   rules.push_back({Match::kPrefix, "contact_fraction_", Unit::kAbsolute, 1e-9,
                    "time fractions in [0, 1], from switch times good to a few ulps of the "
                    "period"});

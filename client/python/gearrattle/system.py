@@ -236,8 +236,7 @@ def system_orbit_dict(r):
         "dissipated_power_w": r.dissipated_power_w,
         "coordinates": [{"name": c.name, "max": c.max, "min": c.min, "rms": c.rms,
                          "fourier_amplitudes": list(c.fourier_amplitudes),
-                         "velocity_rms": c.velocity_rms, "velocity_max": c.velocity_max,
-                         "velocity_min": c.velocity_min}
+                         "velocity_rms": c.velocity_rms}
                         for c in r.coordinates],
         "clearances": [{"name": c.name, "entries_upper": c.entries_upper,
                         "entries_lower": c.entries_lower,

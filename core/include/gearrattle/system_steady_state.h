@@ -36,6 +36,10 @@ struct SystemSteadyOptions {
   // walked; > 0, they are averaged over this many more periods (motion that does not
   // repeat: chaos, quasi-periodic rattle), and the result says so (averaged_periods).
   int average_periods = 0;
+  // Whether the orbit's description finds every coordinate's rate extrema
+  // (CoordinateMetrics::velocity_max/min): a search for the zeros of q'' on every arc,
+  // 3 to 6 % of a system's steady state, so only where asked (a driveline's bodies).
+  bool rate_extrema = false;
   // Records every violation ("options.*", "initial_state.q[i]", ...), given N.
   void CheckInto(ViolationCollector* violations, int coordinates) const;
 };
@@ -51,7 +55,8 @@ struct CoordinateMetrics {
   // the phases a driveline's powers are computed from (driveline.h).
   std::array<std::complex<double>, 9> fourier_coefficients{};
   double velocity_rms = 0.0;  // sqrt((1/D) int q'^2 dt)
-  double velocity_max = 0.0, velocity_min = 0.0;  // extrema of q' over the orbit
+  // Extrema of q' over the orbit, with SystemSteadyOptions::rate_extrema (else 0).
+  double velocity_max = 0.0, velocity_min = 0.0;
 };
 
 struct ClearanceMetrics {
