@@ -205,9 +205,10 @@ void ContactSampleWalk::SetTurns(double step) {
 
 Kinematics ContactSampleWalk::At(double s) {
   const double step = s - s_;
-  const bool known_step = std::abs(step - step_) <= 1e-9 * step_;
-  if (steps_ == 0 && step > 0.0 && !known_step) SetTurns(step);  // the walk's first step
-  if (steps_ >= 0 && steps_ < kAnchorSteps && step > 0.0 && std::abs(step - step_) <= 1e-9 * step_) {
+  auto walks_by = [&] { return step > 0.0 && std::abs(step - step_) <= 1e-9 * step_; };
+  // The first step after an anchor sets the rotations (kept while the spacing stays).
+  if (steps_ == 0 && step > 0.0 && !walks_by()) SetTurns(step);
+  if (steps_ >= 0 && steps_ < kAnchorSteps && walks_by()) {
     forced_ *= forced_turn_;
     transient_ *= transient_turn_;
     for (std::size_t j = 0; j < harmonics_.size(); ++j) harmonics_[j] *= harmonic_turns_[j];

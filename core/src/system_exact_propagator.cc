@@ -188,7 +188,7 @@ class SystemExactPropagator final : public SystemPropagator {
   double LocateZero(const SystemArc& arc, const ArcFunctional& f, double offset, double sign,
                     int n, const ArcPoint& left, const ArcPoint& right, double tau0);
   // The turning points of every coordinate and gap in [left, right], and those of every
-  // coordinate's rate.
+  // coordinate's rate when the observer wants them.
   void ReportTurningPoints(const SystemArc& arc, const ArcPoint& left, const ArcPoint& right,
                            double time_origin, SystemObserver* observer);
   // Those of f^(order) (order 0: f itself, 1: its rate), reported as `index`'s.

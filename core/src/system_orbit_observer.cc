@@ -99,12 +99,13 @@ SystemOrbitObserver::SystemOrbitObserver(const SystemDynamics& dynamics, double 
 void SystemOrbitObserver::Consider(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   if (!have_extremes_) {
     max_ = min_ = q;
-    rate_max_ = rate_min_ = v;
+    if (rate_extrema_) rate_max_ = rate_min_ = v;
     have_extremes_ = true;
     return;
   }
   max_ = max_.cwiseMax(q);
   min_ = min_.cwiseMin(q);
+  if (!rate_extrema_) return;
   rate_max_ = rate_max_.cwiseMax(v);
   rate_min_ = rate_min_.cwiseMin(v);
 }
@@ -147,7 +148,7 @@ void SystemOrbitObserver::OnTurningPoint(double /*t*/, int index, double value,
 }
 
 void SystemOrbitObserver::OnRateTurningPoint(double /*t*/, int coordinate, double rate) {
-  if (!have_extremes_) return;
+  if (!have_extremes_ || !rate_extrema_) return;
   rate_max_(coordinate) = std::max(rate_max_(coordinate), rate);
   rate_min_(coordinate) = std::min(rate_min_(coordinate), rate);
 }
