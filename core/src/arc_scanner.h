@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "bracketed_root.h"
@@ -80,14 +81,18 @@ class ArcScanner {
       double right = std::min(next_cut_(left), s_max_);
       Kinematics k_right = motion_.At(right);
       if (side_ != 0) BoundContactPiece(left, k_left, &right, &k_right);
-      if (FindSwitchInPiece(left, k_left, right, k_right, &end)) {
+      std::optional<Found> turning_point;  // of x on [left, right], when the piece has one
+      if (FindSwitchInPiece(left, k_left, right, k_right, &end, &turning_point)) {
         if (want_critical_) {
-          ReportCritical(left, k_left, end.s, end.at_end, /*r_is_interior=*/false);
+          ReportCritical(left, k_left, end.s, end.at_end, /*r_is_interior=*/false, nullptr);
           Report(CriticalKind::kArcEnd, end.s, end.at_end);
         }
         return end;
       }
-      if (want_critical_) ReportCritical(left, k_left, right, k_right, right < s_max_);
+      if (want_critical_) {
+        ReportCritical(left, k_left, right, k_right, right < s_max_,
+                       turning_point ? &*turning_point : nullptr);
+      }
       left = right;
       k_left = k_right;
     }
@@ -100,6 +105,12 @@ class ArcScanner {
   }
 
  private:
+  // A point found by a root search and the kinematics there.
+  struct Found {
+    double s;
+    Kinematics k;
+  };
+
   double Tolerance(double s) const { return TimeTolerance(tau0_ + s); }
 
   void Report(CriticalKind kind, double s, const Kinematics& k, bool is_maximum = false) {
@@ -144,30 +155,69 @@ class ArcScanner {
     }
   }
 
-  // Splits [left, right] at the turning point of x, if any, so that x is monotone on
-  // each sub-piece, and looks for a switch on them in time order.
+  // Splits [left, right] at the turning point of x, if any (returned in *turning_point),
+  // so that x is monotone on each sub-piece, and looks for a switch on them in time order.
   bool FindSwitchInPiece(double left, const Kinematics& k_left, double right,
-                         const Kinematics& k_right, ArcEnd* end) {
+                         const Kinematics& k_right, ArcEnd* end,
+                         std::optional<Found>* turning_point) {
     double split = right;
     Kinematics k_split = k_right;
     if (k_left.v * k_right.v < 0.0) {
-      split = FindZero(&Kinematics::v, &Kinematics::a, left, right, k_left);
-      k_split = motion_.At(split);
+      *turning_point = FindZero(&Kinematics::v, &Kinematics::a, left, k_left, right, k_right,
+                                /*guess=*/false);
+      split = (*turning_point)->s;
+      k_split = (*turning_point)->k;
     }
     return FindSwitch(left, k_left, split, k_split, end) ||
            (split < right && FindSwitch(split, k_split, right, k_right, end));
   }
 
-  // The zero of a component of the kinematics on [l, r], given its sign change there.
-  double FindZero(double Kinematics::*component, double Kinematics::*slope, double l, double r,
-                  const Kinematics& kl) const {
+  // Where f changes sign on [l, r] (FindSignChangeWithSlopeFrom's contract: the first
+  // point found at which f has reached the sign of f(r)), with `value` giving f and f'
+  // from the kinematics. The kinematics at the point returned were evaluated by the search
+  // or are an end's: they come back with it instead of being evaluated again.
+  //
+  // With `guess`, the search starts at the root of the Hermite cubic through both ends
+  // (their values and slopes are at hand), good to ~1e-4 of a piece on a scan's short
+  // pieces, which saves a Newton step or two. The switches and the turning points of x
+  // are searched without it, from the left end as before: the map's switch times, and
+  // with them the period counts at the strobe test's rounding floor, stay those of the
+  // searches that the pinned references were made with (a guess moves a root by an ulp or
+  // two, and a grazing orbit's monodromy moved by 1e-6 with it).
+  template <typename Value>
+  Found FindSignChangeOf(Value&& value, double l, const Kinematics& kl, double r,
+                         const Kinematics& kr, bool guess) const {
     ++*root_searches_;
-    return FindSignChangeWithSlope(
-        [&](double t) {
-          const Kinematics k = motion_.At(t);
-          return std::pair(k.*component, k.*slope);
-        },
-        l, r, kl.*component, kl.*slope, Tolerance(r));
+    const auto [lo_value, lo_slope] = value(kl);
+    const auto [hi_value, hi_slope] = value(kr);
+    const ReachedSignOfHi crossed{lo_value > 0.0};
+    Found at_hi{r, kr};
+    Kinematics last;
+    auto value_and_slope = [&](double t) {
+      last = motion_.At(t);
+      const auto f = value(last);
+      if (f.first == 0.0 || crossed(f.first)) at_hi = {t, last};
+      return f;
+    };
+    const double tolerance = Tolerance(r);
+    const double start = guess && r - l > tolerance
+                             ? HermiteRootGuess(l, r, lo_value, lo_slope, hi_value, hi_slope)
+                             : std::numeric_limits<double>::quiet_NaN();
+    const double s =
+        start == start
+            ? FindSignChangeWithSlopeFromGuess(value_and_slope, l, r, lo_value, start, tolerance)
+            : FindSignChangeWithSlope(value_and_slope, l, r, lo_value, lo_slope, tolerance);
+    if (s == at_hi.s) return at_hi;
+    if (s == l) return {l, kl};
+    return {s, motion_.At(s)};  // not reached: the finder returns a point it holds
+  }
+
+  // The zero of a component of the kinematics on [l, r], given its sign change there.
+  Found FindZero(double Kinematics::*component, double Kinematics::*slope, double l,
+                 const Kinematics& kl, double r, const Kinematics& kr, bool guess) const {
+    return FindSignChangeOf(
+        [component, slope](const Kinematics& k) { return std::pair(k.*component, k.*slope); },
+        l, kl, r, kr, guess);
   }
 
   // Looks for a switch on [l, r], on which x is monotone.
@@ -176,7 +226,6 @@ class ArcScanner {
                                   : FindSeparation(l, kl, r, kr, end);
     if (!found) return false;
     end->switched = true;
-    end->at_end = motion_.At(end->s);
     return true;
   }
 
@@ -198,13 +247,11 @@ class ArcScanner {
     } else {
       return false;
     }
-    ++*root_searches_;
-    end->s = FindSignChangeWithSlope(
-        [this, offset](double t) {
-          const Kinematics k = motion_.At(t);
-          return std::pair(k.x + offset, k.v);
-        },
-        l, r, kl.x + offset, kl.v, Tolerance(r));
+    const Found entry = FindSignChangeOf(
+        [offset](const Kinematics& k) { return std::pair(k.x + offset, k.v); }, l, kl, r, kr,
+        /*guess=*/false);
+    end->s = entry.s;
+    end->at_end = entry.k;
     return true;
   }
 
@@ -216,15 +263,14 @@ class ArcScanner {
     const double gr = side_ * kr.x - b_;
     if (!(gl >= 0.0 && gr < 0.0)) return false;
     // Shifted so that the finder's "reached the sign of f(hi)" means g < 0.
-    auto g = [this](double t) {
-      const Kinematics k = motion_.At(t);
+    auto g = [this](const Kinematics& k) {
       const double value = side_ * k.x - b_;
       return std::pair(value < 0.0 ? value : std::max(value, std::numeric_limits<double>::min()),
                        side_ * k.v);
     };
-    ++*root_searches_;
-    end->s = FindSignChangeWithSlope(g, l, r, std::max(gl, std::numeric_limits<double>::min()),
-                                     side_ * kl.v, Tolerance(r));
+    const Found separation = FindSignChangeOf(g, l, kl, r, kr, /*guess=*/false);
+    end->s = separation.s;
+    end->at_end = separation.k;
     end->next_region = Region::kFreeFlight;
     return true;
   }
@@ -232,10 +278,14 @@ class ArcScanner {
   // Interior zeros of v, a and jerk on [l, r] (at most one each on a cut piece). A zero
   // exactly on a cut (in free flight the jerk vanishes with F', a cut) belongs to the
   // piece it ends, unless that is the end of the arc, which is reported anyway.
+  // `turning_point`: the zero of v on this very [l, r], when the switch search found it
+  // (the same search, so it is not repeated). The extrema of x are searched as the
+  // turning points that split the switch search are, without a guess, so that they agree
+  // with those to the bit; those of v and a start from the Hermite guess.
   void ReportCritical(double l, const Kinematics& kl, double r, const Kinematics& kr,
-                      bool r_is_interior) {
+                      bool r_is_interior, const Found* turning_point) {
     auto scan = [&](CriticalKind kind, double Kinematics::*component,
-                    double Kinematics::*slope) {
+                    double Kinematics::*slope, const Found* known, bool guess) {
       const double fl = kl.*component;
       const double fr = kr.*component;
       if (fr == 0.0 && fl != 0.0 && r_is_interior) {
@@ -243,12 +293,13 @@ class ArcScanner {
         return;
       }
       if (!(fl * fr < 0.0)) return;
-      const double s = FindZero(component, slope, l, r, kl);
-      Report(kind, s, motion_.At(s), /*is_maximum=*/fl > 0.0);
+      const Found zero =
+          known != nullptr ? *known : FindZero(component, slope, l, kl, r, kr, guess);
+      Report(kind, zero.s, zero.k, /*is_maximum=*/fl > 0.0);
     };
-    scan(CriticalKind::kXExtremum, &Kinematics::v, &Kinematics::a);
-    scan(CriticalKind::kVExtremum, &Kinematics::a, &Kinematics::jerk);
-    scan(CriticalKind::kAExtremum, &Kinematics::jerk, &Kinematics::snap);
+    scan(CriticalKind::kXExtremum, &Kinematics::v, &Kinematics::a, turning_point, false);
+    scan(CriticalKind::kVExtremum, &Kinematics::a, &Kinematics::jerk, nullptr, true);
+    scan(CriticalKind::kAExtremum, &Kinematics::jerk, &Kinematics::snap, nullptr, true);
   }
 
   const Model& model_;

@@ -107,6 +107,23 @@ double FindSignChangeWithSlope(FD&& fd, double lo, double hi, double f_lo, doubl
   return FindSignChangeWithSlopeFrom(fd, lo, hi, f_lo, lo, f_lo, slope_lo, tolerance);
 }
 
+// The same from a first guess strictly inside (lo, hi) (HermiteRootGuess below): the
+// guess is evaluated, the bracket closes onto the side of it that holds the sign change,
+// and the Newton steps start there.
+template <typename FD>
+double FindSignChangeWithSlopeFromGuess(FD&& fd, double lo, double hi, double f_lo, double guess,
+                                        double tolerance) {
+  const auto [value, slope] = fd(guess);
+  if (value == 0.0) return guess;
+  if (ReachedSignOfHi{f_lo > 0.0}(value)) {
+    hi = guess;
+  } else {
+    lo = guess;
+    f_lo = value;
+  }
+  return FindSignChangeWithSlopeFrom(fd, lo, hi, f_lo, guess, value, slope, tolerance);
+}
+
 // A first guess at the sign change of f in [lo, hi] from the values and slopes at both
 // ends: the root of the cubic Hermite interpolant there, found on the cubic alone
 // (safeguarded Newton on [0, 1], no evaluation of f). The interpolant is within

@@ -277,17 +277,7 @@ double SystemExactPropagator::LocateZero(const SystemArc& arc, const ArcFunction
   const double guess = HermiteRootGuess(lo, hi, lo_value, lo_slope, hi_value, hi_slope);
   // (Not from a left end on the root itself: the cubic's root would be that end.)
   if (hi - lo > tolerance && guess == guess && !at_root) {
-    const auto [guess_value, guess_slope] = value_and_slope(guess);
-    if (guess_value == 0.0) return guess;
-    const bool crossed = lo_value > 0.0 ? guess_value <= 0.0 : guess_value >= 0.0;
-    if (crossed) {
-      hi = guess;
-    } else {
-      lo = guess;
-      lo_value = guess_value;
-    }
-    return FindSignChangeWithSlopeFrom(value_and_slope, lo, hi, lo_value, guess, guess_value,
-                                       guess_slope, tolerance);
+    return FindSignChangeWithSlopeFromGuess(value_and_slope, lo, hi, lo_value, guess, tolerance);
   }
   const bool from_right =
       hi_slope != 0.0 && std::abs(hi_value) * std::abs(lo_slope) < std::abs(lo_value) * std::abs(hi_slope);

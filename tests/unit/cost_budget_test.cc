@@ -20,8 +20,9 @@ struct BudgetCase {
   DampingLaw law;
   double load_ratio;
   // Measured when the budget was set (issue 23, 9d22e9a; evaluations again when the
-  // contact samples began to walk), with the default options (2048 samples per period,
-  // Floquet multipliers on): 2 transient periods and the metrics period in every case.
+  // contact samples began to walk, and again when root searches stopped evaluating their
+  // root twice), with the default options (2048 samples per period, Floquet multipliers
+  // on): 2 transient periods and the metrics period in every case.
   std::int64_t evaluations;
   std::int64_t root_searches;
   std::int64_t rhs_evaluations;  // CVODE Adams at its defaults
@@ -29,12 +30,12 @@ struct BudgetCase {
 
 // The six cases of the paper (docs/validation.md).
 constexpr BudgetCase kCases[] = {
-    {DampingLaw::kNonlinear, 0.5, 7276, 735, 45543},
-    {DampingLaw::kNonlinear, 0.996, 4221, 381, 33259},
-    {DampingLaw::kNonlinear, 2.0, 436, 30, 21527},
-    {DampingLaw::kLinear, 0.5, 6310, 610, 51706},
-    {DampingLaw::kLinear, 0.996, 3211, 271, 33359},
-    {DampingLaw::kLinear, 2.0, 333, 22, 48971},
+    {DampingLaw::kNonlinear, 0.5, 6052, 656, 45543},
+    {DampingLaw::kNonlinear, 0.996, 3495, 345, 33259},
+    {DampingLaw::kNonlinear, 2.0, 394, 28, 21527},
+    {DampingLaw::kLinear, 0.5, 5188, 545, 51706},
+    {DampingLaw::kLinear, 0.996, 2774, 247, 33359},
+    {DampingLaw::kLinear, 2.0, 299, 20, 48971},
 };
 
 // Headroom over the counts measured: a change that leaves the algorithm as it is moves
@@ -46,7 +47,7 @@ constexpr double kHeadroom = 1.25;
 // RMS values need them) plus 4 evaluations per root search (a Newton iteration with the
 // closed form's slope to 4 ulps in time takes 3 to 5). A sample in contact walks (a few
 // multiplications, SolverStatistics::walked_samples) and one in free flight is an
-// evaluation; counted as one unit each, the work measured is 1.11 to 1.84 times the
+// evaluation; counted as one unit each, the work measured is 1.10 to 1.70 times the
 // minimum (the rest: the search steps through the bounce trains and their halvings);
 // 2.5 is the ceiling a later feature may not lift.
 constexpr double kMostOverMinimum = 2.5;
