@@ -119,15 +119,35 @@ class ArcScanner {
         kind, MakeSample(model_, time_origin_ + (tau0_ + s), region_, k.x, k.v, k.a), is_maximum);
   }
 
-  // Strides over a stretch where provably nothing happens: no switch, and when turning
-  // points are wanted, none of those either. True when it moved.
+  // Strides over a stretch where provably no switch happens. True when it moved. The
+  // stride is the same whether turning points are wanted or not (they are then searched
+  // inside it, ScanTurningPoints), so that the switch searches, and with them where an
+  // arc ends and the state there, are the same to the bit: a period walked as the orbit
+  // ends where a plain period does.
   bool StrideOverQuietStretch(double* left, Kinematics* k_left) {
-    const double horizon =
-        want_critical_ ? motion_.QuietHorizon(*k_left) : motion_.ContactHorizon(*k_left);
+    const double horizon = motion_.ContactHorizon(*k_left);
     if (!(horizon > 0.0 && *left + horizon > next_cut_(*left))) return false;
-    *left = std::min(*left + horizon, s_max_);
-    *k_left = motion_.At(*left);
+    const double end = std::min(*left + horizon, s_max_);
+    const Kinematics k_end = motion_.At(end);
+    if (want_critical_) ScanTurningPoints(*left, *k_left, end, k_end);
+    *left = end;
+    *k_left = k_end;
     return true;
+  }
+
+  // The turning points of x, v and a inside [l, r], a stretch without a switch: strides
+  // where QuietHorizon proves there are none, cut pieces (at most one zero of each on a
+  // piece) where it does not.
+  void ScanTurningPoints(double l, Kinematics k_l, double r, const Kinematics& k_r) {
+    while (l < r) {
+      const double quiet = motion_.QuietHorizon(k_l);
+      const bool stride = quiet > 0.0 && l + quiet > next_cut_(l);
+      const double next = std::min(stride ? l + quiet : next_cut_(l), r);
+      const Kinematics k_next = next < r ? motion_.At(next) : k_r;
+      if (!stride) ReportCritical(l, k_l, next, k_next, next < s_max_, nullptr);
+      l = next;
+      k_l = k_next;
+    }
   }
 
   // A bounce can leave and return between two samples (v with two zeros inside), or a

@@ -80,6 +80,52 @@ RunOutcome Average(const Model& model, const SteadyStateOptions& options, int k,
   return RunOutcome::kCompleted;
 }
 
+// When a transient period is walked as the orbit (with the observer: samples, turning
+// points, tangent, powers) instead of plainly. A steady state ends at the first period n
+// whose end x_n repeats x_(n-1); the orbit pass would then walk one more period from x_n,
+// the same orbit to the strobe tolerance. Walking the period that is likely to be that
+// n-th one as the orbit saves the extra period: for the paper's cases, which settle in
+// the first period, one of three. A forecast that misses costs the observer's extra work
+// on that period, so forecasts are limited to kMaxMisses.
+//
+// The exact solver's walked period ends where a plain one does, to the bit (its arcs end
+// at the same switch searches: ArcScanner::StrideOverQuietStretch), so the strobe points,
+// the period counts and everything after are those of plain iteration. Not CVODE: its
+// orbit period integrates more than the map does (the variational equations under its
+// error test, five root functions) and ends where the plain map does only to its error:
+// seen, 9e-14 m away on GSND 0.5 against the strobe tolerance of 1e-13 m, which would
+// change the period counts.
+class OrbitForecast {
+ public:
+  OrbitForecast(const internal::StrobeTest<State>& test, double tolerance, bool enabled)
+      : test_(test), tolerance_(tolerance), enabled_(enabled) {}
+
+  // Whether period n (from x_n, given, to x_(n+1)) should be walked as the orbit: always
+  // for n = 1, the first period whose end can pass the test; later when the last two
+  // moves, shrinking geometrically, predict a move below the tolerance.
+  bool ShouldWalk(int n, const State& x_n) {
+    if (n > 0) {
+      before_last_move_ = last_move_;
+      last_move_ = test_.distance(x_n, last_);
+    }
+    last_ = x_n;
+    if (!enabled_ || n == 0 || misses_ >= kMaxMisses) return false;
+    if (n == 1) return true;
+    const double ratio = last_move_ / before_last_move_;
+    return ratio < 1.0 && last_move_ * ratio < tolerance_;
+  }
+  void Missed() { ++misses_; }
+
+ private:
+  static constexpr int kMaxMisses = 3;
+  const internal::StrobeTest<State>& test_;
+  const double tolerance_;
+  const bool enabled_;
+  State last_;
+  double last_move_ = 0.0, before_last_move_ = 0.0;
+  int misses_ = 0;
+};
+
 }  // namespace
 
 std::string_view ToString(SteadyOutcome outcome) {
@@ -138,11 +184,27 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
       internal::InitialRegion(model, options.initial_state, model.phase_rad)};
 
   // Strobe points x_0 (the initial state), x_1, ...; only the last 2 k_max are kept.
+  // `walked` holds the orbit of the period last walked as one (OrbitForecast), the
+  // period from x_(walked_period) to the next strobe point.
+  const internal::StrobeTest<State> test =
+      internal::GearPairStrobeTest(x_tolerance, v_tolerance, model.NaturalFrequency());
+  OrbitForecast forecast(test, x_tolerance, options.solver.kind == SolverKind::kExact);
+  SteadyStateResult walked;
+  int walked_period = -1;
   const internal::StrobeIteration<State> iterated = internal::IterateStrobes(
-      options.initial_state, options.max_periods, options.max_multiplicity,
-      internal::GearPairStrobeTest(x_tolerance, v_tolerance, model.NaturalFrequency()),
+      options.initial_state, options.max_periods, options.max_multiplicity, test,
       [&](int n, State* state, bool* /*restart: never, plain iteration*/) {
-        const RunOutcome outcome = propagator->Advance(n, 0.0, period, &phase_state, nullptr, cancel);
+        if (walked_period >= 0) forecast.Missed();
+        walked_period = -1;
+        RunOutcome outcome;
+        if (forecast.ShouldWalk(n, *state)) {
+          walked_period = n;
+          outcome = internal::WalkOrbit(model, propagator.get(), 1, options.samples_per_period,
+                                        options.keep_orbit_samples, options.compute_floquet,
+                                        &phase_state, &walked, cancel);
+        } else {
+          outcome = propagator->Advance(n, 0.0, period, &phase_state, nullptr, cancel);
+        }
         *state = phase_state.state;
         return outcome;
       });
@@ -174,14 +236,22 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
     result.poincare_points.push_back(history[history.size() - 1 - j]);
   }
 
-  // The orbit: k periods from t = n T, with times measured from there.
-  const RunOutcome walked =
-      internal::WalkOrbit(model, propagator.get(), k, options.samples_per_period,
-                          options.keep_orbit_samples, result.converged() && options.compute_floquet,
-                          &phase_state, &result,
-                          cancel);
-  if (walked != RunOutcome::kCompleted) {
-    result.outcome = FromRunOutcome(walked);
+  // The orbit: the period that ended at t = n T when it was walked as one and the orbit
+  // repeats every period, else k periods from t = n T; times from the orbit's start.
+  RunOutcome walk_outcome = RunOutcome::kCompleted;
+  if (result.converged() && k == 1 && walked_period == n - 1) {
+    result.metrics = std::move(walked.metrics);
+    result.orbit = std::move(walked.orbit);
+    result.orbit_events = std::move(walked.orbit_events);
+    result.floquet = walked.floquet;
+  } else {
+    walk_outcome = internal::WalkOrbit(model, propagator.get(), k, options.samples_per_period,
+                                       options.keep_orbit_samples,
+                                       result.converged() && options.compute_floquet,
+                                       &phase_state, &result, cancel);
+  }
+  if (walk_outcome != RunOutcome::kCompleted) {
+    result.outcome = FromRunOutcome(walk_outcome);
   } else if (!result.converged() || options.basis == MetricsBasis::kAveraged) {
     const RunOutcome averaged = Average(model, options, k, propagator.get(), &phase_state, cancel, &result);
     if (averaged != RunOutcome::kCompleted) {

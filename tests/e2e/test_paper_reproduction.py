@@ -92,9 +92,21 @@ def test_claim1_non_impact_orbits_of_both_laws_are_identical(figures):
     orbit = table(figures, "fig10_orbit_alpha_2")
     gsnd, gsld = by_law(orbit, "nonlinear"), by_law(orbit, "linear")
     assert np.all(gsnd["region"] == 1)  # never leaves driving-side contact
-    for name in ("t_s", "x_m", "v_m_s", "a_m_s2", "damping_force_n", "stiffness_force_n"):
-        # Bit for bit: without free flight the two laws are one equation.
+    # Without free flight the two laws are one equation. Each law's orbit is the period
+    # walked from its first strobe point after the start from rest, where the two laws'
+    # different free flights out of rest leave an ulp or two (the next strobe points are
+    # equal bit for bit: analytic_limits_test). So t, x and the stiffness force agree bit
+    # for bit, v and the damping force c v to 4 ulps of their scale, and a to its own
+    # rounding: a = (F - k (x - b) - c v) / m cancels ~5 of its digits here (terms of
+    # 1.4e4 m/s^2 against |a| <= 0.047 m/s^2), so it is bounded by 1e-9 of its scale
+    # (5e-11 m/s^2, above an ulp of those terms, 2e-12 m/s^2; measured 2e-15 m/s^2).
+    for name in ("t_s", "x_m", "stiffness_force_n"):
         np.testing.assert_array_equal(gsnd[name], gsld[name], err_msg=name)
+    for name, relative in (("v_m_s", 4 * np.finfo(float).eps),
+                           ("damping_force_n", 4 * np.finfo(float).eps), ("a_m_s2", 1e-9)):
+        scale = np.max(np.abs(gsnd[name]))
+        np.testing.assert_allclose(gsnd[name], gsld[name], rtol=0, atol=relative * scale,
+                                   err_msg=name)
 
 
 @pytest.mark.parametrize("alpha", [0.5, 0.996])

@@ -21,8 +21,10 @@ struct BudgetCase {
   double load_ratio;
   // Measured when the budget was set (issue 23, 9d22e9a; evaluations again when the
   // contact samples began to walk, and again when root searches stopped evaluating their
-  // root twice), with the default options (2048 samples per period, Floquet multipliers
-  // on): 2 transient periods and the metrics period in every case.
+  // root twice and the exact solver began to walk its second period as the orbit), with
+  // the default options (2048 samples per period, Floquet multipliers on). Exact: the
+  // first period from rest, then the second walked as the orbit (it repeats the first:
+  // periods_to_converge 2). CVODE: 2 transient periods and the metrics period.
   std::int64_t evaluations;
   std::int64_t root_searches;
   std::int64_t rhs_evaluations;  // CVODE Adams at its defaults
@@ -30,12 +32,12 @@ struct BudgetCase {
 
 // The six cases of the paper (docs/validation.md).
 constexpr BudgetCase kCases[] = {
-    {DampingLaw::kNonlinear, 0.5, 6052, 656, 45543},
-    {DampingLaw::kNonlinear, 0.996, 3495, 345, 33259},
-    {DampingLaw::kNonlinear, 2.0, 394, 28, 21527},
-    {DampingLaw::kLinear, 0.5, 5188, 545, 51706},
-    {DampingLaw::kLinear, 0.996, 2774, 247, 33359},
-    {DampingLaw::kLinear, 2.0, 299, 20, 48971},
+    {DampingLaw::kNonlinear, 0.5, 5413, 598, 45543},
+    {DampingLaw::kNonlinear, 0.996, 3118, 313, 33259},
+    {DampingLaw::kNonlinear, 2.0, 391, 28, 21527},
+    {DampingLaw::kLinear, 0.5, 4811, 511, 51706},
+    {DampingLaw::kLinear, 0.996, 2508, 231, 33359},
+    {DampingLaw::kLinear, 2.0, 296, 20, 48971},
 };
 
 // Headroom over the counts measured: a change that leaves the algorithm as it is moves
@@ -47,7 +49,7 @@ constexpr double kHeadroom = 1.25;
 // RMS values need them) plus 4 evaluations per root search (a Newton iteration with the
 // closed form's slope to 4 ulps in time takes 3 to 5). A sample in contact walks (a few
 // multiplications, SolverStatistics::walked_samples) and one in free flight is an
-// evaluation; counted as one unit each, the work measured is 1.10 to 1.70 times the
+// evaluation; counted as one unit each, the work measured is 1.10 to 1.65 times the
 // minimum (the rest: the search steps through the bounce trains and their halvings);
 // 2.5 is the ceiling a later feature may not lift.
 constexpr double kMostOverMinimum = 2.5;

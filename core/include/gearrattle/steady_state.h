@@ -69,8 +69,11 @@ struct SteadyStateResult {
   int multiplicity = -1;         // k
   // The k strobe points of the orbit, ending with the state at t = n T.
   std::vector<State> poincare_points;
-  // Metrics over the k periods that follow t = n T (for a converged orbit, the steady
-  // orbit; otherwise the last period reached, for diagnosis).
+  // Metrics over the orbit: the k periods that follow t = n T, or, for a period-1 orbit
+  // of the exact solver that settled within the period it walked as the orbit, the
+  // period that ended there (the two agree to the strobe tolerance; steady_state.cc,
+  // OrbitForecast). For a motion that did not converge, the last period reached, for
+  // diagnosis.
   OrbitMetrics metrics;
   // kAveraged: `metrics` are averages over `averaged_periods` periods after the orbit
   // above (its envelopes, samples and events stay those of the walked k periods; the
@@ -81,7 +84,7 @@ struct SteadyStateResult {
   // The multipliers of the orbit's k-period monodromy (exact: closed-form arcs and
   // saltations); computed for a converged orbit only.
   FloquetAnalysis floquet;
-  // Orbit samples, times relative to the start of the orbit (t = n T): k *
+  // Orbit samples, times relative to the start of the orbit (see metrics): k *
   // samples_per_period + 1 samples, the last at k T.
   SampleBlock orbit;
   std::vector<ContactEvent> orbit_events;  // times relative to the orbit start

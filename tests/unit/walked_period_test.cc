@@ -1,0 +1,90 @@
+// A period of the exact solver walked as the orbit (WalkOrbit: samples, turning points,
+// tangent, powers) ends where the same period advanced plainly ends, to the bit. The
+// steady state relies on it: it walks the period that is likely to be its last as the
+// orbit (OrbitForecast in steady_state.cc), and the strobe points that the period test
+// compares, at a tolerance near their rounding, must be those of plain iteration (a
+// period count that moved with the orbit pass's rounding was seen: 3 -> 2 periods for
+// tests/data/public_reference.json's f50_nonlinear_a0.5 when the walked period's arcs
+// ended at searches of their own). Checked along the transient from rest, period by
+// period, for the paper's six cases, at 50 Hz, with engine orders, and with a mesh
+// stiffness wave.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "gearrattle/model.h"
+#include "gearrattle/steady_state.h"
+#include "orbit_pass.h"
+#include "propagator.h"
+#include "test_support.h"
+
+namespace gearrattle::core::internal {
+namespace {
+
+struct Case {
+  std::string name;
+  Model model;
+};
+
+std::vector<Case> Cases() {
+  std::vector<Case> cases;
+  for (const DampingLaw law : {DampingLaw::kNonlinear, DampingLaw::kLinear}) {
+    for (const double alpha : {0.5, 0.996, 2.0}) {
+      cases.push_back({std::string(ToString(law)) + " alpha " + std::to_string(alpha),
+                       testing::PaperModel(alpha, law)});
+    }
+    cases.push_back({std::string(ToString(law)) + " alpha 0.5 at 50 Hz",
+                     testing::PaperModel(0.5, law, 50.0)});
+    Model orders = testing::PaperModel(0.5, law);
+    orders.harmonics.push_back({2, 150.0, 0.4});
+    orders.harmonics.push_back({3, 60.0, -1.1});
+    cases.push_back({std::string(ToString(law)) + " alpha 0.5, orders 2 and 3", orders});
+  }
+  // A rectangular mesh stiffness wave (K1 0.8e8, K2 1.2e8 N/m, contact ratio 1.6) at the
+  // forcing frequency, 3 kHz, in impacting motion.
+  GearPairSpec gear;
+  MeshCycleSpec mesh;
+  mesh.mesh_frequency_hz = 3000.0;
+  mesh.single_tooth_stiffness_n_per_m = 0.8e8;
+  mesh.double_tooth_stiffness_n_per_m = 1.2e8;
+  mesh.contact_ratio = 1.6;
+  gear.mesh_cycle = mesh;
+  LoadingSpec loading;
+  loading.load_ratio = 0.5;
+  loading.frequency_hz = 3000.0;
+  cases.push_back({"mesh stiffness wave, 3 kHz, alpha 0.5",
+                   ResolveModel(gear, loading, DampingLaw::kNonlinear).model});
+  return cases;
+}
+
+TEST(WalkedPeriod, EndsWhereThePlainPeriodEndsToTheBit) {
+  constexpr int kPeriods = 6;  // the transient from rest and the settled orbit
+  for (const Case& c : Cases()) {
+    SCOPED_TRACE(c.name);
+    const Model& model = c.model;
+    auto plain = MakeExactPropagator(model);
+    auto walking = MakeExactPropagator(model);
+    const State rest{};
+    PhaseState phase{rest, InitialRegion(model, rest, model.phase_rad)};
+    int switches = 0;
+    for (int n = 0; n < kPeriods; ++n) {
+      PhaseState walked = phase;
+      SteadyStateResult orbit;
+      ASSERT_EQ(WalkOrbit(model, walking.get(), 1, 2048, /*keep_samples=*/false,
+                          /*with_floquet=*/true, &walked, &orbit, nullptr),
+                RunOutcome::kCompleted);
+      ASSERT_EQ(plain->Advance(n, 0.0, model.Period(), &phase, nullptr, nullptr),
+                RunOutcome::kCompleted);
+      EXPECT_EQ(walked.state.x_m, phase.state.x_m) << "period " << n;
+      EXPECT_EQ(walked.state.v_m_s, phase.state.v_m_s) << "period " << n;
+      EXPECT_EQ(walked.region, phase.region) << "period " << n;
+      switches += static_cast<int>(orbit.orbit_events.size());
+    }
+    // Cases in permanent contact switch only on the way in from rest.
+    EXPECT_GT(switches, 0) << "no switch: the arcs' ends were never searched";
+  }
+}
+
+}  // namespace
+}  // namespace gearrattle::core::internal
