@@ -84,7 +84,10 @@ class ArcScanner {
       std::optional<Found> turning_point;  // of x on [left, right], when the piece has one
       if (FindSwitchInPiece(left, k_left, right, k_right, &end, &turning_point)) {
         if (want_critical_) {
-          ReportCritical(left, k_left, end.s, end.at_end, /*r_is_interior=*/false, nullptr);
+          // The turning point lies on the arc when the switch came after it.
+          const bool before_switch = turning_point && turning_point->s < end.s;
+          ReportCritical(left, k_left, end.s, end.at_end, /*r_is_interior=*/false,
+                         before_switch ? &*turning_point : nullptr);
           Report(CriticalKind::kArcEnd, end.s, end.at_end);
         }
         return end;
@@ -298,10 +301,10 @@ class ArcScanner {
   // Interior zeros of v, a and jerk on [l, r] (at most one each on a cut piece). A zero
   // exactly on a cut (in free flight the jerk vanishes with F', a cut) belongs to the
   // piece it ends, unless that is the end of the arc, which is reported anyway.
-  // `turning_point`: the zero of v on this very [l, r], when the switch search found it
-  // (the same search, so it is not repeated). The extrema of x are searched as the
-  // turning points that split the switch search are, without a guess, so that they agree
-  // with those to the bit; those of v and a start from the Hermite guess.
+  // `turning_point`: the zero of v in [l, r] that the switch search found (on [l, r] or
+  // on the piece that [l, r] ends early at its switch), not searched again. The other
+  // extrema of x are searched as the switch search's turning points are, without a guess;
+  // those of v and a start from the Hermite guess.
   void ReportCritical(double l, const Kinematics& kl, double r, const Kinematics& kr,
                       bool r_is_interior, const Found* turning_point) {
     auto scan = [&](CriticalKind kind, double Kinematics::*component,

@@ -86,7 +86,14 @@ RunOutcome Average(const Model& model, const SteadyStateOptions& options, int k,
 // the same orbit to the strobe tolerance. Walking the period that is likely to be that
 // n-th one as the orbit saves the extra period: for the paper's cases, which settle in
 // the first period, one of three. A forecast that misses costs the observer's extra work
-// on that period, so forecasts are limited to kMaxMisses.
+// on that period (three to four plain periods), one that is not made costs nothing, so
+// forecasts are cautious and limited to kMaxMisses.
+//
+// The forecast: the next move is the last one times the map's contraction, estimated by
+// the larger of the last two ratios of moves, and never below the slowest contraction the
+// damping allows. A period's monodromy has det = exp(-int c(t) dt / m) (the saltations
+// of a switch have det 1), so its larger multiplier is at least exp(-c_max T / (2 m));
+// that bound alone decides the second period, the first that can end the iteration.
 //
 // The exact solver's walked period ends where a plain one does, to the bit (its arcs end
 // at the same switch searches: ArcScanner::StrideOverQuietStretch), so the strobe points,
@@ -97,34 +104,74 @@ RunOutcome Average(const Model& model, const SteadyStateOptions& options, int k,
 // change the period counts.
 class OrbitForecast {
  public:
-  OrbitForecast(const internal::StrobeTest<State>& test, double tolerance, bool enabled)
-      : test_(test), tolerance_(tolerance), enabled_(enabled) {}
+  OrbitForecast(const internal::StrobeTest<State>& test, double tolerance,
+                double slowest_contraction, bool enabled)
+      : test_(test), tolerance_(tolerance), floor_(slowest_contraction), enabled_(enabled) {}
 
-  // Whether period n (from x_n, given, to x_(n+1)) should be walked as the orbit: always
-  // for n = 1, the first period whose end can pass the test; later when the last two
-  // moves, shrinking geometrically, predict a move below the tolerance.
+  // Whether period n (from x_n, given, to x_(n+1)) should be walked as the orbit.
   bool ShouldWalk(int n, const State& x_n) {
     if (n > 0) {
-      before_last_move_ = last_move_;
-      last_move_ = test_.distance(x_n, last_);
+      moves_[0] = moves_[1];
+      moves_[1] = moves_[2];
+      moves_[2] = test_.distance(x_n, last_);
     }
     last_ = x_n;
     if (!enabled_ || n == 0 || misses_ >= kMaxMisses) return false;
-    if (n == 1) return true;
-    const double ratio = last_move_ / before_last_move_;
-    return ratio < 1.0 && last_move_ * ratio < tolerance_;
+    double contraction = floor_;
+    if (n >= 3) contraction = std::max({contraction, moves_[2] / moves_[1], moves_[1] / moves_[0]});
+    if (n == 2) contraction = std::max(contraction, moves_[2] / moves_[1]);
+    return contraction < 1.0 && moves_[2] * contraction < kMargin * tolerance_;
   }
   void Missed() { ++misses_; }
 
  private:
-  static constexpr int kMaxMisses = 3;
+  static constexpr int kMaxMisses = 2;
+  // The forecast move must fall this far below the tolerance: the moves of a map with
+  // complex or nearly equal multipliers do not shrink by one ratio.
+  static constexpr double kMargin = 0.25;
   const internal::StrobeTest<State>& test_;
-  const double tolerance_;
+  const double tolerance_, floor_;
   const bool enabled_;
   State last_;
-  double last_move_ = 0.0, before_last_move_ = 0.0;
+  double moves_[3] = {0.0, 0.0, 0.0};  // the last three moves, the latest last
   int misses_ = 0;
 };
+
+// The stroboscopic iteration of a steady state: strobe points x_0 (the initial state),
+// x_1, ... (only the last 2 k_max are kept), each period advanced plainly or, when the
+// forecast picks it, walked as the orbit into *walked; *walked_period is the index of the
+// last period when it was walked, else -1.
+internal::StrobeIteration<State> IterateStrobesWithForecast(
+    const Model& model, const SteadyStateOptions& options, internal::Propagator* propagator,
+    internal::PhaseState* phase_state, const CancellationToken* cancel,
+    SteadyStateResult* walked, int* walked_period) {
+  const double period = model.Period();
+  const double x_tolerance = options.EffectiveTolerance();
+  const internal::StrobeTest<State> test = internal::GearPairStrobeTest(
+      x_tolerance, x_tolerance * model.NaturalFrequency(), model.NaturalFrequency());
+  const double damping = std::max({model.DampingIn(Region::kDrivingContact),
+                                    model.DampingIn(Region::kDrivenContact),
+                                    model.DampingIn(Region::kFreeFlight)});
+  OrbitForecast forecast(test, x_tolerance, std::exp(-damping * period / (2.0 * model.mass_kg)),
+                         options.solver.kind == SolverKind::kExact);
+  return internal::IterateStrobes(
+      options.initial_state, options.max_periods, options.max_multiplicity, test,
+      [&](int n, State* state, bool* /*restart: never, plain iteration*/) {
+        if (*walked_period >= 0) forecast.Missed();
+        *walked_period = -1;
+        RunOutcome outcome;
+        if (forecast.ShouldWalk(n, *state)) {
+          *walked_period = n;
+          outcome = internal::WalkOrbit(model, propagator, 1, options.samples_per_period,
+                                        options.keep_orbit_samples, options.compute_floquet,
+                                        phase_state, walked, cancel);
+        } else {
+          outcome = propagator->Advance(n, 0.0, period, phase_state, nullptr, cancel);
+        }
+        *state = phase_state->state;
+        return outcome;
+      });
+}
 
 }  // namespace
 
@@ -176,38 +223,16 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
   };
 
   auto propagator = internal::MakePropagator(model, options.solver);
-  const double period = model.Period();
-  const double x_tolerance = options.EffectiveTolerance();
-  const double v_tolerance = x_tolerance * model.NaturalFrequency();
   internal::PhaseState phase_state{
       options.initial_state,
       internal::InitialRegion(model, options.initial_state, model.phase_rad)};
 
-  // Strobe points x_0 (the initial state), x_1, ...; only the last 2 k_max are kept.
   // `walked` holds the orbit of the period last walked as one (OrbitForecast), the
   // period from x_(walked_period) to the next strobe point.
-  const internal::StrobeTest<State> test =
-      internal::GearPairStrobeTest(x_tolerance, v_tolerance, model.NaturalFrequency());
-  OrbitForecast forecast(test, x_tolerance, options.solver.kind == SolverKind::kExact);
   SteadyStateResult walked;
   int walked_period = -1;
-  const internal::StrobeIteration<State> iterated = internal::IterateStrobes(
-      options.initial_state, options.max_periods, options.max_multiplicity, test,
-      [&](int n, State* state, bool* /*restart: never, plain iteration*/) {
-        if (walked_period >= 0) forecast.Missed();
-        walked_period = -1;
-        RunOutcome outcome;
-        if (forecast.ShouldWalk(n, *state)) {
-          walked_period = n;
-          outcome = internal::WalkOrbit(model, propagator.get(), 1, options.samples_per_period,
-                                        options.keep_orbit_samples, options.compute_floquet,
-                                        &phase_state, &walked, cancel);
-        } else {
-          outcome = propagator->Advance(n, 0.0, period, &phase_state, nullptr, cancel);
-        }
-        *state = phase_state.state;
-        return outcome;
-      });
+  const internal::StrobeIteration<State> iterated = IterateStrobesWithForecast(
+      model, options, propagator.get(), &phase_state, cancel, &walked, &walked_period);
   if (iterated.outcome != RunOutcome::kCompleted) {
     result.outcome = FromRunOutcome(iterated.outcome);
     result.message = iterated.outcome == RunOutcome::kCancelled ? "cancelled by the caller"

@@ -6,7 +6,7 @@ The sweeps are the full-resolution ones that docs/figures shows (fig. 11: 277 al
 points per law; figs. 12-14: about 96): the whole reproduction takes about 15 s on the
 CI machine, so no coarser test mode is needed. Claims tested (../shared MODEL.md, "What
 the paper reports"; verdicts in docs/validation.md, section 4):
-1. alpha = 2: GSND and GSLD identical;  2. alpha 0.5, 0.996: GSND has the larger DTE
+1. alpha = 2: GSND and GSLD identical (to rounding);  2. alpha 0.5, 0.996: GSND has the larger DTE
 and acceleration amplitude, more impacts, more time out of contact;  3. GSND's damping
 force is zero inside the backlash and peaks higher;  4. the status thresholds;  5. the
 trends in alpha, F_m, k_m and zeta (with the k_m acceleration trend that differs).
@@ -44,6 +44,11 @@ def figures(tmp_path_factory):
         capture_output=True, text=True, timeout=600)
     assert completed.returncode == 0, completed.stderr
     return out / "figures"
+
+
+# w_n = sqrt(k_m / m_e) of the paper's gear pair (docs/model.md: k_m = 1e8 N/m, m_e =
+# I_p I_g / (I_g R_p^2 + I_p R_g^2) = 0.064794 kg).
+PAPER_NATURAL_FREQUENCY_RAD_S = 39285.44
 
 
 def table(figures, stem):
@@ -94,19 +99,20 @@ def test_claim1_non_impact_orbits_of_both_laws_are_identical(figures):
     assert np.all(gsnd["region"] == 1)  # never leaves driving-side contact
     # Without free flight the two laws are one equation. Each law's orbit is the period
     # walked from its first strobe point after the start from rest, where the two laws'
-    # different free flights out of rest leave an ulp or two (the next strobe points are
+    # different free flights out of rest leave an ulp of v (the next strobe points are
     # equal bit for bit: analytic_limits_test). So t, x and the stiffness force agree bit
-    # for bit, v and the damping force c v to 4 ulps of their scale, and a to its own
-    # rounding: a = (F - k (x - b) - c v) / m cancels ~5 of its digits here (terms of
-    # 1.4e4 m/s^2 against |a| <= 0.047 m/s^2), so it is bounded by 1e-9 of its scale
-    # (5e-11 m/s^2, above an ulp of those terms, 2e-12 m/s^2; measured 2e-15 m/s^2).
+    # for bit, v and the damping force c v to 4 ulps of their scale, and a to what such a
+    # start makes of it: a transient of amplitude dv / w_n, whose acceleration is w_n dv
+    # (measured: 2e-15 m/s^2, w_n times an ulp of v).
     for name in ("t_s", "x_m", "stiffness_force_n"):
         np.testing.assert_array_equal(gsnd[name], gsld[name], err_msg=name)
-    for name, relative in (("v_m_s", 4 * np.finfo(float).eps),
-                           ("damping_force_n", 4 * np.finfo(float).eps), ("a_m_s2", 1e-9)):
-        scale = np.max(np.abs(gsnd[name]))
-        np.testing.assert_allclose(gsnd[name], gsld[name], rtol=0, atol=relative * scale,
-                                   err_msg=name)
+    ulps = 4 * np.finfo(float).eps
+    v_tolerance = ulps * np.max(np.abs(gsnd["v_m_s"]))
+    tolerances = {"v_m_s": v_tolerance,
+                  "damping_force_n": ulps * np.max(np.abs(gsnd["damping_force_n"])),
+                  "a_m_s2": PAPER_NATURAL_FREQUENCY_RAD_S * v_tolerance}
+    for name, tolerance in tolerances.items():
+        np.testing.assert_allclose(gsnd[name], gsld[name], rtol=0, atol=tolerance, err_msg=name)
 
 
 @pytest.mark.parametrize("alpha", [0.5, 0.996])

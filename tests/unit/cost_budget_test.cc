@@ -32,11 +32,11 @@ struct BudgetCase {
 
 // The six cases of the paper (docs/validation.md).
 constexpr BudgetCase kCases[] = {
-    {DampingLaw::kNonlinear, 0.5, 5413, 598, 45543},
-    {DampingLaw::kNonlinear, 0.996, 3118, 313, 33259},
+    {DampingLaw::kNonlinear, 0.5, 5354, 585, 45543},
+    {DampingLaw::kNonlinear, 0.996, 3082, 305, 33259},
     {DampingLaw::kNonlinear, 2.0, 391, 28, 21527},
-    {DampingLaw::kLinear, 0.5, 4811, 511, 51706},
-    {DampingLaw::kLinear, 0.996, 2508, 231, 33359},
+    {DampingLaw::kLinear, 0.5, 4774, 504, 51706},
+    {DampingLaw::kLinear, 0.996, 2486, 227, 33359},
     {DampingLaw::kLinear, 2.0, 296, 20, 48971},
 };
 
@@ -74,7 +74,10 @@ TEST(CostBudget, ExactPaperSteadyStatesStayWithinTheirEvaluationBudget) {
               kHeadroom * static_cast<double>(c.root_searches));
     const double work = static_cast<double>(s.evaluations + s.walked_samples);
     EXPECT_LE(work, kMostOverMinimum * static_cast<double>(minimum));
-    // Only the orbit's samples walk (the transient periods take none), each at most once.
+    // The first period from rest and the second, walked as the orbit and kept: a forecast
+    // that stopped hitting would walk a third (7,276 evaluations for GSND 0.5 then).
+    EXPECT_EQ(r.periods_to_converge, 2);
+    // Only the orbit's samples walk (a plain period takes none), each at most once.
     EXPECT_GT(s.walked_samples, 0);
     EXPECT_LE(s.walked_samples, samples);
     std::printf("[ measured ] %-18s evaluations %lld, walked samples %lld, root searches %lld, "

@@ -239,10 +239,11 @@ TEST(SteadyState, OrbitSamplesCoverThePeriodAndCloseOnTheStrobePoint) {
   ASSERT_EQ(r.orbit.size(), 501u);
   EXPECT_EQ(r.orbit.t_s.front(), 0.0);
   EXPECT_DOUBLE_EQ(r.orbit.t_s.back(), model.Period());
-  // The orbit starts and (being periodic) ends on the strobe point: to the map's
-  // convergence tolerance, 1e-17 m.
-  EXPECT_EQ(r.orbit.x_m.front(), r.poincare_points.back().x_m);
-  EXPECT_NEAR(r.orbit.x_m.back(), r.poincare_points.back().x_m, 1e-16);
+  // The orbit ends on the strobe point x_n, the state it reached, and (being periodic)
+  // starts on it to the map's convergence tolerance, 1e-17 m: it is the period walked
+  // from x_(n-1) (steady_state.cc, OrbitForecast).
+  EXPECT_EQ(r.orbit.x_m.back(), r.poincare_points.back().x_m);
+  EXPECT_NEAR(r.orbit.x_m.front(), r.poincare_points.back().x_m, 1e-17);
   // Extremes bound every sample.
   for (std::size_t i = 0; i < r.orbit.size(); ++i) {
     EXPECT_LE(r.orbit.x_m[i], r.metrics.x_max_m);

@@ -10,6 +10,7 @@
 // stiffness wave.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,47 @@ TEST(WalkedPeriod, EndsWhereThePlainPeriodEndsToTheBit) {
     }
     // Cases in permanent contact switch only on the way in from rest.
     EXPECT_GT(switches, 0) << "no switch: the arcs' ends were never searched";
+  }
+}
+
+// The orbit a steady state keeps from its walked period (x_(n-1) to x_n) is the one a walk
+// from the strobe point x_n gives, to the strobe tolerance: the same contacts, extrema
+// within 1e-9 b (check's bound on x; the two starts are within 1e-17 m = 2e-13 b of each
+// other, and the paper's orbits contract), accelerations and powers within 1e-6
+// relative (check's bound on a: a cancels ~4 digits near the switches), the multipliers
+// within 1e-9 of the largest.
+TEST(WalkedPeriod, TheKeptOrbitIsTheOrbitFromTheStrobePoint) {
+  for (const Case& c : Cases()) {
+    SCOPED_TRACE(c.name);
+    const Model& model = c.model;
+    SteadyStateOptions options;
+    options.keep_orbit_samples = false;
+    const SteadyStateResult kept = SolveSteadyState(model, options);
+    ASSERT_TRUE(kept.converged()) << kept.BriefReport();
+    if (kept.multiplicity != 1) continue;
+    auto propagator = MakeExactPropagator(model);
+    const State& strobe = kept.poincare_points.back();
+    PhaseState phase{strobe, InitialRegion(model, strobe, model.phase_rad)};
+    SteadyStateResult fresh;
+    ASSERT_EQ(WalkOrbit(model, propagator.get(), 1, options.samples_per_period, false, true,
+                        &phase, &fresh, nullptr),
+              RunOutcome::kCompleted);
+    const OrbitMetrics& a = kept.metrics;
+    const OrbitMetrics& b = fresh.metrics;
+    const double half_backlash = model.half_backlash_m;
+    EXPECT_EQ(a.entries_driving, b.entries_driving);
+    EXPECT_EQ(a.entries_driven, b.entries_driven);
+    EXPECT_NEAR(a.x_max_m, b.x_max_m, 1e-9 * half_backlash);
+    EXPECT_NEAR(a.x_min_m, b.x_min_m, 1e-9 * half_backlash);
+    EXPECT_NEAR(a.a_max_m_s2, b.a_max_m_s2, 1e-6 * std::abs(b.a_max_m_s2));
+    EXPECT_NEAR(a.a_min_m_s2, b.a_min_m_s2, 1e-6 * std::abs(b.a_min_m_s2));
+    EXPECT_NEAR(a.input_power_w, b.input_power_w, 1e-6 * std::abs(b.input_power_w) + 1e-12);
+    const double largest = std::abs(fresh.floquet.multipliers[0].re) +
+                           std::abs(fresh.floquet.multipliers[0].im);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(kept.floquet.multipliers[i].re, fresh.floquet.multipliers[i].re, 1e-9 * largest);
+      EXPECT_NEAR(kept.floquet.multipliers[i].im, fresh.floquet.multipliers[i].im, 1e-9 * largest);
+    }
   }
 }
 
