@@ -11,6 +11,8 @@
 #include <sunnonlinsol/sunnonlinsol_newton.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <sstream>
 #include <type_traits>
@@ -56,6 +58,10 @@ using NonlinearSolverPtr =
 struct CallbackContext {
   const OdeSystem* system = nullptr;
   int root_count = 0;
+  // The error test's tolerances, for ErrorWeights (with components out of the test).
+  double relative_tolerance = 0.0;
+  const std::vector<double>* absolute_tolerance = nullptr;
+  double tested_weight_scale = 1.0;  // sqrt(components / components tested)
 };
 
 const OdeSystem& SystemOf(void* user_data) {
@@ -78,6 +84,23 @@ int RootFunctions(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) {
   const auto& context = *static_cast<const CallbackContext*>(user_data);
   return context.system->RootFunctions(t, N_VGetArrayPointer(y), g, context.root_count) ? 0
                                                                                         : -1;
+}
+
+// CVODE's error weights 1 / (rtol |y_i| + atol_i) for the components in the error test,
+// scaled so that the weighted RMS norm over all components equals the norm over those
+// alone; a component with atol = +infinity gets the least positive weight (CVODE wants
+// positive weights), which takes it out of the norm.
+int ErrorWeights(N_Vector y, N_Vector weights, void* user_data) {
+  const auto& context = *static_cast<const CallbackContext*>(user_data);
+  const std::vector<double>& atol = *context.absolute_tolerance;
+  const double* y_data = N_VGetArrayPointer(y);
+  double* w = N_VGetArrayPointer(weights);
+  for (std::size_t i = 0; i < atol.size(); ++i) {
+    w[i] = std::isinf(atol[i]) ? std::numeric_limits<double>::min()
+                               : context.tested_weight_scale /
+                                     (context.relative_tolerance * std::abs(y_data[i]) + atol[i]);
+  }
+  return 0;
 }
 
 int DenseJacobian(sunrealtype t, N_Vector y, N_Vector /*f_y*/, SUNMatrix jacobian,
@@ -131,11 +154,12 @@ struct CvodeIntegrator::Handles {
     return Check(CVodeGetNumSteps(cvode.get(), live_steps), "CVodeGetNumSteps") &&
            Check(CVodeGetNumRhsEvals(cvode.get(), live_rhs), "CVodeGetNumRhsEvals");
   }
-  bool Setup(const CvodeOptions& options, const std::vector<double>& absolute_tolerance);
+  bool Setup(const CvodeOptions& options, const std::vector<double>& absolute_tolerance_in);
   bool SetupNonlinearSolver(bool adams);
 
   const OdeSystem* system;
   const sunindextype state_size;
+  std::vector<double> absolute_tolerance;  // ErrorWeights reads it through callbacks
   CallbackContext callbacks;
   std::string last_message;
   std::string failure;
@@ -158,7 +182,7 @@ struct CvodeIntegrator::Handles {
 };
 
 bool CvodeIntegrator::Handles::Setup(const CvodeOptions& options,
-                                     const std::vector<double>& absolute_tolerance) {
+                                     const std::vector<double>& absolute_tolerance_in) {
   SUNContext sun_context = context;
   if (!CheckNotNull(sun_context, "SUNContext_Create")) return false;
   state.reset(N_VNew_Serial(state_size, sun_context));
@@ -170,8 +194,16 @@ bool CvodeIntegrator::Handles::Setup(const CvodeOptions& options,
     return false;
   }
   N_VConst(0.0, state.get());
+  absolute_tolerance = absolute_tolerance_in;
   std::copy(absolute_tolerance.begin(), absolute_tolerance.end(),
             N_VGetArrayPointer(tolerance.get()));
+  const auto tested = std::count_if(absolute_tolerance.begin(), absolute_tolerance.end(),
+                                    [](double atol) { return !std::isinf(atol); });
+  callbacks.relative_tolerance = options.relative_tolerance;
+  callbacks.absolute_tolerance = &absolute_tolerance;
+  callbacks.tested_weight_scale =
+      tested > 0 ? std::sqrt(static_cast<double>(state_size) / static_cast<double>(tested)) : 1.0;
+  const bool all_tested = tested == state_size;
 
   const bool adams = options.method == CvodeMethod::kAdams;
   cvode.reset(CVodeCreate(adams ? CV_ADAMS : CV_BDF, sun_context));
@@ -181,8 +213,9 @@ bool CvodeIntegrator::Handles::Setup(const CvodeOptions& options,
              "CVodeSetErrHandlerFn") ||
       !Check(CVodeInit(memory, RightHandSide, 0.0, state.get()), "CVodeInit") ||
       !Check(CVodeSetUserData(memory, &callbacks), "CVodeSetUserData") ||
-      !Check(CVodeSVtolerances(memory, options.relative_tolerance, tolerance.get()),
-             "CVodeSVtolerances") ||
+      !(all_tested ? Check(CVodeSVtolerances(memory, options.relative_tolerance, tolerance.get()),
+                           "CVodeSVtolerances")
+                   : Check(CVodeWFtolerances(memory, ErrorWeights), "CVodeWFtolerances")) ||
       // Bounds the steps of one CVode call; in the one-step mode used here that is one,
       // so the propagator enforces the per-period budget itself.
       !Check(CVodeSetMaxNumSteps(memory, options.max_steps_per_period), "CVodeSetMaxNumSteps")) {

@@ -38,7 +38,11 @@ class CvodeIntegrator {
  public:
   enum class StepResult { kStep, kRoot, kStopTime, kFailure };
 
-  // `absolute_tolerance` has one entry per component of the state.
+  // `absolute_tolerance` has one entry per component of the state. An entry of +infinity
+  // takes its component out of CVODE's error test: it is integrated with the steps the
+  // others choose, whose test is then the one they would have alone (the weighted RMS
+  // norm over them only). So are variational equations beside the state they linearise,
+  // as CVODES treats forward sensitivities by default (CVodeSetSensErrCon).
   CvodeIntegrator(const OdeSystem* system, int state_size, const CvodeOptions& options,
                   const std::vector<double>& absolute_tolerance);
   ~CvodeIntegrator();

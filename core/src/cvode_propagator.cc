@@ -140,10 +140,17 @@ std::vector<double> AbsoluteTolerance(const Model& model, const CvodeOptions& op
   const double x = options.absolute_tolerance_m;
   const double wn = model.NaturalFrequency();
   if (!tangent) return {x, x * wn};
-  // Phi is d(x, v)/d(x0, v0): relative to b it is the x tolerance's share of b, with the
-  // same w_n weighting of each column's v row and of the v0 column.
-  const double relative = x / model.half_backlash_m;
-  return {x, x * wn, relative, relative * wn, relative / wn, relative};
+  // Phi = d(x, v)/d(x0, v0) is out of the error test (CvodeIntegrator): in each region
+  // the equation is linear, so Phi obeys the state's own equation without its forcing,
+  // and the steps that hold (x, v) to its tolerances hold Phi to a like share of it
+  // (floquet_test: ln|mu| within 1e-8 of the closed forms', 1e-7 with Phi in the
+  // test). In the test, Phi made five of the paper's six steady states take 1.2 to 2.8
+  // times the right-hand sides they take now (the non-impact GSLD case most: there Phi,
+  // not the state, set the steps); the sixth, GSLD 0.5, takes 6 % more now, since the
+  // state's own test is no longer diluted (a weighted RMS over 6 components held it to
+  // sqrt(3) times its tolerance where Phi's errors were small). cost_budget_test counts.
+  const double untested = std::numeric_limits<double>::infinity();
+  return {x, x * wn, untested, untested, untested, untested};
 }
 
 Matrix2 TransitionOf(const StateBuffer& y) { return {y[2], y[4], y[3], y[5]}; }

@@ -187,18 +187,16 @@ class SystemCvodePropagator final : public SystemPropagator {
 
 std::vector<double> SystemCvodePropagator::Tolerances(bool tangent) const {
   // The gear pair's 1e-15 m of b = 50 um, i.e. 2e-11 of the length scale, on q; times the
-  // fastest rate on q'; Phi relative to the length scale as the gear pair's.
+  // fastest rate on q'. Phi is out of the error test, as the gear pair's
+  // (cvode_propagator.cc, AbsoluteTolerance: each element's equation is linear, so Phi
+  // obeys the state's equation without its forcing).
   const double rate = fastest_rate_;
   const double x = options_.absolute_tolerance_m / 50e-6 * length_;
   std::vector<double> atol(2 * static_cast<std::size_t>(n_), x);
   for (int i = n_; i < 2 * n_; ++i) atol[i] = x * rate;
   if (tangent) {
-    const double relative = x / length_;
-    const int d = 2 * n_;
-    for (int column = 0; column < d; ++column) {
-      const double scale = column < n_ ? 1.0 : 1.0 / rate;
-      for (int row = 0; row < d; ++row) atol.push_back(relative * scale * (row < n_ ? 1.0 : rate));
-    }
+    const std::size_t d = 2 * static_cast<std::size_t>(n_);
+    atol.resize(d + d * d, std::numeric_limits<double>::infinity());
   }
   return atol;
 }

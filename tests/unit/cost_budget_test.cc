@@ -27,17 +27,18 @@ struct BudgetCase {
   // periods_to_converge 2). CVODE: 2 transient periods and the metrics period.
   std::int64_t evaluations;
   std::int64_t root_searches;
-  std::int64_t rhs_evaluations;  // CVODE Adams at its defaults
+  std::int64_t rhs_evaluations;  // CVODE Adams at its defaults (since the variational
+                                 // equations left the error test)
 };
 
 // The six cases of the paper (docs/validation.md).
 constexpr BudgetCase kCases[] = {
-    {DampingLaw::kNonlinear, 0.5, 5354, 585, 45543},
-    {DampingLaw::kNonlinear, 0.996, 3082, 305, 33259},
-    {DampingLaw::kNonlinear, 2.0, 391, 28, 21527},
-    {DampingLaw::kLinear, 0.5, 4774, 504, 51706},
-    {DampingLaw::kLinear, 0.996, 2486, 227, 33359},
-    {DampingLaw::kLinear, 2.0, 296, 20, 48971},
+    {DampingLaw::kNonlinear, 0.5, 5354, 585, 36581},
+    {DampingLaw::kNonlinear, 0.996, 3082, 305, 25893},
+    {DampingLaw::kNonlinear, 2.0, 391, 28, 17538},
+    {DampingLaw::kLinear, 0.5, 4774, 504, 54582},
+    {DampingLaw::kLinear, 0.996, 2486, 227, 25357},
+    {DampingLaw::kLinear, 2.0, 296, 20, 17367},
 };
 
 // Headroom over the counts measured: a change that leaves the algorithm as it is moves

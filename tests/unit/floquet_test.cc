@@ -4,6 +4,8 @@
 // the stroboscopic map, and the CVODE path's variational equations.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -167,6 +169,9 @@ TEST(Floquet, CvodeVariationalEquationsAgreeWithTheExactMonodromy) {
       EXPECT_NEAR(cvode.floquet.multipliers[i].log_modulus,
                   exact.floquet.multipliers[i].log_modulus, 1e-5)
           << "multiplier " << i << " at " << c.frequency_hz << " Hz, alpha " << c.load_ratio;
+      std::printf("[ measured ] %7.1f Hz alpha %.3f multiplier %d: ln|mu| %+.6f, CVODE - exact %.1e\n",
+                  c.frequency_hz, c.load_ratio, i, exact.floquet.multipliers[i].log_modulus,
+                  cvode.floquet.multipliers[i].log_modulus - exact.floquet.multipliers[i].log_modulus);
     }
     EXPECT_EQ(cvode.floquet.stable, exact.floquet.stable);
   }

@@ -188,8 +188,9 @@ TEST(SystemEngine, TheExactEngineAgreesWithCvodeOnImpactingOrbits) {
     ASSERT_EQ(cvode.floquet.multipliers.size(), exact.floquet.multipliers.size());
     EXPECT_NEAR(cvode.floquet.multipliers[0].log_modulus, exact.floquet.multipliers[0].log_modulus, 1e-5);
     std::printf("[ measured ] %-24s entries %d, CVODE - exact: strobe %.1e L, P_in %.1e of scale, "
-                "exact %.1f ms, CVODE %.1f ms\n", c.name.c_str(), Entries(exact), worst,
-                std::abs(cvode.input_power_w - exact.input_power_w) / scale,
+                "ln|mu_1| %.1e, exact %.1f ms, CVODE %.1f ms\n", c.name.c_str(), Entries(exact),
+                worst, std::abs(cvode.input_power_w - exact.input_power_w) / scale,
+                cvode.floquet.multipliers[0].log_modulus - exact.floquet.multipliers[0].log_modulus,
                 1e3 * exact.wall_time_s, 1e3 * cvode.wall_time_s);
   }
 }
