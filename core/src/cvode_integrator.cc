@@ -86,21 +86,15 @@ int RootFunctions(sunrealtype t, N_Vector y, sunrealtype* g, void* user_data) {
                                                                                         : -1;
 }
 
-// CVODE's error weights 1 / (rtol |y_i| + atol_i) for the components in the error test,
-// scaled so that the weighted RMS norm over all components equals the norm over those
-// alone; a component with atol = +infinity gets the least positive weight (CVODE wants
-// positive weights), which takes it out of the norm.
+// CVODE's CVEwtFn: -1 (CVODE stops with CV_ILL_INPUT, as with its own tolerances) when
+// a weight is not positive.
 int ErrorWeights(N_Vector y, N_Vector weights, void* user_data) {
   const auto& context = *static_cast<const CallbackContext*>(user_data);
-  const std::vector<double>& atol = *context.absolute_tolerance;
-  const double* y_data = N_VGetArrayPointer(y);
-  double* w = N_VGetArrayPointer(weights);
-  for (std::size_t i = 0; i < atol.size(); ++i) {
-    w[i] = std::isinf(atol[i]) ? std::numeric_limits<double>::min()
-                               : context.tested_weight_scale /
-                                     (context.relative_tolerance * std::abs(y_data[i]) + atol[i]);
-  }
-  return 0;
+  return TestedErrorWeights(N_VGetArrayPointer(y), *context.absolute_tolerance,
+                            context.relative_tolerance, context.tested_weight_scale,
+                            N_VGetArrayPointer(weights))
+             ? 0
+             : -1;
 }
 
 int DenseJacobian(sunrealtype t, N_Vector y, N_Vector /*f_y*/, SUNMatrix jacobian,
@@ -133,6 +127,19 @@ std::string FlagName(int flag) {
 }
 
 }  // namespace
+
+bool TestedErrorWeights(const double* y, const std::vector<double>& atol, double rtol,
+                        double tested_scale, double* weights) {
+  for (std::size_t i = 0; i < atol.size(); ++i) {
+    if (std::isinf(atol[i])) {
+      weights[i] = std::numeric_limits<double>::min();
+      continue;
+    }
+    weights[i] = tested_scale / (rtol * std::abs(y[i]) + atol[i]);
+    if (!(weights[i] > 0.0 && std::isfinite(weights[i]))) return false;
+  }
+  return true;
+}
 
 struct CvodeIntegrator::Handles {
   Handles(const OdeSystem* system_in, int size) : system(system_in), state_size(size) {
@@ -199,10 +206,16 @@ bool CvodeIntegrator::Handles::Setup(const CvodeOptions& options,
             N_VGetArrayPointer(tolerance.get()));
   const auto tested = std::count_if(absolute_tolerance.begin(), absolute_tolerance.end(),
                                     [](double atol) { return !std::isinf(atol); });
+  const bool valid = tested > 0 && std::all_of(absolute_tolerance.begin(), absolute_tolerance.end(),
+                                               [](double atol) { return atol > 0.0; });
+  if (!valid) {
+    failure = "CVODE: the absolute tolerances must be positive, at least one of them finite";
+    return false;
+  }
   callbacks.relative_tolerance = options.relative_tolerance;
   callbacks.absolute_tolerance = &absolute_tolerance;
   callbacks.tested_weight_scale =
-      tested > 0 ? std::sqrt(static_cast<double>(state_size) / static_cast<double>(tested)) : 1.0;
+      std::sqrt(static_cast<double>(state_size) / static_cast<double>(tested));
   const bool all_tested = tested == state_size;
 
   const bool adams = options.method == CvodeMethod::kAdams;

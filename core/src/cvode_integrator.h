@@ -34,15 +34,26 @@ class OdeSystem {
                                        double* /*q_dot*/) const {}
 };
 
+// The error weights of CvodeIntegrator's test: 1 / (rtol |y_i| + atol_i), scaled by
+// `tested_scale` = sqrt(n / tested) so that the weighted RMS norm over all n components
+// equals the norm over the `tested` ones with their plain weights; the least positive
+// double for a component with atol = +infinity (CVODE wants positive weights; that one
+// leaves the norm). False when a tested weight is not positive and finite (y non-finite).
+bool TestedErrorWeights(const double* y, const std::vector<double>& atol, double rtol,
+                        double tested_scale, double* weights);
+
 class CvodeIntegrator {
  public:
   enum class StepResult { kStep, kRoot, kStopTime, kFailure };
 
   // `absolute_tolerance` has one entry per component of the state. An entry of +infinity
-  // takes its component out of CVODE's error test: it is integrated with the steps the
-  // others choose, whose test is then the one they would have alone (the weighted RMS
-  // norm over them only). So are variational equations beside the state they linearise,
-  // as CVODES treats forward sensitivities by default (CVodeSetSensErrCon).
+  // takes its component out of CVODE's error test, and out of its corrector's convergence
+  // test, which share the weights (TestedErrorWeights): it is integrated with the steps
+  // the others choose, whose tests are then the ones they would have alone. Meant for
+  // variational equations beside the linear state they linearise, whose corrector
+  // iteration converges as the state's does (CVODES leaves forward sensitivities out of
+  // its error test by default, CVodeSetSensErrCon, but keeps them in the convergence
+  // test). Setting up fails unless every entry is positive and at least one finite.
   CvodeIntegrator(const OdeSystem* system, int state_size, const CvodeOptions& options,
                   const std::vector<double>& absolute_tolerance);
   ~CvodeIntegrator();

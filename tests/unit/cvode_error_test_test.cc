@@ -2,9 +2,10 @@
 // +infinity). A damped forced oscillator carries its variational equations Phi out of the
 // test: whatever Phi holds, the state takes the same steps and reaches the same state,
 // to the bit (Phi neither enters the state's equation nor the error norm); with Phi in the
-// test, scaling Phi changes the steps. (Step counts themselves are no measure of the test:
-// CVODE's order and step selection here answer a change of the weights in the last bits
-// with a different step sequence, 888 to 1099 steps for the same tolerance.) Phi, carried
+// test, scaling Phi changes where the state ends. (Step counts themselves are no measure
+// of the test: CVODE's order and step selection here answer a change of the weights in
+// the last bits with a different step sequence, 888 to 1099 steps for the same
+// tolerance.) The weights keep the tested components' norm their own, and Phi, carried
 // along with the state's steps, still is the oscillator's state-transition matrix.
 #include <gtest/gtest.h>
 
@@ -93,7 +94,30 @@ TEST(CvodeErrorTest, WhatUntestedComponentsHoldDoesNotSteerTheState) {
               static_cast<long long>(unit.steps), static_cast<long long>(large.steps),
               static_cast<long long>(tested_unit.steps),
               static_cast<long long>(tested_large.steps));
-  EXPECT_NE(tested_unit.steps, tested_large.steps);
+  EXPECT_NE(tested_unit.y[0], tested_large.y[0]);
+}
+
+// The weights keep the tested components' norm their own: the weighted RMS over all six
+// components of any error equals the RMS over the two tested ones with CVODE's plain
+// weights 1 / (rtol |y| + atol), to rounding (a few ulps: 1e-15 relative); and a
+// non-finite state is refused, as CVODE's own tolerances refuse it.
+TEST(CvodeErrorTest, TheWeightsKeepTheTestedComponentsNormTheirOwn) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> atol = {1e-15, 4e-14, inf, inf, inf, inf};
+  const double rtol = 1e-10, scale = std::sqrt(6.0 / 2.0);
+  const double y[6] = {3e-5, -0.2, 0.7, -12.0, 1e-4, 0.9};
+  const double error[6] = {2e-15, -5e-12, 1e-3, 0.5, -2e-2, 7.0};  // Phi's errors large
+  double w[6];
+  ASSERT_TRUE(TestedErrorWeights(y, atol, rtol, scale, w));
+  double all = 0.0, tested = 0.0;
+  for (int i = 0; i < 6; ++i) all += (error[i] * w[i]) * (error[i] * w[i]);
+  for (int i = 0; i < 2; ++i) {
+    const double plain = 1.0 / (rtol * std::abs(y[i]) + atol[static_cast<std::size_t>(i)]);
+    tested += (error[i] * plain) * (error[i] * plain);
+  }
+  EXPECT_NEAR(std::sqrt(all / 6.0), std::sqrt(tested / 2.0), 1e-15 * std::sqrt(tested / 2.0));
+  const double bad[6] = {inf, 0.0, 0.0, 0.0, 0.0, 0.0};
+  EXPECT_FALSE(TestedErrorWeights(bad, atol, rtol, scale, w));
 }
 
 TEST(CvodeErrorTest, UntestedVariationalEquationsStillGiveTheStateTransitionMatrix) {
