@@ -120,7 +120,8 @@ TEST(SteadyStateCacheKey, IsTheSameForTheSameInputs) {
 // in the same change. (Schema 2 appended the free-flight damping as it acts and the
 // harmonics, schema 3 the forcing cycles and the mesh wave, schema 4 the averaging
 // options; the key below was recomputed the same independent way, which reproduced
-// the previous schema's key first.)
+// the previous schema's key first. It was recomputed again, reproducing the old key
+// first, when kSolverVersion became gearrattle-solvers-2.)
 TEST(SteadyStateCacheKey, OfAFixedModelIsPinned) {
   core::Model model;
   model.mass_kg = 0.125;
@@ -132,7 +133,7 @@ TEST(SteadyStateCacheKey, OfAFixedModelIsPinned) {
   model.omega_rad_s = 125.0;
   model.phase_rad = 0.0;
   EXPECT_EQ(SteadyKey(model, {}, "pinned"),
-            "5f8fde4934ec1ba3546a2f084a08bd90faa3e3feda9c7f692f4ae7c084e6df57");
+            "f5f3db71dcb8d6f48d218428723d72ab0b5216cf00c5de538ed86478bbae4ccc");
 }
 
 TEST(SteadyStateCacheKey, SeparatesEveryInputOfTheMeshWave) {
