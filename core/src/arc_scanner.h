@@ -215,11 +215,10 @@ class ArcScanner {
     const auto [hi_value, hi_slope] = value(kr);
     const ReachedSignOfHi crossed{lo_value > 0.0};
     Found at_hi{r, kr};
-    Kinematics last;
     auto value_and_slope = [&](double t) {
-      last = motion_.At(t);
-      const auto f = value(last);
-      if (f.first == 0.0 || crossed(f.first)) at_hi = {t, last};
+      const Kinematics k = motion_.At(t);
+      const auto f = value(k);
+      if (f.first == 0.0 || crossed(f.first)) at_hi = {t, k};
       return f;
     };
     const double tolerance = Tolerance(r);

@@ -98,10 +98,11 @@ RunOutcome Average(const Model& model, const SteadyStateOptions& options, int k,
 // The exact solver's walked period ends where a plain one does, to the bit (its arcs end
 // at the same switch searches: ArcScanner::StrideOverQuietStretch), so the strobe points,
 // the period counts and everything after are those of plain iteration. Not CVODE: its
-// orbit period integrates more than the map does (the variational equations under its
-// error test, five root functions) and ends where the plain map does only to its error:
-// seen, 9e-14 m away on GSND 0.5 against the strobe tolerance of 1e-13 m, which would
-// change the period counts.
+// orbit period integrates more than the map does (five root functions that end steps at
+// the extrema, the variational equations, the quadratures) and so takes other steps,
+// ending where the plain map does only to its error: seen, 9e-14 m away on GSND 0.5
+// against the strobe tolerance of 1e-13 m (with the variational equations then still in
+// the error test), which would change the period counts.
 class OrbitForecast {
  public:
   OrbitForecast(const internal::StrobeTest<State>& test, double tolerance,
