@@ -19,16 +19,19 @@
 namespace gearrattle::core {
 namespace {
 
-// Steady state from rest at the defaults (20 Hz), metrics included, orbit samples not
-// kept (the metrics still walk the orbit once with critical-point search). `method` is
-// CVODE's linear multistep family (Adams, the default, or BDF); the exact solver ignores it.
+// Steady state from rest at the defaults (20 Hz), metrics and multipliers included, orbit
+// samples not kept (the metrics still walk the orbit once with critical-point search),
+// envelopes only with `envelopes` (as the services solve: BM_PaperCaseWithEnvelopes).
+// `method` is CVODE's linear multistep family (Adams, the default, or BDF); the exact
+// solver ignores it.
 void PaperCase(benchmark::State& state, SolverKind solver, CvodeMethod method, DampingLaw law,
-               double alpha) {
+               double alpha, bool envelopes) {
   const Model model = bench::PaperModel(law, alpha);
   SteadyStateOptions options;
   options.solver.kind = solver;
   options.solver.cvode.method = method;
   options.keep_orbit_samples = false;
+  options.compute_envelopes = envelopes;
   int periods = 0;
   std::int64_t segments = 0;
   for (auto _ : state) {
@@ -95,7 +98,13 @@ int RegisterAll() {
         const std::string name = "BM_PaperCase/" + std::string(ToString(solver)) + "/" +
                                  std::string(ToString(law)) + "/" + bench::AlphaName(alpha);
         benchmark::RegisterBenchmark(name.c_str(), PaperCase, solver, CvodeMethod::kAdams, law,
-                                     alpha)
+                                     alpha, /*envelopes=*/false)
+            ->Unit(benchmark::kMillisecond);
+        // CVODE reports every critical point anyway (its root functions): exact only.
+        if (solver != SolverKind::kExact) continue;
+        benchmark::RegisterBenchmark(("BM_PaperCaseWithEnvelopes" + name.substr(12)).c_str(),
+                                     PaperCase, solver, CvodeMethod::kAdams, law, alpha,
+                                     /*envelopes=*/true)
             ->Unit(benchmark::kMillisecond);
       }
     }
@@ -106,7 +115,7 @@ int RegisterAll() {
       const std::string name = "BM_PaperCase/cvode_bdf/" + std::string(ToString(law)) + "/" +
                                bench::AlphaName(alpha);
       benchmark::RegisterBenchmark(name.c_str(), PaperCase, SolverKind::kCvode, CvodeMethod::kBdf,
-                                   law, alpha)
+                                   law, alpha, /*envelopes=*/false)
           ->Unit(benchmark::kMillisecond);
     }
   }

@@ -15,7 +15,9 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include "bracketed_root.h"
 #include "kinematics.h"
@@ -48,11 +50,23 @@ class CountedMotion {
   double ContactHorizon(const Kinematics& k) const { return motion_.ContactHorizon(k); }
   double QuietHorizon(const Kinematics& k) const { return motion_.QuietHorizon(k); }
   double DerivativeBound(int n, const Kinematics& k) const { return motion_.DerivativeBound(n, k); }
+  MotionRanges StretchRanges(const Kinematics& k, double span) const {
+    return motion_.StretchRanges(k, span);
+  }
   const Motion& motion() const { return motion_; }
 
  private:
   const Motion& motion_;
   std::int64_t* evaluations_;
+};
+
+// Searches for critical points put off until the observer has seen the whole period
+// (ArcScanner::SearchDeferred): on a cut piece [l, r], those of the kinds in `kinds`
+// (bits 1 << CriticalKind), or all of them on a stretch without switches (kinds == 0).
+struct DeferredCritical {
+  double l, r;
+  Kinematics kl, kr;
+  unsigned kinds;
 };
 
 // Scans one arc. Motion: At(s) -> Kinematics, ContactHorizon/QuietHorizon/
@@ -62,14 +76,19 @@ class ArcScanner {
  public:
   // The arc starts at tau0 inside the period that begins at absolute time time_origin,
   // in `region`, and may last up to s_max.
-  // Each root search (a switch or a turning point) adds one to *root_searches.
+  // Each root search (a switch or a turning point) adds one to *root_searches. Where the
+  // observer keeps only the critical points that could matter to it, their searches are
+  // appended to *deferred when that is given (SearchDeferred), else pruned on the spot.
   ArcScanner(const Model& model, const Motion& motion, Region region, double tau0,
              double s_max, const Cuts& next_cut, double time_origin,
-             PropagationObserver* observer, std::int64_t* root_searches)
+             PropagationObserver* observer, std::int64_t* root_searches,
+             std::vector<DeferredCritical>* deferred = nullptr)
       : model_(model), motion_(motion), region_(region), side_(SideSign(region)), tau0_(tau0),
         s_max_(s_max), next_cut_(next_cut), time_origin_(time_origin), observer_(observer),
         want_critical_(observer != nullptr && observer->WantsCriticalPoints()),
-        b_(model.half_backlash_m), root_searches_(root_searches) {}
+        prune_critical_(want_critical_ && !observer->WantsEveryCriticalPoint()),
+        defer_critical_(prune_critical_ && deferred != nullptr),
+        b_(model.half_backlash_m), root_searches_(root_searches), deferred_(deferred) {}
 
   ArcEnd Scan() {
     Kinematics k_left = motion_.At(0.0);
@@ -107,6 +126,21 @@ class ArcScanner {
     return end;
   }
 
+  // Searches that this arc's scan put off (`items`), in time order, each only if it
+  // could still matter.
+  void SearchDeferred(std::span<const DeferredCritical> items) {
+    for (const DeferredCritical& d : items) {
+      if (d.kinds != 0) {
+        for (const CriticalSearch& search : kCriticalSearches) {
+          if ((d.kinds & KindBit(search.kind)) != 0) SearchCritical(search, d.l, d.kl, d.r, d.kr);
+        }
+      } else if (observer_->CriticalPointsCouldMatter(region_,
+                                                      motion_.StretchRanges(d.kl, d.r - d.l))) {
+        ScanTurningPoints(d.l, d.kl, d.r, d.kr, /*now=*/true);
+      }
+    }
+  }
+
  private:
   // A point found by a root search and the kinematics there.
   struct Found {
@@ -140,14 +174,22 @@ class ArcScanner {
 
   // The turning points of x, v and a inside [l, r], a stretch without a switch: strides
   // where QuietHorizon proves there are none, cut pieces (at most one zero of each on a
-  // piece) where it does not.
-  void ScanTurningPoints(double l, Kinematics k_l, double r, const Kinematics& k_r) {
+  // piece) where it does not. Deferred, the stretch is skipped whole where StretchRanges
+  // proves that nothing on it matters, and otherwise cut as it is here: skipping parts of
+  // it would shift the pieces after them, and with them where a flat extremum's search
+  // lands (a few ulps in time; the test holds the two to the bit).
+  void ScanTurningPoints(double l, Kinematics k_l, double r, const Kinematics& k_r,
+                         bool now = false) {
+    if (defer_critical_ && !now) {
+      deferred_->push_back({l, r, k_l, k_r, /*kinds=*/0});
+      return;
+    }
     while (l < r) {
       const double quiet = motion_.QuietHorizon(k_l);
       const bool stride = quiet > 0.0 && l + quiet > next_cut_(l);
       const double next = std::min(stride ? l + quiet : next_cut_(l), r);
       const Kinematics k_next = next < r ? motion_.At(next) : k_r;
-      if (!stride) ReportCritical(l, k_l, next, k_next, next < s_max_, nullptr);
+      if (!stride) ReportCritical(l, k_l, next, k_next, next < s_max_, nullptr, now);
       l = next;
       k_l = k_next;
     }
@@ -178,6 +220,49 @@ class ArcScanner {
     }
   }
 
+  // Whether the chord bound proves that the penetration keeps its (positive) sign on
+  // [l, r]: then no separation can lie on the piece, and its turning point matters only
+  // to an observer of critical points.
+  bool PenetrationCannotVanish(double l, const Kinematics& kl, double r,
+                               const Kinematics& kr) const {
+    const double gl = side_ * kl.x - b_;
+    const double gr = side_ * kr.x - b_;
+    const double h = r - l;
+    return gl > 0.0 && gr > 0.0 &&
+           std::min(gl, gr) > 0.125 * h * h * motion_.DerivativeBound(2, kl);
+  }
+
+  // Whether the critical point of `kind` on the piece [l, r] (a maximum of its quantity
+  // when is_maximum) could change what the observer keeps
+  // (PropagationObserver::CriticalPointsCouldMatter). There, with M_n the bound on
+  // |d^n x / dt^n| over the piece, the quantity lies between the nearer end and that end's
+  // chord bound (a maximum is at least either end and at most h^2 / 8 M above the larger),
+  // the derivative that vanishes there within M h of 0 (it has a zero on the piece), and
+  // the third quantity within its chord bound.
+  bool CandidateCouldMatter(CriticalKind kind, bool is_maximum, double l, const Kinematics& kl,
+                            double r, const Kinematics& kr) const {
+    if (!prune_critical_) return true;
+    const double h = r - l;
+    auto bound = [&](int n) { return motion_.DerivativeBound(n, kl); };
+    auto chord = [&](double Kinematics::*q, int n) {
+      return ChordRange(kl.*q, kr.*q, h, bound(n));
+    };
+    auto extreme = [&](double Kinematics::*q, int n) {
+      const double sag = 0.125 * h * h * bound(n);
+      const double larger = std::max(kl.*q, kr.*q), smaller = std::min(kl.*q, kr.*q);
+      return is_maximum ? PaddedRange(larger, larger + sag) : PaddedRange(smaller - sag, smaller);
+    };
+    auto near_zero = [&](int n) { return PaddedRange(-bound(n) * h, bound(n) * h); };
+    const MotionRanges ranges =
+        kind == CriticalKind::kXExtremum
+            ? MotionRanges{extreme(&Kinematics::x, 2), near_zero(2), chord(&Kinematics::a, 4)}
+        : kind == CriticalKind::kVExtremum
+            ? MotionRanges{chord(&Kinematics::x, 2), extreme(&Kinematics::v, 3), near_zero(3)}
+            : MotionRanges{chord(&Kinematics::x, 2), chord(&Kinematics::v, 3),
+                           extreme(&Kinematics::a, 4)};
+    return observer_->CriticalPointsCouldMatter(region_, ranges);
+  }
+
   // Splits [left, right] at the turning point of x, if any (returned in *turning_point),
   // so that x is monotone on each sub-piece, and looks for a switch on them in time order.
   bool FindSwitchInPiece(double left, const Kinematics& k_left, double right,
@@ -185,7 +270,12 @@ class ArcScanner {
                          std::optional<Found>* turning_point) {
     double split = right;
     Kinematics k_split = k_right;
-    if (k_left.v * k_right.v < 0.0) {
+    // A contact piece that cannot separate needs its turning point only for an observer
+    // of critical points, and one that defers them searches it later if it could matter
+    // (SearchDeferred).
+    const bool needed = !(side_ != 0 && PenetrationCannotVanish(left, k_left, right, k_right) &&
+                          (!want_critical_ || defer_critical_));
+    if (k_left.v * k_right.v < 0.0 && needed) {
       *turning_point = FindZero(&Kinematics::v, &Kinematics::a, left, k_left, right, k_right,
                                 /*guess=*/false);
       split = (*turning_point)->s;
@@ -304,24 +394,54 @@ class ArcScanner {
   // on the piece that [l, r] ends early at its switch), not searched again. The other
   // extrema of x are searched as the switch search's turning points are, without a guess;
   // those of v and a start from the Hermite guess.
+  //
+  // Deferring (defer_critical_), what needs no search is reported now and the searches
+  // are put off; `now` says that this is the deferred call.
   void ReportCritical(double l, const Kinematics& kl, double r, const Kinematics& kr,
-                      bool r_is_interior, const Found* turning_point) {
-    auto scan = [&](CriticalKind kind, double Kinematics::*component,
-                    double Kinematics::*slope, const Found* known, bool guess) {
-      const double fl = kl.*component;
-      const double fr = kr.*component;
+                      bool r_is_interior, const Found* turning_point, bool now = false) {
+    unsigned put_off = 0;
+    for (const CriticalSearch& search : kCriticalSearches) {
+      const double fl = kl.*search.component;
+      const double fr = kr.*search.component;
+      const bool is_maximum = fl > 0.0;
       if (fr == 0.0 && fl != 0.0 && r_is_interior) {
-        Report(kind, r, kr, /*is_maximum=*/fl > 0.0);
-        return;
+        Report(search.kind, r, kr, is_maximum);
+      } else if (!(fl * fr < 0.0)) {
+        continue;
+      } else if (search.kind == CriticalKind::kXExtremum && turning_point != nullptr) {
+        Report(search.kind, turning_point->s, turning_point->k, is_maximum);
+      } else if (defer_critical_ && !now) {
+        put_off |= KindBit(search.kind);
+      } else {
+        SearchCritical(search, l, kl, r, kr);
       }
-      if (!(fl * fr < 0.0)) return;
-      const Found zero =
-          known != nullptr ? *known : FindZero(component, slope, l, kl, r, kr, guess);
-      Report(kind, zero.s, zero.k, /*is_maximum=*/fl > 0.0);
-    };
-    scan(CriticalKind::kXExtremum, &Kinematics::v, &Kinematics::a, turning_point, false);
-    scan(CriticalKind::kVExtremum, &Kinematics::a, &Kinematics::jerk, nullptr, true);
-    scan(CriticalKind::kAExtremum, &Kinematics::jerk, &Kinematics::snap, nullptr, true);
+    }
+    if (put_off != 0) deferred_->push_back({l, r, kl, kr, put_off});
+  }
+
+  // One kind of critical point: the component that vanishes there and its slope; the
+  // extrema of x are searched as the switch search's turning points are, without a guess,
+  // those of v and a from the Hermite guess.
+  struct CriticalSearch {
+    CriticalKind kind;
+    double Kinematics::*component;
+    double Kinematics::*slope;
+    bool guess;
+  };
+  static constexpr CriticalSearch kCriticalSearches[3] = {
+      {CriticalKind::kXExtremum, &Kinematics::v, &Kinematics::a, false},
+      {CriticalKind::kVExtremum, &Kinematics::a, &Kinematics::jerk, true},
+      {CriticalKind::kAExtremum, &Kinematics::jerk, &Kinematics::snap, true}};
+  static constexpr unsigned KindBit(CriticalKind kind) { return 1u << static_cast<unsigned>(kind); }
+
+  // Searches the critical point of search.kind on [l, r], where its component changes
+  // sign, and reports it, unless it provably could not matter to the observer.
+  void SearchCritical(const CriticalSearch& search, double l, const Kinematics& kl, double r,
+                      const Kinematics& kr) {
+    const bool is_maximum = kl.*search.component > 0.0;
+    if (!CandidateCouldMatter(search.kind, is_maximum, l, kl, r, kr)) return;
+    const Found zero = FindZero(search.component, search.slope, l, kl, r, kr, search.guess);
+    Report(search.kind, zero.s, zero.k, is_maximum);
   }
 
   const Model& model_;
@@ -334,8 +454,15 @@ class ArcScanner {
   const double time_origin_;
   PropagationObserver* const observer_;
   const bool want_critical_;
+  // Search only the critical points that could matter (CandidateCouldMatter) ...
+  const bool prune_critical_;
+  // ... and that later, when the observer has seen the whole period (its extremes near
+  // their final values, so that most turning points of a ringing contact are proved not
+  // to matter without a search): ExactPropagator::SearchDeferredCriticalPoints.
+  const bool defer_critical_;
   const double b_;
   std::int64_t* const root_searches_;
+  std::vector<DeferredCritical>* const deferred_;
 };
 
 }  // namespace gearrattle::core::internal

@@ -84,8 +84,9 @@ RunOutcome AverageOrbit(const Model& model, Propagator* propagator, int batch_pe
   std::vector<OrbitMetrics> batches;
   batches.reserve(kAveragingBatches);
   for (int b = 0; b < kAveragingBatches; ++b) {
-    OrbitObserver batch(model, batch_periods * period, batch_periods * samples_per_period, false,
-                        /*with_tangent=*/false);
+    // A batch gives its metrics only: no monodromy, no envelopes.
+    OrbitObserver batch(model, batch_periods * period, batch_periods * samples_per_period,
+                        {.keep_samples = false, .with_tangent = false, .with_envelopes = false});
     for (int p = 0; p < batch_periods; ++p) {
       const RunOutcome outcome = propagator->Advance(p, 0.0, period, phase_state, &batch, cancel);
       if (outcome != RunOutcome::kCompleted) return outcome;

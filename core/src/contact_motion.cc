@@ -89,6 +89,19 @@ double ContactMotion::DerivativeBound(int n, const Kinematics& k) const {
   return forced_amplitude_[n] + k.envelope * transient_norm_[n];
 }
 
+MotionRanges ContactMotion::StretchRanges(const Kinematics& k, double span) const {
+  const double w = c_->omega;
+  const double forced[3] = {offset_ + c_->static_deflection + k.forced_im + k.harmonic_forced[0],
+                            w * k.forced_re + k.harmonic_forced[1],
+                            -w * w * k.forced_im + k.harmonic_forced[2]};
+  ValueRange ranges[3];
+  for (int n = 0; n < 3; ++n) {
+    const double radius = forced_amplitude_[n + 1] * span + k.envelope * transient_norm_[n];
+    ranges[n] = PaddedRange(forced[n] - radius, forced[n] + radius);
+  }
+  return {ranges[0], ranges[1], ranges[2]};
+}
+
 double ContactMotion::QuietHorizon(const Kinematics& k) const {
   double horizon = ContactHorizon(k);
   if (!(horizon > 0.0)) return 0.0;

@@ -21,6 +21,7 @@
 #include "exponential_integrals.h"
 #include "gearrattle/model.h"
 #include "kinematics.h"
+#include "propagator.h"
 
 namespace gearrattle::core::internal {
 
@@ -82,6 +83,10 @@ class ContactMotion {
   // w^n |Z| plus the transient's envelope. n = 2, 3, 4 bound the curvature of x, v and a
   // between two samples.
   double DerivativeBound(int n, const Kinematics& at_s) const;
+  // Bounds on x, v and a over [s, s + span]: each forced part moves at most at the rate
+  // of the next derivative's amplitude (as in QuietHorizon), the transient stays within
+  // its decaying envelope.
+  MotionRanges StretchRanges(const Kinematics& at_s, double span) const;
 
  private:
   friend class ContactSampleWalk;

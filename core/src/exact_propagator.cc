@@ -22,7 +22,9 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -117,9 +119,21 @@ class ExactPropagator final : public Propagator {
                  const Cuts& next_cut, double time_origin, PropagationObserver* observer) {
     using Motion = CountedMotion<RawMotion>;
     const Motion motion(raw_motion, &statistics_.evaluations);
+    // Contact arcs put off the critical points of an observer that wants only some of them
+    // until the end of the period (SearchDeferredCriticalPoints); free flight has no
+    // bounds to prune them with (FreeFlightMotion::DerivativeBound).
+    constexpr bool kDefers = std::is_same_v<RawMotion, ContactMotion>;
+    const std::size_t deferred_before = deferred_.size();
     ArcEnd end = ArcScanner<Motion, Cuts>(model_, motion, region, tau0, s_max, next_cut,
-                                          time_origin, observer, &statistics_.root_searches)
+                                          time_origin, observer, &statistics_.root_searches,
+                                          kDefers ? &deferred_ : nullptr)
                      .Scan();
+    if constexpr (kDefers) {
+      if (deferred_.size() > deferred_before) {
+        deferred_arcs_.push_back(
+            {raw_motion, region, tau0, s_max, time_origin, deferred_before, deferred_.size()});
+      }
+    }
     if (observer != nullptr) {
       EmitArcSamples(model_, motion, region, tau0, end.s, time_origin, observer,
                      &statistics_.walked_samples);
@@ -193,8 +207,22 @@ class ExactPropagator final : public Propagator {
   double quadrature_piece_;
   double free_flight_quadrature_piece_;
   std::vector<double> harmonic_cuts_;  // sign changes of F, F', F'' in [0, T) (harmonics)
+  // The contact arcs of the period being advanced whose scans deferred searches, with
+  // the items of deferred_ that are theirs.
+  struct DeferredArc {
+    ContactMotion motion;
+    Region region;
+    double tau0, s_max, time_origin;
+    std::size_t begin, end;
+  };
+  // Runs the searches the period's contact arcs deferred, now that the observer has seen
+  // every sample, arc end and free flight of the period.
+  void SearchDeferredCriticalPoints(PropagationObserver* observer);
+
   SolverStatistics statistics_;
   std::string failure_;
+  std::vector<DeferredCritical> deferred_;  // reused from period to period
+  std::vector<DeferredArc> deferred_arcs_;
 };
 
 // Phases at which F, F' and F'' vanish. F = F_m + F_p sin(theta) has zeros only when
@@ -214,6 +242,20 @@ std::array<double, 6> CutPhases(const Model& m, int* count) {
   }
   *count = n;
   return phases;
+}
+
+void ExactPropagator::SearchDeferredCriticalPoints(PropagationObserver* observer) {
+  auto cuts = [this](double s) { return s + contact_step_; };  // the contact arcs' cuts
+  for (const DeferredArc& arc : deferred_arcs_) {
+    using Motion = CountedMotion<ContactMotion>;
+    const Motion motion(arc.motion, &statistics_.evaluations);
+    ArcScanner<Motion, decltype(cuts)>(model_, motion, arc.region, arc.tau0, arc.s_max, cuts,
+                                       arc.time_origin, observer, &statistics_.root_searches,
+                                       nullptr)
+        .SearchDeferred(std::span(deferred_).subspan(arc.begin, arc.end - arc.begin));
+  }
+  deferred_.clear();
+  deferred_arcs_.clear();
 }
 
 double ExactPropagator::NextHarmonicCut(double tau0, double s, double s_max) const {
@@ -251,6 +293,8 @@ RunOutcome ExactPropagator::Advance(std::int64_t period_index, double tau_begin,
   const double time_origin = static_cast<double>(period_index) * period_;
   const double w = model_.omega_rad_s;
   double tau = tau_begin;
+  deferred_.clear();
+  deferred_arcs_.clear();
   int arcs_without_progress = 0;
   while (tau < tau_end) {
     if (IsCancelled(cancel)) return RunOutcome::kCancelled;
@@ -292,6 +336,7 @@ RunOutcome ExactPropagator::Advance(std::int64_t period_index, double tau_begin,
     tau = std::min(tau_next, tau_end);
     FinishArc(end, region, time_origin + tau, phase_state, observer);
   }
+  if (!deferred_arcs_.empty()) SearchDeferredCriticalPoints(observer);
   return RunOutcome::kCompleted;
 }
 

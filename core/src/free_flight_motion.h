@@ -19,10 +19,12 @@
 #pragma once
 
 #include <complex>
+#include <limits>
 #include <vector>
 
 #include "gearrattle/model.h"
 #include "kinematics.h"
+#include "propagator.h"
 
 namespace gearrattle::core::internal {
 
@@ -37,8 +39,15 @@ class FreeFlightMotion {
   // Free flight has no cheap guarantee of staying inside the gap; see ContactMotion.
   double ContactHorizon(const Kinematics& /*at_s*/) const { return 0.0; }
   double QuietHorizon(const Kinematics& /*at_s*/) const { return 0.0; }
-  // Not needed: the free-flight cuts are rigorous on their own.
-  double DerivativeBound(int /*n*/, const Kinematics& /*at_s*/) const { return 0.0; }
+  // None is known (the free-flight cuts are rigorous on their own): the critical points
+  // of free flight are always searched.
+  double DerivativeBound(int /*n*/, const Kinematics& /*at_s*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
+  MotionRanges StretchRanges(const Kinematics& /*at_s*/, double /*span*/) const {
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    return {{-kInfinity, kInfinity}, {-kInfinity, kInfinity}, {-kInfinity, kInfinity}};
+  }
 
  private:
   // One extra harmonic's constants for this segment.

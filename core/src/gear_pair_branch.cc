@@ -118,8 +118,10 @@ RunOutcome GearPairBranch::DescribeOrbit(const Vector3& y, SteadyStateResult* or
   *orbit = SteadyStateResult{};
   std::vector<State> cycle;
   const RunOutcome outcome =
-      WalkOrbit(*model, propagator.get(), k_, spec_.steady.samples_per_period,
-                /*keep_samples=*/false, /*with_floquet=*/true, &phase_state, orbit, cancel, &cycle);
+      WalkOrbit(*model, propagator.get(), k_,
+                {.samples_per_period = spec_.steady.samples_per_period, .keep_samples = false,
+                 .with_floquet = true, .with_envelopes = spec_.steady.compute_envelopes},
+                &phase_state, orbit, cancel, &cycle);
   if (outcome != RunOutcome::kCompleted) return outcome;
   cycle.back() = z;  // the branch's state: the cycle closes on it to the corrector's tolerance
   orbit->outcome = SteadyOutcome::kConverged;

@@ -32,12 +32,14 @@ std::string_view ToString(MetricsBasis basis) {
 namespace gearrattle::core::internal {
 
 OrbitObserver::OrbitObserver(const Model& model, double duration, int sample_count,
-                             bool keep_samples, bool with_tangent)
-    : model_(model), duration_(duration), sample_count_(sample_count),
-      keep_samples_(keep_samples), with_tangent_(with_tangent) {
+                             OrbitContents contents)
+    : model_(model), duration_(duration), sample_count_(sample_count), contents_(contents),
+      largest_stiffness_(model.mesh ? std::max(model.mesh->single_pair_n_per_m,
+                                               model.mesh->double_pair_n_per_m)
+                                    : model.stiffness_n_per_m) {
   metrics_.duration_s = duration;
   metrics_.grazing_margin_m = model.half_backlash_m;  // "at least b" until a turning point says less
-  if (keep_samples_) samples_.reserve(static_cast<std::size_t>(sample_count) + 1);
+  if (contents_.keep_samples) samples_.reserve(static_cast<std::size_t>(sample_count) + 1);
 }
 
 double OrbitObserver::NextSampleTime() const {
@@ -51,12 +53,12 @@ void OrbitObserver::OnSample(const Sample& sample) {
   sum_a2_ += sample.a_m_s2 * sample.a_m_s2;
   ++rms_count_;
   Consider(sample);
-  if (keep_samples_) samples_.push_back(sample);
+  if (contents_.keep_samples) samples_.push_back(sample);
 }
 
 void OrbitObserver::AddClosingSample(const Sample& sample) {
   Consider(sample);
-  if (keep_samples_) samples_.push_back(sample);
+  if (contents_.keep_samples) samples_.push_back(sample);
 }
 
 void OrbitObserver::OnContactEvent(const ContactEvent& event) {
@@ -106,11 +108,15 @@ void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, boo
   Consider(sample);
   switch (kind) {
     case CriticalKind::kXExtremum:
-      metrics_.x_envelope.push_back({sample.t_s, sample.x_m, is_maximum});
+      if (contents_.with_envelopes) {
+        metrics_.x_envelope.push_back({sample.t_s, sample.x_m, is_maximum});
+      }
       ConsiderGrazing(sample);
       break;
     case CriticalKind::kAExtremum:
-      metrics_.a_envelope.push_back({sample.t_s, sample.a_m_s2, is_maximum});
+      if (contents_.with_envelopes) {
+        metrics_.a_envelope.push_back({sample.t_s, sample.a_m_s2, is_maximum});
+      }
       break;
     case CriticalKind::kArcEnd:
       pending_arc_end_ = sample;
@@ -120,7 +126,7 @@ void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, boo
       // Only where the damping changes across the switch: elsewhere (period boundaries,
       // every switch under linear damping) the two values are one acceleration that may
       // differ in its last bit.
-      if (pending_arc_end_ &&
+      if (contents_.with_envelopes && pending_arc_end_ &&
           model_.DampingIn(pending_arc_end_->region) != model_.DampingIn(sample.region)) {
         const double before = pending_arc_end_->a_m_s2;
         const double after = sample.a_m_s2;
@@ -132,6 +138,32 @@ void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, boo
     case CriticalKind::kVExtremum:
       break;  // already considered for the peak damping force
   }
+}
+
+// Without the envelopes a critical point matters only if it can set a new extreme of x
+// or a, a larger peak force, or a smaller grazing margin. The ranges hold the point with
+// room to spare (PaddedRange), so a point skipped here lies strictly inside what was
+// seen: it cannot even tie, and the times of the extremes stay those of every point
+// searched, although the searches now come in another order.
+bool OrbitObserver::CriticalPointsCouldMatter(Region region, const MotionRanges& r) const {
+  if (contents_.with_envelopes || !have_extremes_) return true;
+  const OrbitMetrics& m = metrics_;
+  const double b = model_.half_backlash_m;
+  const bool inside_extremes = r.x.hi <= m.x_max_m && r.x.lo >= m.x_min_m &&
+                               r.a.hi <= m.a_max_m_s2 && r.a.lo >= m.a_min_m_s2;
+  const double speed = std::max(std::abs(r.v.lo), std::abs(r.v.hi));
+  const bool below_damping_peak = model_.DampingIn(region) * speed <= m.peak_damping_force_n;
+  const int side = SideSign(region);
+  // The spring force is k (x - side b) in contact: bounded at one end of the range.
+  const double penetration =
+      side == 0 ? 0.0 : std::max(std::abs(r.x.hi - side * b), std::abs(r.x.lo - side * b));
+  const bool below_spring_peak = largest_stiffness_ * penetration <= m.peak_stiffness_force_n;
+  // | |x| - b | over [lo, hi]: zero if the range holds a boundary, else least at an end.
+  auto distance = [b](double x) { return std::abs(std::abs(x) - b); };
+  const bool holds_boundary = (r.x.lo <= b && r.x.hi >= b) || (r.x.lo <= -b && r.x.hi >= -b);
+  const double nearest = holds_boundary ? 0.0 : std::min(distance(r.x.lo), distance(r.x.hi));
+  const bool beyond_margin = nearest >= m.grazing_margin_m;
+  return !(inside_extremes && below_damping_peak && below_spring_peak && beyond_margin);
 }
 
 void OrbitObserver::FinishRattle() {

@@ -11,13 +11,21 @@
 
 namespace gearrattle::core::internal {
 
+// What an orbit observer keeps beyond the metrics.
+struct OrbitContents {
+  bool keep_samples = false;
+  bool with_tangent = true;    // carry the monodromy (an averaging pass has no use for it)
+  // Every local extremum of x and a (OrbitMetrics::x_envelope, a_envelope). Without them
+  // only the critical points that can set an extreme, a peak force or the grazing margin
+  // are searched (CriticalPointsCouldMatter), and those metrics come out the same.
+  bool with_envelopes = true;
+};
+
 class OrbitObserver final : public PropagationObserver {
  public:
   // duration = k T; samples at j duration / sample_count for j < sample_count (the
   // closing sample at `duration` is added by AddClosingSample).
-  // with_tangent: carry the monodromy (an averaging pass has no use for it).
-  OrbitObserver(const Model& model, double duration, int sample_count, bool keep_samples,
-                bool with_tangent = true);
+  OrbitObserver(const Model& model, double duration, int sample_count, OrbitContents contents);
 
   double NextSampleTime() const override;
   void OnSample(const Sample& sample) override;
@@ -25,8 +33,10 @@ class OrbitObserver final : public PropagationObserver {
   void OnArc(Region region, double t_begin, double t_end) override;
   bool WantsCriticalPoints() const override { return true; }
   void OnCriticalPoint(CriticalKind kind, const Sample& sample, bool is_maximum) override;
+  bool WantsEveryCriticalPoint() const override { return contents_.with_envelopes; }
+  bool CriticalPointsCouldMatter(Region region, const MotionRanges& ranges) const override;
   // The orbit's monodromy comes with its metrics: a few closed forms per arc.
-  bool WantsTangent() const override { return with_tangent_; }
+  bool WantsTangent() const override { return contents_.with_tangent; }
   void OnArcTransition(const ScaledMatrix2& transition) override {
     tangent_.OnArcTransition(transition);
   }
@@ -53,8 +63,8 @@ class OrbitObserver final : public PropagationObserver {
   const Model& model_;
   double duration_;
   int sample_count_;
-  bool keep_samples_;
-  bool with_tangent_;
+  OrbitContents contents_;
+  double largest_stiffness_;  // of the mesh's levels: bounds the spring force
   int next_sample_ = 0;
 
   OrbitMetrics metrics_;

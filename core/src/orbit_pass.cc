@@ -7,12 +7,13 @@
 
 namespace gearrattle::core::internal {
 
-RunOutcome WalkOrbit(const Model& model, Propagator* propagator, int k, int samples_per_period,
-                     bool keep_samples, bool with_floquet, PhaseState* phase_state,
-                     SteadyStateResult* result, const CancellationToken* cancel,
-                     std::vector<State>* cycle) {
+RunOutcome WalkOrbit(const Model& model, Propagator* propagator, int k, const OrbitWalk& walk,
+                     PhaseState* phase_state, SteadyStateResult* result,
+                     const CancellationToken* cancel, std::vector<State>* cycle) {
   const double period = model.Period();
-  OrbitObserver orbit(model, k * period, k * samples_per_period, keep_samples);
+  OrbitObserver orbit(model, k * period, k * walk.samples_per_period,
+                      {.keep_samples = walk.keep_samples, .with_tangent = true,
+                       .with_envelopes = walk.with_envelopes});
   for (int p = 0; p < k; ++p) {
     const RunOutcome outcome = propagator->Advance(p, 0.0, period, phase_state, &orbit, cancel);
     if (outcome != RunOutcome::kCompleted) {
@@ -27,7 +28,7 @@ RunOutcome WalkOrbit(const Model& model, Propagator* propagator, int k, int samp
   result->metrics = orbit.Finish();
   result->orbit = std::move(orbit.samples());
   result->orbit_events = std::move(orbit.events());
-  if (with_floquet) {
+  if (walk.with_floquet) {
     result->floquet = AnalyzeMonodromy(
         orbit.monodromy(),
         result->metrics.grazing_margin_m < kGrazingTolerance * model.half_backlash_m);

@@ -45,8 +45,11 @@ SteadyStateResult FindPeriodicOrbit(const Model& model, const ShootingOptions& o
     internal::PhaseState phase_state{shot.state,
                                      internal::InitialRegion(model, shot.state, model.phase_rad)};
     const RunOutcome walked = internal::WalkOrbit(
-        model, map.propagator(), shot.multiplicity, options.samples_per_period,
-        options.keep_orbit_samples, /*with_floquet=*/true, &phase_state, &result, cancel);
+        model, map.propagator(), shot.multiplicity,
+        {.samples_per_period = options.samples_per_period,
+         .keep_samples = options.keep_orbit_samples, .with_floquet = true,
+         .with_envelopes = options.compute_envelopes},
+        &phase_state, &result, cancel);
     if (walked != RunOutcome::kCompleted) {
       result.outcome = walked == RunOutcome::kCancelled ? SteadyOutcome::kCancelled
                                                         : SteadyOutcome::kSolverFailure;

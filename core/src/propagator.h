@@ -38,6 +38,34 @@ enum class CriticalKind {
   kAExtremum,   // jerk = 0 inside an arc
 };
 
+// Bounds on x, v and a over a stretch of one arc: closed intervals, infinite where
+// nothing better is known, never NaN.
+struct ValueRange {
+  double lo, hi;
+};
+struct MotionRanges {
+  ValueRange x, v, a;
+};
+
+// [lo, hi] widened by far more than the rounding of the bounds that made it (1e-12 of
+// its size), to infinity when those overflowed or were undefined.
+inline ValueRange PaddedRange(double lo, double hi) {
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  const double pad = 1e-12 * std::max(std::abs(lo), std::abs(hi)) +
+                     std::numeric_limits<double>::min();
+  if (!(std::isfinite(lo) && std::isfinite(hi) && pad < kInfinity)) return {-kInfinity, kInfinity};
+  return {lo - pad, hi + pad};
+}
+
+// The range of f on [l, r] from its ends and a bound on |f''| there: f stays within
+// curvature h^2 / 8 of its chord.
+inline ValueRange ChordRange(double f_l, double f_r, double h, double curvature) {
+  const double sag = 0.125 * h * h * curvature;
+  // An infinite or NaN sag: no bound.
+  if (!(sag < std::numeric_limits<double>::infinity())) return PaddedRange(sag, sag);
+  return PaddedRange(std::min(f_l, f_r) - sag, std::max(f_l, f_r) + sag);
+}
+
 class PropagationObserver {
  public:
   virtual ~PropagationObserver() = default;
@@ -55,6 +83,15 @@ class PropagationObserver {
   virtual bool WantsCriticalPoints() const { return false; }
   virtual void OnCriticalPoint(CriticalKind /*kind*/, const Sample& /*sample*/,
                                bool /*is_maximum*/) {}
+  // False when the observer keeps only some critical points: then the propagator asks
+  // CriticalPointsCouldMatter before it searches.
+  virtual bool WantsEveryCriticalPoint() const { return true; }
+  // Asked before interior critical points are searched on a stretch of an arc in
+  // `region` over which x, v and a provably stay within `ranges`: false when nothing
+  // there can change what the observer keeps, so that the search may be skipped.
+  virtual bool CriticalPointsCouldMatter(Region /*region*/, const MotionRanges& /*ranges*/) const {
+    return true;
+  }
   // The tangent dynamics, only when WantsTangent(): after each OnArc, the state-transition
   // matrix of that arc (d state(end) / d state(start) along it); then, when the arc ended
   // in a switch, the saltation matrix of the switch. Their product over a stretch is the

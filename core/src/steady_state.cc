@@ -47,6 +47,14 @@ void ValidateSteadyState(const Model& model, const SteadyStateOptions& options) 
 
 namespace {
 
+// The orbit walk the options ask for; the multipliers only where `floquet_allowed`.
+internal::OrbitWalk OrbitWalkOf(const SteadyStateOptions& options, bool floquet_allowed) {
+  return {.samples_per_period = options.samples_per_period,
+          .keep_samples = options.keep_orbit_samples,
+          .with_floquet = floquet_allowed && options.compute_floquet,
+          .with_envelopes = options.compute_envelopes};
+}
+
 SteadyOutcome FromRunOutcome(RunOutcome outcome) {
   return outcome == RunOutcome::kCancelled ? SteadyOutcome::kCancelled
                                            : SteadyOutcome::kSolverFailure;
@@ -163,8 +171,7 @@ internal::StrobeIteration<State> IterateStrobesWithForecast(
         RunOutcome outcome;
         if (forecast.ShouldWalk(n, *state)) {
           *walked_period = n;
-          outcome = internal::WalkOrbit(model, propagator, 1, options.samples_per_period,
-                                        options.keep_orbit_samples, options.compute_floquet,
+          outcome = internal::WalkOrbit(model, propagator, 1, OrbitWalkOf(options, true),
                                         phase_state, walked, cancel);
         } else {
           outcome = propagator->Advance(n, 0.0, period, phase_state, nullptr, cancel);
@@ -271,10 +278,9 @@ SteadyStateResult SolveSteadyState(const Model& model, const SteadyStateOptions&
     result.orbit_events = std::move(walked.orbit_events);
     result.floquet = walked.floquet;
   } else {
-    walk_outcome = internal::WalkOrbit(model, propagator.get(), k, options.samples_per_period,
-                                       options.keep_orbit_samples,
-                                       result.converged() && options.compute_floquet,
-                                       &phase_state, &result, cancel);
+    walk_outcome = internal::WalkOrbit(model, propagator.get(), k,
+                                       OrbitWalkOf(options, result.converged()), &phase_state,
+                                       &result, cancel);
   }
   if (walk_outcome != RunOutcome::kCompleted) {
     result.outcome = FromRunOutcome(walk_outcome);

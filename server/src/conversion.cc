@@ -219,7 +219,7 @@ core::SteadyStateOptions ToSteadyStateOptions(const v1::SteadyOptions& options,
       throw InvalidInputError({UnknownEnum("options.metrics_basis", options.metrics_basis(),
                                            "METRICS_BASIS_PERIODIC or METRICS_BASIS_AVERAGED")});
   }
-  out.keep_orbit_samples = true;
+  out.compute_envelopes = true;  // keep_orbit_samples too, by default: a cached result is whole
   return out;
 }
 

@@ -57,7 +57,8 @@ ModelInputs FromProto(const v1::ModelSpec& spec);
 ResolvedInputs ResolveModelSpec(const v1::ModelSpec& spec);
 
 // The solver and initial state come from the model; unset fields take core defaults.
-// keep_orbit_samples is left at true: the server always stores the orbit.
+// keep_orbit_samples and compute_envelopes are left at true: the server always stores
+// the orbit and its shape.
 core::SteadyStateOptions ToSteadyStateOptions(const v1::SteadyOptions& options,
                                               const ModelInputs& inputs);
 

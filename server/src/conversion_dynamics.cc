@@ -76,6 +76,7 @@ core::ShootingOptions ToShootingOptions(const v1::ShootingOptions& options,
   if (options.has_tolerance()) out.tolerance = options.tolerance();
   if (options.has_samples_per_period()) out.samples_per_period = options.samples_per_period();
   out.keep_orbit_samples = true;  // stored whole, like a steady state
+  out.compute_envelopes = true;   // answered in OrbitDetail, like a steady state
   return out;
 }
 
@@ -89,6 +90,7 @@ core::ContinuationSpec ToContinuationSpec(const v1::ContinueRequest& request,
   spec.damping_law = base.damping_law;
   spec.steady = ToSteadyStateOptions(request.options(), base);
   spec.steady.keep_orbit_samples = false;  // branch points carry the metrics, not samples
+  spec.steady.compute_envelopes = false;   // nor the envelopes; branches are not cached
   spec.parameter = FromProto(c.parameter(), "continuation", &violations);
   spec.start = c.start();
   spec.stop = c.stop();

@@ -234,6 +234,7 @@ TEST(SteadyState, OrbitSamplesCoverThePeriodAndCloseOnTheStrobePoint) {
   const Model model = PaperModel(0.5, DampingLaw::kNonlinear);
   SteadyStateOptions options;
   options.samples_per_period = 500;
+  options.compute_envelopes = true;
   const SteadyStateResult r = SolveSteadyState(model, options);
   ASSERT_TRUE(r.converged());
   ASSERT_EQ(r.orbit.size(), 501u);
@@ -269,7 +270,9 @@ namespace {
 // orbit samples around it.
 TEST(SteadyState, EnvelopeAlternatesMaximaAndMinima) {
   const Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
-  const SteadyStateResult r = SolveSteadyState(model, SteadyStateOptions{});
+  SteadyStateOptions options;
+  options.compute_envelopes = true;
+  const SteadyStateResult r = SolveSteadyState(model, options);
   ASSERT_TRUE(r.converged());
   const auto& env = r.metrics.x_envelope;
   ASSERT_GT(env.size(), 10u);
@@ -396,6 +399,7 @@ TEST(ExactSolverReview, AccelerationEnvelopeScalesWithTheNumberOfPeriodsObserved
   const Model model = testing::PaperModel(0.5, DampingLaw::kNonlinear);
   SteadyStateOptions options;
   options.keep_orbit_samples = false;
+  options.compute_envelopes = true;
   const SteadyStateResult one = SolveSteadyState(model, options);
   ASSERT_TRUE(one.converged());
   const std::size_t per_period = one.metrics.a_envelope.size();
@@ -403,7 +407,7 @@ TEST(ExactSolverReview, AccelerationEnvelopeScalesWithTheNumberOfPeriodsObserved
                              internal::InitialRegion(model, one.poincare_points.back(),
                                                      model.phase_rad)};
   auto propagator = internal::MakeExactPropagator(model);
-  internal::OrbitObserver observer(model, 3 * model.Period(), 48, false);
+  internal::OrbitObserver observer(model, 3 * model.Period(), 48, {.keep_samples = false});
   for (int p = 0; p < 3; ++p) {
     ASSERT_EQ(propagator->Advance(p, 0.0, model.Period(), &state, &observer, nullptr),
               RunOutcome::kCompleted);

@@ -23,41 +23,9 @@
 namespace gearrattle::core::internal {
 namespace {
 
-struct Case {
-  std::string name;
-  Model model;
-};
+using Case = testing::NamedModel;
 
-std::vector<Case> Cases() {
-  std::vector<Case> cases;
-  for (const DampingLaw law : {DampingLaw::kNonlinear, DampingLaw::kLinear}) {
-    for (const double alpha : {0.5, 0.996, 2.0}) {
-      cases.push_back({std::string(ToString(law)) + " alpha " + std::to_string(alpha),
-                       testing::PaperModel(alpha, law)});
-    }
-    cases.push_back({std::string(ToString(law)) + " alpha 0.5 at 50 Hz",
-                     testing::PaperModel(0.5, law, 50.0)});
-    Model orders = testing::PaperModel(0.5, law);
-    orders.harmonics.push_back({2, 150.0, 0.4});
-    orders.harmonics.push_back({3, 60.0, -1.1});
-    cases.push_back({std::string(ToString(law)) + " alpha 0.5, orders 2 and 3", orders});
-  }
-  // A rectangular mesh stiffness wave (K1 0.8e8, K2 1.2e8 N/m, contact ratio 1.6) at the
-  // forcing frequency, 3 kHz, in impacting motion.
-  GearPairSpec gear;
-  MeshCycleSpec mesh;
-  mesh.mesh_frequency_hz = 3000.0;
-  mesh.single_tooth_stiffness_n_per_m = 0.8e8;
-  mesh.double_tooth_stiffness_n_per_m = 1.2e8;
-  mesh.contact_ratio = 1.6;
-  gear.mesh_cycle = mesh;
-  LoadingSpec loading;
-  loading.load_ratio = 0.5;
-  loading.frequency_hz = 3000.0;
-  cases.push_back({"mesh stiffness wave, 3 kHz, alpha 0.5",
-                   ResolveModel(gear, loading, DampingLaw::kNonlinear).model});
-  return cases;
-}
+std::vector<Case> Cases() { return testing::ExactSolverModels(); }
 
 TEST(WalkedPeriod, EndsWhereThePlainPeriodEndsToTheBit) {
   constexpr int kPeriods = 6;  // the transient from rest and the settled orbit
@@ -70,17 +38,25 @@ TEST(WalkedPeriod, EndsWhereThePlainPeriodEndsToTheBit) {
     PhaseState phase{rest, InitialRegion(model, rest, model.phase_rad)};
     int switches = 0;
     for (int n = 0; n < kPeriods; ++n) {
-      PhaseState walked = phase;
-      SteadyStateResult orbit;
-      ASSERT_EQ(WalkOrbit(model, walking.get(), 1, 2048, /*keep_samples=*/false,
-                          /*with_floquet=*/true, &walked, &orbit, nullptr),
-                RunOutcome::kCompleted);
+      // With the envelopes every critical point is searched, without them only those
+      // that could matter (CriticalPointsCouldMatter): neither may move a switch.
+      PhaseState walked[2] = {phase, phase};
+      SteadyStateResult orbit[2];
+      for (int envelopes = 0; envelopes < 2; ++envelopes) {
+        ASSERT_EQ(WalkOrbit(model, walking.get(), 1,
+                            {.samples_per_period = 2048, .keep_samples = false,
+                             .with_floquet = true, .with_envelopes = envelopes == 1},
+                            &walked[envelopes], &orbit[envelopes], nullptr),
+                  RunOutcome::kCompleted);
+      }
       ASSERT_EQ(plain->Advance(n, 0.0, model.Period(), &phase, nullptr, nullptr),
                 RunOutcome::kCompleted);
-      EXPECT_EQ(walked.state.x_m, phase.state.x_m) << "period " << n;
-      EXPECT_EQ(walked.state.v_m_s, phase.state.v_m_s) << "period " << n;
-      EXPECT_EQ(walked.region, phase.region) << "period " << n;
-      switches += static_cast<int>(orbit.orbit_events.size());
+      for (const PhaseState& w : walked) {
+        EXPECT_EQ(w.state.x_m, phase.state.x_m) << "period " << n;
+        EXPECT_EQ(w.state.v_m_s, phase.state.v_m_s) << "period " << n;
+        EXPECT_EQ(w.region, phase.region) << "period " << n;
+      }
+      switches += static_cast<int>(orbit[0].orbit_events.size());
     }
     // Cases in permanent contact switch only on the way in from rest.
     EXPECT_GT(switches, 0) << "no switch: the arcs' ends were never searched";
@@ -106,8 +82,9 @@ TEST(WalkedPeriod, TheKeptOrbitIsTheOrbitFromTheStrobePoint) {
     const State& strobe = kept.poincare_points.back();
     PhaseState phase{strobe, InitialRegion(model, strobe, model.phase_rad)};
     SteadyStateResult fresh;
-    ASSERT_EQ(WalkOrbit(model, propagator.get(), 1, options.samples_per_period, false, true,
-                        &phase, &fresh, nullptr),
+    ASSERT_EQ(WalkOrbit(model, propagator.get(), 1,
+                        {.samples_per_period = options.samples_per_period}, &phase, &fresh,
+                        nullptr),
               RunOutcome::kCompleted);
     const OrbitMetrics& a = kept.metrics;
     const OrbitMetrics& b = fresh.metrics;

@@ -23,6 +23,7 @@ struct ShootingOptions {
   double tolerance = 1e-12;
   int samples_per_period = 2048;  // of the orbit returned
   bool keep_orbit_samples = true;
+  bool compute_envelopes = false;  // as SteadyStateOptions::compute_envelopes
 
   // Records every violation (field names "model.initial_state.*", "model.solver.*", "options.*"
   // for multiplicity, max_iterations, tolerance and samples_per_period).

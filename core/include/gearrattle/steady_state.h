@@ -39,6 +39,12 @@ struct SteadyStateOptions {
   // pass; docs/performance.md has its cost). Services always compute them: a cached
   // result must hold everything a request can ask for.
   bool compute_floquet = true;
+  // The envelopes (OrbitMetrics::x_envelope, a_envelope: every local extremum of x and
+  // a). They are most of the exact solver's work on an orbit with contact (every turning
+  // point of the ringing searched to a few ulps), so they are computed only when asked
+  // for; without them the other metrics come out the same to the bit. Services always
+  // compute them, as the multipliers.
+  bool compute_envelopes = false;
   // Motion that does not repeat (docs/rattle.md, "Averaged metrics"): when no period-k
   // repetition is found within max_periods, or always with basis kAveraged, the metrics
   // are averaged over average_periods periods (rounded down to whole batches of k) that
