@@ -6,8 +6,9 @@
 // the boundary). The arc is cut into pieces on which v has at most one zero (the cuts
 // are the caller's: see exact_propagator.cc); the zero is found, which leaves
 // sub-pieces on which x is monotone, and on a monotone piece a crossing shows as a sign
-// change at its ends. In contact the cuts alone do not make a piece simple, so a piece
-// is halved until a chord bound proves it is (BoundContactPiece).
+// change at its ends (a contact piece that provably cannot separate needs no split). In
+// contact the cuts alone do not make a piece simple, so a piece is halved until a chord
+// bound proves it is (BoundContactPiece).
 #pragma once
 
 #include <algorithm>
@@ -70,7 +71,7 @@ struct DeferredCritical {
 };
 
 // Scans one arc. Motion: At(s) -> Kinematics, ContactHorizon/QuietHorizon/
-// DerivativeBound (see contact_motion.h). Cuts: s -> the next cut after s.
+// DerivativeBound/StretchRanges (see contact_motion.h). Cuts: s -> the next cut after s.
 template <typename Motion, typename Cuts>
 class ArcScanner {
  public:
@@ -220,51 +221,44 @@ class ArcScanner {
     }
   }
 
-  // Whether the chord bound proves that the penetration keeps its (positive) sign on
-  // [l, r]: then no separation can lie on the piece, and its turning point matters only
+  // Whether the chord bound proves that the penetration stays positive on [l, r], by far
+  // more than the rounding of x (1e-12 b): then no separation can lie on the piece,
+  // whether or not it is split at its turning point, and that turning point matters only
   // to an observer of critical points.
   bool PenetrationCannotVanish(double l, const Kinematics& kl, double r,
                                const Kinematics& kr) const {
     const double gl = side_ * kl.x - b_;
     const double gr = side_ * kr.x - b_;
     const double h = r - l;
-    return gl > 0.0 && gr > 0.0 &&
-           std::min(gl, gr) > 0.125 * h * h * motion_.DerivativeBound(2, kl);
+    return std::min(gl, gr) > 0.125 * h * h * motion_.DerivativeBound(2, kl) + 1e-12 * b_;
   }
 
-  // Whether the critical point of `kind` on the piece [l, r] (a maximum of its quantity
-  // when is_maximum) could change what the observer keeps
-  // (PropagationObserver::CriticalPointsCouldMatter). There, with M_n the bound on
-  // |d^n x / dt^n| over the piece, the quantity lies between the nearer end and that end's
-  // chord bound (a maximum is at least either end and at most h^2 / 8 M above the larger),
-  // the derivative that vanishes there within M h of 0 (it has a zero on the piece), and
-  // the third quantity within its chord bound.
-  bool CandidateCouldMatter(CriticalKind kind, bool is_maximum, double l, const Kinematics& kl,
-                            double r, const Kinematics& kr) const {
+  // Whether the critical point of `kind` on the piece [l, r] could change what the
+  // observer keeps (PropagationObserver::CriticalPointsCouldMatter). With M_n the bound
+  // on |d^n x / dt^n| over the piece, x, v and a stay within h^2 / 8 M of their chords
+  // anywhere on it, and the one that vanishes at the point (v for an extremum of x, ...)
+  // is within M h of 0 there, since it has a zero on the piece. Nothing assumes that the
+  // piece holds one zero only: the search lands on one of them, whichever it is.
+  bool CandidateCouldMatter(CriticalKind kind, double l, const Kinematics& kl, double r,
+                            const Kinematics& kr) const {
     if (!prune_critical_) return true;
     const double h = r - l;
     auto bound = [&](int n) { return motion_.DerivativeBound(n, kl); };
     auto chord = [&](double Kinematics::*q, int n) {
       return ChordRange(kl.*q, kr.*q, h, bound(n));
     };
-    auto extreme = [&](double Kinematics::*q, int n) {
-      const double sag = 0.125 * h * h * bound(n);
-      const double larger = std::max(kl.*q, kr.*q), smaller = std::min(kl.*q, kr.*q);
-      return is_maximum ? PaddedRange(larger, larger + sag) : PaddedRange(smaller - sag, smaller);
-    };
     auto near_zero = [&](int n) { return PaddedRange(-bound(n) * h, bound(n) * h); };
-    const MotionRanges ranges =
-        kind == CriticalKind::kXExtremum
-            ? MotionRanges{extreme(&Kinematics::x, 2), near_zero(2), chord(&Kinematics::a, 4)}
-        : kind == CriticalKind::kVExtremum
-            ? MotionRanges{chord(&Kinematics::x, 2), extreme(&Kinematics::v, 3), near_zero(3)}
-            : MotionRanges{chord(&Kinematics::x, 2), chord(&Kinematics::v, 3),
-                           extreme(&Kinematics::a, 4)};
+    const bool x_turns = kind == CriticalKind::kXExtremum;
+    const bool v_turns = kind == CriticalKind::kVExtremum;
+    const MotionRanges ranges{chord(&Kinematics::x, 2),
+                              x_turns ? near_zero(2) : chord(&Kinematics::v, 3),
+                              v_turns ? near_zero(3) : chord(&Kinematics::a, 4), x_turns};
     return observer_->CriticalPointsCouldMatter(region_, ranges);
   }
 
-  // Splits [left, right] at the turning point of x, if any (returned in *turning_point),
-  // so that x is monotone on each sub-piece, and looks for a switch on them in time order.
+  // Splits [left, right] at the turning point of x where it needs one (returned in
+  // *turning_point), so that x is monotone on each sub-piece, and looks for a switch on
+  // them in time order.
   bool FindSwitchInPiece(double left, const Kinematics& k_left, double right,
                          const Kinematics& k_right, ArcEnd* end,
                          std::optional<Found>* turning_point) {
@@ -391,9 +385,8 @@ class ArcScanner {
   // exactly on a cut (in free flight the jerk vanishes with F', a cut) belongs to the
   // piece it ends, unless that is the end of the arc, which is reported anyway.
   // `turning_point`: the zero of v in [l, r] that the switch search found (on [l, r] or
-  // on the piece that [l, r] ends early at its switch), not searched again. The other
-  // extrema of x are searched as the switch search's turning points are, without a guess;
-  // those of v and a start from the Hermite guess.
+  // on the piece that [l, r] ends early at its switch), not searched again; the others
+  // as kCriticalSearches says.
   //
   // Deferring (defer_critical_), what needs no search is reported now and the searches
   // are put off; `now` says that this is the deferred call.
@@ -439,7 +432,7 @@ class ArcScanner {
   void SearchCritical(const CriticalSearch& search, double l, const Kinematics& kl, double r,
                       const Kinematics& kr) {
     const bool is_maximum = kl.*search.component > 0.0;
-    if (!CandidateCouldMatter(search.kind, is_maximum, l, kl, r, kr)) return;
+    if (!CandidateCouldMatter(search.kind, l, kl, r, kr)) return;
     const Found zero = FindZero(search.component, search.slope, l, kl, r, kr, search.guess);
     Report(search.kind, zero.s, zero.k, is_maximum);
   }

@@ -99,7 +99,7 @@ MotionRanges ContactMotion::StretchRanges(const Kinematics& k, double span) cons
     const double radius = forced_amplitude_[n + 1] * span + k.envelope * transient_norm_[n];
     ranges[n] = PaddedRange(forced[n] - radius, forced[n] + radius);
   }
-  return {ranges[0], ranges[1], ranges[2]};
+  return {ranges[0], ranges[1], ranges[2], /*x_turning_point=*/true};
 }
 
 double ContactMotion::QuietHorizon(const Kinematics& k) const {

@@ -46,7 +46,7 @@ class FreeFlightMotion {
   }
   MotionRanges StretchRanges(const Kinematics& /*at_s*/, double /*span*/) const {
     constexpr double kInfinity = std::numeric_limits<double>::infinity();
-    return {{-kInfinity, kInfinity}, {-kInfinity, kInfinity}, {-kInfinity, kInfinity}};
+    return {{-kInfinity, kInfinity}, {-kInfinity, kInfinity}, {-kInfinity, kInfinity}, true};
   }
 
  private:

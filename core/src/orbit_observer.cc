@@ -84,10 +84,18 @@ void OrbitObserver::Consider(const Sample& s) {
     metrics_.t_x_max_s = metrics_.t_x_min_s = metrics_.t_a_max_s = metrics_.t_a_min_s = s.t_s;
     have_extremes_ = true;
   }
-  if (s.x_m > metrics_.x_max_m) { metrics_.x_max_m = s.x_m; metrics_.t_x_max_s = s.t_s; }
-  if (s.x_m < metrics_.x_min_m) { metrics_.x_min_m = s.x_m; metrics_.t_x_min_s = s.t_s; }
-  if (s.a_m_s2 > metrics_.a_max_m_s2) { metrics_.a_max_m_s2 = s.a_m_s2; metrics_.t_a_max_s = s.t_s; }
-  if (s.a_m_s2 < metrics_.a_min_m_s2) { metrics_.a_min_m_s2 = s.a_m_s2; metrics_.t_a_min_s = s.t_s; }
+  // A tie goes to the earlier time, whatever order the points come in (the deferred
+  // searches of an observer without envelopes come after the period's samples).
+  auto record = [&s](double value, int sign, double* best, double* t_best) {
+    if (sign * value > sign * *best || (value == *best && s.t_s < *t_best)) {
+      *best = value;
+      *t_best = s.t_s;
+    }
+  };
+  record(s.x_m, +1, &metrics_.x_max_m, &metrics_.t_x_max_s);
+  record(s.x_m, -1, &metrics_.x_min_m, &metrics_.t_x_min_s);
+  record(s.a_m_s2, +1, &metrics_.a_max_m_s2, &metrics_.t_a_max_s);
+  record(s.a_m_s2, -1, &metrics_.a_min_m_s2, &metrics_.t_a_min_s);
   metrics_.peak_damping_force_n =
       std::max(metrics_.peak_damping_force_n, std::abs(s.damping_force_n));
   metrics_.peak_stiffness_force_n =
@@ -141,10 +149,10 @@ void OrbitObserver::OnCriticalPoint(CriticalKind kind, const Sample& sample, boo
 }
 
 // Without the envelopes a critical point matters only if it can set a new extreme of x
-// or a, a larger peak force, or a smaller grazing margin. The ranges hold the point with
-// room to spare (PaddedRange), so a point skipped here lies strictly inside what was
-// seen: it cannot even tie, and the times of the extremes stay those of every point
-// searched, although the searches now come in another order.
+// or a, a larger peak force, or a smaller grazing margin (a turning point of x only).
+// The ranges hold the point with room to spare (PaddedRange), so a point skipped here
+// lies strictly inside what was seen: it cannot even tie. With ties going to the
+// earlier time (Consider), the order the searches come in does not matter either.
 bool OrbitObserver::CriticalPointsCouldMatter(Region region, const MotionRanges& r) const {
   if (contents_.with_envelopes || !have_extremes_) return true;
   const OrbitMetrics& m = metrics_;
@@ -162,7 +170,7 @@ bool OrbitObserver::CriticalPointsCouldMatter(Region region, const MotionRanges&
   auto distance = [b](double x) { return std::abs(std::abs(x) - b); };
   const bool holds_boundary = (r.x.lo <= b && r.x.hi >= b) || (r.x.lo <= -b && r.x.hi >= -b);
   const double nearest = holds_boundary ? 0.0 : std::min(distance(r.x.lo), distance(r.x.hi));
-  const bool beyond_margin = nearest >= m.grazing_margin_m;
+  const bool beyond_margin = !r.x_turning_point || nearest >= m.grazing_margin_m;
   return !(inside_extremes && below_damping_peak && below_spring_peak && beyond_margin);
 }
 

@@ -18,7 +18,7 @@ struct OrbitContents {
   // Every local extremum of x and a (OrbitMetrics::x_envelope, a_envelope). Without them
   // only the critical points that can set an extreme, a peak force or the grazing margin
   // are searched (CriticalPointsCouldMatter), and those metrics come out the same.
-  bool with_envelopes = true;
+  bool with_envelopes = false;
 };
 
 class OrbitObserver final : public PropagationObserver {
@@ -64,7 +64,9 @@ class OrbitObserver final : public PropagationObserver {
   double duration_;
   int sample_count_;
   OrbitContents contents_;
-  double largest_stiffness_;  // of the mesh's levels: bounds the spring force
+  // Of the mesh's levels, which bounds the spring force (the exact solver, which asks,
+  // knows only the rectangular wave's two levels).
+  double largest_stiffness_;
   int next_sample_ = 0;
 
   OrbitMetrics metrics_;

@@ -45,24 +45,25 @@ struct ValueRange {
 };
 struct MotionRanges {
   ValueRange x, v, a;
+  // The stretch may hold a turning point of x (the only critical points that bear on the
+  // grazing margin).
+  bool x_turning_point = true;
 };
 
 // [lo, hi] widened by far more than the rounding of the bounds that made it (1e-12 of
 // its size), to infinity when those overflowed or were undefined.
 inline ValueRange PaddedRange(double lo, double hi) {
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  if (!(std::isfinite(lo) && std::isfinite(hi))) return {-kInfinity, kInfinity};
   const double pad = 1e-12 * std::max(std::abs(lo), std::abs(hi)) +
                      std::numeric_limits<double>::min();
-  if (!(std::isfinite(lo) && std::isfinite(hi) && pad < kInfinity)) return {-kInfinity, kInfinity};
   return {lo - pad, hi + pad};
 }
 
 // The range of f on [l, r] from its ends and a bound on |f''| there: f stays within
-// curvature h^2 / 8 of its chord.
+// h^2 / 8 of that bound of its chord. Unbounded where the bound is infinite or NaN.
 inline ValueRange ChordRange(double f_l, double f_r, double h, double curvature) {
   const double sag = 0.125 * h * h * curvature;
-  // An infinite or NaN sag: no bound.
-  if (!(sag < std::numeric_limits<double>::infinity())) return PaddedRange(sag, sag);
   return PaddedRange(std::min(f_l, f_r) - sag, std::max(f_l, f_r) + sag);
 }
 

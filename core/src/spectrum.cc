@@ -158,6 +158,7 @@ SpectrumResult ComputeSpectrum(const Model& model, const SpectrumOptions& option
   SteadyStateOptions steady = options.steady;
   steady.samples_per_period = OrderSamplesPerPeriod(model, options);
   steady.keep_orbit_samples = true;
+  steady.compute_envelopes = false;  // the spectrum is of the samples; nothing keeps them
   const SteadyStateResult orbit = SolveSteadyState(model, steady, cancel);
   SpectrumResult out;
   out.outcome = orbit.outcome;

@@ -104,7 +104,9 @@ RunOutcome Average(const Model& model, const SteadyStateOptions& options, int k,
 // that bound alone decides the second period, the first that can end the iteration.
 //
 // The exact solver's walked period ends where a plain one does, to the bit (its arcs end
-// at the same switch searches: ArcScanner::StrideOverQuietStretch), so the strobe points,
+// at the same switch searches: ArcScanner::StrideOverQuietStretch; a split at a turning
+// point that only the walk makes is on a piece that provably cannot separate:
+// ArcScanner::PenetrationCannotVanish), so the strobe points,
 // the period counts and everything after are those of plain iteration. Not CVODE: its
 // orbit period integrates more than the map does (five root functions that end steps at
 // the extrema, the variational equations, the quadratures) and so takes other steps,

@@ -219,7 +219,8 @@ core::SteadyStateOptions ToSteadyStateOptions(const v1::SteadyOptions& options,
       throw InvalidInputError({UnknownEnum("options.metrics_basis", options.metrics_basis(),
                                            "METRICS_BASIS_PERIODIC or METRICS_BASIS_AVERAGED")});
   }
-  out.compute_envelopes = true;  // keep_orbit_samples too, by default: a cached result is whole
+  out.keep_orbit_samples = true;
+  out.compute_envelopes = true;  // answered in OrbitDetail; sweeps fill the same cache
   return out;
 }
 
@@ -484,7 +485,6 @@ void ToProto(const std::vector<core::FieldViolation>& violations, v1::InvalidPoi
     f->set_derived(v.derived);
   }
 }
-
 
 v1::ModelSpec ToProto(const ModelInputs& inputs) {
   const core::GearPairSpec& g = inputs.gear_pair;

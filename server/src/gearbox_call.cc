@@ -77,8 +77,9 @@ class GearboxCall final : public PooledStreamCall<v1::GearboxResponse> {
       }
       try {
         PreparedGear prepared{name, FromProto(gear.model()), {}};
+        // Kept whole (samples and envelopes), though only the metrics are streamed: the
+        // gears fill the cache that SteadyState answers from.
         prepared.options = ToSteadyStateOptions(request.options(), prepared.inputs);
-        prepared.options.keep_orbit_samples = false;  // only the metrics are streamed
         gears_.push_back(std::move(prepared));
       } catch (const InvalidInputError& error) {
         const InvalidInputError moved = UnderGear(index, error);

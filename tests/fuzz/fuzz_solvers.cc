@@ -234,6 +234,7 @@ void RunSteadyState(const core::Model& model, const Case& c) {
   options.max_periods = c.max_periods;
   options.max_multiplicity = 4;
   options.samples_per_period = c.samples_per_period;
+  options.compute_envelopes = c.samples_per_period % 2 == 0;  // both paths, by the case
   if (c.solver.kind == core::SolverKind::kCvode) {
     options.x_tolerance_m = 1e-11;  // CVODE's per-period error; see steady_state.h
   }

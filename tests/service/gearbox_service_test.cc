@@ -1,7 +1,7 @@
 // The Gearbox RPC in process: each gear's result is core's steady state bit for bit and
-// shared with SteadyState through the cache; the totals add up the gears; a gear the
-// model rejects is streamed with its violations while the others are solved; malformed
-// or oversized requests are rejected whole, naming the field.
+// shared with SteadyState through the cache, either way round; the totals add up the
+// gears; a gear the model rejects is streamed with its violations while the others are
+// solved; malformed or oversized requests are rejected whole, naming the field.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -145,6 +145,25 @@ TEST(GearboxRpc, SharesTheSteadyStateCacheWithSteadyState) {
   }
   const GearboxStream again = RunGearbox(server.stub(), ThreeGears());
   for (const v1::GearResult& gear : again.gears) EXPECT_TRUE(gear.cache_hit()) << gear.name();
+}
+
+// The other way round: a gear solved first leaves a whole result in the cache, so that a
+// SteadyState hit on it still answers the orbit's samples and envelopes (the gears had
+// been stored without their samples).
+TEST(GearboxRpc, AGearCachedFirstServesSteadyStateWithItsOrbit) {
+  TestServer server;
+  const GearboxStream stream = RunGearbox(server.stub(), ThreeGears());
+  ASSERT_TRUE(stream.status.ok());
+  v1::SteadyStateRequest steady;
+  *steady.mutable_model() = LooseGear(800.0, 0.05, 46);
+  steady.set_include_orbit(true);
+  v1::SteadyStateResponse response;
+  grpc::ClientContext context;
+  ASSERT_TRUE(server.stub().SteadyState(&context, steady, &response).ok());
+  EXPECT_TRUE(response.cache_hit());
+  EXPECT_EQ(response.orbit().samples().t_s_size(),
+            response.result().multiplicity() * 2048 + 1);  // the default samples per period
+  EXPECT_GT(response.orbit().x_envelope_size(), 0);
 }
 
 TEST(GearboxRpc, StreamsARejectedGearWithItsViolationsAndSolvesTheOthers) {

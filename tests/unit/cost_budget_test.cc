@@ -40,11 +40,11 @@ struct BudgetCase {
 
 // The six cases of the paper (docs/validation.md).
 constexpr BudgetCase kCases[] = {
-    {DampingLaw::kNonlinear, 0.5, {1707, 119}, {5260, 566}, 36581},
-    {DampingLaw::kNonlinear, 0.996, {1277, 82}, {3024, 292}, 25893},
+    {DampingLaw::kNonlinear, 0.5, {1665, 109}, {5260, 566}, 36581},
+    {DampingLaw::kNonlinear, 0.996, {1252, 77}, {3024, 292}, 25893},
     {DampingLaw::kNonlinear, 2.0, {360, 22}, {360, 22}, 17538},
-    {DampingLaw::kLinear, 0.5, {1592, 76}, {4711, 492}, 54582},
-    {DampingLaw::kLinear, 0.996, {955, 46}, {2448, 219}, 25357},
+    {DampingLaw::kLinear, 0.5, {1563, 70}, {4711, 492}, 54582},
+    {DampingLaw::kLinear, 0.996, {941, 43}, {2448, 219}, 25357},
     {DampingLaw::kLinear, 2.0, {275, 16}, {275, 16}, 17367},
 };
 

@@ -24,9 +24,10 @@ namespace {
 
 using Case = testing::NamedModel;
 
-// Below alpha 0.3 the motion is double-sided, above 1 in permanent contact; between them
-// single-sided, with turning points that come close to the boundaries. Higher
-// frequencies bring bounce trains and long free flights.
+// At 20 Hz the motion is double-sided up to alpha 0.99 (the number of entries per side
+// changes along the way), single-sided just below 1 and in permanent contact above it.
+// Higher frequencies bring bounce trains and long free flights; at 1 kHz, alpha 0.3, the
+// motion does not repeat (the averaged metrics' chaotic case).
 std::vector<Case> Cases() {
   std::vector<Case> cases =
       testing::ExactSolverModels({0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.996, 1.05, 2.0});
@@ -36,6 +37,8 @@ std::vector<Case> Cases() {
                        testing::PaperModel(0.5, law, hz)});
     }
   }
+  cases.push_back({"nonlinear alpha 0.3 at 1 kHz (chaotic)",
+                   testing::PaperModel(0.3, DampingLaw::kNonlinear, 1000.0)});
   return cases;
 }
 
@@ -69,48 +72,59 @@ void ExpectSameMetrics(const OrbitMetrics& a, const OrbitMetrics& b) {
 }
 
 // Several periods from a state reached after a transient, watched by an observer that
-// keeps every critical point and by one that keeps only those that matter.
+// keeps every critical point and by one that keeps only those that matter; with the
+// tangent (an orbit pass) and without it (an averaging batch).
 TEST(EnvelopePruning, ObserverWithoutEnvelopesGetsTheSameMetricsAndMotion) {
   constexpr int kTransient = 3;
   constexpr int kWatched = 3;  // one observer over three periods: multi-period orbits too
   for (const Case& c : Cases()) {
-    SCOPED_TRACE(c.name);
-    const Model& model = c.model;
-    auto lead = MakeExactPropagator(model);
-    const State rest{};
-    PhaseState start{rest, InitialRegion(model, rest, model.phase_rad)};
-    for (int n = 0; n < kTransient; ++n) {
-      ASSERT_EQ(lead->Advance(n, 0.0, model.Period(), &start, nullptr, nullptr),
-                RunOutcome::kCompleted);
-    }
-    PhaseState end[2] = {start, start};
-    OrbitMetrics metrics[2];
-    std::int64_t evaluations[2] = {0, 0};
-    for (int envelopes = 0; envelopes < 2; ++envelopes) {
-      auto propagator = MakeExactPropagator(model);
-      OrbitObserver observer(model, kWatched * model.Period(), 256 * kWatched,
-                             {.keep_samples = false, .with_tangent = true,
-                              .with_envelopes = envelopes == 1});
-      for (int p = 0; p < kWatched; ++p) {
-        ASSERT_EQ(propagator->Advance(p, 0.0, model.Period(), &end[envelopes], &observer, nullptr),
+    for (const bool tangent : {true, false}) {
+      SCOPED_TRACE(c.name + (tangent ? "" : ", no tangent"));
+      const Model& model = c.model;
+      auto lead = MakeExactPropagator(model);
+      const State rest{};
+      PhaseState start{rest, InitialRegion(model, rest, model.phase_rad)};
+      for (int n = 0; n < kTransient; ++n) {
+        ASSERT_EQ(lead->Advance(n, 0.0, model.Period(), &start, nullptr, nullptr),
                   RunOutcome::kCompleted);
       }
-      metrics[envelopes] = observer.Finish();
-      evaluations[envelopes] = propagator->statistics().evaluations;
+      PhaseState end[2] = {start, start};
+      OrbitMetrics metrics[2];
+      ScaledMatrix2 monodromy[2];
+      std::int64_t evaluations[2] = {0, 0};
+      for (int envelopes = 0; envelopes < 2; ++envelopes) {
+        auto propagator = MakeExactPropagator(model);
+        OrbitObserver observer(model, kWatched * model.Period(), 256 * kWatched,
+                               {.keep_samples = false, .with_tangent = tangent,
+                                .with_envelopes = envelopes == 1});
+        for (int p = 0; p < kWatched; ++p) {
+          ASSERT_EQ(
+              propagator->Advance(p, 0.0, model.Period(), &end[envelopes], &observer, nullptr),
+              RunOutcome::kCompleted);
+        }
+        metrics[envelopes] = observer.Finish();
+        monodromy[envelopes] = observer.monodromy();
+        evaluations[envelopes] = propagator->statistics().evaluations;
+      }
+      EXPECT_EQ(end[0].state.x_m, end[1].state.x_m);
+      EXPECT_EQ(end[0].state.v_m_s, end[1].state.v_m_s);
+      ExpectSameMetrics(metrics[0], metrics[1]);
+      EXPECT_EQ(monodromy[0].log_scale, monodromy[1].log_scale);
+      EXPECT_EQ(monodromy[0].m.a11, monodromy[1].m.a11);
+      EXPECT_EQ(monodromy[0].m.a12, monodromy[1].m.a12);
+      EXPECT_EQ(monodromy[0].m.a21, monodromy[1].m.a21);
+      EXPECT_EQ(monodromy[0].m.a22, monodromy[1].m.a22);
+      EXPECT_TRUE(metrics[0].x_envelope.empty());
+      EXPECT_TRUE(metrics[0].a_envelope.empty());
+      EXPECT_LE(evaluations[0], evaluations[1]);
     }
-    EXPECT_EQ(end[0].state.x_m, end[1].state.x_m);
-    EXPECT_EQ(end[0].state.v_m_s, end[1].state.v_m_s);
-    ExpectSameMetrics(metrics[0], metrics[1]);
-    EXPECT_TRUE(metrics[0].x_envelope.empty());
-    EXPECT_TRUE(metrics[0].a_envelope.empty());
-    EXPECT_LE(evaluations[0], evaluations[1]);
   }
 }
 
 // The option as a caller meets it: a steady state without envelopes is the one with
-// them, envelopes aside, and its orbit pass costs the paper's impacting cases well under
-// half the closed-form evaluations (measured 1,123-1,540 against 2,486-5,354 with them;
-// docs/performance.md has the table).
+// them, envelopes aside, and costs the paper's impacting cases well under half the
+// closed-form evaluations (measured 941-1,665 against 2,448-5,260 with them, for the
+// whole steady state; cost_budget_test holds both).
 TEST(EnvelopePruning, SteadyStateWithoutEnvelopesIsTheSameAndCheaper) {
   for (const DampingLaw law : {DampingLaw::kNonlinear, DampingLaw::kLinear}) {
     for (const double alpha : {0.5, 0.996, 2.0}) {
@@ -129,7 +143,13 @@ TEST(EnvelopePruning, SteadyStateWithoutEnvelopesIsTheSameAndCheaper) {
       ExpectSameMetrics(without.metrics, with.metrics);
       EXPECT_EQ(without.orbit.x_m, with.orbit.x_m);
       EXPECT_EQ(without.orbit.a_m_s2, with.orbit.a_m_s2);
-      EXPECT_EQ(without.orbit_events.size(), with.orbit_events.size());
+      ASSERT_EQ(without.orbit_events.size(), with.orbit_events.size());
+      for (std::size_t i = 0; i < with.orbit_events.size(); ++i) {
+        EXPECT_EQ(without.orbit_events[i].t_s, with.orbit_events[i].t_s);
+        EXPECT_EQ(without.orbit_events[i].v_m_s, with.orbit_events[i].v_m_s);
+        EXPECT_EQ(without.orbit_events[i].side, with.orbit_events[i].side);
+        EXPECT_EQ(without.orbit_events[i].transition, with.orbit_events[i].transition);
+      }
       for (int i = 0; i < 2; ++i) {
         EXPECT_EQ(without.floquet.multipliers[i].re, with.floquet.multipliers[i].re);
         EXPECT_EQ(without.floquet.multipliers[i].im, with.floquet.multipliers[i].im);

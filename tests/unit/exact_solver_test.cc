@@ -407,7 +407,8 @@ TEST(ExactSolverReview, AccelerationEnvelopeScalesWithTheNumberOfPeriodsObserved
                              internal::InitialRegion(model, one.poincare_points.back(),
                                                      model.phase_rad)};
   auto propagator = internal::MakeExactPropagator(model);
-  internal::OrbitObserver observer(model, 3 * model.Period(), 48, {.keep_samples = false});
+  internal::OrbitObserver observer(model, 3 * model.Period(), 48,
+                                   {.keep_samples = false, .with_envelopes = true});
   for (int p = 0; p < 3; ++p) {
     ASSERT_EQ(propagator->Advance(p, 0.0, model.Period(), &state, &observer, nullptr),
               RunOutcome::kCompleted);
