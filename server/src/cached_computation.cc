@@ -33,7 +33,6 @@ CacheSource ComputeThroughCache(SingleFlightCache* cache, const std::string& key
       spdlog::warn("cache entry {} does not decode; recomputing", key);
       break;
     }
-    if (computation.opened_incomplete && computation.opened_incomplete()) break;
     source = {value.cache_hit, value.shared};
     const bool cancelled_elsewhere =
         computation.opened_cancelled() && !core::IsCancelled(cancel) && value.shared;

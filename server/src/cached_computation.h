@@ -19,10 +19,6 @@ struct CachedComputation {
   std::function<bool(std::string bytes)> open;
   // Whether the value opened last says its computation was cancelled.
   std::function<bool()> opened_cancelled;
-  // Optional: whether the value opened last lacks what this caller needs (a steady
-  // state's metrics alone, where the orbit's shape is wanted). Then the value is computed
-  // whole, outside single flight, and replaces the entry.
-  std::function<bool()> opened_incomplete;
   // What a computation cancelled by its caller returns, encoded: opened for a caller
   // whose own cancellation ended its wait for someone else's computation.
   std::function<std::string()> cancelled_value;
@@ -36,7 +32,7 @@ struct CacheSource {
 // Opens (through `computation.open`) the value for `key`: stored, shared or computed.
 // A value computed by a caller who was then cancelled is not used: the computation
 // runs again (a few times at most, then outside single flight). A stored value that
-// does not decode, or that is incomplete for this caller, is recomputed and replaced.
+// does not decode is recomputed and replaced.
 CacheSource ComputeThroughCache(SingleFlightCache* cache, const std::string& key,
                                 const CachedComputation& computation,
                                 const core::CancellationToken* cancel);

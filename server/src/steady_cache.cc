@@ -19,7 +19,7 @@ std::string CancelledValue() {
 
 SteadyLookup SolveThroughCache(SingleFlightCache* cache, const std::string& key,
                                const SteadySolver& solve, const core::CancellationToken* cancel,
-                               ServerMetrics* metrics, bool whole) {
+                               ServerMetrics* metrics) {
   SteadyLookup lookup;
   CachedComputation computation;
   computation.compute = [&]() -> SingleFlightCache::Computed {
@@ -27,7 +27,7 @@ SteadyLookup SolveThroughCache(SingleFlightCache* cache, const std::string& key,
     // Motion that did not repeat is stored too: its averaged metrics are as
     // deterministic as an orbit's, and cost more periods.
     const bool store = result.converged() || result.outcome == core::SteadyOutcome::kNotConverged;
-    return {SteadyValue::Encode(result, whole), store};
+    return {SteadyValue::Encode(result), store};
   };
   computation.open = [&](std::string bytes) {
     std::optional<SteadyValue> value = SteadyValue::Decode(std::move(bytes));
@@ -39,7 +39,6 @@ SteadyLookup SolveThroughCache(SingleFlightCache* cache, const std::string& key,
   computation.opened_cancelled = [&] {
     return lookup.result.outcome() == v1::STEADY_OUTCOME_CANCELLED;
   };
-  computation.opened_incomplete = [&] { return whole && !lookup.value.whole(); };
   computation.cancelled_value = CancelledValue;
   const CacheSource source = ComputeThroughCache(cache, key, computation, cancel);
   lookup.cache_hit = source.cache_hit;
@@ -57,7 +56,7 @@ std::optional<SteadyLookup> LookUpInMemory(SingleFlightCache* cache, const std::
   if (!bytes) return std::nullopt;
   std::optional<SteadyValue> value = SteadyValue::Decode(std::move(*bytes));
   SteadyLookup lookup;
-  if (!value || !value->whole() || !value->ParseResult(&lookup.result)) return std::nullopt;
+  if (!value || !value->ParseResult(&lookup.result)) return std::nullopt;
   lookup.value = std::move(*value);
   lookup.cache_hit = true;
   metrics->SteadyServed(ServerMetrics::SteadySource::kCache);
@@ -74,7 +73,7 @@ SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string&
       [&](const core::CancellationToken* token) {
         return core::SolveSteadyState(model, options, token);
       },
-      cancel, metrics, options.compute_envelopes);
+      cancel, metrics);
 }
 
 }  // namespace gearrattle::server

@@ -1,10 +1,9 @@
 // A steady state through the single-flight cache, shared by SteadyState and Sweep.
 //
 // The cached value is a SteadyValue (steady_value.h): the result, the orbit's shape and
-// its samples, stored whole and read by parts, or the result alone for a sweep point.
-// Only converged results are stored. The resolved model, key and cache_hit are not in
-// it: they belong to the request (two requests with different gear geometry can share a
-// key).
+// its samples, stored whole and read by parts. Only converged results are stored. The
+// resolved model, key and cache_hit are not in it: they belong to the request (two
+// requests with different gear geometry can share a key).
 #pragma once
 
 #include <functional>
@@ -29,24 +28,20 @@ struct SteadyLookup {
 
 // Any computation whose answer is a steady-state result (a steady state, a periodic orbit
 // found by shooting), keyed by the caller. Counts the result's source in `metrics`.
-// `whole`: the solver computes the orbit's shape, which the value then stores, and the
-// caller needs it (a stored value of the metrics alone is computed again, whole); else
-// only the metrics are stored and any value serves (SteadyValue).
 using SteadySolver = std::function<core::SteadyStateResult(const core::CancellationToken*)>;
 SteadyLookup SolveThroughCache(SingleFlightCache* cache, const std::string& key,
                                const SteadySolver& solve, const core::CancellationToken* cancel,
-                               ServerMetrics* metrics, bool whole = true);
+                               ServerMetrics* metrics);
 
 // The stored result for `key` if the cache holds it in memory (a hit that needs no disk,
 // no network and no computation), counted in `metrics` as served from the cache;
-// nullopt otherwise, also when the entry does not decode or holds the metrics alone (the
-// full lookup then deals with it).
+// nullopt otherwise, also when the entry does not decode (the full lookup then deals
+// with it).
 std::optional<SteadyLookup> LookUpInMemory(SingleFlightCache* cache, const std::string& key,
                                            ServerMetrics* metrics);
 
 // Throws core::InvalidInputError when core rejects the options. Counts the result's
-// source in `metrics`. Whole (SolveThroughCache) when options.compute_envelopes: a sweep
-// point, which carries the metrics only, computes without them and stores the metrics.
+// source in `metrics`.
 SteadyLookup SolveSteadyStateCached(SingleFlightCache* cache, const std::string& key,
                                     const core::Model& model,
                                     const core::SteadyStateOptions& options,

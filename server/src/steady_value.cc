@@ -8,8 +8,6 @@ namespace gearrattle::server {
 namespace {
 
 constexpr std::string_view kMagic = "GRSV1";
-constexpr std::string_view kMetricsMagic = "GRSM1";  // the same layout, metrics only
-static_assert(kMetricsMagic.size() == kMagic.size());
 constexpr std::size_t kHeaderSize = kMagic.size() + 3 * sizeof(std::uint32_t);
 
 void AppendSize(std::size_t size, std::string* out) {
@@ -27,34 +25,29 @@ std::uint32_t ReadSize(std::string_view bytes, std::size_t at) {
 
 }  // namespace
 
-std::string SteadyValue::Encode(const core::SteadyStateResult& result, bool whole) {
+std::string SteadyValue::Encode(const core::SteadyStateResult& result) {
   v1::SteadyResult summary;
   ToProto(result, &summary);
   v1::OrbitDetail detail;
+  ToProto(result, /*with_samples=*/false, &detail);
   v1::SampleColumns samples;
-  if (whole) {
-    ToProto(result, /*with_samples=*/false, &detail);
-    AppendSamples(result.orbit, 0, result.orbit.size(), ChannelSelection{}, &samples);
-  }
+  AppendSamples(result.orbit, 0, result.orbit.size(), ChannelSelection{}, &samples);
   const std::string sections[3] = {summary.SerializeAsString(), detail.SerializeAsString(),
                                    samples.SerializeAsString()};
-  std::string bytes(whole ? kMagic : kMetricsMagic);
+  std::string bytes(kMagic);
   for (const std::string& section : sections) AppendSize(section.size(), &bytes);
   for (const std::string& section : sections) bytes += section;
   return bytes;
 }
 
 std::optional<SteadyValue> SteadyValue::Decode(std::string bytes) {
-  const std::string_view magic = std::string_view(bytes).substr(0, kMagic.size());
-  if (bytes.size() < kHeaderSize || (magic != kMagic && magic != kMetricsMagic)) {
+  if (bytes.size() < kHeaderSize || std::string_view(bytes).substr(0, kMagic.size()) != kMagic) {
     return std::nullopt;
   }
-  const bool whole = magic == kMagic;
   const std::uint64_t sizes[3] = {ReadSize(bytes, kMagic.size()), ReadSize(bytes, kMagic.size() + 4),
                                   ReadSize(bytes, kMagic.size() + 8)};
   if (kHeaderSize + sizes[0] + sizes[1] + sizes[2] != bytes.size()) return std::nullopt;
   SteadyValue value(std::move(bytes));
-  value.whole_ = whole;
   const std::string_view all(value.bytes_);
   value.result_ = all.substr(kHeaderSize, sizes[0]);
   value.detail_ = all.substr(kHeaderSize + sizes[0], sizes[1]);

@@ -7,9 +7,7 @@
 // Layout (the section sizes as 4-byte little-endian integers):
 //   "GRSV1" | size(result) | size(detail) | size(samples) | result | detail | samples
 // with result a v1::SteadyResult, detail a v1::OrbitDetail without samples, samples a
-// v1::SampleColumns. A value of the metrics alone (a sweep point's, computed without the
-// envelopes: `whole` false) has the magic "GRSM1" and empty detail and samples; a caller
-// that needs the orbit's shape computes the whole value and replaces it.
+// v1::SampleColumns.
 #pragma once
 
 #include <optional>
@@ -24,7 +22,7 @@ namespace gearrattle::server {
 class SteadyValue {
  public:
   SteadyValue() = default;  // empty: parses as nothing
-  static std::string Encode(const core::SteadyStateResult& result, bool whole = true);
+  static std::string Encode(const core::SteadyStateResult& result);
   // nullopt when `bytes` is not a value of this layout (truncated, another format).
   static std::optional<SteadyValue> Decode(std::string bytes);
 
@@ -33,15 +31,12 @@ class SteadyValue {
   bool ParseDetail(bool with_samples, v1::OrbitDetail* out) const;
 
   std::size_t size() const { return bytes_.size(); }
-  // Holds the orbit's shape and samples, not only the metrics.
-  bool whole() const { return whole_; }
 
  private:
   explicit SteadyValue(std::string bytes) : bytes_(std::move(bytes)) {}
 
   std::string bytes_;
   std::string_view result_, detail_, samples_;  // views into bytes_
-  bool whole_ = true;
 };
 
 }  // namespace gearrattle::server

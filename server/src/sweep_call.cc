@@ -67,12 +67,8 @@ class GearPairSweep {
     }
     const std::string key =
         SteadyStateCacheKey(resolved.model, inputs.steady, service_->cache_salt);
-    // A point carries the metrics only: computed without the envelopes (half the exact
-    // solver's work), stored as the metrics alone, and any stored value serves it.
-    core::SteadyStateOptions options = inputs.steady;
-    options.compute_envelopes = false;
-    SteadyLookup lookup = SolveSteadyStateCached(&service_->cache, key, resolved.model, options,
-                                                 cancel, service_->metrics);
+    SteadyLookup lookup = SolveSteadyStateCached(&service_->cache, key, resolved.model,
+                                                 inputs.steady, cancel, service_->metrics);
     const v1::SteadyResult& result = lookup.result;
     if (result.outcome() == v1::STEADY_OUTCOME_CANCELLED) return false;
     if (result.converged() && result.has_strobe()) {

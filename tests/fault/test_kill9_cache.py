@@ -99,9 +99,6 @@ def test_sigkill_while_writing_the_cache_never_corrupts_or_serves_a_wrong_entry(
     server.start()
     try:
         served = sweep_points(server.address, values)
-        # The sweeps stored their points' metrics alone: SteadyState computes each whole
-        # once, replacing the row, and then reads it.
-        completed = steady_states(server.address, values)
         served_steady = steady_states(server.address, values)
     finally:
         server.stop()
@@ -122,9 +119,6 @@ def test_sigkill_while_writing_the_cache_never_corrupts_or_serves_a_wrong_entry(
     assert mismatches == []
     # The same entries with their orbits, through SteadyState (same keys as the points).
     assert [a.cache_key for a in served_steady] == [served[i].cache_key for i in range(len(values))]
-    assert not any(a.cache_hit for a in completed)
-    assert [without_cache_flags(a) for a in completed] == [
-        without_cache_flags(a) for a in served_steady]
     assert all(a.cache_hit for a in served_steady) and not any(a.cache_hit for a in fresh_steady)
     assert all(len(a.orbit.samples.t_s) > 0 for a in served_steady)
     assert [without_cache_flags(a) for a in served_steady] == [

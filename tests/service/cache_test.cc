@@ -1077,47 +1077,6 @@ TEST(SolveSteadyStateCached, ReplacesAnEntryThatDoesNotParseWithTheComputedResul
   EXPECT_EQ(second.result.periods_to_converge(), first.result.periods_to_converge());
 }
 
-// A value of the metrics alone (a sweep point's) serves a caller that wants only them,
-// and is computed whole, in place, for one that wants the orbit's shape; the whole value
-// then serves both.
-TEST(SolveSteadyStateCached, AValueOfTheMetricsAloneIsComputedWholeWhereTheShapeIsWanted) {
-  MemoryLruCache backend(16);
-  SingleFlightCache cache(&backend);
-  const core::Model model = ConvergingModel();
-  core::SteadyStateOptions metrics_only;
-  metrics_only.samples_per_period = 64;
-  core::SteadyStateOptions whole = metrics_only;
-  whole.compute_envelopes = true;
-  const std::string key = SteadyKey(model, whole);
-  ASSERT_EQ(key, SteadyKey(model, metrics_only));  // the option selects what is stored
-  ServerMetrics metrics;
-  auto stored = [&] { return SteadyValue::Decode(*backend.Get(key)); };
-
-  const SteadyLookup point = SolveSteadyStateCached(&cache, key, model, metrics_only, nullptr,
-                                                    &metrics);
-  ASSERT_TRUE(stored().has_value());
-  EXPECT_FALSE(stored()->whole());
-  v1::OrbitDetail detail;
-  ASSERT_TRUE(stored()->ParseDetail(/*with_samples=*/true, &detail));
-  EXPECT_EQ(detail.x_envelope_size(), 0);
-  EXPECT_EQ(detail.samples().t_s_size(), 0);
-  EXPECT_TRUE(
-      SolveSteadyStateCached(&cache, key, model, metrics_only, nullptr, &metrics).cache_hit);
-
-  const SteadyLookup shaped = SolveSteadyStateCached(&cache, key, model, whole, nullptr, &metrics);
-  EXPECT_FALSE(shaped.cache_hit);
-  EXPECT_TRUE(shaped.value.whole());
-  EXPECT_EQ(shaped.result.metrics().SerializeAsString(),
-            point.result.metrics().SerializeAsString());
-  ASSERT_TRUE(stored()->whole());
-  ASSERT_TRUE(stored()->ParseDetail(/*with_samples=*/true, &detail));
-  EXPECT_GT(detail.x_envelope_size(), 0);
-  EXPECT_EQ(detail.samples().t_s_size(), 65);
-  EXPECT_TRUE(SolveSteadyStateCached(&cache, key, model, whole, nullptr, &metrics).cache_hit);
-  EXPECT_TRUE(
-      SolveSteadyStateCached(&cache, key, model, metrics_only, nullptr, &metrics).cache_hit);
-}
-
 // Undamped and started off the orbit: it never repeats, so only the owner's token (or a
 // million periods) ends it.
 core::Model NeverConvergingModel() {

@@ -582,41 +582,6 @@ TEST(SweepRpc, ARepeatedSweepIsServedFromTheCache) {
   for (const v1::SweepPoint& point : second.points) EXPECT_TRUE(point.cache_hit());
 }
 
-// A sweep point is computed without the envelopes and stored as its metrics alone: a
-// later sweep reads it, a SteadyState on the same key computes the whole value (with
-// the same metrics, core's option changes none) and replaces it, and the sweep after
-// that reads the whole one. The other way round a SteadyState's value serves the sweep.
-TEST(SweepRpc, APointStoredAsItsMetricsIsComputedWholeForSteadyState) {
-  TestServer server;
-  v1::SweepRequest sweep;
-  sweep.mutable_inner()->set_parameter(v1::SWEEP_PARAMETER_LOAD_RATIO);
-  sweep.mutable_inner()->add_values(0.5);
-  sweep.mutable_options()->set_samples_per_period(256);
-  const SweepStream first = RunSweepCall(server.stub(), sweep);
-  ASSERT_TRUE(first.status.ok()) << first.status.error_message();
-  ASSERT_EQ(first.points.size(), 1u);
-  EXPECT_FALSE(first.points[0].cache_hit());
-  EXPECT_TRUE(RunSweepCall(server.stub(), sweep).points.at(0).cache_hit());
-
-  v1::SteadyStateRequest steady;
-  steady.mutable_model()->mutable_loading()->mutable_forces()->set_load_ratio(0.5);
-  steady.mutable_options()->set_samples_per_period(256);
-  steady.set_include_orbit(true);
-  v1::SteadyStateResponse whole, again;
-  ASSERT_TRUE(CallSteadyState(server.stub(), steady, &whole).ok());
-  EXPECT_EQ(whole.cache_key(), first.points[0].cache_key());
-  EXPECT_FALSE(whole.cache_hit());  // the metrics alone do not answer it
-  EXPECT_GT(whole.orbit().x_envelope_size(), 0);
-  EXPECT_EQ(whole.orbit().samples().t_s_size(), 257);
-  EXPECT_EQ(whole.result().metrics().SerializeAsString(),
-            first.points[0].result().metrics().SerializeAsString());
-  EXPECT_EQ(whole.result().strobe().x_m(), first.points[0].result().strobe().x_m());
-  ASSERT_TRUE(CallSteadyState(server.stub(), steady, &again).ok());
-  EXPECT_TRUE(again.cache_hit());
-  EXPECT_EQ(again.orbit().SerializeAsString(), whole.orbit().SerializeAsString());
-  EXPECT_TRUE(RunSweepCall(server.stub(), sweep).points.at(0).cache_hit());
-}
-
 TEST(SweepRpc, AnUnknownParameterIsInvalidArgumentNamingTheAxis) {
   TestServer server;
   v1::SweepRequest request;
