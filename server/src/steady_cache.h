@@ -1,9 +1,10 @@
 // A steady state through the single-flight cache, shared by SteadyState and Sweep.
 //
 // The cached value is a SteadyValue (steady_value.h): the result, the orbit's shape and
-// its samples, stored whole and read by parts. Only converged results are stored. The
-// resolved model, key and cache_hit are not in it: they belong to the request (two
-// requests with different gear geometry can share a key).
+// its samples, stored whole and read by parts. Converged results and motion that does not
+// repeat are stored, not failures or cancelled runs. The resolved model, key and
+// cache_hit are not in it: they belong to the request (two requests with different gear
+// geometry can share a key).
 #pragma once
 
 #include <functional>
