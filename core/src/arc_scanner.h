@@ -196,24 +196,28 @@ class ArcScanner {
     }
   }
 
+  // A function f cannot vanish on [l, r] (h = r - l) if f(l) and f(r) share a sign and
+  // min |f| exceeds h^2 / 8 max |f''| (f stays above its chord minus that), here by
+  // `margin` more.
+  static bool CannotVanish(double fl, double fr, double h, double curvature,
+                           double margin = 0.0) {
+    return fl * fr > 0.0 &&
+           std::min(std::abs(fl), std::abs(fr)) > 0.125 * h * h * curvature + margin;
+  }
+
   // A bounce can leave and return between two samples (v with two zeros inside), or a
-  // bracket can hold three crossings. A function f cannot vanish on [l, r] if f(l) and
-  // f(r) share a sign and min |f| exceeds h^2 / 8 max |f''| (f stays above its chord
-  // minus that). The piece is halved until one of these holds: the penetration g has no
-  // zero (no switch at all), v has none (g monotone: at most one crossing, seen as a
-  // sign change), or a has none (v monotone: at most one turning point, where the search
-  // splits).
+  // bracket can hold three crossings. The piece is halved until CannotVanish holds for
+  // one of: the penetration g (no switch at all), v (g monotone: at most one crossing,
+  // seen as a sign change), or a (v monotone: at most one turning point, where the
+  // search splits).
   void BoundContactPiece(double left, const Kinematics& k_left, double* right,
                          Kinematics* k_right) const {
-    auto cannot_vanish = [](double fl, double fr, double h, double curvature) {
-      return fl * fr > 0.0 && std::min(std::abs(fl), std::abs(fr)) > 0.125 * h * h * curvature;
-    };
     for (int depth = 0; depth < kMaxContactSubdivisions; ++depth) {
       const double h = *right - left;
-      if (cannot_vanish(side_ * k_left.x - b_, side_ * k_right->x - b_, h,
+      if (CannotVanish(side_ * k_left.x - b_, side_ * k_right->x - b_, h,
                         motion_.DerivativeBound(2, k_left)) ||
-          cannot_vanish(k_left.v, k_right->v, h, motion_.DerivativeBound(3, k_left)) ||
-          cannot_vanish(k_left.a, k_right->a, h, motion_.DerivativeBound(4, k_left))) {
+          CannotVanish(k_left.v, k_right->v, h, motion_.DerivativeBound(3, k_left)) ||
+          CannotVanish(k_left.a, k_right->a, h, motion_.DerivativeBound(4, k_left))) {
         return;
       }
       *right = left + 0.5 * h;
@@ -221,16 +225,15 @@ class ArcScanner {
     }
   }
 
-  // Whether the chord bound proves that the penetration stays positive on [l, r], by far
-  // more than the rounding of x (1e-12 b): then no separation can lie on the piece,
-  // whether or not it is split at its turning point, and that turning point matters only
-  // to an observer of critical points.
+  // Whether the chord bound (CannotVanish) proves that the penetration stays positive on
+  // [l, r], by far more than the rounding of x (1e-12 b): then no separation can lie on
+  // the piece, whether or not it is split at its turning point, and that turning point
+  // matters only to an observer of critical points.
   bool PenetrationCannotVanish(double l, const Kinematics& kl, double r,
                                const Kinematics& kr) const {
     const double gl = side_ * kl.x - b_;
-    const double gr = side_ * kr.x - b_;
-    const double h = r - l;
-    return std::min(gl, gr) > 0.125 * h * h * motion_.DerivativeBound(2, kl) + 1e-12 * b_;
+    return gl > 0.0 && CannotVanish(gl, side_ * kr.x - b_, r - l,
+                                    motion_.DerivativeBound(2, kl), 1e-12 * b_);
   }
 
   // Whether the critical point of `kind` on the piece [l, r] could change what the
@@ -266,10 +269,10 @@ class ArcScanner {
     Kinematics k_split = k_right;
     // A contact piece that cannot separate needs its turning point only for an observer
     // of critical points, and one that defers them searches it later if it could matter
-    // (SearchDeferred).
-    const bool needed = !(side_ != 0 && PenetrationCannotVanish(left, k_left, right, k_right) &&
-                          (!want_critical_ || defer_critical_));
-    if (k_left.v * k_right.v < 0.0 && needed) {
+    // (SearchDeferred). The bound is asked only where there is a turning point.
+    if (k_left.v * k_right.v < 0.0 &&
+        !(side_ != 0 && (!want_critical_ || defer_critical_) &&
+          PenetrationCannotVanish(left, k_left, right, k_right))) {
       *turning_point = FindZero(&Kinematics::v, &Kinematics::a, left, k_left, right, k_right,
                                 /*guess=*/false);
       split = (*turning_point)->s;

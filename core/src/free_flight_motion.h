@@ -24,7 +24,6 @@
 
 #include "gearrattle/model.h"
 #include "kinematics.h"
-#include "propagator.h"
 
 namespace gearrattle::core::internal {
 
@@ -43,10 +42,6 @@ class FreeFlightMotion {
   // of free flight are always searched.
   double DerivativeBound(int /*n*/, const Kinematics& /*at_s*/) const {
     return std::numeric_limits<double>::infinity();
-  }
-  MotionRanges StretchRanges(const Kinematics& /*at_s*/, double /*span*/) const {
-    constexpr double kInfinity = std::numeric_limits<double>::infinity();
-    return {{-kInfinity, kInfinity}, {-kInfinity, kInfinity}, {-kInfinity, kInfinity}, true};
   }
 
  private:
